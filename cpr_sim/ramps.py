@@ -1,0 +1,343 @@
+"""Motor ramps, their histories and event detection, shared by every engine.
+
+A :class:`Ramp` is a straight path in joint space (start and end motor
+angles) run at a rate (dynamic engines) or in a number of steps (static
+continuation). Running it in an engine fills a :class:`History`: one row per
+recorded sample with the motor angles, the EE pose, the out-of-plane
+displacement, the kinetic energy and the constraint violation, plus
+engine-specific columns (e.g. the lowest stability eigenvalue). Event
+detectors turn a history into :class:`Event` records carrying the motor
+angles ``q_exp`` and EE position ``p_exp`` at the last state before the
+event, as in the paper's Section 5.
+
+Angles are radians internally; ``Ramp.from_degrees`` and the CLI take
+degrees. Histories save to ``.npz`` (arrays + JSON metadata) and ``.csv``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "RampError",
+    "Ramp",
+    "History",
+    "Event",
+    "detect_snap",
+    "detect_out_of_plane",
+    "detect_sign_change",
+]
+
+
+class RampError(ValueError):
+    """A ramp is ill-defined (non-finite angles, non-positive rate, outside joint limits)."""
+
+
+@dataclass(frozen=True)
+class Ramp:
+    """A straight joint-space path ``start -> end`` (radians).
+
+    ``rate_rad_per_s`` is the speed of the motor that moves most (dynamic
+    engines); ``steps`` the number of equal static increments (static
+    engines). ``hold_s`` is a settling time at the start angles before the
+    motors move, and ``dwell_s`` one at the end.
+    """
+
+    start_rad: tuple[float, float]
+    end_rad: tuple[float, float]
+    rate_rad_per_s: float = math.radians(2.0)
+    steps: int = 100
+    hold_s: float = 1.0
+    dwell_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name in ("start_rad", "end_rad"):
+            v = tuple(float(x) for x in getattr(self, name))
+            if len(v) != 2 or not all(math.isfinite(x) for x in v):
+                raise RampError(f"Ramp.{name} must be two finite motor angles, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, v)
+        if not (math.isfinite(self.rate_rad_per_s) and self.rate_rad_per_s > 0):
+            raise RampError(f"Ramp.rate must be finite and > 0, got {self.rate_rad_per_s!r} rad/s")
+        if int(self.steps) != self.steps or self.steps < 1:
+            raise RampError(f"Ramp.steps must be an integer >= 1, got {self.steps!r}")
+        for name in ("hold_s", "dwell_s"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise RampError(f"Ramp.{name} must be finite and >= 0, got {v!r}")
+
+    @classmethod
+    def from_degrees(cls, start_deg: Sequence[float], end_deg: Sequence[float],
+                     rate_deg_per_s: float = 2.0, **kw: Any) -> "Ramp":
+        """Build a ramp from angles in degrees and a rate in deg/s."""
+        return cls(tuple(map(math.radians, start_deg)), tuple(map(math.radians, end_deg)),  # type: ignore[arg-type]
+                   math.radians(rate_deg_per_s), **kw)
+
+    @property
+    def delta_rad(self) -> np.ndarray:
+        return np.asarray(self.end_rad) - np.asarray(self.start_rad)
+
+    @property
+    def travel_s(self) -> float:
+        """Time the motors move (largest motor travel / rate)."""
+        return float(np.max(np.abs(self.delta_rad))) / self.rate_rad_per_s
+
+    @property
+    def duration_s(self) -> float:
+        return self.hold_s + self.travel_s + self.dwell_s
+
+    def angles_at(self, t: float | np.ndarray) -> np.ndarray:
+        """Motor angles (rad) at time ``t`` (s); shape (2,) or (len(t), 2)."""
+        t = np.asarray(t, dtype=float)
+        travel = self.travel_s
+        frac = np.clip((t - self.hold_s) / travel, 0.0, 1.0) if travel > 0 else np.ones_like(t)
+        return np.asarray(self.start_rad) + frac[..., None] * self.delta_rad
+
+    def static_path(self) -> np.ndarray:
+        """The ``steps + 1`` motor-angle points of a static continuation, shape (steps + 1, 2)."""
+        f = np.linspace(0.0, 1.0, self.steps + 1)
+        return np.asarray(self.start_rad) + f[:, None] * self.delta_rad
+
+    def check_limits(self, lower_rad: Sequence[float], upper_rad: Sequence[float]) -> None:
+        """Raise :class:`RampError` if the path leaves the box ``[lower, upper]`` (the path is straight)."""
+        lo, hi = np.asarray(lower_rad, float), np.asarray(upper_rad, float)
+        for name, q in (("start", np.asarray(self.start_rad)), ("end", np.asarray(self.end_rad))):
+            bad = np.nonzero((q < lo) | (q > hi))[0]
+            if bad.size:
+                i = int(bad[0])
+                raise RampError(
+                    f"ramp {name} angle of motor {i + 1} = {math.degrees(q[i]):.2f} deg is outside the joint "
+                    f"limits [{math.degrees(lo[i]):.1f}, {math.degrees(hi[i]):.1f}] deg; choose a path inside them")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"start_deg": [math.degrees(x) for x in self.start_rad],
+                "end_deg": [math.degrees(x) for x in self.end_rad],
+                "rate_deg_per_s": math.degrees(self.rate_rad_per_s), "steps": self.steps,
+                "hold_s": self.hold_s, "dwell_s": self.dwell_s}
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that happened during a ramp.
+
+    ``kind``: ``"snap"`` (in-plane dynamic jump), ``"out_of_plane"`` (|Δp_z|
+    departure), ``"limit_point"`` (static continuation cannot proceed),
+    ``"bifurcation"`` (a stability eigenvalue changed sign), ``"failure"``.
+    ``index`` is the history row of the last state BEFORE the event;
+    ``q_exp_rad`` and ``p_exp_m`` are taken there.
+    """
+
+    kind: str
+    index: int
+    time_s: float
+    q_exp_rad: tuple[float, float]
+    p_exp_m: tuple[float, float, float]
+    detail: str = ""
+
+    @property
+    def q_exp_deg(self) -> tuple[float, float]:
+        return (math.degrees(self.q_exp_rad[0]), math.degrees(self.q_exp_rad[1]))
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["q_exp_deg"] = list(self.q_exp_deg)
+        return d
+
+
+# Columns every engine fills; engines may add their own (``History.extra``).
+_CORE = {
+    "time_s": (),
+    "q_a_rad": (2,),
+    "ee_position_m": (3,),
+    "ee_rotation": (3, 3),
+    "kinetic_energy_j": (),
+    "constraint_violation_m": (),
+    "constraint_violation_rad": (),
+}
+
+
+@dataclass
+class History:
+    """Recorded samples of one ramp (columnar, growable, savable).
+
+    ``delta_pz_m`` (out-of-plane EE displacement) is derived from the EE
+    position and the reference plane ``z = plane_z_m``.
+    """
+
+    engine: str
+    ramp: Ramp | None = None
+    plane_z_m: float = 0.0
+    metadata: dict[str, Any] = field(default_factory=dict)
+    status: str = "running"
+    message: str = ""
+    events: list[Event] = field(default_factory=list)
+    _rows: dict[str, list[np.ndarray]] = field(default_factory=dict, repr=False)
+
+    def append(self, *, time_s: float, q_a_rad: Sequence[float], ee_position_m: Sequence[float],
+               ee_rotation: np.ndarray | None = None, kinetic_energy_j: float = float("nan"),
+               constraint_violation_m: float = float("nan"), constraint_violation_rad: float = float("nan"),
+               **extra: float | np.ndarray) -> None:
+        """Add one sample. Extra keyword columns (scalars or arrays) are kept too."""
+        row = {"time_s": time_s, "q_a_rad": q_a_rad, "ee_position_m": ee_position_m,
+               "ee_rotation": np.eye(3) if ee_rotation is None else ee_rotation,
+               "kinetic_energy_j": kinetic_energy_j, "constraint_violation_m": constraint_violation_m,
+               "constraint_violation_rad": constraint_violation_rad, **extra}
+        n = len(self)
+        for key, value in row.items():
+            arr = np.array(value, dtype=float)
+            if key in _CORE and arr.shape != _CORE[key]:
+                raise ValueError(f"History.append: {key} must have shape {_CORE[key]}, got {arr.shape}")
+            col = self._rows.setdefault(key, [])
+            if len(col) != n:
+                if n and key not in _CORE:
+                    col.extend([np.full(arr.shape, np.nan)] * (n - len(col)))
+            col.append(arr)
+        for key, col in self._rows.items():  # a column not given this time gets NaN
+            if len(col) == n:
+                col.append(np.full(col[-1].shape, np.nan))
+
+    def __len__(self) -> int:
+        col = self._rows.get("time_s")
+        return 0 if col is None else len(col)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        if key == "delta_pz_m":
+            return self["ee_position_m"][:, 2] - self.plane_z_m
+        if key not in self._rows:
+            raise KeyError(f"history has no column {key!r}; columns: {', '.join(self.columns)}")
+        return np.array(self._rows[key])
+
+    @property
+    def columns(self) -> list[str]:
+        return list(self._rows) + ["delta_pz_m"]
+
+    def event(self, kind: str) -> Event | None:
+        """The first event of ``kind``, or None."""
+        return next((e for e in self.events if e.kind == kind), None)
+
+    def add_event(self, kind: str, index: int, detail: str = "") -> Event:
+        """Record an event at history row ``index`` (the last state before it)."""
+        q = self["q_a_rad"][index]
+        p = self["ee_position_m"][index]
+        ev = Event(kind, int(index), float(self["time_s"][index]), (float(q[0]), float(q[1])),
+                   (float(p[0]), float(p[1]), float(p[2])), detail)
+        self.events.append(ev)
+        return ev
+
+    # -- persistence ----------------------------------------------------------
+    def _meta(self) -> dict[str, Any]:
+        return {"engine": self.engine, "ramp": None if self.ramp is None else self.ramp.to_dict(),
+                "plane_z_m": self.plane_z_m, "status": self.status, "message": self.message,
+                "events": [e.to_dict() for e in self.events], "metadata": self.metadata}
+
+    def save(self, path: str | Path) -> Path:
+        """Write ``.npz`` (arrays + JSON metadata); also a ``.csv`` beside it. Safe to call repeatedly."""
+        path = Path(path).with_suffix(".npz")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        arrays = {k: self[k] for k in self._rows}
+        tmp = path.with_name(path.stem + ".tmp.npz")
+        np.savez_compressed(tmp, __meta__=np.array(json.dumps(self._meta(), default=_json_default)), **arrays)
+        tmp.replace(path)
+        self.to_csv(path.with_suffix(".csv"))
+        return path
+
+    def to_csv(self, path: str | Path) -> None:
+        cols: list[tuple[str, np.ndarray]] = []
+        for k in self._rows:
+            a = self[k].reshape(len(self), -1)
+            if a.shape[1] == 1:
+                cols.append((k, a[:, 0]))
+            else:
+                cols += [(f"{k}[{j}]", a[:, j]) for j in range(a.shape[1])]
+        cols.append(("delta_pz_m", self["delta_pz_m"] if len(self) else np.zeros(0)))
+        header = ",".join(c for c, _ in cols)
+        data = np.column_stack([c for _, c in cols]) if len(self) else np.zeros((0, len(cols)))
+        np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
+
+    @classmethod
+    def load(cls, path: str | Path) -> "History":
+        with np.load(Path(path).with_suffix(".npz"), allow_pickle=False) as z:
+            meta = json.loads(str(z["__meta__"]))
+            rows = {k: list(z[k]) for k in z.files if k != "__meta__"}
+        ramp = None
+        if meta["ramp"] is not None:
+            r = meta["ramp"]
+            ramp = Ramp.from_degrees(r["start_deg"], r["end_deg"], r["rate_deg_per_s"], steps=r["steps"],
+                                     hold_s=r["hold_s"], dwell_s=r["dwell_s"])
+        h = cls(meta["engine"], ramp, meta["plane_z_m"], meta["metadata"], meta["status"], meta["message"])
+        h._rows = rows
+        for e in meta["events"]:
+            h.events.append(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]),
+                                  tuple(e["p_exp_m"]), e.get("detail", "")))
+        return h
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(type(o))
+
+
+# --------------------------------------------------------------------------- #
+# Event detection
+# --------------------------------------------------------------------------- #
+def detect_snap(history: History, *, factor: float = 100.0, window: int = 50, floor_j: float = 1e-9,
+                column: str = "kinetic_energy_j", start_index: int = 0) -> Event | None:
+    """Find a snap: the kinetic energy jumping ``factor`` times above its running level.
+
+    The running level is the median of the previous ``window`` samples (and
+    at least ``floor_j``, so numerical noise near zero does not trigger).
+    The event is recorded at the last sample before the jump started (the
+    sample where the energy first exceeded ``sqrt(factor)`` times the level,
+    minus one), which is where ``q_exp`` / ``p_exp`` are read.
+    Returns the event (also appended to ``history.events``) or None.
+    """
+    ke = history[column]
+    n = len(ke)
+    for i in range(max(start_index, 1), n):
+        lo = max(start_index, i - window)
+        level = max(float(np.nanmedian(ke[lo:i])), floor_j)
+        if ke[i] > factor * level:
+            j = i
+            onset = math.sqrt(factor) * level
+            while j > lo and ke[j - 1] > onset:
+                j -= 1
+            idx = max(j - 1, 0)
+            return history.add_event("snap", idx, f"kinetic energy {ke[i]:.3g} J > {factor:g} x running level "
+                                                  f"{level:.3g} J at t = {history['time_s'][i]:.3f} s")
+    return None
+
+
+def detect_out_of_plane(history: History, *, threshold_m: float = 2e-3, start_index: int = 0) -> Event | None:
+    """Find the out-of-plane departure: |Δp_z| exceeding ``threshold_m`` (recorded one sample before)."""
+    dz = np.abs(history["delta_pz_m"])
+    hits = np.nonzero(dz[start_index:] > threshold_m)[0]
+    if hits.size == 0:
+        return None
+    i = int(hits[0]) + start_index
+    return history.add_event("out_of_plane", max(i - 1, 0),
+                             f"|dp_z| = {dz[i] * 1e3:.3f} mm > {threshold_m * 1e3:.3f} mm at t = "
+                             f"{history['time_s'][i]:.3f} s")
+
+
+def detect_sign_change(history: History, column: str, *, kind: str = "bifurcation",
+                       start_index: int = 0) -> Event | None:
+    """Find where ``column`` (e.g. the lowest stability eigenvalue) first goes from > 0 to <= 0."""
+    v = history[column]
+    for i in range(max(start_index, 1), len(v)):
+        if v[i - 1] > 0 and v[i] <= 0:
+            return history.add_event(kind, i - 1, f"{column} changed sign: {v[i - 1]:.4g} -> {v[i]:.4g}")
+    return None
+
+
+def summarize_events(events: Iterable[Event]) -> list[Mapping[str, Any]]:
+    """Events as plain dicts (for JSON reports)."""
+    return [e.to_dict() for e in events]
