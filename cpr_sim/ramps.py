@@ -26,6 +26,8 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "ASSEMBLY_ANGLE_RAD",
+    "SettledState",
     "RampError",
     "Ramp",
     "History",
@@ -34,6 +36,29 @@ __all__ = [
     "detect_out_of_plane",
     "detect_sign_change",
 ]
+
+
+#: Motor angles at which every engine assembles the robot: both clamps at
+#: -90 deg, i.e. all rods straight and hanging along gravity (-y). This is the
+#: unstressed state, stable under the EE weight, and the cold start of the
+#: reference model's continuation; engines reach a ramp's start from here.
+ASSEMBLY_ANGLE_RAD = (-math.pi / 2, -math.pi / 2)
+
+
+@dataclass(frozen=True)
+class SettledState:
+    """An engine's state brought to rest at fixed motor angles (stable-point comparison)."""
+
+    engine: str
+    q_a_rad: tuple[float, float]
+    ee_position_m: tuple[float, float, float]
+    ee_rotation: tuple[tuple[float, float, float], ...]
+    converged: bool
+    message: str = ""
+    residual: float = float("nan")  # engine-specific: kinetic energy (J) or static residual norm
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
 
 
 class RampError(ValueError):
