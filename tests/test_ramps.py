@@ -1,0 +1,76 @@
+"""Shared ramp/history types and event detection on synthetic histories with known answers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cpr_sim.ramps import History, Ramp, RampError, detect_out_of_plane, detect_sign_change, detect_snap
+
+
+def synthetic(n=400, jump_at=300):
+    r = Ramp.from_degrees([0, 0], [40, -20], rate_deg_per_s=4.0, hold_s=1.0, dwell_s=0.0)
+    h = History("synthetic", r)
+    t = np.linspace(0, r.duration_s, n)
+    rng = np.random.default_rng(0)
+    for i, ti in enumerate(t):
+        ke = 1e-6 * (1 + 0.3 * rng.random()) if i < jump_at else 1e-2
+        h.append(time_s=ti, q_a_rad=r.angles_at(ti), ee_position_m=[0.3, 0.1, 1e-5 * math.exp(i / 40)],
+                 kinetic_energy_j=ke, lowest_eigenvalue=1.0 - i / 200)
+    return r, h
+
+
+def test_ramp_geometry():
+    r = Ramp.from_degrees([0, 10], [30, -50], rate_deg_per_s=6.0, hold_s=2.0, dwell_s=1.0)
+    assert math.isclose(r.travel_s, 10.0) and math.isclose(r.duration_s, 13.0)
+    assert np.allclose(np.degrees(r.angles_at(0.0)), [0, 10])
+    assert np.allclose(np.degrees(r.angles_at(7.0)), [15, -20])
+    assert np.allclose(np.degrees(r.angles_at(99.0)), [30, -50])
+    assert r.static_path().shape == (r.steps + 1, 2)
+
+
+@pytest.mark.parametrize("kw,msg", [
+    (dict(start_rad=(float("nan"), 0.0)), "two finite motor angles"),
+    (dict(rate_rad_per_s=0.0), "rate must be finite and > 0"),
+    (dict(steps=0), "steps must be an integer >= 1"),
+])
+def test_bad_ramps(kw, msg):
+    args = dict(start_rad=(0.0, 0.0), end_rad=(1.0, 0.0))
+    args.update(kw)
+    with pytest.raises(RampError, match=msg):
+        Ramp(**args)
+
+
+def test_joint_limits():
+    r = Ramp.from_degrees([0, 0], [200, 0])
+    with pytest.raises(RampError, match="motor 1 = 200.00 deg is outside the joint limits"):
+        r.check_limits(np.radians([-180, -180]), np.radians([180, 180]))
+
+
+def test_events_found_where_they_are():
+    r, h = synthetic()
+    snap = detect_snap(h)
+    assert snap is not None and snap.index == 299
+    oop = detect_out_of_plane(h, threshold_m=1e-3)
+    i_expected = int(np.ceil(40 * math.log(1e-3 / 1e-5))) - 1
+    assert oop is not None and oop.index == i_expected
+    bif = detect_sign_change(h, "lowest_eigenvalue")
+    assert bif is not None and bif.index == 199
+    assert np.allclose(bif.q_exp_rad, h["q_a_rad"][199])
+
+
+def test_no_false_snap_on_noise():
+    _, h = synthetic(jump_at=10**9)
+    assert detect_snap(h) is None
+
+
+def test_history_roundtrip(tmp_path):
+    _, h = synthetic()
+    detect_snap(h)
+    h.save(tmp_path / "run")
+    g = History.load(tmp_path / "run.npz")
+    assert len(g) == len(h) and g.events == h.events
+    assert np.array_equal(g["lowest_eigenvalue"], h["lowest_eigenvalue"])
+    assert (tmp_path / "run.csv").read_text().startswith("time_s,q_a_rad[0]")
