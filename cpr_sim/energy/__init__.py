@@ -1,0 +1,27 @@
+"""Energy-based reference model: assumed-strain-mode rods, statics and stability.
+
+Single-rod core (this package's foundation):
+
+* :mod:`.basis` — Legendre strain modes and their exact integrals;
+* :mod:`.rod` — :class:`Rod`, :class:`RodLoads`, :func:`evaluate_kinematics`
+  (tip pose, ∫p ds, exact first and second derivatives w.r.t. [q_e, q_a]),
+  energies with gradients and Hessians;
+* :mod:`.kinematics_planar`, :mod:`.kinematics_spatial` — the numba kernels;
+* :mod:`.rod_statics` — :func:`solve_rod` (Newton, exact Hessian, tip
+  constraints, reduced-Hessian stability).
+"""
+
+from .basis import gauss_legendre, legendre_values, mode_gram_diagonal, mode_integrals, mode_values
+from .rod import (BLOCK_COMPONENT, Rod, RodEnergy, RodKinematics, RodLoads, centerline, elastic_energy,
+                  evaluate_kinematics, gravity_energy, max_bending_curvature, rod_energy, rot_z,
+                  tip_load_energy)
+from .rod_statics import (RodEquilibrium, RodSolveError, RodSolveSettings, RodSolveStatus, TipConstraint,
+                          rod_residual, solve_rod)
+
+__all__ = [
+    "BLOCK_COMPONENT", "Rod", "RodEnergy", "RodKinematics", "RodLoads", "centerline", "elastic_energy",
+    "evaluate_kinematics", "gravity_energy", "max_bending_curvature", "rod_energy", "rot_z",
+    "tip_load_energy", "RodEquilibrium", "RodSolveError", "RodSolveSettings", "RodSolveStatus",
+    "TipConstraint", "rod_residual", "solve_rod", "gauss_legendre", "legendre_values",
+    "mode_gram_diagonal", "mode_integrals", "mode_values",
+]

@@ -1,0 +1,438 @@
+"""One Cosserat rod (Kirchhoff: no shear, no extension) with assumed strain modes.
+
+Conventions (fixed; the robot assembly depends on them)
+--------------------------------------------------------
+* World frame: motion plane xy, z normal to it.  A rod is clamped at a base
+  frame (p_0, R_0); with R_0 = I its tangent is +x.
+* Local section frame: e_1 = tangent, e_2 = in-plane normal, e_3 = normal to
+  the motion plane (world x, y, z at a clamp with R_0 = I).  p' = R e_1.
+* Strain in the local frame u = (u_1, u_2, u_3) = (twist about e_1,
+  out-of-plane bending about e_2, in-plane bending about e_3).
+* **Stiffness mapping.** ``stiffness_nm2 = (K_x, K_y, K_z)`` is given in the
+  paper's order (in-plane bending, out-of-plane bending, torsion), so
+  K_x ↔ u_3, K_y ↔ u_2, K_z ↔ u_1.  The elastic coordinates are ordered the
+  same way, in blocks of N_f: q_e = [in-plane (u_3, K_x), out-of-plane
+  (u_2, K_y), torsion (u_1, K_z)].  Planar rods have only the first block.
+  This is the one place the mapping is defined (:data:`BLOCK_COMPONENT`).
+* Clamp (motor) angle q_a rotates the base about world z through the origin:
+  R_0 = Rz(q_a) R_clamp, p_0 = Rz(q_a) p_clamp.  Derivatives are taken with
+  respect to v = [q_e, q_a] (n = n_e + 1 columns, q_a last).
+
+Energy
+------
+V = ½ ∫ uᵀ K u ds − ρA gᵀ ∫ p ds − Fᵀ p_tip − M_z ψ_tip.
+The paper (Eq. 3) writes the elastic term without the ½; the ½ is the
+physical strain energy (with it ∇V = 0 is the usual moment balance
+m = K u).  With orthogonal Legendre modes the elastic term is the constant
+diagonal form ½ q_eᵀ diag(K_b ∫φ_k²) q_e.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple, Sequence
+
+import numpy as np
+
+from . import basis
+from .kinematics_planar import planar_kernel
+from .kinematics_spatial import GAUSS_C, spatial_frames, spatial_kernel
+
+__all__ = ["Rod", "RodLoads", "RodKinematics", "RodEnergy", "BLOCK_COMPONENT",
+           "evaluate_kinematics", "elastic_energy", "gravity_energy", "tip_load_energy",
+           "rod_energy", "centerline", "max_bending_curvature", "rot_z",
+           "DEFAULT_PLANAR_STEPS", "DEFAULT_SPATIAL_STEPS", "PLANAR_GAUSS_POINTS"]
+
+#: local strain component (0 = u_1 twist, 1 = u_2 out-of-plane, 2 = u_3 in-plane)
+#: driven by coordinate block b = 0 (K_x), 1 (K_y), 2 (K_z).
+BLOCK_COMPONENT = (2, 1, 0)
+
+#: planar: ``steps`` composite Gauss intervals of this many points each
+PLANAR_GAUSS_POINTS = 4
+
+
+def DEFAULT_PLANAR_STEPS(modes: int) -> int:
+    """Default planar quadrature intervals: 4 + N_f // 4 (5 at N_f = 4, 6 at N_f = 8)."""
+    return 4 + modes // 4
+
+
+def DEFAULT_SPATIAL_STEPS(modes: int) -> int:
+    """Default Magnus steps: 3 N_f (12 at N_f = 4, 24 at N_f = 8).
+
+    Two Gauss points per step must resolve the highest Legendre mode; with
+    3 N_f steps the integration error of the N_f = 8, α = 5 cantilever is
+    ~1e-7 L (the modal error is ~5e-7 L), see benchmarks/rod_accuracy.md.
+    """
+    return 3 * modes
+
+
+def rot_z(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _positive(name, value, what="a positive finite number"):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"Rod.{name} must be {what}, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0.0):
+        raise ValueError(f"Rod.{name} must be {what}, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class Rod:
+    """An initially straight, inextensible rod discretised by Legendre strain modes.
+
+    Parameters
+    ----------
+    length_m : flexible length L [m].
+    stiffness_nm2 : (K_x, K_y, K_z) = (in-plane bending, out-of-plane bending,
+        torsion) [N m²], paper order; see the module docstring for the
+        mapping onto local strains.  Planar rods use K_x only (the others must
+        still be positive).
+    modes : N_f, modes per strain component (≥ 1).
+    planar : True for the planar model (N_f coordinates), False for the
+        spatial model (3 N_f coordinates).
+    linear_density_kg_per_m : ρA [kg/m], used by gravity loads.
+    steps : integration steps (planar: composite Gauss intervals of
+        :data:`PLANAR_GAUSS_POINTS` points; spatial: 4th-order Magnus steps).
+        ``None`` picks :func:`DEFAULT_PLANAR_STEPS` / :func:`DEFAULT_SPATIAL_STEPS`
+        (integration error well below the modal error: ≤ ~1e-7 L at N_f = 8,
+        α = PL²/EI = 5; see benchmarks/rod_accuracy.md).
+    normalised_modes : use φ_k = √(2k+1) P_k so that q_k is a curvature [1/m].
+    """
+
+    length_m: float
+    stiffness_nm2: tuple = (1.0, 1.0, 1.0)
+    modes: int = 4
+    planar: bool = True
+    linear_density_kg_per_m: float = 0.0
+    steps: int | None = None
+    normalised_modes: bool = True
+
+    def __post_init__(self):
+        object.__setattr__(self, "length_m", _positive("length_m", self.length_m))
+        k = np.asarray(self.stiffness_nm2, dtype=float).reshape(-1) \
+            if not isinstance(self.stiffness_nm2, (int, float)) else None
+        if k is None or k.shape != (3,):
+            raise ValueError("Rod.stiffness_nm2 must be three values (K_x in-plane bending, "
+                             f"K_y out-of-plane bending, K_z torsion) in N m², got {self.stiffness_nm2!r}")
+        for name, v in zip(("K_x", "K_y", "K_z"), k):
+            if not (math.isfinite(v) and v > 0.0):
+                raise ValueError(f"Rod.stiffness_nm2: {name} must be positive and finite (N m²), "
+                                 f"got {v!r}; check the units and the equivalent-beam formulas")
+        object.__setattr__(self, "stiffness_nm2", tuple(float(v) for v in k))
+        if isinstance(self.modes, bool) or not isinstance(self.modes, (int, np.integer)) or self.modes < 1:
+            raise ValueError(f"Rod.modes (N_f) must be an integer >= 1, got {self.modes!r}")
+        object.__setattr__(self, "modes", int(self.modes))
+        if not isinstance(self.planar, (bool, np.bool_)):
+            raise ValueError(f"Rod.planar must be True or False, got {self.planar!r}")
+        object.__setattr__(self, "planar", bool(self.planar))
+        rho = float(self.linear_density_kg_per_m)
+        if not (math.isfinite(rho) and rho >= 0.0):
+            raise ValueError("Rod.linear_density_kg_per_m must be finite and >= 0 (kg/m), "
+                             f"got {self.linear_density_kg_per_m!r}")
+        object.__setattr__(self, "linear_density_kg_per_m", rho)
+        steps = self.steps
+        if steps is None:
+            steps = DEFAULT_PLANAR_STEPS(int(self.modes)) if self.planar else DEFAULT_SPATIAL_STEPS(int(self.modes))
+        if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
+            raise ValueError(f"Rod.steps must be an integer >= 1 or None (default), got {self.steps!r}")
+        object.__setattr__(self, "steps", int(steps))
+
+    @property
+    def n_elastic(self) -> int:
+        """Number of elastic coordinates n_e (N_f planar, 3 N_f spatial)."""
+        return self.modes if self.planar else 3 * self.modes
+
+    @property
+    def n_variables(self) -> int:
+        """n = n_e + 1 (q_e and the clamp angle q_a)."""
+        return self.n_elastic + 1
+
+    def elastic_diagonal(self) -> np.ndarray:
+        """Diagonal of the elastic Hessian, (n_e,): K_block ∫φ_k² ds."""
+        gram = basis.mode_gram_diagonal(self.length_m, self.modes, self.normalised_modes)
+        blocks = 1 if self.planar else 3
+        return np.concatenate([self.stiffness_nm2[b] * gram for b in range(blocks)])
+
+
+@dataclass(frozen=True)
+class RodLoads:
+    """Dead loads on one rod (world frame, SI).
+
+    tip_force_n : force at the tip [N].
+    tip_moment_nm : tip moment [N m].  Only the component about z (normal to
+        the motion plane) is supported, with the potential −M_z ψ_tip, ψ_tip
+        the in-plane angle of the tip tangent (exact for planar rods; in
+        space its gradient is the fixed-axis moment M_z e_z to first order
+        about in-plane states).  A fixed-axis 3-D moment is not conservative
+        for large rotations (the paper does not consider such moments), so
+        x/y moment components are rejected for spatial rods and ignored by
+        planar ones.
+    gravity_m_per_s2 : acceleration of gravity acting on ρA.
+    Planar rods ignore the out-of-plane parts (f_z, m_x, m_y, g_z).
+    """
+
+    tip_force_n: tuple = (0.0, 0.0, 0.0)
+    tip_moment_nm: tuple = (0.0, 0.0, 0.0)
+    gravity_m_per_s2: tuple = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        for name in ("tip_force_n", "tip_moment_nm", "gravity_m_per_s2"):
+            arr = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+            if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+                raise ValueError(f"RodLoads.{name} must be three finite numbers (x, y, z), "
+                                 f"got {getattr(self, name)!r}")
+            object.__setattr__(self, name, tuple(float(v) for v in arr))
+
+    def scaled(self, factor: float) -> "RodLoads":
+        f = float(factor)
+        return RodLoads(tuple(f * v for v in self.tip_force_n), tuple(f * v for v in self.tip_moment_nm),
+                        tuple(f * v for v in self.gravity_m_per_s2))
+
+
+class RodKinematics(NamedTuple):
+    """Tip pose, ∫p ds and their exact derivatives w.r.t. v = [q_e, q_a].
+
+    Shapes (n = n_e + 1): tip_position (3,), tip_rotation (3, 3),
+    d_tip_position (3, n), tip_twist (3, n) with ∂R/∂v_k = hat(w_k) R,
+    dd_tip_position (3, n, n), dd_tip_rotation (3, 3, n, n),
+    position_integral (3,), d_position_integral (3, n),
+    dd_position_integral (3, n, n).  Derivative arrays beyond the requested
+    ``order`` are zero.
+    """
+
+    tip_position: np.ndarray
+    tip_rotation: np.ndarray
+    d_tip_position: np.ndarray
+    tip_twist: np.ndarray
+    dd_tip_position: np.ndarray
+    dd_tip_rotation: np.ndarray
+    position_integral: np.ndarray
+    d_position_integral: np.ndarray
+    dd_position_integral: np.ndarray
+
+
+@functools.lru_cache(maxsize=256)
+def _planar_tables(length, modes, steps, normalised):
+    nodes, weights = [], []
+    x, w = basis.gauss_legendre(PLANAR_GAUSS_POINTS)
+    h = length / steps
+    for j in range(steps):
+        nodes.append(j * h + h * x)
+        weights.append(h * w)
+    s = np.concatenate(nodes)
+    wts = np.concatenate(weights)
+    psi = np.ascontiguousarray(basis.mode_integrals(s, length, modes, normalised))
+    psi_tip = basis.mode_integrals(np.array([length]), length, modes, normalised)[0]
+    out = (psi, wts, length - s, np.ascontiguousarray(psi_tip))
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
+@functools.lru_cache(maxsize=256)
+def _spatial_tables(length, modes, steps, normalised):
+    h = length / steps
+    c1, c2 = GAUSS_C
+    frac = np.array([1.0, c1, c2])
+    phi = np.empty((steps, 3, 2, modes))
+    for j in range(steps):
+        for xi in range(3):
+            hx = frac[xi] * h
+            s = j * h + hx * np.array([c1, c2])
+            phi[j, xi] = basis.mode_values(s, length, modes, normalised)
+    phi.setflags(write=False)
+    frac.setflags(write=False)
+    return phi, frac, h
+
+
+def _clamp(rod, clamp_angle, clamp_position, clamp_rotation):
+    rz = rot_z(float(clamp_angle))
+    pc = np.asarray(clamp_position, dtype=float).reshape(3)
+    Rc = np.eye(3) if clamp_rotation is None else np.asarray(clamp_rotation, dtype=float).reshape(3, 3)
+    return rz @ Rc, rz @ pc, Rc
+
+
+def _planar_clamp_angle(Rc):
+    if abs(Rc[2, 2] - 1.0) > 1e-9 or np.any(np.abs(Rc[2, :2]) > 1e-9) or np.any(np.abs(Rc[:2, 2]) > 1e-9):
+        raise ValueError("planar rods need clamp_rotation to be a rotation about z (motion-plane normal); "
+                         "use a spatial rod (planar=False) for out-of-plane clamps")
+    return math.atan2(Rc[1, 0], Rc[0, 0])
+
+
+def _check_q(rod, q_e):
+    q = np.ascontiguousarray(q_e, dtype=float).reshape(-1)
+    if q.shape != (rod.n_elastic,):
+        raise ValueError(f"q_e must have {rod.n_elastic} entries for this rod "
+                         f"({'planar' if rod.planar else 'spatial'}, N_f = {rod.modes}), got {q.shape}")
+    return q
+
+
+def evaluate_kinematics(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=(0.0, 0.0, 0.0),
+                        clamp_rotation=None, order: int = 2) -> RodKinematics:
+    """Tip pose and ∫p ds of ``rod`` at ``q_e`` with exact derivatives up to ``order``.
+
+    The base frame is R_0 = Rz(clamp_angle) clamp_rotation,
+    p_0 = Rz(clamp_angle) clamp_position; derivatives are with respect to
+    v = [q_e, clamp_angle].
+    """
+    q = _check_q(rod, q_e)
+    R0, p0, Rc = _clamp(rod, clamp_angle, clamp_position, clamp_rotation)
+    if rod.planar:
+        theta0 = float(clamp_angle) + _planar_clamp_angle(Rc)
+        psi, wts, lever, psi_tip = _planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+        out = planar_kernel(q, theta0, p0, psi, wts, lever, psi_tip, rod.length_m, int(order))
+    else:
+        phi, frac, h = _spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+        out = spatial_kernel(q, phi, frac, h, np.ascontiguousarray(R0), p0, rod.length_m, int(order))
+    return RodKinematics(*out)
+
+
+def centerline(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=(0.0, 0.0, 0.0),
+               clamp_rotation=None, num_points: int = 101):
+    """Sampled centreline for plotting: (s (M,), p (M, 3), R (M, 3, 3)).
+
+    Uses the same scheme as :func:`evaluate_kinematics` with ``num_points − 1``
+    steps (planar: closed-form θ and 8-point Gauss per interval), no derivatives.
+    """
+    q = _check_q(rod, q_e)
+    R0, p0, Rc = _clamp(rod, clamp_angle, clamp_position, clamp_rotation)
+    m = max(int(num_points), 2)
+    s = np.linspace(0.0, rod.length_m, m)
+    if rod.planar:
+        theta0 = float(clamp_angle) + _planar_clamp_angle(Rc)
+        x, w = basis.gauss_legendre(8)
+        h = s[1] - s[0]
+        nodes = (s[:-1, None] + h * x[None, :]).ravel()
+        th_n = theta0 + basis.mode_integrals(nodes, rod.length_m, rod.modes, rod.normalised_modes) @ q
+        inc = np.stack([np.cos(th_n), np.sin(th_n)], axis=1).reshape(m - 1, 8, 2)
+        inc = np.einsum("ijk,j->ik", inc, h * w)
+        p = np.zeros((m, 3))
+        p[:, :2] = p0[:2] + np.vstack([np.zeros((1, 2)), np.cumsum(inc, axis=0)])
+        p[:, 2] = p0[2]
+        th = theta0 + basis.mode_integrals(s, rod.length_m, rod.modes, rod.normalised_modes) @ q
+        R = np.stack([rot_z(t) for t in th])
+        return s, p, R
+    sub = Rod(rod.length_m, rod.stiffness_nm2, rod.modes, False, rod.linear_density_kg_per_m,
+              m - 1, rod.normalised_modes)
+    phi, frac, h = _spatial_tables(sub.length_m, sub.modes, sub.steps, sub.normalised_modes)
+    R, p = spatial_frames(q, phi, frac, h, np.ascontiguousarray(R0), p0)
+    return s, p, R
+
+
+def max_bending_curvature(rod: Rod, q_e, samples: int = 201) -> float:
+    """max_s |bending curvature| = max √(u_2² + u_3²) (strain check ε = r κ)."""
+    q = _check_q(rod, q_e)
+    s = np.linspace(0.0, rod.length_m, samples)
+    phi = basis.mode_values(s, rod.length_m, rod.modes, rod.normalised_modes)
+    n = rod.modes
+    u3 = phi @ q[:n]
+    u2 = np.zeros_like(u3) if rod.planar else phi @ q[n:2 * n]
+    return float(np.max(np.hypot(u2, u3)))
+
+
+# ----------------------------------------------------------------------------- energies
+class RodEnergy(NamedTuple):
+    """Energy value with gradient (n,) and Hessian (n, n) w.r.t. v = [q_e, q_a]."""
+
+    value: float
+    gradient: np.ndarray
+    hessian: np.ndarray
+
+
+def elastic_energy(rod: Rod, q_e) -> RodEnergy:
+    """½ ∫ uᵀ K u ds = ½ q_eᵀ diag(d) q_e (paper Eq. 3 without its missing ½)."""
+    q = _check_q(rod, q_e)
+    d = rod.elastic_diagonal()
+    n = rod.n_variables
+    g = np.zeros(n)
+    g[:-1] = d * q
+    H = np.zeros((n, n))
+    H[np.arange(n - 1), np.arange(n - 1)] = d
+    return RodEnergy(0.5 * float(np.dot(d * q, q)), g, H)
+
+
+def gravity_energy(rod: Rod, kin: RodKinematics, gravity_m_per_s2) -> RodEnergy:
+    """−ρA gᵀ ∫p ds."""
+    g = -rod.linear_density_kg_per_m * np.asarray(gravity_m_per_s2, dtype=float)
+    if rod.planar:
+        g = g * np.array([1.0, 1.0, 0.0])
+    return RodEnergy(float(g @ kin.position_integral), g @ kin.d_position_integral,
+                     np.einsum("i,ikl->kl", g, kin.dd_position_integral))
+
+
+def _in_plane_tip_angle(rod, q, kin, clamp_angle, clamp_rotation):
+    """ψ = angle of the tip tangent projected on xy, its gradient and Hessian."""
+    R = kin.tip_rotation
+    n = rod.n_variables
+    if rod.planar:
+        th0 = float(clamp_angle) + _planar_clamp_angle(_clamp(rod, 0.0, (0, 0, 0), clamp_rotation)[2])
+        psi_tip = basis.mode_integrals(np.array([rod.length_m]), rod.length_m, rod.modes,
+                                       rod.normalised_modes)[0]
+        return th0 + float(psi_tip @ q), kin.tip_twist[2].copy(), np.zeros((n, n))
+    t = R[:, 0]
+    w = kin.tip_twist
+    dt = np.cross(w.T, t).T  # (3, n)
+    ddt = kin.dd_tip_rotation[:, 0]  # (3, n, n)
+    x, y = t[0], t[1]
+    r2 = x * x + y * y
+    if r2 < 1e-12:
+        raise ValueError("tip tangent is normal to the motion plane: the in-plane tip angle of the "
+                         "z-moment potential is undefined")
+    # ψ = atan2(y, x): ψ_x = −y/r², ψ_y = x/r², second derivatives of atan2
+    gx, gy = -y / r2, x / r2
+    hxx, hyy, hxy = 2 * x * y / r2**2, -2 * x * y / r2**2, (y * y - x * x) / r2**2
+    grad = gx * dt[0] + gy * dt[1]
+    hess = (gx * ddt[0] + gy * ddt[1] + hxx * np.outer(dt[0], dt[0]) + hyy * np.outer(dt[1], dt[1])
+            + hxy * (np.outer(dt[0], dt[1]) + np.outer(dt[1], dt[0])))
+    # branch: closest to the in-plane angle the in-plane block alone would give
+    Rc = _clamp(rod, 0.0, (0, 0, 0), clamp_rotation)[2]
+    psi_tip = basis.mode_integrals(np.array([rod.length_m]), rod.length_m, rod.modes, rod.normalised_modes)[0]
+    guess = float(clamp_angle) + math.atan2(Rc[1, 0], Rc[0, 0]) + float(psi_tip @ q[:rod.modes])
+    psi = math.atan2(y, x)
+    psi = guess + (psi - guess + math.pi) % (2 * math.pi) - math.pi
+    return psi, grad, 0.5 * (hess + hess.T)
+
+
+def tip_load_energy(rod: Rod, q_e, kin: RodKinematics, tip_force_n, tip_moment_nm=(0.0, 0.0, 0.0),
+                    clamp_angle: float = 0.0, clamp_rotation=None) -> RodEnergy:
+    """−Fᵀ p_tip − M_z ψ_tip (see :class:`RodLoads` for the moment potential)."""
+    q = _check_q(rod, q_e)
+    f = np.asarray(tip_force_n, dtype=float).reshape(3)
+    m = np.asarray(tip_moment_nm, dtype=float).reshape(3)
+    if rod.planar:
+        f = f * np.array([1.0, 1.0, 0.0])
+    elif abs(m[0]) > 0.0 or abs(m[1]) > 0.0:
+        raise ValueError("tip_moment_nm: only the z component (normal to the motion plane) is supported "
+                         "for spatial rods; a fixed-axis 3-D moment is not conservative for large rotations. "
+                         "Apply out-of-plane moments as a force couple on a platform instead.")
+    value = -float(f @ kin.tip_position)
+    grad = -(f @ kin.d_tip_position)
+    hess = -np.einsum("i,ikl->kl", f, kin.dd_tip_position)
+    if m[2] != 0.0:
+        psi, dpsi, ddpsi = _in_plane_tip_angle(rod, q, kin, clamp_angle, clamp_rotation)
+        value -= m[2] * psi
+        grad = grad - m[2] * dpsi
+        hess = hess - m[2] * ddpsi
+    return RodEnergy(value, grad, hess)
+
+
+def rod_energy(rod: Rod, loads: RodLoads, q_e, clamp_angle: float = 0.0,
+               clamp_position=(0.0, 0.0, 0.0), clamp_rotation=None, kin: RodKinematics | None = None) -> RodEnergy:
+    """Total potential energy of one loaded rod, with gradient and Hessian over v = [q_e, q_a]."""
+    q = _check_q(rod, q_e)
+    if kin is None:
+        kin = evaluate_kinematics(rod, q, clamp_angle, clamp_position, clamp_rotation, order=2)
+    e = elastic_energy(rod, q)
+    t = tip_load_energy(rod, q, kin, loads.tip_force_n, loads.tip_moment_nm, clamp_angle, clamp_rotation)
+    value, grad, hess = e.value + t.value, e.gradient + t.gradient, e.hessian + t.hessian
+    if rod.linear_density_kg_per_m > 0.0 and any(loads.gravity_m_per_s2):
+        gr = gravity_energy(rod, kin, loads.gravity_m_per_s2)
+        value, grad, hess = value + gr.value, grad + gr.gradient, hess + gr.hessian
+    return RodEnergy(value, grad, hess)
