@@ -1,0 +1,17 @@
+"""Exudyn backend: detailed multibody model of the RFRFR robot, static ramps with stability
+eigenvalues, and dynamics through the snap.
+
+Never imports another backend. Exudyn is imported inside the functions, so
+``import cpr_sim.exudyn`` is cheap.
+"""
+
+from .builder import ExudynModel, RodModel, beam_section_matrices, build_robot, build_rod
+from .settings import ExudynSettings, ExudynSettingsError
+from .stability import (StabilityResult, TangentMatrices, builtin_eigenvalues, constrained_tangent,
+                        stability_eigenvalues)
+
+__all__ = [
+    "ExudynSettings", "ExudynSettingsError",
+    "ExudynModel", "RodModel", "build_robot", "build_rod", "beam_section_matrices",
+    "StabilityResult", "TangentMatrices", "constrained_tangent", "stability_eigenvalues", "builtin_eigenvalues",
+]
