@@ -1,0 +1,30 @@
+"""MuJoCo backend: generated model of the RFRFR robot (every rod, spacer, clamp, joint), ramps, video.
+
+Public API::
+
+    build_model(robot, settings=None) -> MujocoRobot        # compiled model + handles
+    build_spec(robot, settings=None) -> (MjSpec, ModelHandles)
+    export_mjcf(robot, path=None, settings=None) -> Path     # models/generated/<robot>.xml
+    run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None) -> History
+    settle(robot, q_a_rad, *, approach=None, settings=None) -> SettledState
+    render_ramp(robot, ramp, path, ...) -> RenderResult      # MP4 + PNG stills (MUJOCO_GL=egl)
+    MujocoSettings                                           # frozen settings
+"""
+
+from .generator import CHAINS, ModelHandles, MujocoRobot, build_model, build_spec, export_mjcf
+from .rod import RodSection, build_cantilever, node_layout
+from .settings import MujocoSettings, SettingsError
+
+__all__ = ["CHAINS", "ModelHandles", "MujocoRobot", "MujocoSettings", "SettingsError", "RodSection",
+           "build_cantilever", "build_model", "build_spec", "export_mjcf", "node_layout"]
+
+try:  # the runner and renderer land after the generator
+    from .runner import MujocoRun, run_ramp, settle  # noqa: F401
+    __all__ += ["MujocoRun", "run_ramp", "settle"]
+except ImportError:  # pragma: no cover
+    pass
+try:
+    from .render import RenderResult, render_ramp  # noqa: F401
+    __all__ += ["RenderResult", "render_ramp"]
+except ImportError:  # pragma: no cover
+    pass

@@ -1,0 +1,345 @@
+"""MJCF generator: the RFRFR robot with every rod, spacer, clamp and joint (mjSpec).
+
+The model is built with MuJoCo's ``mjSpec`` API (objects, no XML strings) in
+the **assembly pose** of ``cpr_sim.ramps.ASSEMBLY_ANGLE_RAD``: both motors at
+-90 deg, every rod straight and hanging along gravity (-y), unstressed. The
+welds that close the loops take their reference pose from that
+configuration (MuJoCo computes a weld's relative pose at ``qpos0`` when none
+is given), so the assembly pose is exactly stress free.
+
+Kinematic tree (names are deterministic and hierarchical)::
+
+    world
+    ├─ motor1            hinge "motor1" about z, position actuator "motor1"
+    │   └─ inner/rod0/seg01 … seg{n}     (3 hinges per node, see rod.py)
+    │       ├─ inner/spacer{k}           rigid child of rod 0 at s_k
+    │       └─ ee                         inner chain clamped to the EE body E_A
+    │           └─ outer_tip              hinge "ee/joint" about z: E_B + E_C
+    │   └─ inner/rod{1,2,3}/…            tips welded to ee, pieces welded to spacers
+    └─ motor2            hinge "motor2": ONE motor drives both outer chains
+        ├─ outer_pos/rod{0,1}/…          chain centred at z = +z_o
+        └─ outer_neg/rod{0,1}/…          chain centred at z = -z_o
+                                          (all outer tips welded to outer_tip)
+
+Closed loops are weld equalities (rod piece -> spacer, rod tip -> EE or
+outer tip body), anchored at the rod's own point. The motor angle is the
+hinge position itself (the hinge ``ref`` is the assembly angle), so
+``qpos[motor] = q_a`` and ``ctrl = q_a`` command.
+
+Layout comes from :func:`cpr_sim.chains.rod_z_offsets` and
+:func:`cpr_sim.chains.spacer_arclengths`, the same functions the Exudyn
+builder uses. A spacer is a rigid body (mass and box of the TOML's size)
+attached at one point of each rod: its length along the rod only sets its
+inertia and picture, not a rigid stretch of rod (a documented
+simplification; the rods are flexible right up to the spacer centre).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..chains import rod_z_offsets, spacer_arclengths
+from ..params import ParameterError, RobotParams
+from ..ramps import ASSEMBLY_ANGLE_RAD
+from .rod import RodHandles, RodSection, add_rod
+from .settings import MujocoSettings
+
+__all__ = ["ModelHandles", "MujocoRobot", "build_spec", "build_model", "export_mjcf", "CHAINS",
+           "DEFAULT_EXPORT_DIR"]
+
+#: Chain names: the inner chain (motor 1) and the two outer chains (motor 2).
+CHAINS = ("inner", "outer_pos", "outer_neg")
+
+DEFAULT_EXPORT_DIR = Path(__file__).resolve().parents[2] / "models" / "generated"
+
+_INTEGRATOR = {"discrete": mujoco.mjtIntegrator.mjINT_DISCRETE,
+               "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+               "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+               "euler": mujoco.mjtIntegrator.mjINT_EULER}
+_SOLVER = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG,
+           "pgs": mujoco.mjtSolver.mjSOL_PGS}
+
+_COLOURS = {"inner": (0.85, 0.55, 0.2, 1.0), "outer_pos": (0.25, 0.5, 0.85, 1.0),
+            "outer_neg": (0.25, 0.7, 0.55, 1.0)}
+
+
+def _quat_z(angle: float) -> list[float]:
+    return [math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)]
+
+
+@dataclass(frozen=True)
+class ModelHandles:
+    """Names of everything callers need; resolve them with ``model.body(name)`` etc."""
+
+    motor_joints: tuple[str, str] = ("motor1", "motor2")
+    motor_actuators: tuple[str, str] = ("motor1", "motor2")
+    motor_bodies: tuple[str, str] = ("motor1", "motor2")
+    ee_body: str = "ee"
+    ee_site: str = "ee/site"
+    ee_joint: str = "ee/joint"
+    outer_tip_body: str = "outer_tip"
+    chains: dict[str, tuple[str, ...]] = field(default_factory=dict)        # chain -> rod names
+    spacer_bodies: dict[str, tuple[str, ...]] = field(default_factory=dict)  # chain -> spacer bodies
+    rods: dict[str, RodHandles] = field(default_factory=dict)              # rod name -> handles
+    rod_tips: dict[str, str] = field(default_factory=dict)                 # rod name -> tip body
+    welds: tuple[str, ...] = ()
+    segments_per_rod: int = 0
+
+
+class MujocoRobot:
+    """A compiled model with its spec, handles and resolved indices.
+
+    Attributes: ``robot`` (parameters), ``settings``, ``spec`` (MjSpec),
+    ``model`` (MjModel), ``handles`` (:class:`ModelHandles`), and index
+    arrays used by the runner (``motor_qpos``, ``motor_dof``, ``actuators``,
+    ``ee_site_id``, ``ee_body_id``). ``weld_error(data)`` measures the
+    closure of every weld independently of MuJoCo's residuals.
+    """
+
+    def __init__(self, robot: RobotParams, settings: MujocoSettings, spec: mujoco.MjSpec,
+                 model: mujoco.MjModel, handles: ModelHandles) -> None:
+        self.robot, self.settings, self.spec, self.model, self.handles = robot, settings, spec, model, handles
+        m = model
+        self.motor_qpos = np.array([m.jnt_qposadr[m.joint(j).id] for j in handles.motor_joints])
+        self.motor_dof = np.array([m.jnt_dofadr[m.joint(j).id] for j in handles.motor_joints])
+        self.actuators = np.array([m.actuator(a).id for a in handles.motor_actuators])
+        self.ee_site_id = m.site(handles.ee_site).id
+        self.ee_body_id = m.body(handles.ee_body).id
+        self.ee_joint_qpos = m.jnt_qposadr[m.joint(handles.ee_joint).id]
+        eq = [m.equality(w) for w in handles.welds]
+        self._w_b1 = np.array([m.eq_obj1id[e.id] for e in eq], dtype=int)
+        self._w_b2 = np.array([m.eq_obj2id[e.id] for e in eq], dtype=int)
+        # Reference: anchor in both body frames and the relative rotation, at qpos0.
+        d = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, d)
+        anchors = np.array([m.eq_data[e.id][:3] for e in eq])  # in body2's frame
+        x1, R1 = d.xpos[self._w_b1], d.xmat[self._w_b1].reshape(-1, 3, 3)
+        x2, R2 = d.xpos[self._w_b2], d.xmat[self._w_b2].reshape(-1, 3, 3)
+        world = x2 + np.einsum("kij,kj->ki", R2, anchors)
+        self._w_a2 = anchors
+        self._w_a1 = np.einsum("kji,kj->ki", R1, world - x1)
+        self._w_rel = np.einsum("kji,kjl->kil", R1, R2)  # R1^T R2 at qpos0
+
+    def weld_error(self, data: mujoco.MjData) -> tuple[float, float]:
+        """Largest weld position error (m) and rotation error (rad) in ``data`` (after kinematics)."""
+        if self._w_b1.size == 0:
+            return 0.0, 0.0
+        x1, R1 = data.xpos[self._w_b1], data.xmat[self._w_b1].reshape(-1, 3, 3)
+        x2, R2 = data.xpos[self._w_b2], data.xmat[self._w_b2].reshape(-1, 3, 3)
+        p1 = x1 + np.einsum("kij,kj->ki", R1, self._w_a1)
+        p2 = x2 + np.einsum("kij,kj->ki", R2, self._w_a2)
+        # E = rel0^T R1^T R2; angle from its trace.
+        E = np.einsum("kji,klj,klm->kim", self._w_rel, R1, R2)
+        c = np.clip((np.trace(E, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+        return float(np.max(np.linalg.norm(p1 - p2, axis=1))), float(np.max(np.arccos(c)))
+
+    def to_xml(self) -> str:
+        return self.spec.to_xml()
+
+
+def _check_buildable(robot: RobotParams, settings: MujocoSettings) -> None:
+    """Reject robots the generator cannot build, naming the parameter."""
+    g, c, sp, rods = robot.geometry, robot.chains, robot.spacers, robot.rods
+    nb = c.connecting_constraints
+    if nb < 1:
+        raise ParameterError(f"{robot.path}: [chains] connecting_constraints = {nb}: the detailed model needs "
+                             "at least one spacer per chain (n_b >= 1)")
+    if c.rod_spacing_m <= rods.diameter_m:
+        raise ParameterError(f"{robot.path}: [chains] rod_spacing_m = {c.rod_spacing_m:g} m must exceed "
+                             f"rods.diameter_m = {rods.diameter_m:g} m or neighbouring rods overlap")
+    span = g.flexible_length_m / (nb + 1)
+    if sp.length_along_rod_m >= span:
+        raise ParameterError(
+            f"{robot.path}: [spacers] length_along_rod_m = {sp.length_along_rod_m:g} m does not fit between "
+            f"neighbouring spacers (span L/(n_b+1) = {span:g} m with connecting_constraints = {nb}); "
+            "shorten the spacers or use fewer of them")
+    seg = span / settings.segments_per_span
+    if settings.segments_per_span < 2:
+        raise ParameterError(
+            f"MujocoSettings.segments_per_span = {settings.segments_per_span}: a rod needs at least 2 nodes "
+            "between spacers, otherwise it cannot take the S-shape by which a chain resists torsion")
+    if seg < 2 * rods.diameter_m:
+        raise ParameterError(
+            f"{robot.path}: rod segments of {seg * 1e3:.2f} mm (span {span * 1e3:.2f} mm / segments_per_span "
+            f"{settings.segments_per_span}) are shorter than twice rods.diameter_m; the rigid-segment rod "
+            "model needs slender segments: lower MujocoSettings.segments_per_span or "
+            "chains.connecting_constraints")
+    if sp.width_m < rods.diameter_m:
+        raise ParameterError(f"{robot.path}: [spacers] width_m = {sp.width_m:g} m is narrower than the rods "
+                             f"({rods.diameter_m:g} m); a spacer must enclose them")
+
+
+def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tuple[mujoco.MjSpec, ModelHandles]:
+    """Build the MjSpec of ``robot`` in its assembly pose; return it with its handles.
+
+    Raises :class:`~cpr_sim.params.ParameterError` naming the parameter when
+    the robot cannot be built (see :func:`_check_buildable`).
+    """
+    settings = settings or MujocoSettings()
+    _check_buildable(robot, settings)
+    g, c, rods, sp, ee = robot.geometry, robot.chains, robot.rods, robot.spacers, robot.end_effector
+    if g.motor_distance_m != 0.0:
+        raise ParameterError(f"{robot.path}: [geometry] motor_distance_m = {g.motor_distance_m:g}: the MuJoCo "
+                             "generator builds the coaxial design (l_AB = 0) only")
+    L, nb = g.flexible_length_m, c.connecting_constraints
+    n_seg = settings.segments_per_span * (nb + 1)
+    n_spans = nb + 1
+    section = RodSection(rods.radius_m, rods.bending_stiffness_nm2, rods.torsional_stiffness_nm2,
+                         rods.density_kg_per_m3)
+
+    spec = mujoco.MjSpec()
+    spec.modelname = "rfrfr_" + "".join(ch if ch.isalnum() else "_" for ch in robot.name).strip("_").lower()
+    spec.compiler.degree = False
+    spec.compiler.autolimits = True
+    opt = spec.option
+    opt.gravity = list(robot.model.gravity_m_per_s2)
+    opt.timestep = settings.timestep_s
+    opt.integrator = _INTEGRATOR[settings.integrator]
+    opt.solver = _SOLVER[settings.solver]
+    opt.iterations = settings.solver_iterations
+    opt.tolerance = settings.solver_tolerance
+    opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT  # rods never touch: no collision work
+    spec.visual.global_.offwidth = 1920
+    spec.visual.global_.offheight = 1080
+    spec.stat.center = [0.0, -0.1, 0.0]
+    spec.stat.extent = 1.2
+
+    wb = spec.worldbody
+    wb.add_light(name="key", pos=[0.3, 0.8, 2.5], dir=[-0.1, -0.3, -1.0], castshadow=False)
+    wb.add_camera(name="front", pos=[0.0, -0.05, 2.3], quat=[1, 0, 0, 0], fovy=45)
+    wb.add_camera(name="oblique", pos=[1.4, -0.6, 1.6], xyaxes=[0.75, 0, -0.66, 0.2, 0.96, 0.23], fovy=45)
+    wb.add_geom(name="motor_axis", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.004, 0.06, 0],
+                rgba=[0.3, 0.3, 0.3, 1], contype=0, conaffinity=0)
+
+    q0 = ASSEMBLY_ANGLE_RAD
+    z_in = rod_z_offsets(c.inner_rods, c.rod_spacing_m, 0.0)
+    chain_z = {"inner": 0.0, "outer_pos": c.outer_chain_offset_m, "outer_neg": -c.outer_chain_offset_m}
+    chain_n = {"inner": c.inner_rods, "outer_pos": c.outer_rods, "outer_neg": c.outer_rods}
+    s_spacers = spacer_arclengths(L, nb)
+    handles_chains, handles_spacers, handles_rods, rod_tips, welds = {}, {}, {}, {}, []
+    weld_kw = dict(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                   solref=list(settings.weld_solref), solimp=list(settings.weld_solimp))
+
+    def add_weld(name: str, body1: str, body2: str, anchor_in_body2: np.ndarray) -> None:
+        data = np.zeros(12)
+        data[:3] = anchor_in_body2
+        data[10] = 1.0  # torquescale; relpose left zero: MuJoCo computes it at qpos0 (the assembly pose)
+        spec.add_equality(name=name, name1=body1, name2=body2, data=list(data), **weld_kw)
+        welds.append(name)
+
+    motors = {}
+    for i, (mname, q) in enumerate(zip(("motor1", "motor2"), q0)):
+        mb = wb.add_body(name=mname, pos=[0, 0, 0], quat=_quat_z(q))
+        mb.explicitinertial = True
+        mb.mass, mb.inertia = 0.05, [1e-4, 1e-4, 1e-4]
+        mb.add_joint(name=mname, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], ref=q,
+                     armature=settings.motor_armature_kg_m2)
+        hub_z = 0.012 if i == 0 else c.outer_chain_offset_m + 0.012
+        mb.add_geom(name=f"{mname}/hub", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.006, hub_z],
+                    pos=[0.0, 0, 0], rgba=[0.35, 0.35, 0.4, 1], contype=0, conaffinity=0, mass=0)
+        act = spec.add_actuator(name=mname, target=mname, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=settings.motor_kp_nm_per_rad, kv=settings.motor_kv_nms_per_rad)
+        motors[mname] = mb
+
+    chain_motor = {"inner": "motor1", "outer_pos": "motor2", "outer_neg": "motor2"}
+    x0 = g.rigid_base_length_m
+    inner_rod0 = None
+    for chain in CHAINS:
+        zc, nr = chain_z[chain], chain_n[chain]
+        zs = rod_z_offsets(nr, c.rod_spacing_m, zc)
+        parent = motors[chain_motor[chain]]
+        half_z = 0.5 * (nr - 1) * c.rod_spacing_m + rods.diameter_m
+        parent.add_geom(name=f"{chain}/clamp", type=mujoco.mjtGeom.mjGEOM_BOX,
+                        size=[max(x0, 0.002), 0.004, half_z], pos=[0.0, 0, zc], rgba=[0.2, 0.2, 0.25, 1],
+                        contype=0, conaffinity=0, mass=0)
+        rod_handles = []
+        for k, z in enumerate(zs):
+            rh = add_rod(parent, name=f"{chain}/rod{k}", origin_m=np.array([x0, 0.0, z]), length_m=L,
+                         n_spans=n_spans, nodes_per_span=settings.segments_per_span, section=section, damping_time_s=settings.rod_damping_time_s,
+                         twist_armature_kg_m2=settings.twist_armature_kg_m2, rgba=_COLOURS[chain])
+            rod_handles.append(rh)
+            handles_rods[rh.name] = rh
+            rod_tips[rh.name] = rh.tip_body
+        handles_chains[chain] = tuple(r.name for r in rod_handles)
+        # Spacers: rigid children of rod 0, welded to every other rod of the chain.
+        names = []
+        sz = 0.5 * (nr - 1) * c.rod_spacing_m + 0.5 * rods.diameter_m + 0.001
+        a, b_ = sp.length_along_rod_m, sp.width_m
+        for kk, s in enumerate(s_spacers, start=1):
+            piece0, x_local = rod_handles[0].piece_at(s)
+            sname = f"{chain}/spacer{kk}"
+            body = spec.body(piece0).add_body(name=sname, pos=[x_local, 0, zc - zs[0]])
+            body.explicitinertial = True
+            body.mass = sp.mass_kg
+            body.inertia = [sp.mass_kg / 12 * (b_**2 + (2 * sz) ** 2), sp.mass_kg / 12 * (a**2 + (2 * sz) ** 2),
+                            sp.mass_kg / 12 * (a**2 + b_**2)]
+            body.add_geom(name=f"{sname}/geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[a / 2, b_ / 2, sz],
+                          rgba=[0.15, 0.15, 0.15, 0.9], contype=0, conaffinity=0, mass=0)
+            for rk in range(1, nr):
+                add_weld(f"{chain}/rod{rk}/spacer{kk}", rod_handles[rk].piece_at(s)[0], sname,
+                         np.array([0.0, 0.0, zs[rk] - zc]))
+            names.append(sname)
+        handles_spacers[chain] = tuple(names)
+        if chain == "inner":
+            inner_rod0 = (rod_handles[0], zs[0])
+
+    # End effector (E_A): rigid child of inner rod 0's tip; the joint axis is at the chain centre.
+    rh0, z0 = inner_rod0
+    tip_len = g.rigid_tip_length_m
+    tip_x = L - rh0.node_s_m[-1]
+    eeb = spec.body(rh0.tip_body).add_body(name="ee", pos=[tip_x + tip_len, 0, -z0])
+    eeb.explicitinertial = True
+    eeb.mass = ee.mass_kg
+    eeb.ipos = list(ee.com_offset_m)
+    eeb.inertia = list(ee.inertia_kg_m2)
+    eeb.add_site(name="ee/site", size=[0.004, 0, 0], rgba=[1, 0, 0, 1])
+    half_in = 0.5 * (c.inner_rods - 1) * c.rod_spacing_m + rods.diameter_m
+    eeb.add_geom(name="ee/block", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.015, 0.015, half_in],
+                 pos=[0.0, 0, 0], rgba=[0.8, 0.2, 0.2, 1], contype=0, conaffinity=0, mass=0)
+    for rk in range(1, c.inner_rods):
+        add_weld(f"inner/rod{rk}/tip", rod_tips[f"inner/rod{rk}"], "ee", np.array([-tip_len, 0.0, z_in[rk]]))
+    # Outer tip body (E_B + E_C turn together) on the EE revolute joint about z.
+    ot = eeb.add_body(name="outer_tip", pos=[0, 0, 0])
+    ot.explicitinertial = True
+    ot.mass = settings.outer_tip_mass_kg
+    zo = c.outer_chain_offset_m
+    ot.inertia = [settings.outer_tip_mass_kg * zo**2 / 3 + 1e-7] * 2 + [1e-7]
+    ot.add_joint(name="ee/joint", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1],
+                 damping=settings.ee_joint_damping_nms_per_rad)
+    ot.add_geom(name="outer_tip/axle", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.004, zo + 0.01, 0],
+                rgba=[0.6, 0.6, 0.65, 1], contype=0, conaffinity=0, mass=0)
+    for chain in ("outer_pos", "outer_neg"):
+        zs = rod_z_offsets(c.outer_rods, c.rod_spacing_m, chain_z[chain])
+        for rk, z in enumerate(zs):
+            rname = f"{chain}/rod{rk}"
+            add_weld(f"{rname}/tip", rod_tips[rname], "outer_tip", np.array([-tip_len, 0.0, z]))
+
+    handles = ModelHandles(chains=handles_chains, spacer_bodies=handles_spacers, rods=handles_rods,
+                           rod_tips=rod_tips, welds=tuple(welds), segments_per_rod=n_seg)
+    return spec, handles
+
+
+def build_model(robot: RobotParams, settings: MujocoSettings | None = None) -> MujocoRobot:
+    """Build and compile the detailed model of ``robot``."""
+    settings = settings or MujocoSettings()
+    spec, handles = build_spec(robot, settings)
+    model = spec.compile()
+    return MujocoRobot(robot, settings, spec, model, handles)
+
+
+def export_mjcf(robot: RobotParams, path: str | Path | None = None,
+                settings: MujocoSettings | None = None) -> Path:
+    """Write the generated MJCF (opens in MuJoCo's viewer: ``python -m mujoco.viewer --mjcf PATH``)."""
+    mr = build_model(robot, settings)
+    if path is None:
+        stem = Path(robot.path).stem if robot.path != "<memory>" else "robot"
+        path = DEFAULT_EXPORT_DIR / f"{stem}.xml"
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(mr.to_xml())
+    return path
