@@ -1,0 +1,292 @@
+"""Continuum parallel robot description: legs, platform, joints, variable layout.
+
+A :class:`CprModel` is a set of :class:`Leg` (each a :class:`~cpr_sim.energy.rod.Rod`
+with its clamp, the motor that turns it, the rigid tip part and the joint
+that attaches it to the platform) and a :class:`Platform` (mass, centre of
+mass). It is general (any number of legs and motors, clamped or revolute
+joints, planar or spatial); :func:`build_rfrfr` makes the RFRFR prototype
+from its parameter file.
+
+Variables (paper Section 3), stacked in one vector ``z = [q_a, x]`` with
+``x = [q_d, q_p]``, ``q_d = [q_e, q_u]``:
+
+* ``q_a`` motor angles (n_a),
+* ``q_e`` elastic coordinates of every leg, in leg order,
+* ``q_u`` uncontrolled platform pose: planar ``(φ)``; spatial ``(z, φ, β, γ)``,
+* ``q_p`` controlled platform position ``(x, y)``.
+
+The platform rotation is R_p = Rz(φ) Ry(β) Rx(γ): φ is the in-plane angle
+(any value), β, γ small out-of-plane tilts, so the parametrisation singularity
+(β = ±90°) is far outside the workspace of a nominally planar robot.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from ..chains import leg_stiffnesses
+from ..params import RobotParams
+from .rod import Rod
+
+__all__ = ["Leg", "Platform", "CprModel", "Layout", "build_rfrfr", "JOINT_TYPES"]
+
+JOINT_TYPES = ("clamped", "revolute")
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One flexible leg.
+
+    ``clamp_position_m`` is where the flexible part starts when the motor
+    angle is 0 (it turns with the motor about world z through the origin);
+    the rod tangent at the clamp is Rz(q_a) e_x. ``tip_offset_m`` is the
+    rigid part from the flexible tip to the attachment point, in the tip
+    section frame (e_1 tangent). ``attachment_m`` is that point in the
+    platform frame. A ``"clamped"`` joint also fixes the tip section frame to
+    the platform frame (R_p = R_tip); a ``"revolute"`` one keeps the tip's
+    e_3 axis parallel to the platform's z axis (spatial) and nothing else.
+    """
+
+    name: str
+    rod: Rod
+    motor: int
+    joint: str
+    clamp_position_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    tip_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    attachment_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rods_in_chain: int = 1
+    rod_radius_m: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.joint not in JOINT_TYPES:
+            raise ValueError(f"Leg {self.name!r}: joint must be one of {JOINT_TYPES}, got {self.joint!r}")
+        if self.motor < 0:
+            raise ValueError(f"Leg {self.name!r}: motor index must be >= 0, got {self.motor}")
+        for name in ("clamp_position_m", "tip_offset_m", "attachment_m"):
+            v = tuple(float(a) for a in getattr(self, name))
+            if len(v) != 3 or not all(map(math.isfinite, v)):
+                raise ValueError(f"Leg {self.name!r}: {name} must be 3 finite numbers, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, v)
+
+    def n_constraints(self, planar: bool) -> int:
+        if planar:
+            return 3 if self.joint == "clamped" else 2
+        return 6 if self.joint == "clamped" else 5
+
+
+@dataclass(frozen=True)
+class Platform:
+    """The rigid platform (end-effector): mass and centre of mass in its frame."""
+
+    mass_kg: float
+    com_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Index layout of ``z = [q_a, q_e(leg 1..n), q_u, q_p]`` and of the constraints."""
+
+    n_a: int
+    leg_slices: tuple[slice, ...]
+    u: slice
+    p: slice
+    pose_index: tuple[int, ...]      # z-index of each pose coordinate (x, y[, z], φ[, β, γ])
+    constraint_slices: tuple[slice, ...]
+
+    @property
+    def n_z(self) -> int:
+        return self.p.stop
+
+    @property
+    def n_x(self) -> int:
+        return self.n_z - self.n_a
+
+    @property
+    def n_constraints(self) -> int:
+        return self.constraint_slices[-1].stop if self.constraint_slices else 0
+
+    @property
+    def a(self) -> slice:
+        return slice(0, self.n_a)
+
+    @property
+    def x(self) -> slice:
+        return slice(self.n_a, self.n_z)
+
+    @property
+    def e(self) -> slice:
+        return slice(self.n_a, self.u.start)
+
+    @property
+    def d(self) -> slice:
+        """q_d = [q_e, q_u] (contiguous)."""
+        return slice(self.n_a, self.u.stop)
+
+
+@dataclass(frozen=True)
+class CprModel:
+    """A continuum parallel robot model (planar or spatial), ready for the solvers.
+
+    Create the prototype with :func:`build_rfrfr`; any other robot by
+    listing its legs.
+    """
+
+    name: str
+    legs: tuple[Leg, ...]
+    platform: Platform
+    planar: bool
+    gravity_m_per_s2: tuple[float, float, float] = (0.0, -9.81, 0.0)
+    n_motors: int = 2
+    singularity_threshold: float = 1e-5
+    strain_limit: float = math.inf
+    params: RobotParams | None = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not self.legs:
+            raise ValueError("CprModel needs at least one leg")
+        for leg in self.legs:
+            if leg.rod.planar != self.planar:
+                raise ValueError(f"leg {leg.name!r}: rod.planar = {leg.rod.planar} but the model is "
+                                 f"{'planar' if self.planar else 'spatial'}")
+            if leg.motor >= self.n_motors:
+                raise ValueError(f"leg {leg.name!r} uses motor {leg.motor} but the model has {self.n_motors}")
+        names = [leg.name for leg in self.legs]
+        if len(set(names)) != len(names):
+            raise ValueError(f"leg names must be unique, got {names}")
+        object.__setattr__(self, "gravity_m_per_s2", tuple(float(g) for g in self.gravity_m_per_s2))
+
+    @property
+    def variant(self) -> str:
+        return "planar" if self.planar else "spatial"
+
+    @property
+    def n_pose(self) -> int:
+        return 3 if self.planar else 6
+
+    @cached_property
+    def layout(self) -> Layout:
+        n_a = self.n_motors
+        start = n_a
+        leg_slices = []
+        for leg in self.legs:
+            leg_slices.append(slice(start, start + leg.rod.n_elastic))
+            start += leg.rod.n_elastic
+        n_u = 1 if self.planar else 4
+        u = slice(start, start + n_u)
+        p = slice(u.stop, u.stop + 2)
+        if self.planar:  # pose (x, y, φ)
+            pose = (p.start, p.start + 1, u.start)
+        else:  # pose (x, y, z, φ, β, γ)
+            pose = (p.start, p.start + 1, u.start, u.start + 1, u.start + 2, u.start + 3)
+        cs, c0 = [], 0
+        for leg in self.legs:
+            m = leg.n_constraints(self.planar)
+            cs.append(slice(c0, c0 + m))
+            c0 += m
+        return Layout(n_a, tuple(leg_slices), u, p, pose, tuple(cs))
+
+    @cached_property
+    def reference_stiffness_nm2(self) -> float:
+        """Largest in-plane bending stiffness of the legs: the energy scale EI/L of the scaled equations."""
+        return max(leg.rod.stiffness_nm2[0] for leg in self.legs)
+
+    @cached_property
+    def length_scale_m(self) -> float:
+        return max(leg.rod.length_m for leg in self.legs)
+
+    def variable_names(self) -> list[str]:
+        lay = self.layout
+        names = [f"q_a{i + 1}" for i in range(self.n_motors)]
+        for leg in self.legs:
+            nf = leg.rod.modes
+            blocks = ("x",) if self.planar else ("x", "y", "z")
+            names += [f"{leg.name}.q_{b}{k}" for b in blocks for k in range(nf)]
+        names += ["phi"] if self.planar else ["z", "phi", "beta", "gamma"]
+        names += ["x", "y"]
+        assert len(names) == lay.n_z
+        return names
+
+    def with_modes(self, modes: int) -> "CprModel":
+        """The same robot with N_f = ``modes`` in every leg."""
+        legs = tuple(_replace_rod(leg, modes=modes) for leg in self.legs)
+        return _copy(self, legs=legs)
+
+    def with_gravity(self, gravity_m_per_s2: tuple[float, float, float]) -> "CprModel":
+        return _copy(self, gravity_m_per_s2=tuple(gravity_m_per_s2))
+
+
+def _replace_rod(leg: Leg, **kw) -> Leg:
+    import dataclasses
+
+    return dataclasses.replace(leg, rod=dataclasses.replace(leg.rod, **kw))
+
+
+def _copy(model: CprModel, **kw) -> CprModel:
+    import dataclasses
+
+    return dataclasses.replace(model, **kw)
+
+
+def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | None = None,
+                outer_legs: str | None = None, smear_spacer_mass: bool = True,
+                steps: int | None = None) -> CprModel:
+    """The RFRFR prototype's reference model from its parameters.
+
+    ``variant``: ``"planar"`` (in-plane curvature, platform (x, y, φ)) or
+    ``"spatial"`` (3 strain components, 6-DoF platform). ``outer_legs``
+    overrides the file's ``model.outer_legs`` (``"lumped"``: one outer leg
+    with 2 K_out on the mid-plane, the paper's model; ``"separate"``: one leg
+    per outer chain at z = ±z_o). ``smear_spacer_mass`` adds the spacers'
+    mass to the chains' distributed weight (the paper does not say; the
+    detailed models carry the spacers as bodies, so this keeps the weights
+    equal). Motor 1 (index 0) turns the inner chain, motor 2 both outer ones.
+    """
+    if variant not in ("planar", "spatial"):
+        raise ValueError(f"variant must be 'planar' or 'spatial', got {variant!r}")
+    planar = variant == "planar"
+    nf = robot.model.modes_per_strain if modes is None else int(modes)
+    outer = robot.model.outer_legs if outer_legs is None else outer_legs
+    if outer not in ("lumped", "separate"):
+        raise ValueError(f"outer_legs must be 'lumped' or 'separate', got {outer!r}")
+    if outer != robot.model.outer_legs:
+        robot = robot.replace({"model.outer_legs": outer})
+    g = robot.geometry
+    L = g.flexible_length_m
+    rho_a = robot.rods.linear_density_kg_per_m
+    nb = robot.chains.connecting_constraints
+    spacer_per_m = nb * robot.spacers.mass_kg / L if smear_spacer_mass else 0.0
+    stiff = leg_stiffnesses(robot)
+    r = robot.rods.radius_m
+    base = (g.rigid_base_length_m, 0.0, 0.0)
+    tip = (g.rigid_tip_length_m, 0.0, 0.0)
+
+    def rod(k, n_rods, n_chains=1):
+        return Rod(L, k.as_tuple(), modes=nf, planar=planar,
+                   linear_density_kg_per_m=n_chains * (n_rods * rho_a + spacer_per_m), steps=steps)
+
+    legs = [Leg("inner", rod(stiff["inner"], robot.chains.inner_rods), 0, "clamped", base, tip,
+                rods_in_chain=robot.chains.inner_rods, rod_radius_m=r)]
+    if outer == "lumped":
+        legs.append(Leg("outer", rod(stiff["outer"], robot.chains.outer_rods, 2), 1, "revolute", base, tip,
+                        rods_in_chain=2 * robot.chains.outer_rods, rod_radius_m=r))
+    else:
+        zo = robot.chains.outer_chain_offset_m
+        for name, sgn in (("outer_pos", 1.0), ("outer_neg", -1.0)):
+            legs.append(Leg(name, rod(stiff[name], robot.chains.outer_rods), 1, "revolute",
+                            (base[0], 0.0, sgn * zo), tip, (0.0, 0.0, sgn * zo),
+                            rods_in_chain=robot.chains.outer_rods, rod_radius_m=r))
+    return CprModel(
+        name=f"{robot.name} [{variant}, N_f={nf}, outer legs {outer}]",
+        legs=tuple(legs),
+        platform=Platform(robot.end_effector.mass_kg, robot.end_effector.com_offset_m),
+        planar=planar,
+        gravity_m_per_s2=robot.model.gravity_m_per_s2,
+        n_motors=2,
+        singularity_threshold=robot.model.singularity_threshold,
+        strain_limit=robot.rods.strain_limit,
+        params=robot,
+    )

@@ -1,0 +1,183 @@
+"""Linearisation at an equilibrium: singularities, stability, kinemato-static maps (paper Eq. 8–14).
+
+At a solved :class:`~cpr_sim.energy.statics.Equilibrium`, with L = V + λᵀΦ:
+
+    A_L = ∂(∇_x L)/∂q_a,  U_L = ∂(∇_x L)/∂q_d,  P_L = ∂(∇_x L)/∂q_p,  W_L = ∂(∇_x L)/∂f_p
+    Λ = ∇_xΦᵀ,   Z: orthonormal basis of the left null space of Λ (Zᵀ Λ = 0 ⟺ Φ_x Z = 0)
+    A = [Zᵀ A_L; Φ_a],  U = [Zᵀ U_L; Φ_d],  P = [Zᵀ P_L; Φ_p],  W = [Zᵀ W_L; 0]
+    T1 = [A U] (Type-1),  T2 = [P U] (Type-2),  H_r = Zᵀ ∂²L/∂x² Z  (stable ⟺ H_r ≻ 0)
+    J = −T2⁻¹ A,  C = −T2⁻¹ W   (forward kinemato-static maps, Eq. 12)
+
+Everything is computed in the solver's scaled variables (curvatures × L,
+lengths / L, energies / (EI_ref/L)), so the inverse condition numbers are
+those of dimensionless matrices and comparable across robots (the paper
+notes the raw matrices have non-homogeneous units). Stability is invariant
+under this congruence; the reported Hessian eigenvalues are in units of
+EI_ref / L.
+
+Singularity type: T2 singular ⟺ H_r singular (tested). At a T2 singularity
+the null vector of T2 = [P U] tells which kind: if its q_p part vanishes,
+U itself is rank deficient — the leg singularity TL (both T1 and T2
+singular); otherwise a Type-2 singularity (T2a/T2b).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import evaluate
+from .rod import max_bending_curvature
+from .statics import Equilibrium, scales
+
+__all__ = ["Analysis", "analyse", "inverse_condition"]
+
+
+def inverse_condition(M: np.ndarray) -> float:
+    """σ_min / σ_max of ``M`` (0 for a rank-deficient or empty matrix)."""
+    if M.size == 0:
+        return 0.0
+    s = np.linalg.svd(M, compute_uv=False)
+    k = min(M.shape)
+    if s[0] == 0.0 or len(s) < k:
+        return 0.0
+    return float(s[k - 1] / s[0])
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Singularity, stability and strain assessment of one equilibrium.
+
+    Matrices are in scaled variables (module docstring); ``J_si`` and
+    ``C_si`` are the kinemato-static maps in SI units, rows ordered
+    [Δq_p (x, y); Δq_d (q_e…, q_u…)].
+    """
+
+    hessian_eigenvalues: np.ndarray      # of H_r, ascending (units EI_ref / L)
+    stable: bool
+    inverse_condition_T1: float
+    inverse_condition_T2: float
+    inverse_condition_U: float
+    threshold: float
+    max_strain: float
+    strain_limit: float
+    leg_strains: dict
+    A: np.ndarray
+    U: np.ndarray
+    P: np.ndarray
+    W: np.ndarray
+    Z: np.ndarray
+    H_r: np.ndarray
+    J_si: np.ndarray | None
+    C_si: np.ndarray | None
+    t2_null_qp_fraction: float
+    lowest_mode_out_of_plane: float
+
+    @property
+    def T1(self) -> np.ndarray:
+        return np.hstack([self.A, self.U])
+
+    @property
+    def T2(self) -> np.ndarray:
+        return np.hstack([self.P, self.U])
+
+    @property
+    def type1_singular(self) -> bool:
+        return self.inverse_condition_T1 < self.threshold
+
+    @property
+    def type2_singular(self) -> bool:
+        return self.inverse_condition_T2 < self.threshold
+
+    @property
+    def leg_singular(self) -> bool:
+        """U rank-deficient (the TL curve)."""
+        return self.inverse_condition_U < self.threshold
+
+    @property
+    def strain_ok(self) -> bool:
+        return self.max_strain <= self.strain_limit
+
+    @property
+    def lowest_eigenvalue(self) -> float:
+        return float(self.hessian_eigenvalues[0]) if self.hessian_eigenvalues.size else float("nan")
+
+    def compliance_uncontrolled(self) -> np.ndarray | None:
+        """C_u: rows of C for the uncontrolled platform coordinates q_u (SI), shape (n_u, 3)."""
+        return None if self.C_si is None else self._c_u
+
+    def inverse_conditions(self) -> dict[str, float]:
+        return {"T1": self.inverse_condition_T1, "T2": self.inverse_condition_T2, "U": self.inverse_condition_U}
+
+
+def analyse(eq: Equilibrium, *, threshold: float | None = None) -> Analysis:
+    """Linearise at ``eq`` and return stability, singularity measures, strains and J, C."""
+    model = eq.model
+    lay = model.layout
+    thr = model.singularity_threshold if threshold is None else threshold
+    ev = evaluate(model, eq.z, eq.lam, order=2)
+    sc = scales(model)
+    zs = sc.z
+    xs, a_, d_, p_ = lay.x, lay.a, lay.d, lay.p
+    # scaled Hessian of L and constraint Jacobian
+    Hs = ev.hessian * (zs[:, None] * zs[None, :]) / (model.reference_stiffness_nm2 / model.length_scale_m)
+    Gs = ev.constraint_jacobian * sc.con_rows[:, None] * zs[None, :]
+    Ws = ev.platform_force_jacobian * zs[:, None] / (model.reference_stiffness_nm2 / model.length_scale_m)
+    Ws = Ws * (model.reference_stiffness_nm2 / model.length_scale_m**2)  # force scale EI/L² per column
+    Phi_x = Gs[:, xs]
+    # Z: orthonormal null space of Φ_x (= left null space of Λ = Φ_xᵀ)
+    _, s, Vt = np.linalg.svd(Phi_x)
+    rank = int(np.sum(s > s[0] * 1e-12)) if s.size else 0
+    Z = Vt[rank:].T
+    Hxx = Hs[xs, xs]
+    H_r = Z.T @ Hxx @ Z
+    H_r = 0.5 * (H_r + H_r.T)
+    eig = np.linalg.eigvalsh(H_r)
+    # blocks: rows are the x-equations; split columns
+    xi = np.arange(xs.start, xs.stop)
+
+    def block(cols: slice) -> np.ndarray:
+        top = Z.T @ Hs[np.ix_(xi, np.arange(cols.start, cols.stop))]
+        bottom = Gs[:, cols]
+        return np.vstack([top, bottom])
+
+    A, U, P = block(a_), block(d_), block(p_)
+    W = np.vstack([Z.T @ Ws[xi], np.zeros((lay.n_constraints, 3))])
+    T1, T2 = np.hstack([A, U]), np.hstack([P, U])
+    ic1, ic2, icu = inverse_condition(T1), inverse_condition(T2), inverse_condition(U)
+    # null vector of T2: how much of it is q_p (0 -> U singular, TL)
+    _, s2, V2 = np.linalg.svd(T2)
+    v = V2[-1]
+    n_p = p_.stop - p_.start
+    qp_frac = float(np.linalg.norm(v[:n_p]))
+    # out-of-plane share of the lowest H_r mode (spatial): fraction of the mode in out-of-plane coordinates
+    oop = 0.0
+    if not model.planar and eig.size:
+        w, V = np.linalg.eigh(H_r)
+        mode = Z @ V[:, 0]  # in scaled x-space
+        names = model.variable_names()[lay.n_a:]
+        mask = np.array([(".q_y" in nm) or (".q_z" in nm) or nm in ("z", "beta", "gamma") for nm in names])
+        oop = float(np.linalg.norm(mode[mask]) / max(np.linalg.norm(mode), 1e-300))
+    # maps in SI: Δ[q_p; q_d] = J Δq_a + C Δf_p
+    J_si = C_si = None
+    try:
+        Js = -np.linalg.solve(T2, A)
+        Cs = -np.linalg.solve(T2, W)
+        out_scale = np.r_[zs[p_], zs[d_]]
+        J_si = Js * out_scale[:, None] / zs[a_][None, :]
+        C_si = Cs * out_scale[:, None] / (model.reference_stiffness_nm2 / model.length_scale_m**2)
+    except np.linalg.LinAlgError:
+        pass
+    strains = {}
+    for j, leg in enumerate(model.legs):
+        kappa = max_bending_curvature(leg.rod, eq.z[lay.leg_slices[j]])
+        strains[leg.name] = leg.rod_radius_m * kappa
+    res = Analysis(eig, bool(eig.size == 0 or eig[0] > 0.0), ic1, ic2, icu, thr,
+                   max(strains.values()) if strains else 0.0, model.strain_limit, strains,
+                   A, U, P, W, Z, H_r, J_si, C_si, qp_frac, oop)
+    if C_si is not None:
+        nu = lay.u.stop - lay.u.start
+        n_e = lay.e.stop - lay.e.start
+        object.__setattr__(res, "_c_u", C_si[n_p + n_e: n_p + n_e + nu])
+    return res

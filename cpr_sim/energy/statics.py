@@ -1,0 +1,421 @@
+"""Forward and inverse geometrico-static problems (FGSP, IGSP), paper Eq. 6–7.
+
+Both are Newton's method on the full square system
+
+    F = [ ∇_x V + ∇_xΦᵀ λ ;  Φ ]    (with e_p: q_a fixed for the FGSP, q_p for the IGSP)
+
+with the exact Jacobian from :func:`~cpr_sim.energy.assembly.evaluate`. The
+system is solved in scaled (dimensionless) variables: curvatures × L,
+lengths / L, energies / (EI_ref / L), so that tolerances and condition
+numbers mean the same for any robot size.
+
+* Warm start: pass ``initial=`` a previous :class:`Equilibrium`.
+* Cold start: continuation from the unstressed assembly pose (all motors at
+  −90°, legs straight and hanging, an exact equilibrium) along a straight
+  joint-space line (FGSP) or along a straight EE line from the equilibrium
+  reached there (IGSP), with step halving when Newton fails.
+
+A failed solve returns ``success=False`` with a :class:`Status` and a
+message saying what happened and what to try; it never returns a wrong
+state as a success. Pass ``settings=SolverSettings(throw=True)`` to raise
+:class:`SolveError` instead.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .assembly import Evaluation, assembly_state, evaluate, platform_pose
+from .robot import CprModel
+
+__all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp",
+           "equilibrium_from_state", "newton", "ASSEMBLY_ANGLE_RAD"]
+
+ASSEMBLY_ANGLE_RAD = -math.pi / 2
+
+
+class Status(enum.IntEnum):
+    SUCCESS = 0
+    MAX_ITERATIONS = 1
+    SINGULAR_JACOBIAN = 2
+    NON_FINITE = 3
+    CONTINUATION_STALLED = 4
+    BAD_INPUT = 5
+
+    @property
+    def text(self) -> str:
+        return {
+            0: "converged",
+            1: "Newton did not converge within the iteration limit",
+            2: "the Jacobian is singular (a Type-2 / Type-1 singularity or a bifurcation at this state)",
+            3: "a non-finite value appeared (the iterate left the model's domain)",
+            4: "continuation stalled: the step became smaller than the minimum (a singularity, "
+               "the workspace boundary, or no solution on this branch)",
+            5: "bad input",
+        }[int(self)]
+
+
+class SolveError(RuntimeError):
+    """Raised by the solvers when ``settings.throw`` is True and the solve fails."""
+
+    def __init__(self, result: "Equilibrium"):
+        super().__init__(result.message)
+        self.result = result
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """Newton and continuation settings (frozen; solvers never modify them).
+
+    ``tol`` bounds the scaled residual ∞-norm (dimensionless: force and
+    moment balance in units of EI_ref/L², closure in units of L).
+    """
+
+    tol: float = 1e-10
+    max_iterations: int = 25
+    line_search: bool = True
+    max_step_rad: float = math.radians(4.0)     # FGSP continuation step (largest motor increment)
+    max_step_m: float = 0.02                    # IGSP continuation step (EE displacement)
+    min_step_fraction: float = 1.0 / 2048
+    throw: bool = False
+
+    def __post_init__(self) -> None:
+        if not (self.tol > 0 and math.isfinite(self.tol)):
+            raise ValueError(f"SolverSettings.tol must be finite and > 0, got {self.tol!r}")
+        if self.max_iterations < 1:
+            raise ValueError(f"SolverSettings.max_iterations must be >= 1, got {self.max_iterations!r}")
+        for name in ("max_step_rad", "max_step_m", "min_step_fraction"):
+            v = getattr(self, name)
+            if not (v > 0 and math.isfinite(v)):
+                raise ValueError(f"SolverSettings.{name} must be finite and > 0, got {v!r}")
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """A solved (or failed) geometrico-static configuration.
+
+    ``z = [q_a, q_e, q_u, q_p]`` (see :class:`~cpr_sim.energy.robot.Layout`),
+    ``lam`` the Lagrange multipliers (SI: N for position rows, N m for
+    orientation rows). ``residual_history`` holds the scaled residual norm
+    after every Newton iteration of the last solve.
+    """
+
+    model: CprModel = field(repr=False, compare=False)
+    z: np.ndarray
+    lam: np.ndarray
+    success: bool
+    status: Status
+    message: str
+    iterations: int
+    residual_norm: float
+    residual_history: tuple[float, ...] = ()
+    problem: str = "fgsp"
+
+    @property
+    def q_a(self) -> np.ndarray:
+        return self.z[: self.model.n_motors].copy()
+
+    @property
+    def q_a_deg(self) -> np.ndarray:
+        return np.degrees(self.q_a)
+
+    @property
+    def x(self) -> np.ndarray:
+        return self.z[self.model.layout.x].copy()
+
+    def q_e(self, leg: int | str) -> np.ndarray:
+        j = leg if isinstance(leg, int) else [l.name for l in self.model.legs].index(leg)
+        return self.z[self.model.layout.leg_slices[j]].copy()
+
+    @property
+    def ee_position(self) -> np.ndarray:
+        """Platform origin (the EE joint axis point) in F0, (3,) [m]."""
+        return platform_pose(self.model, self.z)[0]
+
+    @property
+    def ee_rotation(self) -> np.ndarray:
+        return platform_pose(self.model, self.z)[1]
+
+    @property
+    def ee_angle(self) -> float:
+        """In-plane platform angle φ [rad]."""
+        return float(self.z[self.model.layout.pose_index[2 if self.model.planar else 3]])
+
+
+# --------------------------------------------------------------------------- #
+# Scaling
+# --------------------------------------------------------------------------- #
+@dataclass(frozen=True)
+class _Scales:
+    z: np.ndarray       # SI value = z̃ * z_scale
+    lam: np.ndarray     # SI multiplier = λ̃ * lam_scale
+    grad_rows: np.ndarray  # F̃_grad = F_grad * grad_rows  (energy / unit(z) -> dimensionless)
+    con_rows: np.ndarray   # F̃_con = Φ * con_rows
+
+
+def scales(model: CprModel) -> _Scales:
+    lay = model.layout
+    L = model.length_scale_m
+    energy = model.reference_stiffness_nm2 / L
+    zs = np.ones(lay.n_z)
+    zs[lay.e] = 1.0 / L
+    for i in lay.pose_index[: (2 if model.planar else 3)]:
+        zs[i] = L
+    con = np.ones(lay.n_constraints)
+    n_pos = 2 if model.planar else 3
+    for cs in lay.constraint_slices:
+        con[cs.start: cs.start + n_pos] = 1.0 / L
+    return _Scales(zs, energy * con, zs / energy, con)
+
+
+# --------------------------------------------------------------------------- #
+# Newton on the square system
+# --------------------------------------------------------------------------- #
+def _system(model: CprModel, z: np.ndarray, lam: np.ndarray, unknown_z: np.ndarray, sc: _Scales,
+            order: int = 2, platform_force_n=None):
+    """Scaled residual and Jacobian for unknowns [z[unknown_z], λ]."""
+    ev = evaluate(model, z, lam, order=order, platform_force_n=platform_force_n)
+    lay = model.layout
+    xs = lay.x
+    gl = ev.gradient + ev.constraint_jacobian.T @ lam
+    F = np.r_[gl[xs] * sc.grad_rows[xs], ev.constraints * sc.con_rows]
+    if order < 2:
+        return F, None, ev
+    nx = lay.n_x
+    nc = lay.n_constraints
+    J = np.zeros((nx + nc, unknown_z.size + nc))
+    Hs = ev.hessian[xs][:, unknown_z]
+    J[:nx, : unknown_z.size] = Hs * sc.grad_rows[xs][:, None] * sc.z[unknown_z][None, :]
+    J[:nx, unknown_z.size:] = ev.constraint_jacobian[:, xs].T * sc.grad_rows[xs][:, None] * sc.lam[None, :]
+    J[nx:, : unknown_z.size] = ev.constraint_jacobian[:, unknown_z] * sc.con_rows[:, None] * sc.z[unknown_z][None, :]
+    return F, J, ev
+
+
+def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndarray,
+           settings: SolverSettings, platform_force_n=None):
+    """Newton's method with a backtracking line search on ½‖F̃‖².
+
+    Returns (z, λ, status, iterations, residual_history).
+    """
+    sc = scales(model)
+    z, lam = z0.copy(), lam0.copy()
+    history: list[float] = []
+    F, J, _ = _system(model, z, lam, unknown_z, sc, platform_force_n=platform_force_n)
+    r = float(np.max(np.abs(F)))
+    history.append(r)
+    if not np.isfinite(r):
+        return z, lam, Status.NON_FINITE, 0, history
+    for it in range(1, settings.max_iterations + 1):
+        if r < settings.tol:
+            return z, lam, Status.SUCCESS, it - 1, history
+        try:
+            step = np.linalg.solve(J, -F)
+        except np.linalg.LinAlgError:
+            return z, lam, Status.SINGULAR_JACOBIAN, it, history
+        if not np.all(np.isfinite(step)):
+            return z, lam, Status.SINGULAR_JACOBIAN, it, history
+        nu = unknown_z.size
+        dz = step[:nu] * sc.z[unknown_z]
+        dl = step[nu:] * sc.lam
+        t = 1.0
+        merit0 = 0.5 * float(F @ F)
+        while True:
+            zt = z.copy()
+            zt[unknown_z] += t * dz
+            lt = lam + t * dl
+            try:
+                Ft, Jt, _ = _system(model, zt, lt, unknown_z, sc, platform_force_n=platform_force_n)
+                ok = bool(np.all(np.isfinite(Ft)))
+            except (ValueError, FloatingPointError):
+                ok = False
+            if ok and (not settings.line_search or 0.5 * float(Ft @ Ft) <= (1.0 - 1e-4 * t) * merit0
+                       or float(np.max(np.abs(Ft))) < settings.tol):
+                break
+            t *= 0.5
+            if t < 1.0 / 64:
+                if not ok:
+                    return z, lam, Status.NON_FINITE, it, history
+                break  # accept a small step; the iteration limit guards the loop
+        z, lam, F, J = zt, lt, Ft, Jt
+        r = float(np.max(np.abs(F)))
+        history.append(r)
+    if r < settings.tol:
+        return z, lam, Status.SUCCESS, settings.max_iterations, history
+    return z, lam, Status.MAX_ITERATIONS, settings.max_iterations, history
+
+
+def _initial_multipliers(model: CprModel, z: np.ndarray) -> np.ndarray:
+    """Least-squares λ with ∇_x V + Φ_xᵀ λ = 0 at ``z`` (exact at an equilibrium)."""
+    ev = evaluate(model, z, None, order=1)
+    xs = model.layout.x
+    lam, *_ = np.linalg.lstsq(ev.constraint_jacobian[:, xs].T, -ev.gradient[xs], rcond=None)
+    return lam
+
+
+def equilibrium_from_state(model: CprModel, z: np.ndarray, lam: np.ndarray | None = None) -> Equilibrium:
+    """Wrap a known state (e.g. the assembly pose) as an :class:`Equilibrium`, checking its residual."""
+    z = np.asarray(z, float).copy()
+    lam = _initial_multipliers(model, z) if lam is None else np.asarray(lam, float)
+    sc = scales(model)
+    F, _, _ = _system(model, z, lam, np.arange(0), sc, order=1)
+    r = float(np.max(np.abs(F)))
+    ok = r < 1e-8
+    return Equilibrium(model, z, lam, ok, Status.SUCCESS if ok else Status.BAD_INPUT,
+                       "given state is an equilibrium" if ok else f"given state is not an equilibrium (residual {r:.2e})",
+                       0, r)
+
+
+def _assembly(model: CprModel) -> Equilibrium:
+    return equilibrium_from_state(model, assembly_state(model, ASSEMBLY_ANGLE_RAD))
+
+
+def _fail(model, z, lam, status, message, it, hist, problem, settings) -> Equilibrium:
+    eq = Equilibrium(model, z, lam, False, status, message, it, hist[-1] if hist else math.nan, tuple(hist), problem)
+    if settings.throw:
+        raise SolveError(eq)
+    return eq
+
+
+# --------------------------------------------------------------------------- #
+# FGSP
+# --------------------------------------------------------------------------- #
+def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | None = None,
+               waypoints: Sequence[Sequence[float]] | None = None,
+               settings: SolverSettings = SolverSettings(), platform_force_n=None) -> Equilibrium:
+    """Forward geometrico-static problem: the equilibrium at motor angles ``q_a`` (rad).
+
+    ``initial``: warm start (a nearby solved equilibrium); if Newton from it
+    fails, a continuation from its motor angles is tried. Without
+    ``initial``, continuation from the assembly pose along straight
+    joint-space segments through ``waypoints`` (rad) to ``q_a``.
+    """
+    q_a = np.asarray(q_a, dtype=float).reshape(-1)
+    if q_a.shape != (model.n_motors,) or not np.all(np.isfinite(q_a)):
+        z = np.zeros(model.layout.n_z)
+        return _fail(model, z, np.zeros(model.layout.n_constraints), Status.BAD_INPUT,
+                     f"q_a must be {model.n_motors} finite motor angles (rad), got {q_a!r}", 0, [], "fgsp", settings)
+    lay = model.layout
+    unknown = np.arange(lay.n_a, lay.n_z)
+    if initial is not None:
+        z0 = initial.z.copy()
+        z0[: lay.n_a] = q_a
+        z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
+        if st == Status.SUCCESS:
+            return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), "fgsp")
+        start = initial
+    else:
+        start = _assembly(model)
+    path = [start.q_a] + [np.asarray(w, float) for w in (waypoints or [])] + [q_a]
+    eq = start
+    total_it = 0
+    for k in range(1, len(path)):
+        eq, it = _continue_fgsp(model, eq, path[k], settings, platform_force_n)
+        total_it += it
+        if not eq.success:
+            q_deg = np.degrees(eq.q_a)
+            return _fail(model, eq.z, eq.lam, Status.CONTINUATION_STALLED,
+                         f"FGSP continuation toward q_a = {np.degrees(q_a).round(3).tolist()} deg stalled at "
+                         f"{q_deg.round(3).tolist()} deg: {eq.message}. The target may lie beyond a Type-2 "
+                         "singularity (snap) on this branch; approach it from another side (waypoints=) or "
+                         "from a solved neighbour (initial=).", total_it, list(eq.residual_history), "fgsp",
+                         settings)
+    return replace(eq, iterations=total_it, message="converged (continuation)")
+
+
+def _continue_fgsp(model, start: Equilibrium, target, settings, platform_force_n):
+    lay = model.layout
+    unknown = np.arange(lay.n_a, lay.n_z)
+    q0 = start.q_a
+    delta = target - q0
+    dist = float(np.max(np.abs(delta)))
+    n = max(1, math.ceil(dist / settings.max_step_rad))
+    frac, step = 0.0, 1.0 / n
+    z, lam = start.z.copy(), start.lam.copy()
+    z_prev = None
+    total = 0
+    hist: list[float] = []
+    while frac < 1.0 - 1e-15:
+        h = min(step, 1.0 - frac)
+        z_try = z.copy()
+        z_try[: lay.n_a] = q0 + (frac + h) * delta
+        if z_prev is not None:  # secant predictor
+            z_try[unknown] += (z[unknown] - z_prev[unknown]) * (h / last_h)
+        zn, ln, st, it, hist = newton(model, z_try, lam, unknown, settings, platform_force_n)
+        total += it
+        if st == Status.SUCCESS:
+            z_prev, last_h = z, h
+            z, lam = zn, ln
+            frac += h
+            step = min(1.0 / n, 1.5 * h)
+        else:
+            step = h / 2
+            if step < settings.min_step_fraction / n:
+                eq = Equilibrium(model, z, lam, False, Status.CONTINUATION_STALLED,
+                                 f"Newton failed ({st.text}) with the smallest step", total,
+                                 hist[-1] if hist else math.nan, tuple(hist), "fgsp")
+                return eq, total
+    return Equilibrium(model, z, lam, True, Status.SUCCESS, "converged", total, hist[-1] if hist else 0.0,
+                       tuple(hist), "fgsp"), total
+
+
+# --------------------------------------------------------------------------- #
+# IGSP
+# --------------------------------------------------------------------------- #
+def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium | None = None,
+               settings: SolverSettings = SolverSettings(), platform_force_n=None) -> Equilibrium:
+    """Inverse geometrico-static problem: motor angles and shape for the EE at ``ee_xy`` (m).
+
+    ``initial``: warm start; without it, continuation along the straight EE
+    line from the assembly pose's EE position. An unreachable target (outside
+    the workspace, beyond a Type-1 singularity) gives ``success=False``.
+    """
+    target = np.asarray(ee_xy, dtype=float).reshape(-1)
+    lay = model.layout
+    if target.shape != (2,) or not np.all(np.isfinite(target)):
+        return _fail(model, np.zeros(lay.n_z), np.zeros(lay.n_constraints), Status.BAD_INPUT,
+                     f"ee_xy must be two finite coordinates (m), got {target!r}", 0, [], "igsp", settings)
+    unknown = np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)]
+    pi = np.arange(lay.p.start, lay.p.stop)
+    if initial is not None:
+        z0 = initial.z.copy()
+        z0[pi] = target
+        z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
+        if st == Status.SUCCESS:
+            return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), "igsp")
+        start = initial
+    else:
+        start = _assembly(model)
+    p0 = start.z[pi].copy()
+    delta = target - p0
+    dist = float(np.linalg.norm(delta))
+    n = max(1, math.ceil(dist / settings.max_step_m))
+    frac, step = 0.0, 1.0 / n
+    z, lam = start.z.copy(), start.lam.copy()
+    total = 0
+    hist: list[float] = []
+    while frac < 1.0 - 1e-15:
+        h = min(step, 1.0 - frac)
+        z_try = z.copy()
+        z_try[pi] = p0 + (frac + h) * delta
+        zn, ln, st, it, hist = newton(model, z_try, lam, unknown, settings, platform_force_n)
+        total += it
+        if st == Status.SUCCESS:
+            z, lam = zn, ln
+            frac += h
+            step = min(1.0 / n, 1.5 * h)
+        else:
+            step = h / 2
+            if step < settings.min_step_fraction / n:
+                reached = z[pi]
+                return _fail(model, z, lam, Status.CONTINUATION_STALLED,
+                             f"IGSP toward EE ({target[0]:.4f}, {target[1]:.4f}) m stalled at ({reached[0]:.4f}, "
+                             f"{reached[1]:.4f}) m ({st.text}): the target is outside the workspace reachable "
+                             "on this branch (Type-1 singularity / no solution); try another initial "
+                             "configuration", total, hist, "igsp", settings)
+    return Equilibrium(model, z, lam, True, Status.SUCCESS, "converged (continuation)", total,
+                       hist[-1] if hist else 0.0, tuple(hist), "igsp")
