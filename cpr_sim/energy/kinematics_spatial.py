@@ -85,65 +85,85 @@ def _so3_coeffs(th2):
 
 @njit(cache=True)
 def _exp_and_jac(o0, o1, o2, E, J):
-    """E = exp(hat Ω), J = J_l(Ω) = I + α hat Ω + β hat Ω²; returns coefficients."""
+    """E = exp(hat Ω), J = J_l(Ω) = I + α hat Ω + β hat Ω²; returns (α, β, α'/θ, β'/θ)."""
     th2 = o0 * o0 + o1 * o1 + o2 * o2
     a, al, be, da, db = _so3_coeffs(th2)
-    # hat Ω and hat Ω²
-    H = np.empty((3, 3))
-    H[0, 0] = 0.0
-    H[0, 1] = -o2
-    H[0, 2] = o1
-    H[1, 0] = o2
-    H[1, 1] = 0.0
-    H[1, 2] = -o0
-    H[2, 0] = -o1
-    H[2, 1] = o0
-    H[2, 2] = 0.0
-    oo = (o0, o1, o2)
-    for i in range(3):
-        for j in range(3):
-            h2 = oo[i] * oo[j] - (th2 if i == j else 0.0)
-            d = 1.0 if i == j else 0.0
-            E[i, j] = d + a * H[i, j] + al * h2
-            J[i, j] = d + al * H[i, j] + be * h2
+    # hat Ω entries and hat Ω² = Ω Ωᵀ − θ² I
+    E[0, 0] = 1.0 + al * (o0 * o0 - th2)
+    E[1, 1] = 1.0 + al * (o1 * o1 - th2)
+    E[2, 2] = 1.0 + al * (o2 * o2 - th2)
+    J[0, 0] = 1.0 + be * (o0 * o0 - th2)
+    J[1, 1] = 1.0 + be * (o1 * o1 - th2)
+    J[2, 2] = 1.0 + be * (o2 * o2 - th2)
+    E[0, 1] = -a * o2 + al * o0 * o1
+    E[1, 0] = a * o2 + al * o0 * o1
+    E[0, 2] = a * o1 + al * o0 * o2
+    E[2, 0] = -a * o1 + al * o0 * o2
+    E[1, 2] = -a * o0 + al * o1 * o2
+    E[2, 1] = a * o0 + al * o1 * o2
+    J[0, 1] = -al * o2 + be * o0 * o1
+    J[1, 0] = al * o2 + be * o0 * o1
+    J[0, 2] = al * o1 + be * o0 * o2
+    J[2, 0] = -al * o1 + be * o0 * o2
+    J[1, 2] = -al * o0 + be * o1 * o2
+    J[2, 1] = al * o0 + be * o1 * o2
     return al, be, da, db
 
 
 @njit(cache=True)
-def _magnus_node(q, nb, phi_a, phi_b, hx, comp, dOm, ddOm_coef):
-    """Ω, ∂Ω/∂q (3, 3N) and the scalar coefficients of ∂²Ω (bilinear part)."""
-    ua = np.zeros(3)
-    ub = np.zeros(3)
+def _magnus_node(q, nb, phi_a, phi_b, hx, comp, om, basis_vec):
+    """Ω (into ``om``) and the vectors (A_c, B_c) with ∂Ω/∂q_k = fa_k A_c + fb_k B_c.
+
+    ``basis_vec`` (6, 3): row 2c is A_c = h/2 e_c + κh² e_c × u_b, row 2c+1 is
+    B_c = h/2 e_c + κh² u_a × e_c, c the local strain component.
+    """
+    ua0 = 0.0
+    ua1 = 0.0
+    ua2 = 0.0
+    ub0 = 0.0
+    ub1 = 0.0
+    ub2 = 0.0
     for b in range(3):
-        c = comp[b]
+        sa = 0.0
+        sb = 0.0
         for m in range(nb):
-            ua[c] += q[b * nb + m] * phi_a[m]
-            ub[c] += q[b * nb + m] * phi_b[m]
-    kap = MAGNUS_COEFF * hx * hx
-    x0, x1, x2 = _cross(ua[0], ua[1], ua[2], ub[0], ub[1], ub[2])
-    om = np.empty(3)
-    om[0] = 0.5 * hx * (ua[0] + ub[0]) + kap * x0
-    om[1] = 0.5 * hx * (ua[1] + ub[1]) + kap * x1
-    om[2] = 0.5 * hx * (ua[2] + ub[2]) + kap * x2
-    ne = 3 * nb
-    for k in range(ne):
-        b = k // nb
-        m = k - b * nb
+            sa += q[b * nb + m] * phi_a[m]
+            sb += q[b * nb + m] * phi_b[m]
         c = comp[b]
-        fa = phi_a[m]
-        fb = phi_b[m]
-        e = np.zeros(3)
-        e[c] = 1.0
-        # fa e × ub + ua × fb e
-        y0, y1, y2 = _cross(e[0], e[1], e[2], ub[0], ub[1], ub[2])
-        z0, z1, z2 = _cross(ua[0], ua[1], ua[2], e[0], e[1], e[2])
-        dOm[0, k] = kap * (fa * y0 + fb * z0)
-        dOm[1, k] = kap * (fa * y1 + fb * z1)
-        dOm[2, k] = kap * (fa * y2 + fb * z2)
-        dOm[c, k] += 0.5 * hx * (fa + fb)
-        ddOm_coef[k, 0] = kap * fa
-        ddOm_coef[k, 1] = kap * fb
-    return om
+        if c == 0:
+            ua0 = sa
+            ub0 = sb
+        elif c == 1:
+            ua1 = sa
+            ub1 = sb
+        else:
+            ua2 = sa
+            ub2 = sb
+    kap = MAGNUS_COEFF * hx * hx
+    x0, x1, x2 = _cross(ua0, ua1, ua2, ub0, ub1, ub2)
+    om[0] = 0.5 * hx * (ua0 + ub0) + kap * x0
+    om[1] = 0.5 * hx * (ua1 + ub1) + kap * x1
+    om[2] = 0.5 * hx * (ua2 + ub2) + kap * x2
+    # e_c × u_b and u_a × e_c for c = 0, 1, 2
+    basis_vec[0, 0] = 0.5 * hx
+    basis_vec[0, 1] = -kap * ub2
+    basis_vec[0, 2] = kap * ub1
+    basis_vec[1, 0] = 0.5 * hx
+    basis_vec[1, 1] = kap * ua2
+    basis_vec[1, 2] = -kap * ua1
+    basis_vec[2, 0] = kap * ub2
+    basis_vec[2, 1] = 0.5 * hx
+    basis_vec[2, 2] = -kap * ub0
+    basis_vec[3, 0] = -kap * ua2
+    basis_vec[3, 1] = 0.5 * hx
+    basis_vec[3, 2] = kap * ua0
+    basis_vec[4, 0] = -kap * ub1
+    basis_vec[4, 1] = kap * ub0
+    basis_vec[4, 2] = 0.5 * hx
+    basis_vec[5, 0] = kap * ua1
+    basis_vec[5, 1] = -kap * ua0
+    basis_vec[5, 2] = 0.5 * hx
+    return kap
 
 
 @njit(cache=True)
@@ -179,87 +199,97 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
         ddpint[1, ne, ne] = -length * p0[1]
     E = np.empty((3, 3))
     J = np.empty((3, 3))
-    dOm = np.zeros((3, ne))
-    coef = np.zeros((ne, 2))
+    RJ = np.empty((3, 3))
+    om = np.empty(3)
+    bv = np.empty((6, 3))  # local basis vectors of ∂Ω
+    rbv = np.empty((6, 3))  # R_j J bv
+    G = np.empty((6, 6, 3))  # R_j DJ[bv_i] bv_j
+    comp_of = np.empty(ne, dtype=np.int64)
+    for k in range(ne):
+        comp_of[k] = comp[k // nb]
+    fa = np.empty(ne)
+    fb = np.empty(ne)
     A = np.zeros((3, n))  # R_j J ∂_kΩ
     etaX = np.zeros((3, n))
     DX = np.zeros((3, n, n))
     RX = np.empty((3, 3))
-    Jd = np.empty((3, ne))  # J ∂_kΩ (local)
-    Owk = np.empty((3, ne))  # Ω × ∂_kΩ
-    OOwk = np.empty((3, ne))  # Ω × (Ω × ∂_kΩ)
-    odl = np.empty(ne)  # Ω·∂_lΩ
-    loc = np.empty(3)
+    tmp = np.empty(3)
     for j in range(steps):
         s_j = j * h
         for xi in (1, 2, 0):  # sub-interval nodes first (they use the step-start state)
             hx = frac[xi] * h
-            om = _magnus_node(q, nb, phi[j, xi, 0], phi[j, xi, 1], hx, comp, dOm, coef)
+            kap = _magnus_node(q, nb, phi[j, xi, 0], phi[j, xi, 1], hx, comp, om, bv)
             al, be, da, db = _exp_and_jac(om[0], om[1], om[2], E, J)
             for a in range(3):
                 for b in range(3):
                     RX[a, b] = R[a, 0] * E[0, b] + R[a, 1] * E[1, b] + R[a, 2] * E[2, b]
             if order >= 1:
+                for a in range(3):
+                    for b in range(3):
+                        RJ[a, b] = R[a, 0] * J[0, b] + R[a, 1] * J[1, b] + R[a, 2] * J[2, b]
+                for i in range(6):
+                    for a in range(3):
+                        rbv[i, a] = RJ[a, 0] * bv[i, 0] + RJ[a, 1] * bv[i, 1] + RJ[a, 2] * bv[i, 2]
                 for k in range(ne):
+                    m = k % nb
+                    fa[k] = phi[j, xi, 0, m]
+                    fb[k] = phi[j, xi, 1, m]
+                    c = comp_of[k]
                     for a in range(3):
-                        Jd[a, k] = J[a, 0] * dOm[0, k] + J[a, 1] * dOm[1, k] + J[a, 2] * dOm[2, k]
-                    for a in range(3):
-                        A[a, k] = R[a, 0] * Jd[0, k] + R[a, 1] * Jd[1, k] + R[a, 2] * Jd[2, k]
+                        A[a, k] = fa[k] * rbv[2 * c, a] + fb[k] * rbv[2 * c + 1, a]
                 for k in range(n):
                     for a in range(3):
                         etaX[a, k] = eta[a, k] + A[a, k]
             if order >= 2:
-                for k in range(ne):
-                    w0, w1, w2 = dOm[0, k], dOm[1, k], dOm[2, k]
-                    c0, c1, c2 = _cross(om[0], om[1], om[2], w0, w1, w2)
-                    Owk[0, k], Owk[1, k], Owk[2, k] = c0, c1, c2
-                    d0, d1, d2 = _cross(om[0], om[1], om[2], c0, c1, c2)
-                    OOwk[0, k], OOwk[1, k], OOwk[2, k] = d0, d1, d2
-                    odl[k] = om[0] * w0 + om[1] * w1 + om[2] * w2
+                # G[i, jj] = R_j DJ[bv_i] bv_jj,  DJ[δ]w = α δ×w + β(δ×(Ω×w) + Ω×(δ×w))
+                #                                 + (α'/θ)(Ω·δ) Ω×w + (β'/θ)(Ω·δ) Ω×(Ω×w)
+                for jj in range(6):
+                    w0, w1, w2 = bv[jj, 0], bv[jj, 1], bv[jj, 2]
+                    ow0, ow1, ow2 = _cross(om[0], om[1], om[2], w0, w1, w2)
+                    oow0, oow1, oow2 = _cross(om[0], om[1], om[2], ow0, ow1, ow2)
+                    for i in range(6):
+                        d0, d1, d2 = bv[i, 0], bv[i, 1], bv[i, 2]
+                        sd = om[0] * d0 + om[1] * d1 + om[2] * d2
+                        y0, y1, y2 = _cross(d0, d1, d2, w0, w1, w2)
+                        z0, z1, z2 = _cross(d0, d1, d2, ow0, ow1, ow2)
+                        v0, v1, v2 = _cross(om[0], om[1], om[2], y0, y1, y2)
+                        tmp[0] = al * y0 + be * (z0 + v0) + sd * (da * ow0 + db * oow0)
+                        tmp[1] = al * y1 + be * (z1 + v1) + sd * (da * ow1 + db * oow1)
+                        tmp[2] = al * y2 + be * (z2 + v2) + sd * (da * ow2 + db * oow2)
+                        for a in range(3):
+                            G[i, jj, a] = R[a, 0] * tmp[0] + R[a, 1] * tmp[1] + R[a, 2] * tmp[2]
                 for k in range(n):
+                    ak0, ak1, ak2 = A[0, k], A[1, k], A[2, k]
                     for l in range(n):
-                        # η_l × A_k
-                        x0, x1, x2 = _cross(eta[0, l], eta[1, l], eta[2, l], A[0, k], A[1, k], A[2, k])
+                        x0, x1, x2 = _cross(eta[0, l], eta[1, l], eta[2, l], ak0, ak1, ak2)
+                        if k < ne and l < ne:
+                            ck = comp_of[k]
+                            cl = comp_of[l]
+                            # R_j DJ[∂_lΩ] ∂_kΩ, ∂Ω = fa A_c + fb B_c
+                            faa = fa[l] * fa[k]
+                            fab = fa[l] * fb[k]
+                            fba = fb[l] * fa[k]
+                            fbb = fb[l] * fb[k]
+                            il = 2 * cl
+                            ik = 2 * ck
+                            for a in range(3):
+                                tmp[a] = (faa * G[il, ik, a] + fab * G[il, ik + 1, a]
+                                          + fba * G[il + 1, ik, a] + fbb * G[il + 1, ik + 1, a])
+                            if ck != cl:
+                                # R_j J ∂²Ω, ∂²Ω = κ h² (fa_k fb_l − fa_l fb_k) e_ck × e_cl
+                                g = kap * (fa[k] * fb[l] - fa[l] * fb[k])
+                                if (cl - ck) % 3 != 1:
+                                    g = -g
+                                cc = 3 - ck - cl
+                                tmp[0] += g * RJ[0, cc]
+                                tmp[1] += g * RJ[1, cc]
+                                tmp[2] += g * RJ[2, cc]
+                            x0 += tmp[0]
+                            x1 += tmp[1]
+                            x2 += tmp[2]
                         DX[0, k, l] = D[0, k, l] + x0
                         DX[1, k, l] = D[1, k, l] + x1
                         DX[2, k, l] = D[2, k, l] + x2
-                        if k < ne and l < ne:
-                            # DJ[δ] w with δ = ∂_lΩ, w = ∂_kΩ
-                            d0, d1, d2 = dOm[0, l], dOm[1, l], dOm[2, l]
-                            w0, w1, w2 = dOm[0, k], dOm[1, k], dOm[2, k]
-                            y0, y1, y2 = _cross(d0, d1, d2, w0, w1, w2)
-                            z0, z1, z2 = _cross(d0, d1, d2, Owk[0, k], Owk[1, k], Owk[2, k])
-                            v0, v1, v2 = _cross(om[0], om[1], om[2], y0, y1, y2)
-                            sd = odl[l]
-                            loc[0] = al * y0 + be * (z0 + v0) + da * sd * Owk[0, k] + db * sd * OOwk[0, k]
-                            loc[1] = al * y1 + be * (z1 + v1) + da * sd * Owk[1, k] + db * sd * OOwk[1, k]
-                            loc[2] = al * y2 + be * (z2 + v2) + da * sd * Owk[2, k] + db * sd * OOwk[2, k]
-                            bk = k // nb
-                            bl = l // nb
-                            if bk != bl:
-                                mk = k - bk * nb
-                                ml = l - bl * nb
-                                # ∂²Ω = κ h² (fa_k fb_l − fa_l fb_k) e_ck × e_cl
-                                g = coef[k, 0] * phi[j, xi, 1, ml] - coef[l, 0] * phi[j, xi, 1, mk]
-                                ca = comp[bk]
-                                cb = comp[bl]
-                                if (cb - ca) % 3 != 1:
-                                    g = -g
-                                u0 = 0.0
-                                u1 = 0.0
-                                u2 = 0.0
-                                cc = 3 - ca - cb
-                                if cc == 0:
-                                    u0 = g
-                                elif cc == 1:
-                                    u1 = g
-                                else:
-                                    u2 = g
-                                loc[0] += J[0, 0] * u0 + J[0, 1] * u1 + J[0, 2] * u2
-                                loc[1] += J[1, 0] * u0 + J[1, 1] * u1 + J[1, 2] * u2
-                                loc[2] += J[2, 0] * u0 + J[2, 1] * u1 + J[2, 2] * u2
-                            for a in range(3):
-                                DX[a, k, l] += R[a, 0] * loc[0] + R[a, 1] * loc[1] + R[a, 2] * loc[2]
             if xi != 0:
                 w = 0.5 * h
                 wl = w * (length - (s_j + frac[xi] * h))
@@ -349,13 +379,13 @@ def spatial_frames(q, phi, frac, h, R0, p0):
     ps[0] = p0
     E = np.empty((3, 3))
     J = np.empty((3, 3))
-    dOm = np.zeros((3, 3 * nb))
-    coef = np.zeros((3 * nb, 2))
+    om = np.empty(3)
+    bv = np.empty((6, 3))
     for j in range(steps):
         R = Rs[j]
         pn = ps[j].copy()
         for xi in (1, 2, 0):
-            om = _magnus_node(q, nb, phi[j, xi, 0], phi[j, xi, 1], frac[xi] * h, comp, dOm, coef)
+            _magnus_node(q, nb, phi[j, xi, 0], phi[j, xi, 1], frac[xi] * h, comp, om, bv)
             _exp_and_jac(om[0], om[1], om[2], E, J)
             RX = R @ E
             if xi != 0:
