@@ -175,15 +175,7 @@ def rod_residual(rod, loads, q_e, multipliers=None, constraint=None, clamp_angle
     return np.concatenate([g + A.T @ lam, phi]), jac, e.value, HL, A
 
 
-def solve_rod(rod: Rod, loads: RodLoads, *, q0=None, settings: RodSolveSettings = RodSolveSettings(),
-              tip_constraint: TipConstraint | None = None, clamp_angle: float = 0.0,
-              clamp_position=(0.0, 0.0, 0.0), clamp_rotation=None) -> RodEquilibrium:
-    """Equilibrium of one rod clamped at (clamp_angle, clamp_position, clamp_rotation).
-
-    ``q0`` (default: straight rod) is the initial guess; with a tip constraint
-    it need not satisfy the constraint (the homotopy starts from its residual).
-    Raises :class:`RodSolveError` on failure if ``settings.throw``.
-    """
+def _solve(rod, loads, q0, settings, tip_constraint, clamp_angle, clamp_position, clamp_rotation):
     if not isinstance(rod, Rod):
         raise TypeError(f"rod must be a Rod, got {type(rod).__name__}")
     if not isinstance(loads, RodLoads):
@@ -282,7 +274,6 @@ def _finish(rod, status, x, iterations, history, tau, settings, resid, ne):
     msg = status.message
     if not success:
         msg = f"solve_rod failed at load factor {tau:.4g}: {msg}"
-    from .rod import evaluate_kinematics as _ek  # noqa: F401  (kinematics already validated)
     q = x[:ne].copy()
     result = RodEquilibrium(
         success=success, status=status, message=msg, iterations=int(iterations),
@@ -293,16 +284,20 @@ def _finish(rod, status, x, iterations, history, tau, settings, resid, ne):
     return result
 
 
-# tip pose is filled in by a small wrapper so that _finish stays independent of the clamp arguments
-_solve_rod_core = solve_rod
-
-
-def solve_rod(rod: Rod, loads: RodLoads, *, q0=None, settings: RodSolveSettings = RodSolveSettings(),  # noqa: F811
+def solve_rod(rod: Rod, loads: RodLoads, *, q0=None, settings: RodSolveSettings = RodSolveSettings(),
               tip_constraint: TipConstraint | None = None, clamp_angle: float = 0.0,
               clamp_position=(0.0, 0.0, 0.0), clamp_rotation=None) -> RodEquilibrium:
-    res = _solve_rod_core(rod, loads, q0=q0, settings=settings, tip_constraint=tip_constraint,
-                          clamp_angle=clamp_angle, clamp_position=clamp_position,
-                          clamp_rotation=clamp_rotation)
+    """Equilibrium of one rod clamped at (clamp_angle, clamp_position, clamp_rotation).
+
+    ``q0`` (default: straight rod) is the initial guess; with a tip constraint
+    it need not satisfy the constraint (the homotopy starts from its residual).
+    ``hessian_eigenvalues`` are those of Zᵀ ∇²_q L Z (Z spanning the null space
+    of the constraint Jacobian; Z = I without constraint), ascending;
+    ``stable`` means they are all positive.  ``residual_history`` is the
+    scaled residual of the Newton iterations of the last (full-load)
+    increment.  Raises :class:`RodSolveError` on failure if ``settings.throw``.
+    """
+    res = _solve(rod, loads, q0, settings, tip_constraint, clamp_angle, clamp_position, clamp_rotation)
     kin = evaluate_kinematics(rod, res.q_e, clamp_angle, clamp_position, clamp_rotation, order=0)
     object.__setattr__(res, "tip_position", kin.tip_position.copy())
     object.__setattr__(res, "tip_rotation", kin.tip_rotation.copy())
@@ -310,5 +305,3 @@ def solve_rod(rod: Rod, loads: RodLoads, *, q0=None, settings: RodSolveSettings 
         raise RodSolveError(res)
     return res
 
-
-solve_rod.__doc__ = _solve_rod_core.__doc__
