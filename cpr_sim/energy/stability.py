@@ -68,6 +68,7 @@ class Analysis:
     P: np.ndarray
     W: np.ndarray
     Z: np.ndarray
+    Lambda: np.ndarray                   # Λ = ∇_xΦᵀ (scaled), (n_x, n_c)
     H_r: np.ndarray
     J_si: np.ndarray | None
     C_si: np.ndarray | None
@@ -106,6 +107,10 @@ class Analysis:
     def compliance_uncontrolled(self) -> np.ndarray | None:
         """C_u: rows of C for the uncontrolled platform coordinates q_u (SI), shape (n_u, 3)."""
         return None if self.C_si is None else self._c_u
+
+    def oriented_det_T2_sign(self) -> float:
+        """sign(det T2 · det[Z Λ]): independent of the (arbitrary) orientation of the basis Z."""
+        return float(np.linalg.slogdet(self.T2)[0] * np.linalg.slogdet(np.hstack([self.Z, self.Lambda]))[0])
 
     def inverse_conditions(self) -> dict[str, float]:
         return {"T1": self.inverse_condition_T1, "T2": self.inverse_condition_T2, "U": self.inverse_condition_U}
@@ -175,7 +180,7 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None) -> Analysis:
         strains[leg.name] = leg.rod_radius_m * kappa
     res = Analysis(eig, bool(eig.size == 0 or eig[0] > 0.0), ic1, ic2, icu, thr,
                    max(strains.values()) if strains else 0.0, model.strain_limit, strains,
-                   A, U, P, W, Z, H_r, J_si, C_si, qp_frac, oop)
+                   A, U, P, W, Z, Phi_x.T, H_r, J_si, C_si, qp_frac, oop)
     if C_si is not None:
         nu = lay.u.stop - lay.u.start
         n_e = lay.e.stop - lay.e.start

@@ -37,6 +37,7 @@ __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp"
            "equilibrium_from_state", "newton", "ASSEMBLY_ANGLE_RAD"]
 
 ASSEMBLY_ANGLE_RAD = -math.pi / 2
+_IGSP_SEED_OPENING = np.radians([20.0, -20.0])
 
 
 class Status(enum.IntEnum):
@@ -389,7 +390,14 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
             return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), "igsp")
         start = initial
     else:
-        start = _assembly(model)
+        # The assembly pose is fully stretched (Type-1 singular: the EE cannot
+        # move radially), so the IGSP starts from the FGSP at a slightly
+        # opened pose instead.
+        start = solve_fgsp(model, np.full(lay.n_a, ASSEMBLY_ANGLE_RAD) + _IGSP_SEED_OPENING,
+                           settings=replace(settings, throw=False), platform_force_n=platform_force_n)
+        if not start.success:
+            return _fail(model, start.z, start.lam, start.status, "IGSP cold start failed: " + start.message,
+                         start.iterations, list(start.residual_history), "igsp", settings)
     p0 = start.z[pi].copy()
     delta = target - p0
     dist = float(np.linalg.norm(delta))
