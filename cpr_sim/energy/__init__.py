@@ -9,6 +9,15 @@ Single-rod core (this package's foundation):
 * :mod:`.kinematics_planar`, :mod:`.kinematics_spatial` — the numba kernels;
 * :mod:`.rod_statics` — :func:`solve_rod` (Newton, exact Hessian, tip
   constraints, reduced-Hessian stability).
+
+Robot model (continuum parallel robots):
+
+* :mod:`.robot` — :class:`CprModel` (legs, platform, joints, variable layout)
+  and :func:`build_rfrfr` (the prototype from its TOML file);
+* :mod:`.assembly` — total energy, closure constraints, exact derivatives;
+* :mod:`.statics` — :func:`solve_fgsp`, :func:`solve_igsp` (Newton on the
+  full square system, continuation cold starts);
+* :mod:`.stability` — :func:`analyse`: T1, T2, U, H_r, J, C, strains.
 """
 
 from .basis import gauss_legendre, legendre_values, mode_gram_diagonal, mode_integrals, mode_values
@@ -18,7 +27,15 @@ from .rod import (BLOCK_COMPONENT, Rod, RodEnergy, RodKinematics, RodLoads, cent
 from .rod_statics import (RodEquilibrium, RodSolveError, RodSolveSettings, RodSolveStatus, TipConstraint,
                           rod_residual, solve_rod)
 
+from .robot import CprModel, Layout, Leg, Platform, build_rfrfr
+from .assembly import assembly_state, evaluate
+from .statics import Equilibrium, SolveError, SolverSettings, Status, solve_fgsp, solve_igsp
+from .stability import Analysis, analyse
+
 __all__ = [
+    "CprModel", "Layout", "Leg", "Platform", "build_rfrfr", "assembly_state", "evaluate",
+    "Equilibrium", "SolveError", "SolverSettings", "Status", "solve_fgsp", "solve_igsp",
+    "Analysis", "analyse",
     "BLOCK_COMPONENT", "Rod", "RodEnergy", "RodKinematics", "RodLoads", "centerline", "elastic_energy",
     "evaluate_kinematics", "gravity_energy", "max_bending_curvature", "rod_energy", "rot_z",
     "tip_load_energy", "RodEquilibrium", "RodSolveError", "RodSolveSettings", "RodSolveStatus",
