@@ -59,13 +59,16 @@ class MujocoSettings:
         ``record_interval_s`` between history rows; ``approach_rate_rad_per_s``
         from the assembly pose to a ramp's start; ``settle_*`` for the rest
         phases; ``max_weld_violation_*`` bound a numerically failed run;
-        ``snap_factor``, ``snap_window`` and ``out_of_plane_threshold_m`` are
+        ``snap_factor``, ``snap_window_s`` (the running level is the median
+        kinetic energy over this much simulated time: long enough that the
+        slow rise of the energy just before a fold does not drag the level
+        up with it) and ``out_of_plane_threshold_m`` are
         passed to the shared detectors of ``cpr_sim.ramps``.
     """
 
     segments_per_span: int = 2
     twist_armature_kg_m2: float = 1e-7
-    rod_damping_time_s: float = 0.05
+    rod_damping_time_s: float = 0.2
     timestep_s: float = 0.01
     integrator: str = "discrete"
     solver: str = "newton"
@@ -87,7 +90,7 @@ class MujocoSettings:
     max_weld_violation_m: float = 1e-3
     max_weld_violation_rad: float = 0.05
     snap_factor: float = 100.0
-    snap_window: int = 100
+    snap_window_s: float = 5.0
     out_of_plane_threshold_m: float = 2e-3
     checkpoint_interval_s: float = 30.0
 
@@ -99,8 +102,6 @@ class MujocoSettings:
             raise bad("segments_per_span", "must be an integer >= 1")
         if not isinstance(self.solver_iterations, int) or self.solver_iterations < 1:
             raise bad("solver_iterations", "must be an integer >= 1")
-        if not isinstance(self.snap_window, int) or self.snap_window < 2:
-            raise bad("snap_window", "must be an integer >= 2")
         if self.integrator not in _INTEGRATORS:
             raise bad("integrator", f"expected one of {', '.join(_INTEGRATORS)}")
         if self.solver not in _SOLVERS:
@@ -108,7 +109,7 @@ class MujocoSettings:
         positive = ("twist_armature_kg_m2", "timestep_s", "solver_tolerance", "motor_kp_nm_per_rad",
                     "motor_armature_kg_m2", "outer_tip_mass_kg", "record_interval_s", "approach_rate_rad_per_s",
                     "settle_max_s", "settle_kinetic_energy_j", "max_weld_violation_m", "max_weld_violation_rad",
-                    "snap_factor", "out_of_plane_threshold_m", "checkpoint_interval_s")
+                    "snap_factor", "snap_window_s", "out_of_plane_threshold_m", "checkpoint_interval_s")
         non_negative = ("rod_damping_time_s", "motor_kv_nms_per_rad", "ee_joint_damping_nms_per_rad",
                         "settle_min_s")
         for name in positive + non_negative:
@@ -127,6 +128,10 @@ class MujocoSettings:
         object.__setattr__(self, "weld_solimp", tuple(float(x) for x in self.weld_solimp))
         if len(self.weld_solref) != 2 or len(self.weld_solimp) != 5:
             raise SettingsError("MujocoSettings.weld_solref needs 2 numbers and weld_solimp 5 (MuJoCo's solref/solimp)")
+
+    @property
+    def snap_window_rows(self) -> int:
+        return max(2, int(round(self.snap_window_s / self.record_interval_s)))
 
     @property
     def steps_per_record(self) -> int:

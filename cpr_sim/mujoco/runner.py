@@ -1,0 +1,287 @@
+"""Slow motor ramps and settling in the detailed MuJoCo model.
+
+:func:`run_ramp` starts from the assembly pose (both motors at -90 deg, rods
+straight and hanging), drives the motors through the optional ``approach``
+waypoints to ``ramp.start`` at ``settings.approach_rate_rad_per_s``, holds
+there until the model is at rest (at least ``ramp.hold_s``), runs the ramp
+at its rate, dwells ``ramp.dwell_s`` at the end, and records one
+:class:`~cpr_sim.ramps.History` row every ``settings.record_interval_s``:
+the measured motor angles, the EE pose, kinetic energy and the weld
+violation, plus the extra columns ``phase`` (0 approach, 1 hold, 2 ramp,
+3 dwell), ``q_cmd_rad``, ``ee_joint_rad`` (E_B/E_C relative to E_A) and
+``max_bending_strain``. Events are detected on the ramp and dwell phases with
+the shared detectors (:func:`~cpr_sim.ramps.detect_snap`,
+:func:`~cpr_sim.ramps.detect_out_of_plane`).
+
+A run that goes numerically unstable (NaN, MuJoCo's bad-acceleration
+warning, or a weld open beyond ``settings.max_weld_violation_*``) stops:
+``history.status = "failed"`` with a message saying what and when, a
+``"failure"`` event, and everything recorded so far kept (and written to
+``checkpoint`` if given). ``history.status`` is ``"completed"`` otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+import time
+import warnings
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..params import RobotParams
+from ..ramps import ASSEMBLY_ANGLE_RAD, History, Ramp, SettledState, detect_out_of_plane, detect_snap
+from .generator import MujocoRobot, build_model
+from .settings import MujocoSettings
+
+__all__ = ["MujocoRun", "run_ramp", "settle", "PHASES"]
+
+#: Values of the ``phase`` column.
+PHASES = {"approach": 0, "hold": 1, "ramp": 2, "dwell": 3}
+
+
+class MujocoRun:
+    """A live simulation of the generated model (one MjData), with measurements.
+
+    ``run.advance(q_cmd, nstep)`` steps with the motors commanded to
+    ``q_cmd``; ``run.measure()`` returns the quantities of a History row.
+    """
+
+    def __init__(self, robot: RobotParams, settings: MujocoSettings | None = None,
+                 model: MujocoRobot | None = None) -> None:
+        self.settings = settings or MujocoSettings()
+        self.mr = model if model is not None else build_model(robot, self.settings)
+        self.model = self.mr.model
+        self.data = mujoco.MjData(self.model)
+        m, d = self.model, self.data
+        d.ctrl[self.mr.actuators] = ASSEMBLY_ANGLE_RAD
+        # Out-of-plane imperfection: a constant z force on the EE body (its centre of mass is on the joint axis).
+        d.xfrc_applied[self.mr.ee_body_id, 2] = self.settings.imperfection_force_n
+        mujoco.mj_forward(m, d)
+        self._motor_arm = m.dof_armature[self.mr.motor_dof].copy()
+        self._Mv = np.zeros(m.nv)
+        # Bending hinges: qpos addresses and the rod length each lumps (w = EI / k), for the strain column.
+        ei = robot.rods.bending_stiffness_nm2
+        by = [m.joint(j).id for rh in self.mr.handles.rods.values() for j in rh.joints if j.endswith("bend_y")]
+        bz = [m.joint(j).id for rh in self.mr.handles.rods.values() for j in rh.joints if j.endswith("bend_z")]
+        self._by, self._bz = m.jnt_qposadr[by], m.jnt_qposadr[bz]
+        self._w = ei / m.jnt_stiffness[by]
+        self._radius = robot.rods.radius_m
+
+    @property
+    def time_s(self) -> float:
+        return float(self.data.time)
+
+    def advance(self, q_cmd: Sequence[float], nstep: int) -> None:
+        self.data.ctrl[self.mr.actuators] = q_cmd
+        mujoco.mj_step(self.model, self.data, nstep=int(nstep))
+
+    def kinetic_energy(self) -> float:
+        """Kinetic energy of the robot (J), without the motor rotors' own (armature) share."""
+        m, d = self.model, self.data
+        mujoco.mj_mulM(m, d, self._Mv, d.qvel)
+        w = d.qvel[self.mr.motor_dof]
+        return float(0.5 * d.qvel @ self._Mv - 0.5 * np.sum(self._motor_arm * w * w))
+
+    def max_bending_strain(self) -> float:
+        q = self.data.qpos
+        kappa = np.hypot(q[self._by], q[self._bz]) / self._w
+        return float(self._radius * np.max(kappa))
+
+    def problem(self) -> str:
+        """'' if the state is sound, else why it is not (NaN, MuJoCo warning, open weld)."""
+        d, s = self.data, self.settings
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+            return "state is not finite (NaN/inf)"
+        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL):
+            if d.warning[w].number > 0:
+                return f"MuJoCo warning {w.name} (the simulation was reset)"
+        e_m, e_r = self.mr.weld_error(d)
+        if e_m > s.max_weld_violation_m or e_r > s.max_weld_violation_rad:
+            return (f"a weld opened to {e_m * 1e3:.3g} mm / {e_r:.3g} rad (bounds "
+                    f"{s.max_weld_violation_m * 1e3:.3g} mm / {s.max_weld_violation_rad:.3g} rad)")
+        return ""
+
+    def measure(self) -> dict:
+        d = self.data
+        e_m, e_r = self.mr.weld_error(d)
+        return dict(time_s=float(d.time), q_a_rad=d.qpos[self.mr.motor_qpos].copy(),
+                    ee_position_m=d.site_xpos[self.mr.ee_site_id].copy(),
+                    ee_rotation=d.xmat[self.mr.ee_body_id].reshape(3, 3).copy(),
+                    kinetic_energy_j=self.kinetic_energy(), constraint_violation_m=e_m,
+                    constraint_violation_rad=e_r, q_cmd_rad=d.ctrl[self.mr.actuators].copy(),
+                    ee_joint_rad=float(d.qpos[self.mr.ee_joint_qpos]), max_bending_strain=self.max_bending_strain())
+
+
+@dataclass(frozen=True)
+class _Leg:
+    phase: str
+    q_from: np.ndarray
+    q_to: np.ndarray
+    duration_s: float
+    settle: bool = False  # hold: extend until at rest (up to settings.settle_max_s)
+
+
+def _legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target: Sequence[float],
+          settings: MujocoSettings, hold_s: float) -> list[_Leg]:
+    legs: list[_Leg] = []
+    pts = [np.asarray(ASSEMBLY_ANGLE_RAD, float)] + [np.asarray(w, float) for w in waypoints]
+    pts.append(np.asarray(target, float))
+    for a, b in zip(pts[:-1], pts[1:]):
+        if a.shape != (2,) or b.shape != (2,) or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+            raise ValueError(f"approach waypoints must be pairs of finite motor angles (rad), got {b!r}")
+        dur = float(np.max(np.abs(b - a))) / settings.approach_rate_rad_per_s
+        if dur > 0:
+            legs.append(_Leg("approach", a, b, dur))
+    legs.append(_Leg("hold", pts[-1], pts[-1], hold_s, settle=True))
+    if ramp is not None:
+        legs.append(_Leg("ramp", np.asarray(ramp.start_rad), np.asarray(ramp.end_rad), ramp.travel_s))
+        legs.append(_Leg("dwell", np.asarray(ramp.end_rad), np.asarray(ramp.end_rad), ramp.dwell_s))
+    return legs
+
+
+def _drive(run: MujocoRun, legs: list[_Leg], history: History, *, progress: bool,
+           checkpoint: Path | None) -> Iterator[None]:
+    """Step through ``legs``, appending rows to ``history``; yields after every row (for renderers)."""
+    s = run.settings
+    nsub = s.steps_per_record
+    dt_row = nsub * s.timestep_s
+    total = sum(l.duration_s for l in legs)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+        bar = tqdm(total=round(total, 2), unit="sim s", desc="mujoco ramp", leave=False)
+    last_ckpt = time.monotonic()
+    try:
+        for leg in legs:
+            t0 = run.time_s
+            n_rows = max(1, int(math.ceil(leg.duration_s / dt_row - 1e-9)))
+            k = 0
+            while True:
+                if k >= n_rows:
+                    if not (leg.settle and run.time_s - t0 < s.settle_max_s
+                            and (run.kinetic_energy() > s.settle_kinetic_energy_j or run.time_s - t0 < s.settle_min_s)):
+                        break
+                frac = min(1.0, (k + 1) / n_rows)
+                q_cmd = leg.q_from + frac * (leg.q_to - leg.q_from)
+                run.advance(q_cmd, nsub)
+                k += 1
+                why = run.problem()
+                if why:
+                    history.status = "failed"
+                    history.message = (f"MuJoCo run stopped at t = {run.time_s:.3f} s in the {leg.phase} phase "
+                                       f"(motors at {np.degrees(run.data.qpos[run.mr.motor_qpos]).round(2).tolist()} "
+                                       f"deg): {why}. Try a smaller timestep_s or a slower ramp; the history "
+                                       "recorded so far is kept.")
+                    if len(history):
+                        history.add_event("failure", len(history) - 1, why)
+                    return
+                history.append(**run.measure(), phase=PHASES[leg.phase])
+                if bar is not None:
+                    bar.update(round(dt_row, 6) if k <= n_rows else 0)
+                if checkpoint is not None and time.monotonic() - last_ckpt > s.checkpoint_interval_s:
+                    history.save(checkpoint)
+                    last_ckpt = time.monotonic()
+                yield
+            if leg.settle:
+                ke = run.kinetic_energy()
+                history.metadata.setdefault("holds", []).append(
+                    {"t_end_s": run.time_s, "kinetic_energy_j": ke, "at_rest": ke <= s.settle_kinetic_energy_j})
+        history.status = "completed"
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _metadata(robot: RobotParams, run: MujocoRun) -> dict:
+    m = run.model
+    return {"robot": robot.as_dict(), "robot_path": robot.path, "settings": run.settings.to_dict(),
+            "mujoco_version": mujoco.__version__, "numpy_version": np.__version__,
+            "python_version": platform.python_version(), "nv": int(m.nv), "nbody": int(m.nbody),
+            "n_welds": len(run.mr.handles.welds), "segments_per_rod": run.mr.handles.segments_per_rod}
+
+
+def detect_events(history: History, settings: MujocoSettings) -> None:
+    """Run the shared snap and out-of-plane detectors on the ramp + dwell rows of ``history``."""
+    if not len(history):
+        return
+    phase = history["phase"]
+    idx = np.nonzero(phase >= PHASES["ramp"])[0]
+    if idx.size == 0:
+        return
+    start = int(idx[0])
+    with warnings.catch_warnings():  # detect_snap takes a median of an empty slice at its first row
+        warnings.simplefilter("ignore", RuntimeWarning)
+        detect_snap(history, factor=settings.snap_factor, window=settings.snap_window_rows, start_index=start)
+    detect_out_of_plane(history, threshold_m=settings.out_of_plane_threshold_m, start_index=start)
+
+
+def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
+             settings: MujocoSettings | None = None, progress: bool = True,
+             checkpoint: str | Path | None = None) -> History:
+    """Run ``ramp`` in the detailed MuJoCo model of ``robot`` and return its history with events.
+
+    ``approach``: intermediate motor-angle waypoints (rad) between the
+    assembly pose and ``ramp.start``. ``checkpoint``: the history is saved
+    there every ``settings.checkpoint_interval_s`` of wall time, on failure,
+    on interruption and at the end. See the module docstring for the phases,
+    columns and failure handling.
+    """
+    settings = settings or MujocoSettings()
+    run = MujocoRun(robot, settings)
+    history = History("mujoco", ramp, plane_z_m=0.0, metadata=_metadata(robot, run))
+    history.metadata["approach_deg"] = [list(np.degrees(w)) for w in (approach or [])]
+    ckpt = None if checkpoint is None else Path(checkpoint)
+    legs = _legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
+    t_wall = time.perf_counter()
+    try:
+        for _ in _drive(run, legs, history, progress=progress, checkpoint=ckpt):
+            pass
+    except KeyboardInterrupt:
+        history.status, history.message = "interrupted", f"interrupted at t = {run.time_s:.3f} s"
+        if ckpt is not None:
+            history.save(ckpt)
+        raise
+    wall = time.perf_counter() - t_wall
+    history.metadata["wall_time_s"] = wall
+    history.metadata["realtime_factor"] = run.time_s / wall if wall > 0 else float("nan")
+    detect_events(history, settings)
+    if history.status == "failed":
+        warnings.warn(history.message, RuntimeWarning, stacklevel=2)
+    if ckpt is not None:
+        history.save(ckpt)
+    return history
+
+
+def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[Sequence[float]] | None = None,
+           settings: MujocoSettings | None = None) -> SettledState:
+    """Bring the model to rest at motor angles ``q_a_rad`` (reached from the assembly pose via ``approach``).
+
+    ``converged`` is True when the kinetic energy fell below
+    ``settings.settle_kinetic_energy_j`` within ``settings.settle_max_s`` of
+    holding and no numerical failure occurred; ``residual`` is that kinetic
+    energy (J).
+    """
+    settings = settings or MujocoSettings()
+    run = MujocoRun(robot, settings)
+    history = History("mujoco", None)
+    legs = _legs(None, approach or [], q_a_rad, settings, settings.settle_min_s)
+    for _ in _drive(run, legs, history, progress=False, checkpoint=None):
+        pass
+    d = run.data
+    ke = run.kinetic_energy()
+    ok = history.status == "completed" and ke <= settings.settle_kinetic_energy_j
+    msg = history.message if history.status == "failed" else (
+        "at rest" if ok else f"not at rest after {settings.settle_max_s:g} s: kinetic energy {ke:.3g} J > "
+                             f"{settings.settle_kinetic_energy_j:.3g} J (raise settle_max_s or rod_damping_time_s)")
+    e_m, e_r = run.mr.weld_error(d)
+    if ok:
+        msg += f"; weld violation {e_m * 1e6:.3g} um / {e_r:.3g} rad"
+    rot = d.xmat[run.mr.ee_body_id].reshape(3, 3)
+    q = d.qpos[run.mr.motor_qpos]
+    return SettledState("mujoco", (float(q[0]), float(q[1])), tuple(float(x) for x in d.site_xpos[run.mr.ee_site_id]),
+                        tuple(tuple(float(x) for x in row) for row in rot), bool(ok), msg, ke)
