@@ -5,13 +5,15 @@ Never imports another backend. Exudyn is imported inside the functions, so
 ``import cpr_sim.exudyn`` is cheap.
 """
 
-from .builder import ExudynModel, RodModel, beam_section_matrices, build_robot, build_rod
+from .builder import ExudynModel, RodModel, beam_section_matrices, build_cantilever, build_robot, build_rod
+from .ramp import reach, run_dynamic, run_ramp, settle
 from .settings import ExudynSettings, ExudynSettingsError
 from .stability import (StabilityResult, TangentMatrices, builtin_eigenvalues, constrained_tangent,
                         stability_eigenvalues)
 
 __all__ = [
+    "run_ramp", "settle", "run_dynamic", "reach",
     "ExudynSettings", "ExudynSettingsError",
-    "ExudynModel", "RodModel", "build_robot", "build_rod", "beam_section_matrices",
+    "ExudynModel", "RodModel", "build_robot", "build_rod", "build_cantilever", "beam_section_matrices",
     "StabilityResult", "TangentMatrices", "constrained_tangent", "stability_eigenvalues", "builtin_eigenvalues",
 ]

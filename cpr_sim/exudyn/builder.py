@@ -39,7 +39,7 @@ from ..params import RobotParams
 from ..ramps import ASSEMBLY_ANGLE_RAD
 from .settings import ExudynSettings
 
-__all__ = ["ExudynModel", "RodModel", "build_robot", "build_rod", "beam_section_matrices",
+__all__ = ["ExudynModel", "RodModel", "build_robot", "build_rod", "build_cantilever", "beam_section_matrices",
            "SHEAR_COEFFICIENT_CIRCLE"]
 
 #: Timoshenko shear coefficient of a solid circular section, 6 (1 + nu) / (7 + 6 nu) at nu = 0.3.
@@ -140,17 +140,41 @@ def build_rod(robot: RobotParams, *, n_elements: int | None = None, settings: Ex
 
     ``n_elements`` defaults to the robot's count, ``(n_b + 1) * elements_per_segment``.
     """
-    exu, eii = _exu()
     settings = settings or ExudynSettings()
     if n_elements is None:
         n_elements = (robot.chains.connecting_constraints + 1) * settings.elements_per_segment
+    m = beam_section_matrices(robot, settings)
+    g = np.asarray(robot.model.gravity_m_per_s2) if gravity else np.zeros(3)
+    return build_cantilever(robot.geometry.flexible_length_m, m["stiffness"], n_elements=n_elements,
+                            mass_per_length=m["mass_per_length"], inertia_per_length=m["inertia"], gravity=g,
+                            damping=m["damping"])
+
+
+def build_cantilever(length_m: float, stiffness, *, n_elements: int, mass_per_length: float,
+                     inertia_per_length, gravity=(0.0, 0.0, 0.0), damping=None) -> RodModel:
+    """A straight cantilever along +x clamped at the origin, from raw section data.
+
+    ``stiffness``: 6x6 section stiffness (axial, shear y, shear z, torsion,
+    bending about local y, bending about local z); used by :func:`build_rod`
+    and by tests with non-circular sections (lateral-torsional buckling).
+    """
+    exu, eii = _exu()
     if isinstance(n_elements, bool) or not isinstance(n_elements, int) or n_elements < 1:
-        raise ValueError(f"build_rod: n_elements must be an integer >= 1, got {n_elements!r}")
+        raise ValueError(f"build_cantilever: n_elements must be an integer >= 1, got {n_elements!r}")
+    if not (math.isfinite(length_m) and length_m > 0):
+        raise ValueError(f"build_cantilever: length_m must be finite and > 0, got {length_m!r}")
+    k = np.asarray(stiffness, dtype=float)
+    if k.shape != (6, 6):
+        raise ValueError(f"build_cantilever: stiffness must be 6x6, got shape {k.shape}")
+    sec = exu.BeamSection()
+    sec.stiffnessMatrix = k.tolist()
+    sec.dampingMatrix = (np.zeros((6, 6)) if damping is None else np.asarray(damping, float)).tolist()
+    sec.massPerLength = float(mass_per_length)
+    sec.inertia = np.asarray(inertia_per_length, dtype=float).tolist()
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    g = np.asarray(robot.model.gravity_m_per_s2) if gravity else np.zeros(3)
-    nodes, elements = _add_rod(mbs, "rod", np.zeros(3), 0.0, robot.geometry.flexible_length_m, n_elements,
-                               _section(robot, settings), robot.rods.radius_m, g)
+    nodes, elements = _add_rod(mbs, "rod", np.zeros(3), 0.0, length_m, n_elements, sec, 0.0,
+                               np.asarray(gravity, dtype=float))
     ground = mbs.AddObject(eii.ObjectGround(name="ground"))
     mg = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
     m0 = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=nodes[0]))
@@ -159,7 +183,7 @@ def build_rod(robot: RobotParams, *, n_elements: int | None = None, settings: Ex
     lf = mbs.AddLoad(eii.LoadForceVector(name="tip_force", markerNumber=mt, loadVector=[0.0, 0.0, 0.0]))
     lt = mbs.AddLoad(eii.LoadTorqueVector(name="tip_torque", markerNumber=mt, loadVector=[0.0, 0.0, 0.0]))
     mbs.Assemble()
-    return RodModel(sc, mbs, nodes, elements, lf, lt, robot.geometry.flexible_length_m)
+    return RodModel(sc, mbs, nodes, elements, lf, lt, float(length_m))
 
 
 @dataclass

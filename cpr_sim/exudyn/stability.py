@@ -37,7 +37,7 @@ import numpy as np
 import scipy.linalg as sla
 
 __all__ = ["StabilityResult", "TangentMatrices", "constrained_tangent", "stability_eigenvalues",
-           "builtin_eigenvalues"]
+           "builtin_eigenvalues", "static_residual", "mass_matrix"]
 
 
 @dataclass(frozen=True)
@@ -57,7 +57,7 @@ class StabilityResult:
 
     omega2: np.ndarray               # (k,) generalised eigenvalues ω² (rad²/s²) of K_r φ = ω² M_r φ
     out_of_plane_share: np.ndarray   # (k,) mass-weighted out-of-plane share of each mode, in [0, 1]
-    stiffness_eigenvalues: np.ndarray  # (k,) eigenvalues of sym(K_r) with orthonormal Z (sign check)
+    stiffness_eigenvalues: np.ndarray  # eigenvalues of sym(K_r) with orthonormal Z (only if asked)
     n_free: int                      # dimension of the null space of C_q
     asymmetry: float                 # |K_r - K_rᵀ| / |K_r| (should be ~ finite-difference noise)
     residual_norm: float
@@ -95,14 +95,18 @@ def _static_settings():
     ss.staticSolver.verboseMode = 0
     ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
     ss.solutionSettings.writeSolutionToFile = False
-    ss.solutionSettings.writeInitialValues = False
+    ss.solution.file.writeInitialValues = False
     return ss
 
 
-def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6) -> TangentMatrices:
+def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6, colored: bool = True) -> TangentMatrices:
     """K_t, -df/dq, C_q and M of ``mbs`` at its current state (coordinates and λ).
 
-    The current state is left unchanged. Cost: 2 n residual evaluations.
+    The current state is left unchanged. ``colored=True`` perturbs groups of
+    coordinates that share no equation at once (structural pattern from the
+    items' coordinate lists), which gives the same matrix as column-by-column
+    differences (``colored=False``, 2 n residual evaluations) in ~2 x (number of
+    colours) evaluations.
     """
     exu = _exu()
     cur = exu.ConfigurationType.Current
@@ -112,7 +116,11 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6) -> TangentMatrices:
     lam = np.array(sd.GetAECoordinates(cur), dtype=float)
     ss = _static_settings()
     solver = exu.MainSolverStatic()
-    solver.InitializeSolver(mbs, ss)
+    exu.SuppressWarnings(True)  # the dense-solver size hint: dense matrices are what this routine needs
+    try:
+        solver.InitializeSolver(mbs, ss)
+    finally:
+        exu.SuppressWarnings(False)
     n = solver.GetODE2size()
     try:
         def residual(q: np.ndarray) -> np.ndarray:
@@ -124,15 +132,28 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6) -> TangentMatrices:
         r0 = residual(q0)
         solver.ComputeNewtonJacobian(mbs, ss)
         jac = np.array(solver.GetSystemJacobian(), dtype=float)
-        k = np.empty((n, n))
-        for j in range(n):
-            h = fd_step * max(1.0, abs(q0[j]))
-            qp = q0.copy()
-            qp[j] += h
-            rp = residual(qp)[:n]
-            qp[j] -= 2 * h
-            rm = residual(qp)[:n]
-            k[:, j] = -(rp - rm) / (2 * h)
+        steps = fd_step * np.maximum(1.0, np.abs(q0))
+        k = np.zeros((n, n))
+        if colored:
+            adj = _coupling(mbs, n)
+            for cols in _colour_groups(adj):
+                qp = q0.copy()
+                qp[cols] += steps[cols]
+                rp = residual(qp)[:n]
+                qp[cols] -= 2 * steps[cols]
+                rm = residual(qp)[:n]
+                d = -(rp - rm)
+                for j in cols:
+                    rows = adj[j]
+                    k[rows, j] = d[rows] / (2 * steps[j])
+        else:
+            for j in range(n):
+                qp = q0.copy()
+                qp[j] += steps[j]
+                rp = residual(qp)[:n]
+                qp[j] -= 2 * steps[j]
+                rm = residual(qp)[:n]
+                k[:, j] = -(rp - rm) / (2 * steps[j])
         sd.SetODE2Coordinates(q0, cur)
         solver.ComputeMassMatrix(mbs)
         mass = np.array(solver.GetSystemMassMatrix(), dtype=float)
@@ -143,6 +164,89 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6) -> TangentMatrices:
         sd.SetAECoordinates(lam, cur)
     return TangentMatrices(stiffness=k, elastic_stiffness=-jac[:n, :n], constraint_jacobian=jac[n:, :n],
                            mass=mass, residual_norm=float(np.linalg.norm(r0)))
+
+
+def _coupling(mbs: Any, n: int) -> list[np.ndarray]:
+    """For each ODE2 coordinate, the coordinates it shares an item (element, body, joint, load) with."""
+    sd = mbs.systemData
+    groups = [np.asarray(sd.GetObjectLTGODE2(i), dtype=int) for i in range(sd.NumberOfObjects())]
+    for i in range(sd.NumberOfNodes()):  # a node couples its own coordinates (loads act on nodes/bodies)
+        j = mbs.GetNodeODE2Index(i)
+        nc = len(mbs.GetNodeOutput(i, _exu().OutputVariableType.Coordinates)) if j >= 0 else 0
+        if j >= 0 and nc:
+            groups.append(np.arange(j, j + nc))
+    adj = np.zeros((n, n), dtype=bool)
+    for g in groups:
+        g = g[(g >= 0) & (g < n)]
+        if g.size:
+            adj[np.ix_(g, g)] = True
+    return [np.nonzero(adj[j])[0] for j in range(n)]
+
+
+def _colour_groups(adj: list[np.ndarray]) -> list[np.ndarray]:
+    """Greedy distance-2 colouring: columns in one group touch disjoint sets of rows."""
+    n = len(adj)
+    owner = np.full(n, -1)          # row -> colour that already uses it (per colour pass)
+    colour = np.full(n, -1)
+    row_sets: list[np.ndarray] = []
+    for j in np.argsort([-a.size for a in adj], kind="stable"):
+        rows = adj[j]
+        for c, used in enumerate(row_sets):
+            if not used[rows].any():
+                used[rows] = True
+                colour[j] = c
+                break
+        else:
+            used = np.zeros(n, dtype=bool)
+            used[rows] = True
+            row_sets.append(used)
+            colour[j] = len(row_sets) - 1
+    del owner
+    return [np.nonzero(colour == c)[0] for c in range(len(row_sets))]
+
+
+def static_residual(mbs: Any) -> tuple[float, float]:
+    """(|ODE2 residual|, |AE residual|) of the static equations at the current state (N / m-rad mix)."""
+    exu = _exu()
+    cur = exu.ConfigurationType.Current
+    sd = mbs.systemData
+    q0 = np.array(sd.GetODE2Coordinates(cur), dtype=float)
+    lam = np.array(sd.GetAECoordinates(cur), dtype=float)
+    ss = _static_settings()
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(mbs, ss)
+    try:
+        sd.SetODE2Coordinates(q0, cur)
+        sd.SetAECoordinates(lam, cur)
+        solver.ComputeNewtonResidual(mbs, ss)
+        r = np.array(solver.GetSystemResidual(), dtype=float)
+    finally:
+        solver.FinalizeSolver(mbs, ss)
+        sd.SetODE2Coordinates(q0, cur)
+        sd.SetAECoordinates(lam, cur)
+    n = q0.size
+    return float(np.linalg.norm(r[:n])), float(np.linalg.norm(r[n:]))
+
+
+def mass_matrix(mbs: Any) -> np.ndarray:
+    """Dense ODE2 mass matrix at the current state."""
+    exu = _exu()
+    ss = _static_settings()
+    solver = exu.MainSolverStatic()
+    sd = mbs.systemData
+    state = sd.GetSystemState(exu.ConfigurationType.Current)
+    exu.SuppressWarnings(True)
+    try:
+        solver.InitializeSolver(mbs, ss)
+        sd.SetSystemState(state, exu.ConfigurationType.Current)
+        solver.ComputeMassMatrix(mbs)
+        m = np.array(solver.GetSystemMassMatrix(), dtype=float)
+    finally:
+        exu.SuppressWarnings(False)
+        solver.FinalizeSolver(mbs, ss)
+        sd.SetSystemState(state, exu.ConfigurationType.Current)
+    return m
 
 
 def _null_space(c: np.ndarray) -> np.ndarray:
@@ -158,16 +262,20 @@ def _null_space(c: np.ndarray) -> np.ndarray:
 
 def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = None, fd_step: float = 1e-6,
                           out_of_plane_fraction: float = 0.5, tangent: TangentMatrices | None = None,
-                          use_constraint_stiffness: bool = True) -> StabilityResult:
+                          use_constraint_stiffness: bool = True, colored: bool = True,
+                          n_modes: int | None = 12, stiffness_signs: bool = False) -> StabilityResult:
     """Stability eigenvalues ω² of ``mbs`` at its current (equilibrium) state, ascending.
 
     ``out_of_plane_mask``: boolean (n,) marking out-of-plane coordinates (e.g.
     :meth:`ExudynModel.out_of_plane_mask`); without it the shares are NaN.
     ``use_constraint_stiffness=False`` drops ∂(C_qᵀλ)/∂q (what the built-in
-    routine does), for comparison only.
+    routine does), for comparison only. ``n_modes``: how many of the lowest
+    eigenvalues to compute (None: all); ``stiffness_signs``: also the eigenvalues
+    of sym(K_r) with an orthonormal null-space basis (metric-dependent values,
+    same signs by Sylvester's law of inertia).
     """
     t0 = time.perf_counter()
-    tm = tangent or constrained_tangent(mbs, fd_step=fd_step)
+    tm = tangent or constrained_tangent(mbs, fd_step=fd_step, colored=colored)
     k = tm.stiffness if use_constraint_stiffness else tm.elastic_stiffness
     z = _null_space(tm.constraint_jacobian)
     kr = z.T @ k @ z
@@ -175,7 +283,9 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
     kr = 0.5 * (kr + kr.T)
     mr = z.T @ tm.mass @ z
     mr = 0.5 * (mr + mr.T)
-    w2, phi = sla.eigh(kr, mr)
+    k_modes = kr.shape[0] if n_modes is None else min(int(n_modes), kr.shape[0])
+    w2, phi = sla.eigh(kr, mr)  # all of them: LAPACK's subset drivers were slower here
+    w2, phi = w2[:k_modes], phi[:, :k_modes]
     share = np.full(w2.shape, np.nan)
     if out_of_plane_mask is not None:
         full = z @ phi
@@ -183,7 +293,7 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
         energy = np.abs(full * mfull)
         tot = energy.sum(axis=0)
         share = energy[out_of_plane_mask].sum(axis=0) / np.where(tot > 0, tot, 1.0)
-    ks = np.linalg.eigvalsh(kr)
+    ks = np.linalg.eigvalsh(kr) if stiffness_signs else np.full(0, np.nan)
     return StabilityResult(omega2=w2, out_of_plane_share=share, stiffness_eigenvalues=ks, n_free=z.shape[1],
                            asymmetry=asym, residual_norm=tm.residual_norm, elapsed_s=time.perf_counter() - t0,
                            out_of_plane_fraction=out_of_plane_fraction)

@@ -1,0 +1,299 @@
+"""Motor ramps in Exudyn: static load steps with stability eigenvalues, then dynamics through a snap.
+
+:func:`run_ramp` (the entry point the ``cpr-sim ramp --engine exudyn`` command calls):
+
+1. build the model at the assembly pose and reach ``ramp.start`` through the
+   ``approach`` waypoints (static steps <= ``approach_step_deg``);
+2. static continuation along ``ramp.static_path()``: each step warm-started
+   from the last solution, halved on Newton failure; after every accepted step
+   the corrected stability eigenvalues (:mod:`.stability`) are recorded
+   (``lowest_eigenvalue``, ``lowest_in_plane_eigenvalue``,
+   ``lowest_out_of_plane_eigenvalue``, in rad²/s², and ``load_step``);
+3. events: an eigenvalue crossing zero while Newton still converges is a
+   ``bifurcation`` (out of plane: TL; in plane: recorded too); Newton failing
+   with the step shrunk below ``ramp_min_step_fraction`` of the nominal step
+   is a ``limit_point`` (T2a) when the lowest in-plane eigenvalue had dropped
+   to below 25 % of its largest value on the ramp (the fold signature);
+   otherwise the ramp stops with status ``failed`` and its message (the rows so
+   far are kept);
+4. after a limit point, ``SolveDynamic`` (generalized-alpha, rods with
+   stiffness-proportional damping) from the last stable state while the
+   motors keep moving at the ramp rate by ``motor_increment_dynamic_deg``
+   and then hold: the jump to the post-snap state is recorded in the same
+   history (``phase`` = 1) and ``detect_snap`` marks it.
+
+Static rows carry a pseudo-time (arc length along the ramp / rate), so static
+and dynamic rows share one time axis; their kinetic energy is 0.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..params import RobotParams
+from ..ramps import History, Ramp, SettledState, detect_sign_change, detect_snap
+from .builder import ExudynModel, build_robot
+from .settings import ExudynSettings
+from .stability import mass_matrix, stability_eigenvalues, static_residual
+from .statics import StaticSolver, motor_path
+
+__all__ = ["run_ramp", "settle", "run_dynamic", "reach"]
+
+_FOLD_RATIO = 0.25
+
+
+def _check_inputs(robot: Any, settings: Any) -> ExudynSettings:
+    if not isinstance(robot, RobotParams):
+        raise TypeError(f"robot must be a cpr_sim.params.RobotParams (use load_robot), got {type(robot).__name__}")
+    if settings is None:
+        return ExudynSettings()
+    if not isinstance(settings, ExudynSettings):
+        raise TypeError(f"settings must be an ExudynSettings, got {type(settings).__name__}")
+    return settings
+
+
+def _joint_violation(model: ExudynModel) -> tuple[float, float]:
+    """Revolute EE joint: distance of the two joint points (m), angle between their z axes (rad)."""
+    import exudyn as exu
+    ot = exu.OutputVariableType
+    pe = np.asarray(model.mbs.GetNodeOutput(model.ee_node, ot.Position))
+    po = np.asarray(model.mbs.GetNodeOutput(model.outer_tip_node, ot.Position))
+    re = np.asarray(model.mbs.GetNodeOutput(model.ee_node, ot.RotationMatrix)).reshape(3, 3)
+    ro = np.asarray(model.mbs.GetNodeOutput(model.outer_tip_node, ot.RotationMatrix)).reshape(3, 3)
+    c = float(np.clip(re[:, 2] @ ro[:, 2], -1.0, 1.0))
+    return float(np.linalg.norm(pe - po)), math.acos(c)
+
+
+def reach(model: ExudynModel, q_a_rad: Sequence[float], approach: Sequence[Sequence[float]] | None = None,
+          solver: StaticSolver | None = None) -> tuple[StaticSolver, bool, str]:
+    """Statically bring ``model`` from the assembly pose through ``approach`` to ``q_a_rad``."""
+    solver = solver or StaticSolver(model)
+    s = model.settings
+    pts = motor_path(q_a_rad, approach)
+    res = solver.solve(pts[0])
+    if not res.success:
+        return solver, False, f"assembly pose did not solve: {res.message}"
+    for a, b in zip(pts[:-1], pts[1:]):
+        res = solver.march(a, b, math.radians(s.approach_step_deg), math.radians(s.approach_step_deg)
+                           * s.ramp_min_step_fraction)
+        if not res.success:
+            return solver, False, res.message
+    return solver, True, "converged"
+
+
+def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[Sequence[float]] | None = None,
+           settings: ExudynSettings | None = None) -> SettledState:
+    """Static equilibrium at motor angles ``q_a_rad`` (rad) reached from the assembly pose.
+
+    ``residual`` is the norm of the static ODE2 residual (N); the message says
+    whether the state is stable (corrected eigenvalues) and its lowest ω².
+    """
+    settings = _check_inputs(robot, settings)
+    model = build_robot(robot, settings)
+    _, ok, msg = reach(model, q_a_rad, approach)
+    q = tuple(float(v) for v in q_a_rad)
+    if not ok:
+        return SettledState("exudyn", q, tuple(map(float, model.ee_position())),
+                            tuple(map(tuple, model.ee_rotation())), False, msg)
+    st = stability_eigenvalues(model.mbs, out_of_plane_mask=model.out_of_plane_mask(), fd_step=settings.fd_step,
+                               out_of_plane_fraction=settings.out_of_plane_fraction)
+    r2, _ = static_residual(model.mbs)
+    msg = (f"static equilibrium, {'stable' if st.stable else 'UNSTABLE'}: lowest omega^2 = {st.lowest:.4g} rad^2/s^2 "
+           f"(in plane {st.lowest_in_plane:.4g}, out of plane {st.lowest_out_of_plane:.4g})")
+    return SettledState("exudyn", q, tuple(float(v) for v in model.ee_position()),
+                        tuple(tuple(float(v) for v in row) for row in model.ee_rotation()), True, msg, r2)
+
+
+def _record_static(h: History, model: ExudynModel, t: float, q, step: float, st) -> None:
+    dv, dr = _joint_violation(model)
+    h.append(time_s=t, q_a_rad=q, ee_position_m=model.ee_position(), ee_rotation=model.ee_rotation(),
+             kinetic_energy_j=0.0, constraint_violation_m=dv, constraint_violation_rad=dr,
+             lowest_eigenvalue=st.lowest, lowest_in_plane_eigenvalue=st.lowest_in_plane,
+             lowest_out_of_plane_eigenvalue=st.lowest_out_of_plane, load_step=step, phase=0.0,
+             eigen_time_s=st.elapsed_s)
+
+
+def _crossing_detail(h: History, column: str, ev) -> str:
+    v = h[column]
+    i = ev.index
+    a, b = v[i], v[i + 1]
+    f = a / (a - b)
+    q = h["q_a_rad"][i] + f * (h["q_a_rad"][i + 1] - h["q_a_rad"][i])
+    return f"; linear zero crossing at q = ({math.degrees(q[0]):.3f}, {math.degrees(q[1]):.3f}) deg"
+
+
+def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], direction: Sequence[float],
+                *, rate_rad_per_s: float, t0: float) -> tuple[bool, str]:
+    """Dynamics from the current static state: the motors move from ``q_from`` along the unit
+    ``direction`` (rad) by ``motor_increment_dynamic_deg`` at ``rate_rad_per_s`` and then hold,
+    for ``dynamic_duration_s``; rows (``phase`` = 1) appended to ``history`` every ``sample_interval_s``."""
+    import exudyn as exu
+    s = model.settings
+    mbs = model.mbs
+    sd = mbs.systemData
+    cur, ini = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
+    m = mass_matrix(mbs)
+    q_from = np.asarray(q_from, float)
+    d = np.asarray(direction, float)
+    d = d / max(np.max(np.abs(d)), 1e-300)
+    inc = math.radians(s.motor_increment_dynamic_deg)
+    t_move = inc / rate_rad_per_s
+    state = sd.GetSystemState(cur)
+    sd.SetSystemState(state, ini)
+    sd.SetODE2Coordinates_t(np.zeros(sd.ODE2Size()), ini)
+    sd.SetODE2Coordinates_tt(np.zeros(sd.ODE2Size()), ini)
+    next_sample = [0.0]
+
+    def record(t: float) -> None:
+        v = np.asarray(sd.GetODE2Coordinates_t(cur), dtype=float)
+        dv, dr = _joint_violation(model)
+        q = q_from + d * inc * min(max(t / t_move, 0.0), 1.0)
+        history.append(time_s=t0 + t, q_a_rad=q, ee_position_m=model.ee_position(), ee_rotation=model.ee_rotation(),
+                       kinetic_energy_j=0.5 * float(v @ (m @ v)), constraint_violation_m=dv,
+                       constraint_violation_rad=dr, phase=1.0)
+
+    def prestep(mbs_, t):
+        q = q_from + d * inc * min(max(t / t_move, 0.0), 1.0)
+        model.set_motor_angles(q)
+        if t >= next_sample[0] - 1e-12:
+            record(t)
+            next_sample[0] += s.sample_interval_s
+        return True
+
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.endTime = s.dynamic_duration_s
+    ti.numberOfSteps = int(round(s.dynamic_duration_s / s.time_step_s))
+    ti.generalizedAlpha.spectralRadius = s.spectral_radius
+    ti.newton.absoluteTolerance = s.newton_abs_tol
+    ti.newton.relativeTolerance = 1e-8
+    ti.newton.useModifiedNewton = False
+    ti.verboseMode = 0
+    ti.adaptiveStep = True
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    ss.solutionSettings.writeSolutionToFile = False
+    ss.solution.file.writeInitialValues = False
+    mbs.SetPreStepUserFunction(prestep)
+    try:
+        ok = bool(mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha))
+        msg = "dynamic run completed" if ok else "SolveDynamic did not finish"
+    except Exception as exc:
+        ok, msg = False, f"SolveDynamic failed: {type(exc).__name__}: {str(exc).strip()[:200]}"
+    finally:
+        mbs.SetPreStepUserFunction(0)
+    if ok:
+        record(s.dynamic_duration_s)
+    return ok, msg
+
+
+def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
+             settings: ExudynSettings | None = None, progress: bool = True,
+             checkpoint: str | Path | None = None) -> History:
+    """Run ``ramp`` on the Exudyn model of ``robot`` (module docstring); returns its :class:`History`.
+
+    ``approach``: intermediate motor-angle waypoints (rad) between the
+    assembly pose and ``ramp.start``; ``checkpoint``: the history is saved
+    there after every accepted step. Never raises for a solver failure: the
+    history's ``status`` is ``"completed"``, ``"limit_point"`` or ``"failed"``
+    and ``message`` says what happened.
+    """
+    settings = _check_inputs(robot, settings)
+    if not isinstance(ramp, Ramp):
+        raise TypeError(f"ramp must be a cpr_sim.ramps.Ramp, got {type(ramp).__name__}")
+    model = build_robot(robot, settings)
+    h = History("exudyn", ramp, plane_z_m=0.0, metadata={
+        "settings": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
+        "model": model.describe(), "robot": robot.path,
+        "eigenvalue_units": "rad^2/s^2 (omega^2 of the constrained tangent, constraint-force stiffness included)",
+        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])]})
+
+    def save() -> None:
+        if checkpoint is not None:
+            h.save(checkpoint)
+
+    solver, ok, msg = reach(model, ramp.start_rad, approach)
+    if not ok:
+        h.status, h.message = "failed", f"could not reach the ramp start: {msg}"
+        save()
+        return h
+    mask = model.out_of_plane_mask()
+
+    def eig():
+        return stability_eigenvalues(model.mbs, out_of_plane_mask=mask, fd_step=settings.fd_step,
+                                     out_of_plane_fraction=settings.out_of_plane_fraction)
+
+    start, delta = np.asarray(ramp.start_rad), ramp.delta_rad
+    travel = ramp.travel_s
+    _record_static(h, model, ramp.hold_s, ramp.start_rad, 0.0, eig())
+    save()
+    nominal = 1.0 / ramp.steps
+    f, step = 0.0, nominal
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=ramp.steps, desc="exudyn ramp", unit="step", leave=False)
+    found = {"out": False, "in": False}
+    limit = False
+    try:
+        while f < 1.0 - 1e-12:
+            step = min(step, 1.0 - f)
+            q = start + (f + step) * delta
+            res = solver.solve(q)
+            if res.success:
+                f += step
+                _record_static(h, model, ramp.hold_s + f * travel, q, f, eig())
+                save()
+                if bar is not None:
+                    bar.n = int(round(f * ramp.steps))
+                    bar.refresh()
+                for key, col in (("out", "lowest_out_of_plane_eigenvalue"), ("in", "lowest_in_plane_eigenvalue")):
+                    if not found[key]:
+                        ev = detect_sign_change(h, col, kind="bifurcation", start_index=len(h) - 1)
+                        if ev is not None:
+                            found[key] = True
+                            h.events[-1] = type(ev)(ev.kind, ev.index, ev.time_s, ev.q_exp_rad, ev.p_exp_m,
+                                                    ("out of plane: " if key == "out" else "in plane: ")
+                                                    + ev.detail + _crossing_detail(h, col, ev))
+                step = min(2 * step, nominal)
+                continue
+            step *= 0.5
+            if step >= settings.ramp_min_step_fraction * nominal:
+                continue
+            lam = h["lowest_in_plane_eigenvalue"]
+            last, top = float(lam[-1]), float(np.nanmax(lam))
+            qd = np.degrees(start + f * delta)
+            if np.isfinite(last) and last < _FOLD_RATIO * top:
+                limit = True
+                h.add_event("limit_point", len(h) - 1,
+                            f"Newton fails beyond q = ({qd[0]:.3f}, {qd[1]:.3f}) deg with the step halved to "
+                            f"{step * ramp.steps:.3g} nominal steps; lowest in-plane omega^2 fell to {last:.4g} "
+                            f"(max {top:.4g} on this ramp): fold (T2a-type)")
+            else:
+                h.status = "failed"
+                h.message = (f"static solution lost at q = ({qd[0]:.3f}, {qd[1]:.3f}) deg without a fold signature "
+                             f"(lowest in-plane omega^2 {last:.4g}, max {top:.4g}): {res.message}")
+            break
+    finally:
+        if bar is not None:
+            bar.close()
+    if limit:
+        n0 = len(h)
+        ok, msg = run_dynamic(model, h, start + f * delta, delta, rate_rad_per_s=ramp.rate_rad_per_s,
+                              t0=float(h["time_s"][-1]))
+        snap = detect_snap(h, start_index=n0 + 2, window=20) if len(h) > n0 + 2 else None
+        h.status = "limit_point"
+        h.message = (f"limit point at q = {tuple(round(v, 3) for v in h.event('limit_point').q_exp_deg)} deg; "
+                     f"{msg}; snap {'detected' if snap else 'NOT detected'}")
+        if not ok:
+            h.message += " (dynamic run incomplete; rows recorded so far kept)"
+    elif h.status != "failed":
+        h.status, h.message = "completed", "ramp completed"
+    if h.events and h.status == "completed":
+        h.message += "; events: " + ", ".join(f"{e.kind} at {tuple(round(v, 2) for v in e.q_exp_deg)} deg"
+                                              for e in h.events)
+    save()
+    return h

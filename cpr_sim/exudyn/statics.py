@@ -1,0 +1,165 @@
+"""Static solves, settling and load-stepped motor ramps of the Exudyn model.
+
+A static solve sets the motor-constraint offsets and calls ``SolveStatic``
+from the last accepted state (warm start: current state copied to the initial
+state), with the full loads applied (``useLoadFactor = False``: Exudyn's
+default would re-ramp the loads from zero inside every call) and no internal
+step adaptation, so that the ramp -- not the solver -- owns the step size.
+A failed solve restores the last accepted state exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..ramps import ASSEMBLY_ANGLE_RAD
+
+__all__ = ["StaticResult", "StaticSolver", "motor_path", "solve_static"]
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    success: bool
+    q_a_rad: tuple[float, float]
+    message: str = ""
+    newton_iterations: int = -1
+
+
+def _exu():
+    import exudyn as exu
+    return exu
+
+
+class StaticSolver:
+    """Warm-started static solves of one :class:`~cpr_sim.exudyn.builder.ExudynModel`."""
+
+    def __init__(self, model: Any) -> None:
+        exu = _exu()
+        self.model = model
+        s = model.settings
+        ss = exu.SimulationSettings()
+        st = ss.staticSolver
+        st.useLoadFactor = False
+        st.numberOfLoadSteps = 1
+        st.adaptiveStep = False
+        st.verboseMode = 0
+        st.newton.absoluteTolerance = s.newton_abs_tol
+        st.newton.relativeTolerance = s.newton_rel_tol
+        st.newton.maxIterations = s.newton_max_iterations
+        st.newton.useModifiedNewton = False
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        ss.solutionSettings.writeSolutionToFile = False
+        ss.solution.file.writeInitialValues = False
+        ss.displayComputationTime = False
+        ss.displayStatistics = False
+        self.simulation_settings = ss
+        self._accepted = self._state()
+        self._accepted_q = model.motor_angles()
+
+    def _state(self):
+        exu = _exu()
+        return self.model.mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
+
+    def restore(self) -> None:
+        """Back to the last accepted state (coordinates, λ, motor offsets)."""
+        exu = _exu()
+        self.model.set_motor_angles(self._accepted_q)
+        self.model.mbs.systemData.SetSystemState(self._accepted, exu.ConfigurationType.Current)
+
+    def solve(self, q_a_rad: Sequence[float]) -> StaticResult:
+        """Solve at motor angles ``q_a_rad`` from the last accepted state; restore it on failure."""
+        exu = _exu()
+        mbs = self.model.mbs
+        q = (float(q_a_rad[0]), float(q_a_rad[1]))
+        self.model.set_motor_angles(q)
+        sd = mbs.systemData
+        sd.SetSystemState(self._accepted, exu.ConfigurationType.Current)
+        sd.SetSystemState(self._accepted, exu.ConfigurationType.Initial)
+        msg = ""
+        try:
+            ok = bool(mbs.SolveStatic(self.simulation_settings))
+        except Exception as exc:  # Exudyn raises SolverError (and RuntimeError on singular systems)
+            ok, msg = False, f"{type(exc).__name__}: {str(exc).strip().splitlines()[0] if str(exc).strip() else ''}"
+        its = -1
+        try:
+            its = int(mbs.sys["staticSolver"].it.newtonStepsCount)
+        except Exception:  # pragma: no cover - bookkeeping only
+            pass
+        if ok:
+            x = np.asarray(sd.GetODE2Coordinates(), dtype=float)
+            if not np.all(np.isfinite(x)):
+                ok, msg = False, "non-finite coordinates"
+        if not ok:
+            self.restore()
+            return StaticResult(False, q, msg or "Newton did not converge", its)
+        self._accepted = self._state()
+        self._accepted_q = q
+        return StaticResult(True, q, "converged", its)
+
+    def march(self, q_from: Sequence[float], q_to: Sequence[float], max_step_rad: float,
+              min_step_rad: float) -> StaticResult:
+        """Reach ``q_to`` from the accepted state at ``q_from`` in straight steps <= ``max_step_rad``,
+        halving on failure down to ``min_step_rad``."""
+        a, b = np.asarray(q_from, float), np.asarray(q_to, float)
+        dist = float(np.max(np.abs(b - a)))
+        if dist == 0:
+            return self.solve(tuple(b))
+        f, h = 0.0, min(1.0, max_step_rad / dist)
+        res = StaticResult(True, tuple(a))
+        while f < 1.0 - 1e-12:
+            h = min(h, 1.0 - f)
+            res = self.solve(tuple(a + (f + h) * (b - a)))
+            if res.success:
+                f += h
+                h = min(2 * h, max_step_rad / dist)
+            else:
+                h *= 0.5
+                if h * dist < min_step_rad:
+                    q = a + f * (b - a)
+                    return StaticResult(False, (float(q[0]), float(q[1])),
+                                        f"static solution lost at q = ({math.degrees(q[0]):.3f}, "
+                                        f"{math.degrees(q[1]):.3f}) deg on the way to ({math.degrees(b[0]):.2f}, "
+                                        f"{math.degrees(b[1]):.2f}) deg: {res.message}")
+        return res
+
+
+def motor_path(q_target_rad: Sequence[float], approach: Sequence[Sequence[float]] | None) -> list[tuple[float, float]]:
+    """Waypoints (rad) from the assembly pose through ``approach`` to ``q_target_rad``."""
+    pts = [tuple(ASSEMBLY_ANGLE_RAD)]
+    for i, w in enumerate(approach or ()):
+        w = tuple(float(v) for v in w)
+        if len(w) != 2 or not all(math.isfinite(v) for v in w):
+            raise ValueError(f"approach[{i}] must be two finite motor angles in rad, got {w!r}")
+        pts.append(w)
+    q = tuple(float(v) for v in q_target_rad)
+    if len(q) != 2 or not all(math.isfinite(v) for v in q):
+        raise ValueError(f"q_a_rad must be two finite motor angles in rad, got {q_target_rad!r}")
+    pts.append(q)
+    return pts
+
+
+def solve_static(mbs: Any, *, load_steps: int = 1, warm_start: bool = True, abs_tol: float = 1e-8,
+                 max_iterations: int = 30) -> bool:
+    """Plain static solve of any system (tests, single rods): loads ramped over ``load_steps``
+    inside Exudyn when > 1, started from the current state if ``warm_start``. Raises on failure."""
+    exu = _exu()
+    ss = exu.SimulationSettings()
+    st = ss.staticSolver
+    st.useLoadFactor = load_steps > 1
+    st.numberOfLoadSteps = int(load_steps)
+    st.verboseMode = 0
+    st.newton.absoluteTolerance = abs_tol
+    st.newton.maxIterations = max_iterations
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    ss.solutionSettings.writeSolutionToFile = False
+    ss.solution.file.writeInitialValues = False
+    sd = mbs.systemData
+    if warm_start:
+        sd.SetSystemState(sd.GetSystemState(exu.ConfigurationType.Current), exu.ConfigurationType.Initial)
+    if not mbs.SolveStatic(ss):
+        raise RuntimeError("solve_static: Exudyn's SolveStatic did not converge")
+    return True
