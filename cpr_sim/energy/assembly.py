@@ -25,13 +25,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
+from .assembly_kernels import leg_kernel, platform_kernel
 from .robot import CprModel
 from .rod import RodKinematics, evaluate_kinematics
 
-__all__ = ["Evaluation", "evaluate", "platform_rotation", "platform_pose", "assembly_state"]
+__all__ = ["Evaluation", "evaluate", "evaluate_reference", "platform_rotation", "platform_pose",
+           "assembly_state"]
 
 
 def _hat(w: np.ndarray) -> np.ndarray:
@@ -116,9 +119,9 @@ def _leg_local_indices(model: CprModel, j: int) -> np.ndarray:
     return np.r_[np.arange(sl.start, sl.stop), model.legs[j].motor, np.asarray(lay.pose_index)]
 
 
-def evaluate(model: CprModel, z: np.ndarray, lam: np.ndarray | None = None, *, order: int = 2,
-             platform_force_n: np.ndarray | None = None) -> Evaluation:
-    """Energy, closure constraints and exact derivatives at ``z`` (and ``λ`` for the Hessian)."""
+def evaluate_reference(model: CprModel, z: np.ndarray, lam: np.ndarray | None = None, *, order: int = 2,
+                       platform_force_n: np.ndarray | None = None) -> Evaluation:
+    """Plain-numpy implementation of :func:`evaluate` (readable reference; tests compare the two)."""
     lay = model.layout
     z = np.asarray(z, dtype=float)
     if z.shape != (lay.n_z,):
@@ -258,6 +261,90 @@ def evaluate(model: CprModel, z: np.ndarray, lam: np.ndarray | None = None, *, o
     if H is not None:
         H = 0.5 * (H + H.T)
     return Evaluation(energy, grad, phi, dphi, H, Wz, tuple(kins))
+
+
+class _LegData(NamedTuple):
+    idx: np.ndarray
+    row0: int
+    clamped: bool
+    pc: np.ndarray
+    d: np.ndarray
+    r: np.ndarray
+    kdiag: np.ndarray
+    rho_g: np.ndarray
+    tables: tuple
+    length: float
+
+
+_DUMMY2 = np.zeros((1, 1))
+_DUMMY1 = np.zeros(1)
+_DUMMY4 = np.zeros((1, 3, 2, 1))
+
+
+def _assembly_data(model: CprModel):
+    data = model.__dict__.get("_assembly_data")
+    if data is not None:
+        return data
+    from .rod import _planar_tables, _spatial_tables
+
+    lay = model.layout
+    g = np.asarray(model.gravity_m_per_s2, dtype=float)
+    if model.planar:
+        g = g * np.array([1.0, 1.0, 0.0])
+    legs = []
+    for j, leg in enumerate(model.legs):
+        rod = leg.rod
+        if rod.planar:
+            pt = _planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            tables = (*pt, _DUMMY4, _DUMMY1, 0.0)
+        else:
+            phi, frac, h = _spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            tables = (_DUMMY2, _DUMMY1, _DUMMY1, _DUMMY1, phi, frac, float(h))
+        legs.append(_LegData(_leg_local_indices(model, j).astype(np.int64), lay.constraint_slices[j].start,
+                             leg.joint == "clamped", np.asarray(leg.clamp_position_m, float),
+                             np.asarray(leg.tip_offset_m, float), np.asarray(leg.attachment_m, float),
+                             np.ascontiguousarray(rod.elastic_diagonal(), dtype=float),
+                             -rod.linear_density_kg_per_m * g, tables, rod.length_m))
+    data = (tuple(legs), g, np.asarray(lay.pose_index, dtype=np.int64),
+            np.asarray(model.platform.com_m, dtype=float))
+    model.__dict__["_assembly_data"] = data
+    return data
+
+
+def evaluate(model: CprModel, z: np.ndarray, lam: np.ndarray | None = None, *, order: int = 2,
+             platform_force_n: np.ndarray | None = None) -> Evaluation:
+    """Energy, closure constraints and exact derivatives at ``z`` (and ``λ`` for the Hessian).
+
+    Compiled implementation (:mod:`.assembly_kernels`); same results as
+    :func:`evaluate_reference`. ``kinematics`` of the result is empty here
+    (use :func:`~cpr_sim.energy.rod.evaluate_kinematics` for a leg's details).
+    """
+    lay = model.layout
+    z = np.ascontiguousarray(z, dtype=float)
+    if z.shape != (lay.n_z,):
+        raise ValueError(f"z must have {lay.n_z} entries for {model.name}, got {z.shape}")
+    n_z, n_c = lay.n_z, lay.n_constraints
+    lam = np.zeros(n_c) if lam is None else np.ascontiguousarray(lam, dtype=float)
+    legs, g, pidx, com = _assembly_data(model)
+    fp = np.zeros(3) if platform_force_n is None else np.asarray(platform_force_n, dtype=float).copy()
+    if model.planar:
+        fp[2] = 0.0
+    grad = np.zeros(n_z)
+    H = np.zeros((n_z, n_z))
+    phi = np.zeros(n_c)
+    dphi = np.zeros((n_c, n_z))
+    Wz = np.zeros((n_z, 3))
+    energy, pp, dpp, Rp, dRp, ddRp = platform_kernel(z[pidx], model.planar, model.platform.mass_kg, com, g, fp,
+                                                     pidx, grad, H, Wz, order)
+    for leg in legs:
+        t = leg.tables
+        e, _, _ = leg_kernel(model.planar, order, z, lam, leg.idx, leg.row0, leg.clamped, leg.pc, leg.d, leg.r,
+                             leg.kdiag, leg.rho_g, t[0], t[1], t[2], t[3], t[4], t[5], t[6], leg.length,
+                             pp, dpp, Rp, dRp, ddRp, grad, H, phi, dphi)
+        energy += e
+    if order >= 2:
+        H = 0.5 * (H + H.T)
+    return Evaluation(energy, grad, phi, dphi, H if order >= 2 else None, Wz, ())
 
 
 def _hat_stack(w: np.ndarray) -> np.ndarray:

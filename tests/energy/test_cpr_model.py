@@ -265,3 +265,22 @@ def test_bad_input_gives_messages_not_states():
     r = solve_fgsp(m, np.radians([-30.0, -90.0]), settings=SolverSettings(max_iterations=1, max_step_rad=1.0,
                                                                           min_step_fraction=0.5))
     assert not r.success and "stalled" in r.message
+
+
+@pytest.mark.parametrize("variant", ["planar", "spatial"])
+@pytest.mark.parametrize("outer", ["lumped", "separate"])
+def test_compiled_assembly_equals_numpy_reference(variant, outer):
+    """The numba kernels reproduce the readable numpy assembly to round-off (1e-12 relative)."""
+    from cpr_sim.energy.assembly import evaluate_reference
+
+    m = rfrfr(variant, outer_legs=outer)
+    lay = m.layout
+    rng = np.random.default_rng(3)
+    z = assembly_state(m) + 0.3 * rng.standard_normal(lay.n_z)
+    lam = rng.standard_normal(lay.n_constraints)
+    f = rng.standard_normal(3)
+    a, b = evaluate(m, z, lam, platform_force_n=f), evaluate_reference(m, z, lam, platform_force_n=f)
+    for name in ("gradient", "hessian", "constraints", "constraint_jacobian", "platform_force_jacobian"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.max(np.abs(x - y)) <= 1e-12 * max(1.0, np.max(np.abs(y))), name
+    assert math.isclose(a.energy, b.energy, rel_tol=1e-12, abs_tol=1e-14)
