@@ -1,0 +1,161 @@
+"""Reference-model commands: ``solve`` (FGSP / IGSP with stability), ``demo``; ``calibrate`` is registered from its module."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .common import add_robot_argument, robot_from_args
+from . import CliError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "solve",
+        help="solve the forward (--q-a) or inverse (--ee) geometrico-static problem and assess stability",
+        description=(
+            "Solve the reference model's FGSP (given motor angles) or IGSP (given EE position) on the "
+            "default robot or --robot FILE, then print the configuration, its stability (eigenvalues of the "
+            "reduced Hessian H_r), the inverse condition numbers of T1, T2 and U, and the largest rod strain. "
+            "The solve is cold-started by continuation from the hanging assembly pose (both motors at -90 deg)."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--q-a", nargs=2, type=float, metavar=("DEG1", "DEG2"),
+                   help="motor angles in degrees (motor 1: inner chain, motor 2: outer chains)")
+    g.add_argument("--ee", nargs=2, type=float, metavar=("X", "Y"), help="EE position in metres")
+    add_robot_argument(p)
+    p.add_argument("--model", choices=("planar", "spatial"), default="spatial", help="model variant")
+    p.add_argument("--outer-legs", choices=("lumped", "separate"), default=None,
+                   help="override the file's model.outer_legs")
+    p.add_argument("--modes", type=int, default=None, metavar="N", help="assumed modes per strain component N_f")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.add_argument("--plot", type=Path, default=None, metavar="PNG", help="draw the chains to this image")
+    p.set_defaults(func=_solve)
+
+    d = sub.add_parser(
+        "demo",
+        help="solve and plot the default robot's rod and robot problems (quick check of the reference model)",
+        description=("Single-rod cantilevers against the elastica and the robot along a symmetric opening of the "
+                     "clamps (planar vs spatial stability: the TL instability only the spatial model sees). "
+                     "Writes figures and summary.json to --out."),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    add_robot_argument(d)
+    d.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
+    d.set_defaults(func=_demo)
+
+    import importlib.util
+
+    if importlib.util.find_spec(f"{__package__}.energy_calibrate") is not None:
+        from . import energy_calibrate
+
+        energy_calibrate.register(sub)
+
+
+def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=None, modes=None) -> dict:
+    """Solve and assess one configuration; return the JSON-ready report (also used by tests)."""
+    import numpy as np
+
+    from ..energy import analyse, build_rfrfr, solve_fgsp, solve_igsp
+
+    if modes is not None and modes < 1:
+        raise CliError(f"--modes must be >= 1, got {modes}")
+    m = build_rfrfr(robot, variant=model, modes=modes, outer_legs=outer_legs)
+    if q_a_deg is not None:
+        q = [float(v) for v in q_a_deg]
+        if not all(math.isfinite(v) for v in q):
+            raise CliError(f"--q-a must be finite angles in degrees, got {q_a_deg}")
+        eq = solve_fgsp(m, np.radians(q))
+    else:
+        e = [float(v) for v in ee]
+        if not all(math.isfinite(v) for v in e):
+            raise CliError(f"--ee must be finite coordinates in metres, got {ee}")
+        eq = solve_igsp(m, e)
+    out = {
+        "success": bool(eq.success),
+        "status": eq.status.name,
+        "message": eq.message,
+        "problem": eq.problem,
+        "model": m.variant,
+        "modes": m.legs[0].rod.modes,
+        "robot": str(robot.path),
+        "iterations": int(eq.iterations),
+        "residual_norm": float(eq.residual_norm),
+    }
+    if not eq.success:
+        return out
+    a = analyse(eq)
+    out.update({
+        "q_a_deg": [float(v) for v in eq.q_a_deg],
+        "ee_position_m": [float(v) for v in eq.ee_position],
+        "ee_angle_deg": math.degrees(eq.ee_angle),
+        "stable": bool(a.stable),
+        "hessian_eigenvalues": [float(v) for v in a.hessian_eigenvalues],
+        "hessian_eigenvalue_units": "EI_ref / L (scaled variables)",
+        "inverse_condition": {k: float(v) for k, v in a.inverse_conditions().items()},
+        "singular": {"T1": a.type1_singular, "T2": a.type2_singular, "U": a.leg_singular,
+                     "threshold": a.threshold},
+        "max_strain": float(a.max_strain),
+        "strain_limit": float(a.strain_limit),
+        "strain_ok": bool(a.strain_ok),
+        "leg_strains": {k: float(v) for k, v in a.leg_strains.items()},
+        "lowest_mode_out_of_plane_fraction": float(a.lowest_mode_out_of_plane),
+    })
+    out["_equilibrium"] = eq
+    return out
+
+
+def _solve(args: argparse.Namespace) -> int:
+    robot = robot_from_args(args)
+    rep = solve_report(robot, q_a_deg=args.q_a, ee=args.ee, model=args.model, outer_legs=args.outer_legs,
+                       modes=args.modes)
+    eq = rep.pop("_equilibrium", None)
+    if args.plot is not None and eq is not None:
+        from ..plots.chains import plot_equilibrium
+
+        plot_equilibrium(eq, args.plot)
+    if args.json:
+        print(json.dumps(rep, indent=2))
+    else:
+        _print_text(rep)
+    if not rep["success"]:
+        if not args.json:
+            print(f"cpr-sim solve: error: {rep['message']}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _print_text(rep: dict) -> None:
+    print(f"{rep['problem'].upper()} on {rep['model']} model (N_f = {rep['modes']}): {rep['message']} "
+          f"[{rep['iterations']} Newton iterations, residual {rep['residual_norm']:.1e}]")
+    if not rep["success"]:
+        return
+    q = rep["q_a_deg"]
+    p = rep["ee_position_m"]
+    print(f"  motor angles     q_a = ({q[0]:.4f}, {q[1]:.4f}) deg")
+    print(f"  EE position      p   = ({p[0] * 1e3:.3f}, {p[1] * 1e3:.3f}, {p[2] * 1e3:.3f}) mm, "
+          f"angle {rep['ee_angle_deg']:.3f} deg")
+    ev = rep["hessian_eigenvalues"]
+    print(f"  stability        {'STABLE' if rep['stable'] else 'UNSTABLE'} "
+          f"(lowest H_r eigenvalues {', '.join(f'{v:.4g}' for v in ev[:3])} EI_ref/L)")
+    ic = rep["inverse_condition"]
+    s = rep["singular"]
+    flag = lambda k: " (singular)" if s[k] else ""  # noqa: E731
+    print(f"  inverse cond.    T1 {ic['T1']:.3e}{flag('T1')}, T2 {ic['T2']:.3e}{flag('T2')}, "
+          f"U {ic['U']:.3e}{flag('U')}  (threshold {s['threshold']:g})")
+    print(f"  max strain       {rep['max_strain'] * 100:.3f} % (limit {rep['strain_limit'] * 100:.2f} %"
+          f"{'' if rep['strain_ok'] else ', EXCEEDED'})")
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from ..demo import run_demo
+
+    robot = robot_from_args(args)
+    summary = run_demo(robot, args.out)
+    print(json.dumps(summary, indent=2))
+    return 0

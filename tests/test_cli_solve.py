@@ -1,0 +1,65 @@
+"""``cpr-sim solve`` / ``demo``: outputs for machines and people, one-line errors for bad input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from cpr_sim.cli import main
+
+
+def run_json(capsys, *argv):
+    rc = main(["solve", *argv, "--json"])
+    return rc, json.loads(capsys.readouterr().out)
+
+
+def test_solve_fgsp_json_has_the_documented_keys(capsys):
+    rc, rep = run_json(capsys, "--q-a", "-40", "-140")
+    assert rc == 0 and rep["success"]
+    for key in ("success", "message", "q_a_deg", "ee_position_m", "stable", "hessian_eigenvalues",
+                "inverse_condition", "max_strain"):
+        assert key in rep
+    assert set(rep["inverse_condition"]) == {"T1", "T2", "U"}
+    assert np.allclose(rep["q_a_deg"], [-40, -140])
+    assert rep["stable"] is True and rep["hessian_eigenvalues"] == sorted(rep["hessian_eigenvalues"])
+
+
+def test_solve_igsp_round_trip_and_planar_model(capsys):
+    rc, f = run_json(capsys, "--q-a", "-30", "-160", "--model", "planar", "--modes", "5")
+    assert rc == 0 and f["modes"] == 5
+    x, y = f["ee_position_m"][:2]
+    rc, i = run_json(capsys, "--ee", repr(x), repr(y), "--model", "planar", "--modes", "5")
+    assert rc == 0 and np.allclose(i["q_a_deg"], f["q_a_deg"], atol=1e-7)
+
+
+def test_spatial_model_reports_tl_instability_the_planar_does_not(capsys):
+    _, s = run_json(capsys, "--q-a", "45", "-225")
+    _, p = run_json(capsys, "--q-a", "45", "-225", "--model", "planar")
+    assert s["stable"] is False and p["stable"] is True
+    assert s["lowest_mode_out_of_plane_fraction"] > 0.9
+
+
+def test_unreachable_target_fails_with_message(capsys):
+    rc = main(["solve", "--ee", "1.0", "0.0", "--json"])
+    rep = json.loads(capsys.readouterr().out)
+    assert rc == 1 and rep["success"] is False and "outside the workspace" in rep["message"]
+
+
+def test_bad_input_is_a_one_line_error(capsys):
+    assert main(["solve", "--q-a", "nan", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "finite" in err
+    assert main(["solve", "--q-a", "0", "0", "--modes", "0"]) == 2
+    assert "--modes must be >= 1" in capsys.readouterr().err
+    assert main(["solve", "--q-a", "0", "0", "--robot", "/nonexistent.toml"]) == 2
+    assert "robot file not found" in capsys.readouterr().err
+
+
+def test_plot_and_demo_write_files(tmp_path, capsys):
+    assert main(["solve", "--q-a", "-40", "-140", "--plot", str(tmp_path / "c.png")]) == 0
+    assert (tmp_path / "c.png").stat().st_size > 10_000
+    assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
+    assert 120 <= summary["spatial_stability_lost_at_d_deg"] <= 140 and summary["planar_stable_everywhere"]
+    assert {"cantilevers.png", "opening_path.png", "shapes.png"} <= {p.name for p in (tmp_path / "demo").iterdir()}
