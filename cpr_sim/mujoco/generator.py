@@ -64,6 +64,12 @@ _INTEGRATOR = {"discrete": mujoco.mjtIntegrator.mjINT_DISCRETE,
 _SOLVER = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG,
            "pgs": mujoco.mjtSolver.mjSOL_PGS}
 
+#: Index of the rod of each chain that carries the spacers (and, inner chain, the EE) in the tree
+#: (mirrored for the outer chain at -z_o). Which rod carries them breaks the mirror symmetry z -> -z
+#: slightly, because the welds of the other rods keep a small rotational residual (1e-5 rad): on the
+#: default robot this acts like an out-of-plane EE force of ~ -9e-3 N (measured by flipping it).
+_CARRIER = 0
+
 _COLOURS = {"inner": (0.85, 0.55, 0.2, 1.0), "outer_pos": (0.25, 0.5, 0.85, 1.0),
             "outer_neg": (0.25, 0.7, 0.55, 1.0)}
 
@@ -236,6 +242,7 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     for i, (mname, q) in enumerate(zip(("motor1", "motor2"), q0)):
         mb = wb.add_body(name=mname, pos=[0, 0, 0], quat=_quat_z(q))
         mb.explicitinertial = True
+        mb.ipos = [0.0, 0.0, 0.0]
         mb.mass, mb.inertia = 0.05, [1e-4, 1e-4, 1e-4]
         mb.add_joint(name=mname, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], ref=q,
                      armature=settings.motor_armature_kg_m2)
@@ -258,6 +265,8 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
                         size=[max(x0, 0.002), 0.004, half_z], pos=[0.0, 0, zc], rgba=[0.2, 0.2, 0.25, 1],
                         contype=0, conaffinity=0, mass=0)
         rod_handles = []
+        # Mirror-symmetric carriers for the outer chains (+z_o: its first rod, -z_o: its last one).
+        carrier = (nr - 1 - _CARRIER % nr) if chain == "outer_neg" else _CARRIER % nr
         for k, z in enumerate(zs):
             rh = add_rod(parent, name=f"{chain}/rod{k}", origin_m=np.array([x0, 0.0, z]), length_m=L,
                          n_spans=n_spans, nodes_per_span=settings.segments_per_span, section=section, damping_time_s=settings.rod_damping_time_s,
@@ -271,22 +280,23 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
         sz = 0.5 * (nr - 1) * c.rod_spacing_m + 0.5 * rods.diameter_m + 0.001
         a, b_ = sp.length_along_rod_m, sp.width_m
         for kk, s in enumerate(s_spacers, start=1):
-            piece0, x_local = rod_handles[0].piece_at(s)
+            piece0, x_local = rod_handles[carrier].piece_at(s)
             sname = f"{chain}/spacer{kk}"
-            body = spec.body(piece0).add_body(name=sname, pos=[x_local, 0, zc - zs[0]])
+            body = spec.body(piece0).add_body(name=sname, pos=[x_local, 0, zc - zs[carrier]])
             body.explicitinertial = True
+            body.ipos = [0.0, 0.0, 0.0]  # MJCF export writes <inertial> only with ipos set
             body.mass = sp.mass_kg
             body.inertia = [sp.mass_kg / 12 * (b_**2 + (2 * sz) ** 2), sp.mass_kg / 12 * (a**2 + (2 * sz) ** 2),
                             sp.mass_kg / 12 * (a**2 + b_**2)]
             body.add_geom(name=f"{sname}/geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[a / 2, b_ / 2, sz],
                           rgba=[0.15, 0.15, 0.15, 0.9], contype=0, conaffinity=0, mass=0)
-            for rk in range(1, nr):
+            for rk in (k for k in range(nr) if k != carrier):
                 add_weld(f"{chain}/rod{rk}/spacer{kk}", rod_handles[rk].piece_at(s)[0], sname,
                          np.array([0.0, 0.0, zs[rk] - zc]))
             names.append(sname)
         handles_spacers[chain] = tuple(names)
         if chain == "inner":
-            inner_rod0 = (rod_handles[0], zs[0])
+            inner_rod0 = (rod_handles[carrier], zs[carrier])
 
     # End effector (E_A): rigid child of inner rod 0's tip; the joint axis is at the chain centre.
     rh0, z0 = inner_rod0
@@ -301,11 +311,12 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     half_in = 0.5 * (c.inner_rods - 1) * c.rod_spacing_m + rods.diameter_m
     eeb.add_geom(name="ee/block", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.015, 0.015, half_in],
                  pos=[0.0, 0, 0], rgba=[0.8, 0.2, 0.2, 1], contype=0, conaffinity=0, mass=0)
-    for rk in range(1, c.inner_rods):
+    for rk in (k for k in range(c.inner_rods) if k != _CARRIER % c.inner_rods):
         add_weld(f"inner/rod{rk}/tip", rod_tips[f"inner/rod{rk}"], "ee", np.array([-tip_len, 0.0, z_in[rk]]))
     # Outer tip body (E_B + E_C turn together) on the EE revolute joint about z.
     ot = eeb.add_body(name="outer_tip", pos=[0, 0, 0])
     ot.explicitinertial = True
+    ot.ipos = [0.0, 0.0, 0.0]
     ot.mass = settings.outer_tip_mass_kg
     zo = c.outer_chain_offset_m
     ot.inertia = [settings.outer_tip_mass_kg * zo**2 / 3 + 1e-7] * 2 + [1e-7]

@@ -33,6 +33,9 @@ import numpy as np
 
 __all__ = ["RodSection", "RodHandles", "add_rod", "node_layout", "ROD_AXIS_QUAT"]
 
+#: Order of the three hinges of a node (outermost first).
+_HINGE_ORDER = ("twist", "bend_y", "bend_z")
+
 #: Rotates a geom's z axis (MuJoCo's cylinder axis) onto the rod axis x.
 ROD_AXIS_QUAT = np.array([np.sqrt(0.5), 0.0, np.sqrt(0.5), 0.0])
 
@@ -117,7 +120,7 @@ def add_rod(parent: mujoco.MjsBody, *, name: str, origin_m: np.ndarray, length_m
         hinges = (("twist", (1, 0, 0), section.torsional_stiffness_nm2 / w, twist_armature_kg_m2),
                   ("bend_y", (0, 1, 0), section.bending_stiffness_nm2 / w, 0.0),
                   ("bend_z", (0, 0, 1), section.bending_stiffness_nm2 / w, 0.0))
-        for jname, axis, k, arm in hinges:
+        for jname, axis, k, arm in sorted(hinges, key=lambda h: _HINGE_ORDER.index(h[0])):
             body.add_joint(name=f"{seg}/{jname}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(axis),
                            stiffness=k, damping=damping_time_s * k, armature=arm)
             joints.append(f"{seg}/{jname}")

@@ -145,8 +145,8 @@ def _legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target: Seque
 
 
 def _drive(run: MujocoRun, legs: list[_Leg], history: History, *, progress: bool,
-           checkpoint: Path | None) -> Iterator[None]:
-    """Step through ``legs``, appending rows to ``history``; yields after every row (for renderers)."""
+           checkpoint: Path | None) -> Iterator[str]:
+    """Step through ``legs``, appending rows to ``history``; yields the phase name after every row."""
     s = run.settings
     nsub = s.steps_per_record
     dt_row = nsub * s.timestep_s
@@ -186,7 +186,7 @@ def _drive(run: MujocoRun, legs: list[_Leg], history: History, *, progress: bool
                 if checkpoint is not None and time.monotonic() - last_ckpt > s.checkpoint_interval_s:
                     history.save(checkpoint)
                     last_ckpt = time.monotonic()
-                yield
+                yield leg.phase
             if leg.settle:
                 ke = run.kinetic_energy()
                 history.metadata.setdefault("holds", []).append(

@@ -1,0 +1,133 @@
+"""``cpr-sim export-mjcf``, ``cpr-sim render`` and ``cpr-sim mujoco-settle`` (MuJoCo backend).
+
+MuJoCo is imported inside the handlers only. ``cpr-sim ramp --engine mujoco``
+lives in ``ramp_cmds.py`` and calls :func:`cpr_sim.mujoco.run_ramp`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from .common import add_robot_argument, robot_from_args
+
+__all__ = ["register"]
+
+
+def _settings_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--segments-per-span", type=int, default=None, metavar="N",
+                   help="rod nodes between two spacers (default 2)")
+    p.add_argument("--timestep", type=float, default=None, metavar="S", help="MuJoCo timestep (default 0.01 s)")
+    p.add_argument("--imperfection", type=float, default=None, metavar="N",
+                   help="out-of-plane z force on the EE (default 1e-3 N)")
+
+
+def _settings(args: argparse.Namespace):
+    from ..mujoco import MujocoSettings
+
+    kw = {}
+    if args.segments_per_span is not None:
+        kw["segments_per_span"] = args.segments_per_span
+    if args.timestep is not None:
+        kw["timestep_s"] = args.timestep
+        kw["record_interval_s"] = max(args.timestep, 0.01)
+    if args.imperfection is not None:
+        kw["imperfection_force_n"] = args.imperfection
+    return MujocoSettings(**kw)
+
+
+def _approach(values):
+    if not values:
+        return None
+    if len(values) % 2:
+        raise ValueError("--via takes pairs of motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...]")
+    return [(math.radians(values[i]), math.radians(values[i + 1])) for i in range(0, len(values), 2)]
+
+
+def _export(args: argparse.Namespace) -> int:
+    from ..mujoco import export_mjcf
+
+    path = export_mjcf(robot_from_args(args), args.output, _settings(args))
+    print(f"wrote {path}  (view: python -m mujoco.viewer --mjcf {path})")
+    return 0
+
+
+def _render(args: argparse.Namespace) -> int:
+    from ..mujoco import render_ramp
+    from ..ramps import Ramp
+
+    ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, hold_s=args.hold, dwell_s=args.dwell)
+    res = render_ramp(robot_from_args(args), ramp, args.output, approach=_approach(args.via),
+                      settings=_settings(args), width=args.width, height=args.height, fps=args.fps,
+                      playback=args.playback, camera=args.camera, progress=not args.quiet)
+    h = res.history
+    print(f"wrote {res.video_path} ({res.n_frames} frames, {res.wall_time_s:.1f} s wall)")
+    for still in res.stills:
+        print(f"wrote {still}")
+    for ev in h.events:
+        print(f"{ev.kind}: q_exp = ({ev.q_exp_deg[0]:.2f}, {ev.q_exp_deg[1]:.2f}) deg, "
+              f"p_exp = ({ev.p_exp_m[0] * 1e3:.1f}, {ev.p_exp_m[1] * 1e3:.1f}, {ev.p_exp_m[2] * 1e3:.2f}) mm  "
+              f"[{ev.detail}]")
+    if not h.events:
+        print("no event detected on this ramp")
+    if args.history:
+        print(f"wrote {h.save(args.history)}")
+    if h.status == "failed":
+        print(h.message)
+        return 1
+    return 0
+
+
+def _settle(args: argparse.Namespace) -> int:
+    from ..mujoco import settle
+
+    st = settle(robot_from_args(args), tuple(math.radians(q) for q in args.q_deg),
+                approach=_approach(args.via), settings=_settings(args))
+    print(json.dumps(st.to_dict(), indent=2))
+    return 0 if st.converged else 1
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("export-mjcf", help="write the generated MuJoCo model (MJCF) of the robot",
+                              description="Generate the detailed MuJoCo model (every rod, spacer, clamp, the EE "
+                                          "joint) from the robot file and write it as MJCF.")
+    add_robot_argument(p)
+    p.add_argument("-o", "--output", type=Path, default=None,
+                   help="output file (default models/generated/<robot>.xml)")
+    _settings_args(p)
+    p.set_defaults(func=_export)
+
+    p = subparsers.add_parser("render", help="MP4 video (off-screen, MUJOCO_GL=egl) of a MuJoCo ramp",
+                              description="Simulate a motor ramp in MuJoCo and write an MP4 with the time and "
+                                          "motor angles overlaid, plus PNG stills before/after a detected event.")
+    add_robot_argument(p)
+    p.add_argument("--from", dest="from_deg", type=float, nargs=2, required=True, metavar=("Q1", "Q2"),
+                   help="ramp start motor angles (deg)")
+    p.add_argument("--to", dest="to_deg", type=float, nargs=2, required=True, metavar=("Q1", "Q2"),
+                   help="ramp end motor angles (deg)")
+    p.add_argument("--rate", type=float, default=2.0, metavar="DEG_PER_S", help="ramp rate (default 2 deg/s)")
+    p.add_argument("--via", type=float, nargs="+", default=None, metavar="DEG",
+                   help="approach waypoints from the assembly pose (-90, -90): Q1 Q2 [Q1 Q2 ...]")
+    p.add_argument("--hold", type=float, default=1.0, help="settling time at the start (s)")
+    p.add_argument("--dwell", type=float, default=2.0, help="time at the end (s)")
+    p.add_argument("-o", "--output", type=Path, default=Path("snap.mp4"), help="MP4 file")
+    p.add_argument("--width", type=int, default=640)
+    p.add_argument("--height", type=int, default=480)
+    p.add_argument("--fps", type=int, default=30)
+    p.add_argument("--playback", type=float, default=4.0, help="video speed / real time (default 4x)")
+    p.add_argument("--camera", choices=("front", "oblique"), default="front")
+    p.add_argument("--history", type=Path, default=None, help="also save the ramp history (.npz + .csv)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    _settings_args(p)
+    p.set_defaults(func=_render)
+
+    p = subparsers.add_parser("mujoco-settle", help="bring the MuJoCo model to rest at given motor angles",
+                              description="Settle the MuJoCo model at motor angles (deg), reached from the "
+                                          "assembly pose via optional waypoints; print the EE pose as JSON.")
+    add_robot_argument(p)
+    p.add_argument("q_deg", type=float, nargs=2, metavar=("Q1", "Q2"))
+    p.add_argument("--via", type=float, nargs="+", default=None, metavar="DEG")
+    _settings_args(p)
+    p.set_defaults(func=_settle)
