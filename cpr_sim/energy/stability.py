@@ -150,12 +150,13 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None) -> Analysis:
     A, U, P = block(a_), block(d_), block(p_)
     W = np.vstack([Z.T @ Ws[xi], np.zeros((lay.n_constraints, 3))])
     T1, T2 = np.hstack([A, U]), np.hstack([P, U])
-    ic1, ic2, icu = inverse_condition(T1), inverse_condition(T2), inverse_condition(U)
-    # null vector of T2: how much of it is q_p (0 -> U singular, TL)
+    ic1, icu = inverse_condition(T1), inverse_condition(U)
+    # one SVD of T2 gives its inverse condition number and its null vector:
+    # how much of that vector is q_p (0 -> U singular, TL)
     _, s2, V2 = np.linalg.svd(T2)
-    v = V2[-1]
+    ic2 = float(s2[-1] / s2[0]) if s2[0] > 0 else 0.0
     n_p = p_.stop - p_.start
-    qp_frac = float(np.linalg.norm(v[:n_p]))
+    qp_frac = float(np.linalg.norm(V2[-1, :n_p]))
     # out-of-plane share of the lowest H_r mode (spatial): fraction of the mode in out-of-plane coordinates
     oop = 0.0
     if not model.planar and eig.size:
@@ -167,8 +168,8 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None) -> Analysis:
     # maps in SI: Δ[q_p; q_d] = J Δq_a + C Δf_p
     J_si = C_si = None
     try:
-        Js = -np.linalg.solve(T2, A)
-        Cs = -np.linalg.solve(T2, W)
+        JC = -np.linalg.solve(T2, np.hstack([A, W]))
+        Js, Cs = JC[:, : A.shape[1]], JC[:, A.shape[1]:]
         out_scale = np.r_[zs[p_], zs[d_]]
         J_si = Js * out_scale[:, None] / zs[a_][None, :]
         C_si = Cs * out_scale[:, None] / (model.reference_stiffness_nm2 / model.length_scale_m**2)

@@ -160,6 +160,15 @@ class _Scales:
 
 
 def scales(model: CprModel) -> _Scales:
+    """Variable, multiplier and equation scales of ``model`` (cached on the model)."""
+    sc = model.__dict__.get("_scales")
+    if sc is None:
+        sc = _compute_scales(model)
+        model.__dict__["_scales"] = sc
+    return sc
+
+
+def _compute_scales(model: CprModel) -> _Scales:
     lay = model.layout
     L = model.length_scale_m
     energy = model.reference_stiffness_nm2 / L
@@ -184,7 +193,7 @@ def _system(model: CprModel, z: np.ndarray, lam: np.ndarray, unknown_z: np.ndarr
     lay = model.layout
     xs = lay.x
     gl = ev.gradient + ev.constraint_jacobian.T @ lam
-    F = np.r_[gl[xs] * sc.grad_rows[xs], ev.constraints * sc.con_rows]
+    F = np.concatenate((gl[xs] * sc.grad_rows[xs], ev.constraints * sc.con_rows))
     if order < 2:
         return F, None, ev
     nx = lay.n_x
