@@ -27,6 +27,16 @@ which leaves E I h^2 (N m^4), not N m^2. Two readings are offered:
     K_z = 60 n_b^2 (h / L)^2 E I: multiply the segment-series stiffness by L
     instead of L^3, which is a torsional stiffness in N m^2. With the same h
     the ratio is ~3x larger and TL is lost before n_b = 32.
+``"with_rod_torsion"``
+    The consistent term plus the rods' own Saint-Venant torsion, n G J
+    (G = E / (2 (1 + nu)), J = pi d^4 / 32), which Appendix A neglects
+    ("we neglect the torsion that acts on each beam"). With nu = 0.3 this is
+    0.77 E I per rod, larger than the spacer term at n_b = 8: it is the
+    equivalent beam of the detailed MuJoCo/Exudyn models, which twist every
+    rod about its own axis.
+
+The in-plane bending entry (n E I) and the out-of-plane one are common to
+all readings.
 
 The bending entries are dimensionally sound; only K_x (in-plane, 4 E I and
 2 E I: rods in parallel, no coupling since they are stacked along z) is
@@ -54,7 +64,7 @@ __all__ = [
     "spacer_arclengths",
 ]
 
-TORSION_READINGS = ("literal", "consistent")
+TORSION_READINGS = ("literal", "consistent", "with_rod_torsion")
 
 # Eq. 15 coefficients per rod count: (in-plane, out-of-plane, torsion).
 # The paper derives 4 and 2 rods; the torsion coefficient is the sum over the
@@ -102,11 +112,13 @@ def chain_stiffness(
     rod_spacing_m: float,
     flexible_length_m: float,
     torsion_reading: str = "literal",
+    poisson_ratio: float = 0.3,
 ) -> ChainStiffness:
     """Equivalent stiffness of a chain of ``n_rods`` rods (paper Eq. 15).
 
-    Parameters are SI; ``torsion_reading`` is ``"literal"`` or ``"consistent"``
-    (module docstring). Raises :class:`ValueError` for non-physical input.
+    Parameters are SI; ``torsion_reading`` is one of :data:`TORSION_READINGS`
+    (module docstring); ``poisson_ratio`` only enters ``"with_rod_torsion"``.
+    Raises :class:`ParameterError` for non-physical input.
     """
     for name, v in (("youngs_modulus_pa", youngs_modulus_pa), ("diameter_m", diameter_m),
                     ("rod_spacing_m", rod_spacing_m), ("flexible_length_m", flexible_length_m)):
@@ -122,21 +134,27 @@ def chain_stiffness(
     nb = float(connecting_constraints)
     cx, cy, cz = _coefficients(n_rods)
     h_eff = rod_spacing_m if torsion_reading == "literal" else rod_spacing_m / flexible_length_m
-    return ChainStiffness(cx * ei, cy * nb**2 * ei, cz * nb**2 * h_eff**2 * ei)
+    kz = cz * nb**2 * h_eff**2 * ei
+    if torsion_reading == "with_rod_torsion":
+        gj = youngs_modulus_pa / (2.0 * (1.0 + poisson_ratio)) * np.pi * diameter_m**4 / 32.0
+        kz += n_rods * gj
+    return ChainStiffness(cx * ei, cy * nb**2 * ei, kz)
 
 
 def inner_chain_stiffness(robot: RobotParams) -> ChainStiffness:
     """K of the inner chain of ``robot`` (4 rods on the prototype)."""
     return chain_stiffness(robot.rods.youngs_modulus_pa, robot.rods.diameter_m, robot.chains.inner_rods,
                            robot.chains.connecting_constraints, robot.chains.rod_spacing_m,
-                           robot.geometry.flexible_length_m, robot.chains.torsion_reading)
+                           robot.geometry.flexible_length_m, robot.chains.torsion_reading,
+                           robot.rods.poisson_ratio)
 
 
 def outer_chain_stiffness(robot: RobotParams) -> ChainStiffness:
     """K of ONE outer chain (2 rods on the prototype)."""
     return chain_stiffness(robot.rods.youngs_modulus_pa, robot.rods.diameter_m, robot.chains.outer_rods,
                            robot.chains.connecting_constraints, robot.chains.rod_spacing_m,
-                           robot.geometry.flexible_length_m, robot.chains.torsion_reading)
+                           robot.geometry.flexible_length_m, robot.chains.torsion_reading,
+                           robot.rods.poisson_ratio)
 
 
 def leg_stiffnesses(robot: RobotParams) -> dict[str, ChainStiffness]:

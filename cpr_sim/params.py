@@ -212,7 +212,7 @@ class ChainLayout(_Section):
     connecting_constraints: int = _int(doc="n_b")
     rod_spacing_m: float = _num(doc="h: centre distance between neighbouring rods of a chain, along z")
     outer_chain_offset_m: float = _num(lo_open=False, doc="z_o: z of the centre of each outer chain")
-    torsion_reading: str = _choice(("literal", "consistent"),
+    torsion_reading: str = _choice(("literal", "consistent", "with_rod_torsion"),
                                    doc="reading of the torsion entry of Eq. 15 (see cpr_sim.chains)")
 
 

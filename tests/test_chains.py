@@ -70,3 +70,13 @@ def test_bad_input(kw, msg):
     args.update(kw)
     with pytest.raises(ParameterError, match=msg):
         chain_stiffness(**args)
+
+
+def test_with_rod_torsion_adds_saint_venant_torsion_of_every_rod():
+    con = chain_stiffness(E, D, 4, 8, 0.01, L, "consistent")
+    full = chain_stiffness(E, D, 4, 8, 0.01, L, "with_rod_torsion", poisson_ratio=0.3)
+    gj = E / 2.6 * math.pi * D**4 / 32
+    assert math.isclose(full.torsion_nm2 - con.torsion_nm2, 4 * gj)
+    assert math.isclose(gj / EI, 1 / 1.3)  # G J = E I / (1 + nu) for a circular rod
+    r = load_robot().replace({"chains.torsion_reading": "with_rod_torsion"})
+    assert inner_chain_stiffness(r).torsion_to_bending > 0.9

@@ -1,0 +1,171 @@
+"""The reference model runs a motor ramp: FGSP continuation with stability monitoring.
+
+The same :class:`~cpr_sim.ramps.Ramp` the engines run dynamically is followed
+here quasi-statically: the FGSP is continued from the assembly pose (through
+``approach`` waypoints) to ``ramp.start``, then along the ramp in
+``ramp.steps`` increments, each warm-started from the last. After every step
+the equilibrium is analysed (H_r eigenvalues, T1/T2/U inverse condition
+numbers, strain) and recorded in a :class:`~cpr_sim.ramps.History`.
+
+Events (``q_exp``/``p_exp`` at the last state before them, like the engines):
+
+* ``"bifurcation"``: the lowest H_r eigenvalue changes sign while the FGSP
+  still converges — located by bisection to ``angle_tol_rad``; its detail
+  says ``TL`` (U singular: the null vector of T2 has no q_p part, an
+  out-of-plane, leg singularity) or ``T2`` (a Type-2 singularity crossed on a
+  continuing branch).
+* ``"limit_point"``: the continuation cannot go on (a fold of the FGSP, T2
+  singular with a vanishing H_r eigenvalue: the in-plane snap at T2a/T2b).
+  The fold is bracketed by step halving to ``angle_tol_rad``; beyond it the
+  real robot jumps to another branch, which a quasi-static reference cannot
+  follow, so the ramp stops there with status ``"limit_point"``.
+
+Columns: ``lowest_eigenvalue`` (units EI_ref/L), ``inv_cond_T1``,
+``inv_cond_T2``, ``inv_cond_U``, ``max_strain``, ``ramp_fraction``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..params import RobotParams
+from ..ramps import History, Ramp
+from .robot import CprModel, build_rfrfr
+from .stability import analyse
+from .statics import Equilibrium, SolverSettings, solve_fgsp
+
+__all__ = ["ReferenceRampSettings", "run_ramp", "locate_crossing"]
+
+
+@dataclass(frozen=True)
+class ReferenceRampSettings:
+    variant: str = "spatial"
+    modes: int | None = None
+    outer_legs: str | None = None
+    angle_tol_rad: float = 1e-7
+    solver: SolverSettings = SolverSettings()
+
+    def __post_init__(self) -> None:
+        if self.variant not in ("planar", "spatial"):
+            raise ValueError(f"ReferenceRampSettings.variant must be 'planar' or 'spatial', got {self.variant!r}")
+        if not (self.angle_tol_rad > 0):
+            raise ValueError(f"ReferenceRampSettings.angle_tol_rad must be > 0, got {self.angle_tol_rad!r}")
+
+
+def _record(h: History, eq: Equilibrium, t: float, frac: float) -> None:
+    a = analyse(eq)
+    h.append(time_s=t, q_a_rad=eq.q_a, ee_position_m=eq.ee_position, ee_rotation=eq.ee_rotation,
+             kinetic_energy_j=0.0, constraint_violation_m=float(np.max(np.abs(_closure(eq)))),
+             constraint_violation_rad=0.0, lowest_eigenvalue=a.lowest_eigenvalue,
+             inv_cond_T1=a.inverse_condition_T1, inv_cond_T2=a.inverse_condition_T2,
+             inv_cond_U=a.inverse_condition_U, max_strain=a.max_strain, ramp_fraction=frac,
+             t2_null_qp_fraction=a.t2_null_qp_fraction, lowest_mode_out_of_plane=a.lowest_mode_out_of_plane)
+
+
+def _closure(eq: Equilibrium) -> np.ndarray:
+    from .assembly import evaluate
+
+    return evaluate(eq.model, eq.z, eq.lam, order=1).constraints
+
+
+def locate_crossing(model: CprModel, lo: Equilibrium, q_hi: np.ndarray, *, tol_rad: float = 1e-7,
+                    settings: SolverSettings = SolverSettings()) -> tuple[Equilibrium, np.ndarray]:
+    """Bisect the segment lo.q_a -> q_hi for the last stable equilibrium before stability is lost.
+
+    Returns (last stable equilibrium, first unstable motor angles). Works for
+    both bifurcations (solutions on both sides) and folds (no solution
+    beyond): a failed solve counts as "beyond".
+    """
+    q_lo = lo.q_a
+    q_hi = np.asarray(q_hi, float)
+    eq_lo = lo
+    while float(np.max(np.abs(q_hi - q_lo))) > tol_rad:
+        mid = 0.5 * (q_lo + q_hi)
+        e = solve_fgsp(model, mid, initial=eq_lo, settings=settings)
+        if e.success and analyse(e).stable:
+            q_lo, eq_lo = mid, e
+        else:
+            q_hi = mid
+    return eq_lo, q_hi
+
+
+def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
+             settings: ReferenceRampSettings | None = None, progress: bool = True,
+             checkpoint: str | Path | None = None) -> History:
+    """Follow ``ramp`` with the reference model; returns a :class:`History` with its events."""
+    settings = settings or ReferenceRampSettings()
+    model = robot if isinstance(robot, CprModel) else build_rfrfr(
+        robot, variant=settings.variant, modes=settings.modes, outer_legs=settings.outer_legs)
+    h = History(f"reference-{model.variant}", ramp, plane_z_m=0.0, metadata={
+        "model": model.name, "eigenvalue_units": "EI_ref / L (scaled variables)",
+        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])],
+        "angle_tol_rad": settings.angle_tol_rad})
+
+    def save():
+        if checkpoint is not None:
+            h.save(checkpoint)
+
+    eq = solve_fgsp(model, ramp.start_rad, waypoints=approach, settings=settings.solver)
+    if not eq.success:
+        h.status, h.message = "failed", f"could not reach the ramp start: {eq.message}"
+        save()
+        return h
+    travel = ramp.travel_s
+    _record(h, eq, ramp.hold_s, 0.0)
+    stable = bool(h["lowest_eigenvalue"][-1] > 0)
+    path = ramp.static_path()
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=ramp.steps, desc=f"reference ({model.variant}) ramp", unit="step", leave=False)
+    try:
+        for k in range(1, len(path)):
+            frac = k / ramp.steps
+            e = solve_fgsp(model, path[k], initial=eq, settings=settings.solver)
+            if not e.success:
+                # a fold between path[k-1] and path[k]: bracket it
+                last, _ = locate_crossing(model, eq, path[k], tol_rad=settings.angle_tol_rad,
+                                          settings=settings.solver)
+                f_last = _fraction(ramp, last.q_a)
+                _record(h, last, ramp.hold_s + f_last * travel, f_last)
+                h.add_event("limit_point", len(h) - 1,
+                            f"FGSP fold (T2 singular, lowest H_r eigenvalue {h['lowest_eigenvalue'][-1]:.3g}): "
+                            "no equilibrium on this branch beyond; the robot snaps")
+                h.status, h.message = "limit_point", f"limit point at q = {np.degrees(last.q_a).round(4)} deg"
+                save()
+                return h
+            now_stable = analyse(e).stable
+            if stable and not now_stable:
+                last, _ = locate_crossing(model, eq, path[k], tol_rad=settings.angle_tol_rad,
+                                          settings=settings.solver)
+                f_last = _fraction(ramp, last.q_a)
+                _record(h, last, ramp.hold_s + f_last * travel, f_last)
+                kind = "TL" if h["t2_null_qp_fraction"][-1] < 1e-3 else "T2"
+                h.add_event("bifurcation", len(h) - 1,
+                            f"{kind}: lowest H_r eigenvalue crosses zero "
+                            f"({'U singular, out-of-plane mode' if kind == 'TL' else 'Type-2 singularity'}; "
+                            f"out-of-plane share of the mode {h['lowest_mode_out_of_plane'][-1]:.2f})")
+            stable = now_stable
+            eq = e
+            _record(h, eq, ramp.hold_s + frac * travel, frac)
+            save()
+            if bar is not None:
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    h.status, h.message = "completed", "ramp completed"
+    save()
+    return h
+
+
+def _fraction(ramp: Ramp, q: np.ndarray) -> float:
+    d = ramp.delta_rad
+    k = int(np.argmax(np.abs(d)))
+    return float((q[k] - ramp.start_rad[k]) / d[k]) if d[k] != 0 else 0.0
