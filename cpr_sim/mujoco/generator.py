@@ -70,8 +70,8 @@ _SOLVER = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL
 #: default robot this acts like an out-of-plane EE force of ~ -9e-3 N (measured by flipping it).
 _CARRIER = 0
 
-_COLOURS = {"inner": (0.85, 0.55, 0.2, 1.0), "outer_pos": (0.25, 0.5, 0.85, 1.0),
-            "outer_neg": (0.25, 0.7, 0.55, 1.0)}
+_COLOURS = {"inner": (0.75, 0.35, 0.05, 1.0), "outer_pos": (0.1, 0.25, 0.7, 1.0),
+            "outer_neg": (0.05, 0.45, 0.3, 1.0)}
 
 
 def _quat_z(angle: float) -> list[float]:
@@ -217,7 +217,9 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
 
     wb = spec.worldbody
     wb.add_light(name="key", pos=[0.3, 0.8, 2.5], dir=[-0.1, -0.3, -1.0], castshadow=False)
-    wb.add_camera(name="front", pos=[0.0, -0.05, 2.3], quat=[1, 0, 0, 0], fovy=45)
+    wb.add_camera(name="front", pos=[0.0, -0.05, 1.55], quat=[1, 0, 0, 0], fovy=45)
+    wb.add_geom(name="backdrop", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[1.5, 1.5, 0.1], pos=[0, 0, -0.1],
+                rgba=[0.93, 0.93, 0.95, 1], contype=0, conaffinity=0, group=2)
     wb.add_camera(name="oblique", pos=[1.4, -0.6, 1.6], xyaxes=[0.75, 0, -0.66, 0.2, 0.96, 0.23], fovy=45)
     wb.add_geom(name="motor_axis", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.004, 0.06, 0],
                 rgba=[0.3, 0.3, 0.3, 1], contype=0, conaffinity=0)

@@ -12,8 +12,9 @@
   </visual>
 
   <worldbody>
+    <geom name="backdrop" size="1.5 1.5 0.1" pos="0 0 -0.1" type="plane" contype="0" conaffinity="0" group="2" rgba="0.93 0.93 0.95 1"/>
     <geom name="motor_axis" size="0.004 0.06" type="cylinder" contype="0" conaffinity="0" rgba="0.3 0.3 0.3 1"/>
-    <camera name="front" pos="0 -0.05 2.3"/>
+    <camera name="front" pos="0 -0.05 1.55"/>
     <camera name="oblique" quat="0.924574 0.143248 0.348886 -0.0540543" pos="1.4 -0.6 1.6"/>
     <light name="key" castshadow="false" pos="0.3 0.8 2.5" dir="-0.0953463 -0.286039 -0.953463"/>
     <body name="motor1" quat="0.707107 0 0 -0.707107">
@@ -21,100 +22,100 @@
       <joint name="motor1" ref="-1.5708" armature="1"/>
       <geom name="motor1/hub" size="0.01 0.006 0.012" type="box" contype="0" conaffinity="0" rgba="0.35 0.35 0.4 1" mass="0"/>
       <geom name="inner/clamp" size="0.002 0.004 0.017" type="box" contype="0" conaffinity="0" rgba="0.2 0.2 0.25 1" mass="0"/>
-      <geom name="inner/rod0/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.015" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
-      <geom name="inner/rod1/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.005" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
-      <geom name="inner/rod2/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.005" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
-      <geom name="inner/rod3/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.015" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+      <geom name="inner/rod0/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.015" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
+      <geom name="inner/rod1/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.005" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
+      <geom name="inner/rod2/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.005" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
+      <geom name="inner/rod3/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.015" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
       <body name="inner/rod0/seg01" pos="0.0151491 0 -0.015">
         <joint name="inner/rod0/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="inner/rod0/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="inner/rod0/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="inner/rod0/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+        <geom name="inner/rod0/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
         <body name="inner/rod0/seg02" pos="0.035924 0 0">
           <joint name="inner/rod0/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="inner/rod0/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="inner/rod0/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="inner/rod0/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+          <geom name="inner/rod0/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
           <body name="inner/rod0/seg03" pos="0.0262982 0 0">
             <joint name="inner/rod0/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="inner/rod0/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="inner/rod0/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="inner/rod0/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+            <geom name="inner/rod0/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
             <body name="inner/rod0/seg04" pos="0.035924 0 0">
               <joint name="inner/rod0/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="inner/rod0/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="inner/rod0/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="inner/rod0/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+              <geom name="inner/rod0/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
               <body name="inner/rod0/seg05" pos="0.0262982 0 0">
                 <joint name="inner/rod0/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="inner/rod0/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="inner/rod0/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="inner/rod0/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                <geom name="inner/rod0/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                 <body name="inner/rod0/seg06" pos="0.035924 0 0">
                   <joint name="inner/rod0/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="inner/rod0/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="inner/rod0/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="inner/rod0/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                  <geom name="inner/rod0/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                   <body name="inner/rod0/seg07" pos="0.0262982 0 0">
                     <joint name="inner/rod0/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="inner/rod0/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="inner/rod0/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="inner/rod0/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                    <geom name="inner/rod0/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                     <body name="inner/rod0/seg08" pos="0.035924 0 0">
                       <joint name="inner/rod0/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="inner/rod0/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="inner/rod0/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="inner/rod0/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                      <geom name="inner/rod0/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                       <body name="inner/rod0/seg09" pos="0.0262982 0 0">
                         <joint name="inner/rod0/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="inner/rod0/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="inner/rod0/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="inner/rod0/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                        <geom name="inner/rod0/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                         <body name="inner/rod0/seg10" pos="0.035924 0 0">
                           <joint name="inner/rod0/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="inner/rod0/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="inner/rod0/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="inner/rod0/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                          <geom name="inner/rod0/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                           <body name="inner/rod0/seg11" pos="0.0262982 0 0">
                             <joint name="inner/rod0/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="inner/rod0/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="inner/rod0/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="inner/rod0/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                            <geom name="inner/rod0/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                             <body name="inner/rod0/seg12" pos="0.035924 0 0">
                               <joint name="inner/rod0/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="inner/rod0/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="inner/rod0/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="inner/rod0/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                              <geom name="inner/rod0/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                               <body name="inner/rod0/seg13" pos="0.0262982 0 0">
                                 <joint name="inner/rod0/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="inner/rod0/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="inner/rod0/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="inner/rod0/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                <geom name="inner/rod0/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                 <body name="inner/rod0/seg14" pos="0.035924 0 0">
                                   <joint name="inner/rod0/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="inner/rod0/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="inner/rod0/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="inner/rod0/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                  <geom name="inner/rod0/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                   <body name="inner/rod0/seg15" pos="0.0262982 0 0">
                                     <joint name="inner/rod0/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="inner/rod0/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="inner/rod0/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="inner/rod0/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                    <geom name="inner/rod0/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                     <body name="inner/rod0/seg16" pos="0.035924 0 0">
                                       <joint name="inner/rod0/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="inner/rod0/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="inner/rod0/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="inner/rod0/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                      <geom name="inner/rod0/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                       <body name="inner/rod0/seg17" pos="0.0262982 0 0">
                                         <joint name="inner/rod0/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="inner/rod0/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="inner/rod0/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="inner/rod0/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                        <geom name="inner/rod0/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                         <body name="inner/rod0/seg18" pos="0.035924 0 0">
                                           <joint name="inner/rod0/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="inner/rod0/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="inner/rod0/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="inner/rod0/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                          <geom name="inner/rod0/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                           <body name="ee" pos="0.0151491 0 0.015">
                                             <inertial pos="0 0 0" mass="0.218" diaginertia="0.00013 0.00013 0.00013"/>
                                             <geom name="ee/block" size="0.015 0.015 0.017" type="box" contype="0" conaffinity="0" rgba="0.8 0.2 0.2 1" mass="0"/>
@@ -179,92 +180,92 @@
         <joint name="inner/rod1/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="inner/rod1/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="inner/rod1/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="inner/rod1/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+        <geom name="inner/rod1/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
         <body name="inner/rod1/seg02" pos="0.035924 0 0">
           <joint name="inner/rod1/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="inner/rod1/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="inner/rod1/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="inner/rod1/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+          <geom name="inner/rod1/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
           <body name="inner/rod1/seg03" pos="0.0262982 0 0">
             <joint name="inner/rod1/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="inner/rod1/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="inner/rod1/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="inner/rod1/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+            <geom name="inner/rod1/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
             <body name="inner/rod1/seg04" pos="0.035924 0 0">
               <joint name="inner/rod1/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="inner/rod1/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="inner/rod1/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="inner/rod1/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+              <geom name="inner/rod1/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
               <body name="inner/rod1/seg05" pos="0.0262982 0 0">
                 <joint name="inner/rod1/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="inner/rod1/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="inner/rod1/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="inner/rod1/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                <geom name="inner/rod1/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                 <body name="inner/rod1/seg06" pos="0.035924 0 0">
                   <joint name="inner/rod1/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="inner/rod1/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="inner/rod1/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="inner/rod1/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                  <geom name="inner/rod1/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                   <body name="inner/rod1/seg07" pos="0.0262982 0 0">
                     <joint name="inner/rod1/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="inner/rod1/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="inner/rod1/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="inner/rod1/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                    <geom name="inner/rod1/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                     <body name="inner/rod1/seg08" pos="0.035924 0 0">
                       <joint name="inner/rod1/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="inner/rod1/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="inner/rod1/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="inner/rod1/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                      <geom name="inner/rod1/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                       <body name="inner/rod1/seg09" pos="0.0262982 0 0">
                         <joint name="inner/rod1/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="inner/rod1/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="inner/rod1/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="inner/rod1/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                        <geom name="inner/rod1/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                         <body name="inner/rod1/seg10" pos="0.035924 0 0">
                           <joint name="inner/rod1/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="inner/rod1/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="inner/rod1/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="inner/rod1/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                          <geom name="inner/rod1/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                           <body name="inner/rod1/seg11" pos="0.0262982 0 0">
                             <joint name="inner/rod1/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="inner/rod1/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="inner/rod1/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="inner/rod1/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                            <geom name="inner/rod1/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                             <body name="inner/rod1/seg12" pos="0.035924 0 0">
                               <joint name="inner/rod1/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="inner/rod1/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="inner/rod1/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="inner/rod1/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                              <geom name="inner/rod1/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                               <body name="inner/rod1/seg13" pos="0.0262982 0 0">
                                 <joint name="inner/rod1/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="inner/rod1/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="inner/rod1/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="inner/rod1/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                <geom name="inner/rod1/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                 <body name="inner/rod1/seg14" pos="0.035924 0 0">
                                   <joint name="inner/rod1/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="inner/rod1/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="inner/rod1/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="inner/rod1/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                  <geom name="inner/rod1/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                   <body name="inner/rod1/seg15" pos="0.0262982 0 0">
                                     <joint name="inner/rod1/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="inner/rod1/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="inner/rod1/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="inner/rod1/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                    <geom name="inner/rod1/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                     <body name="inner/rod1/seg16" pos="0.035924 0 0">
                                       <joint name="inner/rod1/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="inner/rod1/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="inner/rod1/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="inner/rod1/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                      <geom name="inner/rod1/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                       <body name="inner/rod1/seg17" pos="0.0262982 0 0">
                                         <joint name="inner/rod1/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="inner/rod1/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="inner/rod1/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="inner/rod1/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                        <geom name="inner/rod1/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                         <body name="inner/rod1/seg18" pos="0.035924 0 0">
                                           <joint name="inner/rod1/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="inner/rod1/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="inner/rod1/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="inner/rod1/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                          <geom name="inner/rod1/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                         </body>
                                       </body>
                                     </body>
@@ -287,92 +288,92 @@
         <joint name="inner/rod2/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="inner/rod2/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="inner/rod2/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="inner/rod2/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+        <geom name="inner/rod2/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
         <body name="inner/rod2/seg02" pos="0.035924 0 0">
           <joint name="inner/rod2/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="inner/rod2/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="inner/rod2/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="inner/rod2/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+          <geom name="inner/rod2/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
           <body name="inner/rod2/seg03" pos="0.0262982 0 0">
             <joint name="inner/rod2/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="inner/rod2/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="inner/rod2/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="inner/rod2/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+            <geom name="inner/rod2/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
             <body name="inner/rod2/seg04" pos="0.035924 0 0">
               <joint name="inner/rod2/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="inner/rod2/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="inner/rod2/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="inner/rod2/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+              <geom name="inner/rod2/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
               <body name="inner/rod2/seg05" pos="0.0262982 0 0">
                 <joint name="inner/rod2/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="inner/rod2/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="inner/rod2/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="inner/rod2/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                <geom name="inner/rod2/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                 <body name="inner/rod2/seg06" pos="0.035924 0 0">
                   <joint name="inner/rod2/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="inner/rod2/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="inner/rod2/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="inner/rod2/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                  <geom name="inner/rod2/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                   <body name="inner/rod2/seg07" pos="0.0262982 0 0">
                     <joint name="inner/rod2/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="inner/rod2/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="inner/rod2/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="inner/rod2/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                    <geom name="inner/rod2/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                     <body name="inner/rod2/seg08" pos="0.035924 0 0">
                       <joint name="inner/rod2/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="inner/rod2/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="inner/rod2/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="inner/rod2/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                      <geom name="inner/rod2/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                       <body name="inner/rod2/seg09" pos="0.0262982 0 0">
                         <joint name="inner/rod2/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="inner/rod2/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="inner/rod2/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="inner/rod2/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                        <geom name="inner/rod2/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                         <body name="inner/rod2/seg10" pos="0.035924 0 0">
                           <joint name="inner/rod2/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="inner/rod2/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="inner/rod2/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="inner/rod2/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                          <geom name="inner/rod2/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                           <body name="inner/rod2/seg11" pos="0.0262982 0 0">
                             <joint name="inner/rod2/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="inner/rod2/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="inner/rod2/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="inner/rod2/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                            <geom name="inner/rod2/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                             <body name="inner/rod2/seg12" pos="0.035924 0 0">
                               <joint name="inner/rod2/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="inner/rod2/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="inner/rod2/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="inner/rod2/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                              <geom name="inner/rod2/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                               <body name="inner/rod2/seg13" pos="0.0262982 0 0">
                                 <joint name="inner/rod2/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="inner/rod2/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="inner/rod2/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="inner/rod2/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                <geom name="inner/rod2/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                 <body name="inner/rod2/seg14" pos="0.035924 0 0">
                                   <joint name="inner/rod2/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="inner/rod2/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="inner/rod2/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="inner/rod2/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                  <geom name="inner/rod2/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                   <body name="inner/rod2/seg15" pos="0.0262982 0 0">
                                     <joint name="inner/rod2/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="inner/rod2/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="inner/rod2/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="inner/rod2/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                    <geom name="inner/rod2/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                     <body name="inner/rod2/seg16" pos="0.035924 0 0">
                                       <joint name="inner/rod2/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="inner/rod2/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="inner/rod2/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="inner/rod2/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                      <geom name="inner/rod2/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                       <body name="inner/rod2/seg17" pos="0.0262982 0 0">
                                         <joint name="inner/rod2/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="inner/rod2/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="inner/rod2/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="inner/rod2/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                        <geom name="inner/rod2/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                         <body name="inner/rod2/seg18" pos="0.035924 0 0">
                                           <joint name="inner/rod2/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="inner/rod2/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="inner/rod2/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="inner/rod2/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                          <geom name="inner/rod2/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                         </body>
                                       </body>
                                     </body>
@@ -395,92 +396,92 @@
         <joint name="inner/rod3/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="inner/rod3/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="inner/rod3/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="inner/rod3/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+        <geom name="inner/rod3/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
         <body name="inner/rod3/seg02" pos="0.035924 0 0">
           <joint name="inner/rod3/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="inner/rod3/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="inner/rod3/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="inner/rod3/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+          <geom name="inner/rod3/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
           <body name="inner/rod3/seg03" pos="0.0262982 0 0">
             <joint name="inner/rod3/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="inner/rod3/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="inner/rod3/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="inner/rod3/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+            <geom name="inner/rod3/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
             <body name="inner/rod3/seg04" pos="0.035924 0 0">
               <joint name="inner/rod3/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="inner/rod3/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="inner/rod3/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="inner/rod3/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+              <geom name="inner/rod3/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
               <body name="inner/rod3/seg05" pos="0.0262982 0 0">
                 <joint name="inner/rod3/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="inner/rod3/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="inner/rod3/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="inner/rod3/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                <geom name="inner/rod3/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                 <body name="inner/rod3/seg06" pos="0.035924 0 0">
                   <joint name="inner/rod3/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="inner/rod3/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="inner/rod3/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="inner/rod3/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                  <geom name="inner/rod3/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                   <body name="inner/rod3/seg07" pos="0.0262982 0 0">
                     <joint name="inner/rod3/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="inner/rod3/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="inner/rod3/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="inner/rod3/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                    <geom name="inner/rod3/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                     <body name="inner/rod3/seg08" pos="0.035924 0 0">
                       <joint name="inner/rod3/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="inner/rod3/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="inner/rod3/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="inner/rod3/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                      <geom name="inner/rod3/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                       <body name="inner/rod3/seg09" pos="0.0262982 0 0">
                         <joint name="inner/rod3/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="inner/rod3/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="inner/rod3/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="inner/rod3/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                        <geom name="inner/rod3/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                         <body name="inner/rod3/seg10" pos="0.035924 0 0">
                           <joint name="inner/rod3/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="inner/rod3/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="inner/rod3/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="inner/rod3/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                          <geom name="inner/rod3/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                           <body name="inner/rod3/seg11" pos="0.0262982 0 0">
                             <joint name="inner/rod3/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="inner/rod3/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="inner/rod3/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="inner/rod3/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                            <geom name="inner/rod3/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                             <body name="inner/rod3/seg12" pos="0.035924 0 0">
                               <joint name="inner/rod3/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="inner/rod3/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="inner/rod3/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="inner/rod3/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                              <geom name="inner/rod3/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                               <body name="inner/rod3/seg13" pos="0.0262982 0 0">
                                 <joint name="inner/rod3/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="inner/rod3/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="inner/rod3/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="inner/rod3/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                <geom name="inner/rod3/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                 <body name="inner/rod3/seg14" pos="0.035924 0 0">
                                   <joint name="inner/rod3/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="inner/rod3/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="inner/rod3/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="inner/rod3/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                  <geom name="inner/rod3/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                   <body name="inner/rod3/seg15" pos="0.0262982 0 0">
                                     <joint name="inner/rod3/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="inner/rod3/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="inner/rod3/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="inner/rod3/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                    <geom name="inner/rod3/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                     <body name="inner/rod3/seg16" pos="0.035924 0 0">
                                       <joint name="inner/rod3/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="inner/rod3/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="inner/rod3/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="inner/rod3/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                      <geom name="inner/rod3/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                       <body name="inner/rod3/seg17" pos="0.0262982 0 0">
                                         <joint name="inner/rod3/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="inner/rod3/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="inner/rod3/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="inner/rod3/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                        <geom name="inner/rod3/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                         <body name="inner/rod3/seg18" pos="0.035924 0 0">
                                           <joint name="inner/rod3/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="inner/rod3/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="inner/rod3/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="inner/rod3/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.85 0.55 0.2 1" density="1900"/>
+                                          <geom name="inner/rod3/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.75 0.35 0.05 1" density="1900"/>
                                         </body>
                                       </body>
                                     </body>
@@ -505,101 +506,101 @@
       <joint name="motor2" ref="-1.5708" armature="1"/>
       <geom name="motor2/hub" size="0.01 0.006 0.037" type="box" contype="0" conaffinity="0" rgba="0.35 0.35 0.4 1" mass="0"/>
       <geom name="outer_pos/clamp" size="0.002 0.004 0.007" pos="0 0 0.025" type="box" contype="0" conaffinity="0" rgba="0.2 0.2 0.25 1" mass="0"/>
-      <geom name="outer_pos/rod0/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.02" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
-      <geom name="outer_pos/rod1/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.03" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+      <geom name="outer_pos/rod0/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.02" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
+      <geom name="outer_pos/rod1/clamped" size="0.001 0.00657455" pos="0.00857455 0 0.03" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
       <geom name="outer_neg/clamp" size="0.002 0.004 0.007" pos="0 0 -0.025" type="box" contype="0" conaffinity="0" rgba="0.2 0.2 0.25 1" mass="0"/>
-      <geom name="outer_neg/rod0/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.03" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
-      <geom name="outer_neg/rod1/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.02" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+      <geom name="outer_neg/rod0/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.03" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
+      <geom name="outer_neg/rod1/clamped" size="0.001 0.00657455" pos="0.00857455 0 -0.02" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
       <body name="outer_pos/rod0/seg01" pos="0.0151491 0 0.02">
         <joint name="outer_pos/rod0/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="outer_pos/rod0/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="outer_pos/rod0/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="outer_pos/rod0/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+        <geom name="outer_pos/rod0/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
         <body name="outer_pos/rod0/seg02" pos="0.035924 0 0">
           <joint name="outer_pos/rod0/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="outer_pos/rod0/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="outer_pos/rod0/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="outer_pos/rod0/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+          <geom name="outer_pos/rod0/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
           <body name="outer_pos/rod0/seg03" pos="0.0262982 0 0">
             <joint name="outer_pos/rod0/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="outer_pos/rod0/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="outer_pos/rod0/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="outer_pos/rod0/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+            <geom name="outer_pos/rod0/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
             <body name="outer_pos/rod0/seg04" pos="0.035924 0 0">
               <joint name="outer_pos/rod0/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="outer_pos/rod0/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="outer_pos/rod0/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="outer_pos/rod0/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+              <geom name="outer_pos/rod0/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
               <body name="outer_pos/rod0/seg05" pos="0.0262982 0 0">
                 <joint name="outer_pos/rod0/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="outer_pos/rod0/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="outer_pos/rod0/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="outer_pos/rod0/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                <geom name="outer_pos/rod0/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                 <body name="outer_pos/rod0/seg06" pos="0.035924 0 0">
                   <joint name="outer_pos/rod0/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="outer_pos/rod0/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="outer_pos/rod0/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="outer_pos/rod0/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                  <geom name="outer_pos/rod0/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                   <body name="outer_pos/rod0/seg07" pos="0.0262982 0 0">
                     <joint name="outer_pos/rod0/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="outer_pos/rod0/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="outer_pos/rod0/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="outer_pos/rod0/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                    <geom name="outer_pos/rod0/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                     <body name="outer_pos/rod0/seg08" pos="0.035924 0 0">
                       <joint name="outer_pos/rod0/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="outer_pos/rod0/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="outer_pos/rod0/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="outer_pos/rod0/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                      <geom name="outer_pos/rod0/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                       <body name="outer_pos/rod0/seg09" pos="0.0262982 0 0">
                         <joint name="outer_pos/rod0/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="outer_pos/rod0/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="outer_pos/rod0/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="outer_pos/rod0/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                        <geom name="outer_pos/rod0/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                         <body name="outer_pos/rod0/seg10" pos="0.035924 0 0">
                           <joint name="outer_pos/rod0/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="outer_pos/rod0/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="outer_pos/rod0/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="outer_pos/rod0/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                          <geom name="outer_pos/rod0/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                           <body name="outer_pos/rod0/seg11" pos="0.0262982 0 0">
                             <joint name="outer_pos/rod0/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="outer_pos/rod0/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="outer_pos/rod0/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="outer_pos/rod0/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                            <geom name="outer_pos/rod0/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                             <body name="outer_pos/rod0/seg12" pos="0.035924 0 0">
                               <joint name="outer_pos/rod0/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="outer_pos/rod0/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="outer_pos/rod0/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="outer_pos/rod0/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                              <geom name="outer_pos/rod0/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                               <body name="outer_pos/rod0/seg13" pos="0.0262982 0 0">
                                 <joint name="outer_pos/rod0/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="outer_pos/rod0/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="outer_pos/rod0/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="outer_pos/rod0/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                <geom name="outer_pos/rod0/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                 <body name="outer_pos/rod0/seg14" pos="0.035924 0 0">
                                   <joint name="outer_pos/rod0/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="outer_pos/rod0/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="outer_pos/rod0/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="outer_pos/rod0/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                  <geom name="outer_pos/rod0/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                   <body name="outer_pos/rod0/seg15" pos="0.0262982 0 0">
                                     <joint name="outer_pos/rod0/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="outer_pos/rod0/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="outer_pos/rod0/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="outer_pos/rod0/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                    <geom name="outer_pos/rod0/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                     <body name="outer_pos/rod0/seg16" pos="0.035924 0 0">
                                       <joint name="outer_pos/rod0/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="outer_pos/rod0/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="outer_pos/rod0/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="outer_pos/rod0/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                      <geom name="outer_pos/rod0/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                       <body name="outer_pos/rod0/seg17" pos="0.0262982 0 0">
                                         <joint name="outer_pos/rod0/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="outer_pos/rod0/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="outer_pos/rod0/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="outer_pos/rod0/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                        <geom name="outer_pos/rod0/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                         <body name="outer_pos/rod0/seg18" pos="0.035924 0 0">
                                           <joint name="outer_pos/rod0/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="outer_pos/rod0/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="outer_pos/rod0/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="outer_pos/rod0/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                          <geom name="outer_pos/rod0/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                         </body>
                                       </body>
                                       <body name="outer_pos/spacer8" pos="0.0131491 0 0.005">
@@ -654,92 +655,92 @@
         <joint name="outer_pos/rod1/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="outer_pos/rod1/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="outer_pos/rod1/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="outer_pos/rod1/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+        <geom name="outer_pos/rod1/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
         <body name="outer_pos/rod1/seg02" pos="0.035924 0 0">
           <joint name="outer_pos/rod1/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="outer_pos/rod1/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="outer_pos/rod1/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="outer_pos/rod1/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+          <geom name="outer_pos/rod1/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
           <body name="outer_pos/rod1/seg03" pos="0.0262982 0 0">
             <joint name="outer_pos/rod1/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="outer_pos/rod1/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="outer_pos/rod1/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="outer_pos/rod1/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+            <geom name="outer_pos/rod1/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
             <body name="outer_pos/rod1/seg04" pos="0.035924 0 0">
               <joint name="outer_pos/rod1/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="outer_pos/rod1/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="outer_pos/rod1/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="outer_pos/rod1/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+              <geom name="outer_pos/rod1/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
               <body name="outer_pos/rod1/seg05" pos="0.0262982 0 0">
                 <joint name="outer_pos/rod1/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="outer_pos/rod1/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="outer_pos/rod1/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="outer_pos/rod1/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                <geom name="outer_pos/rod1/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                 <body name="outer_pos/rod1/seg06" pos="0.035924 0 0">
                   <joint name="outer_pos/rod1/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="outer_pos/rod1/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="outer_pos/rod1/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="outer_pos/rod1/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                  <geom name="outer_pos/rod1/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                   <body name="outer_pos/rod1/seg07" pos="0.0262982 0 0">
                     <joint name="outer_pos/rod1/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="outer_pos/rod1/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="outer_pos/rod1/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="outer_pos/rod1/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                    <geom name="outer_pos/rod1/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                     <body name="outer_pos/rod1/seg08" pos="0.035924 0 0">
                       <joint name="outer_pos/rod1/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="outer_pos/rod1/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="outer_pos/rod1/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="outer_pos/rod1/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                      <geom name="outer_pos/rod1/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                       <body name="outer_pos/rod1/seg09" pos="0.0262982 0 0">
                         <joint name="outer_pos/rod1/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="outer_pos/rod1/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="outer_pos/rod1/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="outer_pos/rod1/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                        <geom name="outer_pos/rod1/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                         <body name="outer_pos/rod1/seg10" pos="0.035924 0 0">
                           <joint name="outer_pos/rod1/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="outer_pos/rod1/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="outer_pos/rod1/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="outer_pos/rod1/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                          <geom name="outer_pos/rod1/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                           <body name="outer_pos/rod1/seg11" pos="0.0262982 0 0">
                             <joint name="outer_pos/rod1/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="outer_pos/rod1/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="outer_pos/rod1/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="outer_pos/rod1/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                            <geom name="outer_pos/rod1/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                             <body name="outer_pos/rod1/seg12" pos="0.035924 0 0">
                               <joint name="outer_pos/rod1/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="outer_pos/rod1/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="outer_pos/rod1/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="outer_pos/rod1/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                              <geom name="outer_pos/rod1/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                               <body name="outer_pos/rod1/seg13" pos="0.0262982 0 0">
                                 <joint name="outer_pos/rod1/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="outer_pos/rod1/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="outer_pos/rod1/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="outer_pos/rod1/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                <geom name="outer_pos/rod1/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                 <body name="outer_pos/rod1/seg14" pos="0.035924 0 0">
                                   <joint name="outer_pos/rod1/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="outer_pos/rod1/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="outer_pos/rod1/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="outer_pos/rod1/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                  <geom name="outer_pos/rod1/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                   <body name="outer_pos/rod1/seg15" pos="0.0262982 0 0">
                                     <joint name="outer_pos/rod1/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="outer_pos/rod1/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="outer_pos/rod1/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="outer_pos/rod1/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                    <geom name="outer_pos/rod1/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                     <body name="outer_pos/rod1/seg16" pos="0.035924 0 0">
                                       <joint name="outer_pos/rod1/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="outer_pos/rod1/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="outer_pos/rod1/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="outer_pos/rod1/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                      <geom name="outer_pos/rod1/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                       <body name="outer_pos/rod1/seg17" pos="0.0262982 0 0">
                                         <joint name="outer_pos/rod1/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="outer_pos/rod1/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="outer_pos/rod1/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="outer_pos/rod1/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                        <geom name="outer_pos/rod1/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                         <body name="outer_pos/rod1/seg18" pos="0.035924 0 0">
                                           <joint name="outer_pos/rod1/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="outer_pos/rod1/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="outer_pos/rod1/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="outer_pos/rod1/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="1900"/>
+                                          <geom name="outer_pos/rod1/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.1 0.25 0.7 1" density="1900"/>
                                         </body>
                                       </body>
                                     </body>
@@ -762,92 +763,92 @@
         <joint name="outer_neg/rod0/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="outer_neg/rod0/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="outer_neg/rod0/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="outer_neg/rod0/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+        <geom name="outer_neg/rod0/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
         <body name="outer_neg/rod0/seg02" pos="0.035924 0 0">
           <joint name="outer_neg/rod0/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="outer_neg/rod0/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="outer_neg/rod0/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="outer_neg/rod0/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+          <geom name="outer_neg/rod0/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
           <body name="outer_neg/rod0/seg03" pos="0.0262982 0 0">
             <joint name="outer_neg/rod0/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="outer_neg/rod0/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="outer_neg/rod0/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="outer_neg/rod0/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+            <geom name="outer_neg/rod0/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
             <body name="outer_neg/rod0/seg04" pos="0.035924 0 0">
               <joint name="outer_neg/rod0/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="outer_neg/rod0/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="outer_neg/rod0/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="outer_neg/rod0/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+              <geom name="outer_neg/rod0/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
               <body name="outer_neg/rod0/seg05" pos="0.0262982 0 0">
                 <joint name="outer_neg/rod0/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="outer_neg/rod0/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="outer_neg/rod0/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="outer_neg/rod0/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                <geom name="outer_neg/rod0/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                 <body name="outer_neg/rod0/seg06" pos="0.035924 0 0">
                   <joint name="outer_neg/rod0/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="outer_neg/rod0/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="outer_neg/rod0/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="outer_neg/rod0/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                  <geom name="outer_neg/rod0/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                   <body name="outer_neg/rod0/seg07" pos="0.0262982 0 0">
                     <joint name="outer_neg/rod0/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="outer_neg/rod0/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="outer_neg/rod0/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="outer_neg/rod0/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                    <geom name="outer_neg/rod0/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                     <body name="outer_neg/rod0/seg08" pos="0.035924 0 0">
                       <joint name="outer_neg/rod0/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="outer_neg/rod0/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="outer_neg/rod0/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="outer_neg/rod0/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                      <geom name="outer_neg/rod0/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                       <body name="outer_neg/rod0/seg09" pos="0.0262982 0 0">
                         <joint name="outer_neg/rod0/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="outer_neg/rod0/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="outer_neg/rod0/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="outer_neg/rod0/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                        <geom name="outer_neg/rod0/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                         <body name="outer_neg/rod0/seg10" pos="0.035924 0 0">
                           <joint name="outer_neg/rod0/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="outer_neg/rod0/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="outer_neg/rod0/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="outer_neg/rod0/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                          <geom name="outer_neg/rod0/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                           <body name="outer_neg/rod0/seg11" pos="0.0262982 0 0">
                             <joint name="outer_neg/rod0/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="outer_neg/rod0/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="outer_neg/rod0/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="outer_neg/rod0/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                            <geom name="outer_neg/rod0/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                             <body name="outer_neg/rod0/seg12" pos="0.035924 0 0">
                               <joint name="outer_neg/rod0/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="outer_neg/rod0/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="outer_neg/rod0/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="outer_neg/rod0/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                              <geom name="outer_neg/rod0/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                               <body name="outer_neg/rod0/seg13" pos="0.0262982 0 0">
                                 <joint name="outer_neg/rod0/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="outer_neg/rod0/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="outer_neg/rod0/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="outer_neg/rod0/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                <geom name="outer_neg/rod0/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                 <body name="outer_neg/rod0/seg14" pos="0.035924 0 0">
                                   <joint name="outer_neg/rod0/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="outer_neg/rod0/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="outer_neg/rod0/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="outer_neg/rod0/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                  <geom name="outer_neg/rod0/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                   <body name="outer_neg/rod0/seg15" pos="0.0262982 0 0">
                                     <joint name="outer_neg/rod0/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="outer_neg/rod0/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="outer_neg/rod0/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="outer_neg/rod0/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                    <geom name="outer_neg/rod0/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                     <body name="outer_neg/rod0/seg16" pos="0.035924 0 0">
                                       <joint name="outer_neg/rod0/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="outer_neg/rod0/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="outer_neg/rod0/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="outer_neg/rod0/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                      <geom name="outer_neg/rod0/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                       <body name="outer_neg/rod0/seg17" pos="0.0262982 0 0">
                                         <joint name="outer_neg/rod0/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="outer_neg/rod0/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="outer_neg/rod0/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="outer_neg/rod0/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                        <geom name="outer_neg/rod0/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                         <body name="outer_neg/rod0/seg18" pos="0.035924 0 0">
                                           <joint name="outer_neg/rod0/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="outer_neg/rod0/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="outer_neg/rod0/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="outer_neg/rod0/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                          <geom name="outer_neg/rod0/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                         </body>
                                       </body>
                                     </body>
@@ -870,92 +871,92 @@
         <joint name="outer_neg/rod1/seg01/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
         <joint name="outer_neg/rod1/seg01/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
         <joint name="outer_neg/rod1/seg01/bend_z" stiffness="0.911342" damping="0.182268"/>
-        <geom name="outer_neg/rod1/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+        <geom name="outer_neg/rod1/seg01/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
         <body name="outer_neg/rod1/seg02" pos="0.035924 0 0">
           <joint name="outer_neg/rod1/seg02/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
           <joint name="outer_neg/rod1/seg02/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
           <joint name="outer_neg/rod1/seg02/bend_z" stiffness="0.911342" damping="0.182268"/>
-          <geom name="outer_neg/rod1/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+          <geom name="outer_neg/rod1/seg02/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
           <body name="outer_neg/rod1/seg03" pos="0.0262982 0 0">
             <joint name="outer_neg/rod1/seg03/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
             <joint name="outer_neg/rod1/seg03/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
             <joint name="outer_neg/rod1/seg03/bend_z" stiffness="0.911342" damping="0.182268"/>
-            <geom name="outer_neg/rod1/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+            <geom name="outer_neg/rod1/seg03/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
             <body name="outer_neg/rod1/seg04" pos="0.035924 0 0">
               <joint name="outer_neg/rod1/seg04/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
               <joint name="outer_neg/rod1/seg04/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
               <joint name="outer_neg/rod1/seg04/bend_z" stiffness="0.911342" damping="0.182268"/>
-              <geom name="outer_neg/rod1/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+              <geom name="outer_neg/rod1/seg04/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
               <body name="outer_neg/rod1/seg05" pos="0.0262982 0 0">
                 <joint name="outer_neg/rod1/seg05/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                 <joint name="outer_neg/rod1/seg05/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                 <joint name="outer_neg/rod1/seg05/bend_z" stiffness="0.911342" damping="0.182268"/>
-                <geom name="outer_neg/rod1/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                <geom name="outer_neg/rod1/seg05/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                 <body name="outer_neg/rod1/seg06" pos="0.035924 0 0">
                   <joint name="outer_neg/rod1/seg06/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                   <joint name="outer_neg/rod1/seg06/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                   <joint name="outer_neg/rod1/seg06/bend_z" stiffness="0.911342" damping="0.182268"/>
-                  <geom name="outer_neg/rod1/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                  <geom name="outer_neg/rod1/seg06/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                   <body name="outer_neg/rod1/seg07" pos="0.0262982 0 0">
                     <joint name="outer_neg/rod1/seg07/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                     <joint name="outer_neg/rod1/seg07/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                     <joint name="outer_neg/rod1/seg07/bend_z" stiffness="0.911342" damping="0.182268"/>
-                    <geom name="outer_neg/rod1/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                    <geom name="outer_neg/rod1/seg07/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                     <body name="outer_neg/rod1/seg08" pos="0.035924 0 0">
                       <joint name="outer_neg/rod1/seg08/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                       <joint name="outer_neg/rod1/seg08/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                       <joint name="outer_neg/rod1/seg08/bend_z" stiffness="0.911342" damping="0.182268"/>
-                      <geom name="outer_neg/rod1/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                      <geom name="outer_neg/rod1/seg08/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                       <body name="outer_neg/rod1/seg09" pos="0.0262982 0 0">
                         <joint name="outer_neg/rod1/seg09/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                         <joint name="outer_neg/rod1/seg09/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                         <joint name="outer_neg/rod1/seg09/bend_z" stiffness="0.911342" damping="0.182268"/>
-                        <geom name="outer_neg/rod1/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                        <geom name="outer_neg/rod1/seg09/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                         <body name="outer_neg/rod1/seg10" pos="0.035924 0 0">
                           <joint name="outer_neg/rod1/seg10/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                           <joint name="outer_neg/rod1/seg10/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                           <joint name="outer_neg/rod1/seg10/bend_z" stiffness="0.911342" damping="0.182268"/>
-                          <geom name="outer_neg/rod1/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                          <geom name="outer_neg/rod1/seg10/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                           <body name="outer_neg/rod1/seg11" pos="0.0262982 0 0">
                             <joint name="outer_neg/rod1/seg11/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                             <joint name="outer_neg/rod1/seg11/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                             <joint name="outer_neg/rod1/seg11/bend_z" stiffness="0.911342" damping="0.182268"/>
-                            <geom name="outer_neg/rod1/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                            <geom name="outer_neg/rod1/seg11/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                             <body name="outer_neg/rod1/seg12" pos="0.035924 0 0">
                               <joint name="outer_neg/rod1/seg12/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                               <joint name="outer_neg/rod1/seg12/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                               <joint name="outer_neg/rod1/seg12/bend_z" stiffness="0.911342" damping="0.182268"/>
-                              <geom name="outer_neg/rod1/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                              <geom name="outer_neg/rod1/seg12/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                               <body name="outer_neg/rod1/seg13" pos="0.0262982 0 0">
                                 <joint name="outer_neg/rod1/seg13/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                 <joint name="outer_neg/rod1/seg13/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                 <joint name="outer_neg/rod1/seg13/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                <geom name="outer_neg/rod1/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                <geom name="outer_neg/rod1/seg13/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                 <body name="outer_neg/rod1/seg14" pos="0.035924 0 0">
                                   <joint name="outer_neg/rod1/seg14/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                   <joint name="outer_neg/rod1/seg14/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                   <joint name="outer_neg/rod1/seg14/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                  <geom name="outer_neg/rod1/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                  <geom name="outer_neg/rod1/seg14/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                   <body name="outer_neg/rod1/seg15" pos="0.0262982 0 0">
                                     <joint name="outer_neg/rod1/seg15/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                     <joint name="outer_neg/rod1/seg15/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                     <joint name="outer_neg/rod1/seg15/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                    <geom name="outer_neg/rod1/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                    <geom name="outer_neg/rod1/seg15/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                     <body name="outer_neg/rod1/seg16" pos="0.035924 0 0">
                                       <joint name="outer_neg/rod1/seg16/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                       <joint name="outer_neg/rod1/seg16/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                       <joint name="outer_neg/rod1/seg16/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                      <geom name="outer_neg/rod1/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                      <geom name="outer_neg/rod1/seg16/geom" size="0.001 0.0131491" pos="0.0131491 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                       <body name="outer_neg/rod1/seg17" pos="0.0262982 0 0">
                                         <joint name="outer_neg/rod1/seg17/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                         <joint name="outer_neg/rod1/seg17/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                         <joint name="outer_neg/rod1/seg17/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                        <geom name="outer_neg/rod1/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                        <geom name="outer_neg/rod1/seg17/geom" size="0.001 0.017962" pos="0.017962 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                         <body name="outer_neg/rod1/seg18" pos="0.035924 0 0">
                                           <joint name="outer_neg/rod1/seg18/twist" stiffness="0.701033" armature="1e-07" damping="0.140207" axis="1 0 0"/>
                                           <joint name="outer_neg/rod1/seg18/bend_y" stiffness="0.911342" damping="0.182268" axis="0 1 0"/>
                                           <joint name="outer_neg/rod1/seg18/bend_z" stiffness="0.911342" damping="0.182268"/>
-                                          <geom name="outer_neg/rod1/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.25 0.7 0.55 1" density="1900"/>
+                                          <geom name="outer_neg/rod1/seg18/geom" size="0.001 0.00657455" pos="0.00657455 0 0" quat="0.707107 0 0.707107 0" type="cylinder" contype="0" conaffinity="0" rgba="0.05 0.45 0.3 1" density="1900"/>
                                         </body>
                                       </body>
                                       <body name="outer_neg/spacer8" pos="0.0131491 0 -0.005">

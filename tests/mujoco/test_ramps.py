@@ -71,11 +71,11 @@ def test_settled_parallel_chains_match_elastica(clamp_deg):
     st = settle(robot, (math.radians(clamp_deg),) * 2, settings=MujocoSettings(outer_tip_mass_kg=1e-7))
     assert st.converged, st.message
     exact = _chain_cantilever_ee(clamp_deg)
-    rest = np.array([0.0, -ROBOT.geometry.link_length_m])
     rest = np.array([math.cos(math.radians(clamp_deg)), math.sin(math.radians(clamp_deg))]) * ROBOT.geometry.link_length_m
     err = np.linalg.norm(np.asarray(st.ee_position_m[:2]) - exact) / np.linalg.norm(exact - rest)
-    # 0.2 %: rod discretisation (0.03 %) + the 8-rod bundle's weld compliance; observed in the report
-    assert err < 2e-3, f"clamps at {clamp_deg} deg: EE {st.ee_position_m[:2]} vs elastica {exact}, error {err:.2e}"
+    # observed 0.09 % (0 deg) and 0.19 % (-45 deg) of the deflection (0.34 / 0.38 mm): rod discretisation
+    # (0.03 %) plus the bundle's weld residuals; 0.3 % leaves room for the settling tolerance
+    assert err < 3e-3, f"clamps at {clamp_deg} deg: EE {st.ee_position_m[:2]} vs elastica {exact}, error {err:.2e}"
 
 
 def test_snap_is_detected_on_the_outer_boundary():
