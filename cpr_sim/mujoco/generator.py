@@ -195,8 +195,8 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     L, nb = g.flexible_length_m, c.connecting_constraints
     n_seg = settings.segments_per_span * (nb + 1)
     n_spans = nb + 1
-    section = RodSection(rods.radius_m, rods.bending_stiffness_nm2, rods.torsional_stiffness_nm2,
-                         rods.density_kg_per_m3)
+    section = RodSection(rods.radius_m, rods.bending_stiffness_nm2,
+                         rods.torsional_stiffness_nm2 * settings.rod_twist_stiffness_scale, rods.density_kg_per_m3)
 
     spec = mujoco.MjSpec()
     spec.modelname = "rfrfr_" + "".join(ch if ch.isalnum() else "_" for ch in robot.name).strip("_").lower()

@@ -34,6 +34,10 @@ class MujocoSettings:
         ``twist_armature_kg_m2`` is added to every twist hinge: a rod's own
         polar inertia (~6e-11 kg m^2 per segment) would make twist the
         stiffest mode by far; the armature slows it without changing statics.
+        ``rod_twist_stiffness_scale`` (default 1, i.e. G J of the TOML) is a
+        *diagnostic* knob for sensitivity studies only: the equivalent beam of
+        Eq. 15 ignores the rods' own torsion, and scaling it down shows how
+        much of the chains' torsional stiffness (and of TL) comes from it.
         ``rod_damping_time_s`` is the stiffness-proportional (Kelvin-Voigt)
         damping of every rod hinge, ``c = beta k``: it damps the fundamental
         mode at ~``beta omega / 2`` of critical and high modes heavily, so
@@ -68,6 +72,7 @@ class MujocoSettings:
 
     segments_per_span: int = 2
     twist_armature_kg_m2: float = 1e-7
+    rod_twist_stiffness_scale: float = 1.0
     rod_damping_time_s: float = 0.2
     timestep_s: float = 0.01
     integrator: str = "discrete"
@@ -106,7 +111,7 @@ class MujocoSettings:
             raise bad("integrator", f"expected one of {', '.join(_INTEGRATORS)}")
         if self.solver not in _SOLVERS:
             raise bad("solver", f"expected one of {', '.join(_SOLVERS)}")
-        positive = ("twist_armature_kg_m2", "timestep_s", "solver_tolerance", "motor_kp_nm_per_rad",
+        positive = ("twist_armature_kg_m2", "rod_twist_stiffness_scale", "timestep_s", "solver_tolerance", "motor_kp_nm_per_rad",
                     "motor_armature_kg_m2", "outer_tip_mass_kg", "record_interval_s", "approach_rate_rad_per_s",
                     "settle_max_s", "settle_kinetic_energy_j", "max_weld_violation_m", "max_weld_violation_rad",
                     "snap_factor", "snap_window_s", "out_of_plane_threshold_m", "checkpoint_interval_s")
