@@ -1,0 +1,442 @@
+"""Flooding of the joint space (JS) and the Cartesian workspace (WS), paper Section 4.2.
+
+A :class:`Grid` discretises either the motor angles (``space="js"``, nodes
+solved by the FGSP) or the end-effector position (``space="ws"``, nodes
+solved by the IGSP). :func:`flood` explores it breadth-first from a seed:
+each node is warm-started from a solved grid neighbour; if that fails it is
+retried from every other solved neighbour before it is given up. The
+exploration
+
+* continues through unstable nodes (the paper's unstable regions (3), (4)),
+* stops at nodes without a solution (no convergence from any solved
+  neighbour, or a jump to another branch, see ``FloodSettings.max_jump``),
+  at strain violations and at the grid edge.
+
+Every node's result is kept in a :class:`FloodState` (grid-shaped arrays,
+documented in :data:`NODE_FIELDS`), including the full state ``z``/``λ`` of
+solved nodes so that an interrupted flood resumes (:func:`flood` continues
+from any partially filled state: its frontier is every solved node with a
+neighbour not yet tried from it).
+
+Node (i, j) is ``grid.point(i, j) = (axis0[i], axis1[j])``: (q_a1, q_a2) in
+rad for the JS, (x, y) in m for the WS.
+
+Defaults (see :func:`default_grid`): JS q_a1, q_a2 ∈ [−270°, 90°], i.e. ±180°
+about the hanging assembly pose (−90°, −90°). The configuration depends on
+the difference q_a1 − q_a2 without periodicity (the chains wind up) and on
+the mean angle with period 2π; gravity breaks the rotation invariance, so
+the mean angle matters too. ±180° covers every distinct mean angle at small
+differences and differences up to ±360°, more than the folds allow. WS: the
+square |x|, |y| ≤ 0.6 m about the motor axis (the link is 0.564 m long).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import time
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .robot import CprModel
+from .stability import analyse
+from .statics import Equilibrium, SolverSettings, equilibrium_from_state, scales, solve_fgsp, solve_igsp
+
+__all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
+           "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS"]
+
+NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
+
+
+class FloodError(ValueError):
+    """Bad flood input (grid, seed), raised before any node is solved."""
+
+
+class StopReason(enum.IntEnum):
+    """Why the exploration did or did not go on past a node (stored per node as ``reason``)."""
+
+    NOT_REACHED = 0    # never attempted (outside the explored region)
+    EXPANDED = 1       # solved, strain ok: its neighbours were explored
+    NO_SOLUTION = 2    # no converged solution from any solved neighbour
+    BRANCH_JUMP = 3    # Newton converged, but to a distant state (another branch): treated as no solution
+    STRAIN_LIMIT = 4   # solved, but a rod exceeds the strain limit: not expanded
+    ANALYSIS_FAILED = 5  # solved, but the linearisation failed (degenerate constraint Jacobian)
+
+    @classmethod
+    def legend(cls) -> dict[int, str]:
+        return {int(m): m.name.lower() for m in cls}
+
+
+# name -> (dtype, fill value, description); every array has the grid's shape
+NODE_FIELDS: dict[str, tuple[str, float, str]] = {
+    "solved": ("bool", False, "an equilibrium was found at this node"),
+    "stable": ("bool", False, "H_r positive definite"),
+    "reason": ("int8", 0, "StopReason code (see reason_legend)"),
+    "tried": ("uint8", 0, "bit k set: this node was already used to warm-start neighbour k (NEIGHBOURS)"),
+    "lowest_eigenvalue": ("float64", np.nan, "lowest eigenvalue of H_r (units EI_ref/L)"),
+    "negative_eigenvalues": ("int16", -1, "number of negative H_r eigenvalues"),
+    "inverse_condition_T1": ("float64", np.nan, "sigma_min/sigma_max of T1 = [A U] (scaled)"),
+    "inverse_condition_T2": ("float64", np.nan, "sigma_min/sigma_max of T2 = [P U] (scaled)"),
+    "inverse_condition_U": ("float64", np.nan, "sigma_min/sigma_max of U (scaled)"),
+    "sign_T1": ("int8", 0, "oriented sign of det T1 (det T1 * det[Z Lambda])"),
+    "sign_T2": ("int8", 0, "oriented sign of det T2 (det T2 * det[Z Lambda])"),
+    "max_strain": ("float64", np.nan, "largest rod strain r*|kappa|"),
+    "lowest_mode_out_of_plane": ("float64", np.nan, "out-of-plane share of the lowest H_r mode"),
+    "other_0": ("float64", np.nan, "JS: EE x [m]; WS: q_a1 [rad]"),
+    "other_1": ("float64", np.nan, "JS: EE y [m]; WS: q_a2 [rad]"),
+    "ee_z": ("float64", np.nan, "EE z [m] (0 on the in-plane branch)"),
+    "iterations": ("int16", -1, "Newton iterations of the successful solve"),
+}
+
+
+# --------------------------------------------------------------------------- #
+# Grid
+# --------------------------------------------------------------------------- #
+@dataclass(frozen=True)
+class Grid:
+    """A rectangular grid over the JS (rad) or the WS (m): node (i, j) = (axis0[i], axis1[j])."""
+
+    space: str
+    axis0: np.ndarray
+    axis1: np.ndarray
+
+    def __post_init__(self) -> None:
+        if self.space not in ("js", "ws"):
+            raise FloodError(f"Grid.space must be 'js' (motor angles) or 'ws' (EE position), got {self.space!r}")
+        for name in ("axis0", "axis1"):
+            a = np.asarray(getattr(self, name), float).reshape(-1)
+            if a.size < 2:
+                raise FloodError(f"Grid.{name} needs at least 2 nodes, got {a.size}; use --grid N with N >= 2")
+            if not np.all(np.isfinite(a)) or not np.all(np.diff(a) > 0):
+                raise FloodError(f"Grid.{name} must be finite and strictly increasing")
+            object.__setattr__(self, name, a)
+
+    @classmethod
+    def uniform(cls, space: str, lower: Sequence[float], upper: Sequence[float], n: int | Sequence[int]) -> "Grid":
+        """``n`` (or (n0, n1)) equally spaced nodes from ``lower`` to ``upper`` (both included), SI units."""
+        n0, n1 = (n, n) if np.isscalar(n) else tuple(n)
+        if int(n0) < 2 or int(n1) < 2:
+            raise FloodError(f"a grid needs at least 2 nodes per axis, got {n0} x {n1}")
+        lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+        if lo.shape != (2,) or hi.shape != (2,) or not np.all(hi > lo):
+            raise FloodError(f"grid bounds must be two (lower < upper) pairs, got {lower!r}, {upper!r}")
+        return cls(space, np.linspace(lo[0], hi[0], int(n0)), np.linspace(lo[1], hi[1], int(n1)))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.axis0.size, self.axis1.size)
+
+    @property
+    def step(self) -> np.ndarray:
+        """Mean node spacing along each axis (SI)."""
+        return np.array([np.mean(np.diff(self.axis0)), np.mean(np.diff(self.axis1))])
+
+    @property
+    def cell_area(self) -> float:
+        return float(np.prod(self.step))
+
+    @property
+    def units(self) -> str:
+        return "rad" if self.space == "js" else "m"
+
+    def point(self, i: int, j: int) -> np.ndarray:
+        return np.array([self.axis0[i], self.axis1[j]])
+
+    def contains(self, p: Sequence[float]) -> bool:
+        p = np.asarray(p, float)
+        return bool(self.axis0[0] <= p[0] <= self.axis0[-1] and self.axis1[0] <= p[1] <= self.axis1[-1])
+
+    def nearest(self, p: Sequence[float]) -> tuple[int, int]:
+        """Index of the node nearest ``p``; :class:`FloodError` if ``p`` is outside the grid."""
+        p = np.asarray(p, float).reshape(-1)
+        if p.shape != (2,) or not np.all(np.isfinite(p)):
+            raise FloodError(f"a grid point needs 2 finite coordinates, got {p!r}")
+        if not self.contains(p):
+            raise FloodError(
+                f"seed {self._fmt(p)} is outside the {self.space.upper()} grid "
+                f"[{self._fmt((self.axis0[0], self.axis1[0]))} .. {self._fmt((self.axis0[-1], self.axis1[-1]))}]; "
+                "pick a seed inside the grid or widen the grid")
+        return int(np.argmin(np.abs(self.axis0 - p[0]))), int(np.argmin(np.abs(self.axis1 - p[1])))
+
+    def subgrid(self, stride: int) -> "Grid":
+        return Grid(self.space, self.axis0[::stride], self.axis1[::stride])
+
+    def _fmt(self, p) -> str:
+        if self.space == "js":
+            return "(" + ", ".join(f"{math.degrees(v):.2f}" for v in p) + ") deg"
+        return "(" + ", ".join(f"{v:.4f}" for v in p) + ") m"
+
+    def as_dict(self) -> dict:
+        return {"space": self.space, "units": self.units, "axis0": self.axis0.tolist(), "axis1": self.axis1.tolist()}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Grid":
+        return cls(d["space"], np.asarray(d["axis0"]), np.asarray(d["axis1"]))
+
+
+JS_DEFAULT_RANGE_DEG = (-330.0, 150.0)
+WS_DEFAULT_HALF_SIZE_M = 0.6
+JS_DEFAULT_SEED_DEG = (-70.0, -110.0)     # opened 20 deg each way from hanging (q_a1 > q_a2 branch)
+WS_DEFAULT_SEED_M = (0.0, -0.45)
+
+
+def default_grid(space: str, n: int, *, half_size_m: float = WS_DEFAULT_HALF_SIZE_M,
+                 js_range_deg: tuple[float, float] = JS_DEFAULT_RANGE_DEG) -> Grid:
+    """The documented default grid (module docstring) with ``n`` × ``n`` nodes."""
+    if space == "js":
+        lo, hi = np.radians(js_range_deg)
+        return Grid.uniform("js", (lo, lo), (hi, hi), n)
+    if space == "ws":
+        return Grid.uniform("ws", (-half_size_m, -half_size_m), (half_size_m, half_size_m), n)
+    raise FloodError(f"space must be 'js' or 'ws', got {space!r}")
+
+
+def default_seed(space: str) -> np.ndarray:
+    return np.radians(JS_DEFAULT_SEED_DEG) if space == "js" else np.asarray(WS_DEFAULT_SEED_M, float)
+
+
+# --------------------------------------------------------------------------- #
+# Settings and state
+# --------------------------------------------------------------------------- #
+@dataclass(frozen=True)
+class FloodSettings:
+    """Flood settings (frozen).
+
+    ``max_jump``: a node is accepted only if its scaled shape (q_e × L and
+    q_u: curvatures, out-of-plane offset / L, platform angles; ∞-norm)
+    differs from that of the neighbour it was started from by at most
+    ``max_jump`` × the median change of the last accepted steps (never less
+    than ``min_jump``). Another branch differs by O(1) (opposite bending),
+    a regular step by about the median, somewhat more near a fold; a larger
+    change means Newton converged onto another branch, counted as no
+    solution (``BRANCH_JUMP``).
+    ``solver`` is used for the node solves: a short continuation (the
+    neighbour is one grid step away) keeps failed nodes cheap.
+    """
+
+    solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=20,
+                                                                          max_step_rad=math.radians(2.0),
+                                                                          max_step_m=0.01,
+                                                                          min_step_fraction=1.0 / 16))
+    max_jump: float = 6.0
+    min_jump: float = 0.5
+    save_every: int = 2000
+    progress: bool = True
+
+    def __post_init__(self) -> None:
+        if not (self.max_jump > 0 and self.min_jump > 0):
+            raise ValueError("FloodSettings.max_jump and min_jump must be > 0")
+        if self.save_every < 1:
+            raise ValueError("FloodSettings.save_every must be >= 1")
+
+
+@dataclass
+class FloodState:
+    """Grid-shaped node arrays (see :data:`NODE_FIELDS`) plus ``z`` (n0, n1, n_z) and ``lam`` (n0, n1, n_c).
+
+    Mutable on purpose: :func:`flood` fills it in place, so an interrupted
+    run keeps what it solved.
+    """
+
+    grid: Grid
+    arrays: dict[str, np.ndarray]
+    z: np.ndarray
+    lam: np.ndarray
+    seed_index: tuple[int, int]
+    meta: dict = field(default_factory=dict)
+
+    @classmethod
+    def empty(cls, grid: Grid, model: CprModel, seed_index: tuple[int, int]) -> "FloodState":
+        arrays = {k: np.full(grid.shape, fill, dtype=dt) for k, (dt, fill, _) in NODE_FIELDS.items()}
+        lay = model.layout
+        return cls(grid, arrays, np.full(grid.shape + (lay.n_z,), np.nan),
+                   np.full(grid.shape + (lay.n_constraints,), np.nan), tuple(int(v) for v in seed_index))
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.arrays[name]
+
+    def equilibrium(self, model: CprModel, i: int, j: int, problem: str) -> Equilibrium:
+        from .statics import Status
+
+        return Equilibrium(model, self.z[i, j].copy(), self.lam[i, j].copy(), True, Status.SUCCESS,
+                           "stored flood node", 0, 0.0, (), problem)
+
+    @property
+    def n_solved(self) -> int:
+        return int(self.arrays["solved"].sum())
+
+    @property
+    def n_attempted(self) -> int:
+        return int((self.arrays["reason"] != StopReason.NOT_REACHED).sum())
+
+    def frontier(self, mask: np.ndarray | None = None) -> list[tuple[int, int]]:
+        """Expanded nodes with at least one in-grid neighbour not yet tried from them (restricted to ``mask``)."""
+        a = self.arrays
+        n0, n1 = self.grid.shape
+        out = []
+        for i, j in zip(*np.nonzero((a["reason"] == StopReason.EXPANDED) & a["solved"])):
+            if mask is not None and not mask[i, j]:
+                continue
+            for k, (di, dj) in enumerate(NEIGHBOURS):
+                ii, jj = i + di, j + dj
+                if 0 <= ii < n0 and 0 <= jj < n1 and not (a["tried"][i, j] >> k) & 1 and not a["solved"][ii, jj] \
+                        and (mask is None or mask[ii, jj]):
+                    out.append((int(i), int(j)))
+                    break
+        return out
+
+
+# --------------------------------------------------------------------------- #
+# One node
+# --------------------------------------------------------------------------- #
+def solve_node(model: CprModel, space: str, point: np.ndarray, initial: Equilibrium | None,
+               settings: SolverSettings) -> Equilibrium:
+    """FGSP (JS: ``point`` = motor angles, rad) or IGSP (WS: ``point`` = EE x, y in m)."""
+    if space == "js":
+        return solve_fgsp(model, point, initial=initial, settings=settings)
+    return solve_igsp(model, point, initial=initial, settings=settings)
+
+
+def node_values(eq: Equilibrium, space: str) -> dict:
+    """The stored per-node scalars (keys of :data:`NODE_FIELDS` except solved/reason/tried)."""
+    model = eq.model
+    ee = eq.ee_position
+    out = {"other_0": ee[0] if space == "js" else eq.z[0], "other_1": ee[1] if space == "js" else eq.z[1],
+           "ee_z": ee[2], "iterations": eq.iterations}
+    try:
+        a = analyse(eq)
+        ZL = np.hstack([a.Z, a.Lambda])
+        sZL = np.linalg.slogdet(ZL)[0]
+        out.update(
+            stable=a.stable, lowest_eigenvalue=a.lowest_eigenvalue,
+            negative_eigenvalues=int(np.sum(a.hessian_eigenvalues < 0)),
+            inverse_condition_T1=a.inverse_condition_T1, inverse_condition_T2=a.inverse_condition_T2,
+            inverse_condition_U=a.inverse_condition_U,
+            sign_T1=int(np.linalg.slogdet(a.T1)[0] * sZL), sign_T2=int(np.linalg.slogdet(a.T2)[0] * sZL),
+            max_strain=a.max_strain, lowest_mode_out_of_plane=a.lowest_mode_out_of_plane,
+            strain_ok=a.strain_ok, analysis_ok=True)
+    except (np.linalg.LinAlgError, ValueError):
+        out.update(analysis_ok=False, strain_ok=True, stable=False)
+    _ = model
+    return out
+
+
+def _jump(model: CprModel, z_new: np.ndarray, z_old: np.ndarray, inv_scale: np.ndarray) -> float:
+    d = model.layout.d
+    return float(np.max(np.abs((z_new[d] - z_old[d]) * inv_scale[d])))
+
+
+def seed_equilibrium(model: CprModel, grid: Grid, seed: Sequence[float] | None = None,
+                     settings: SolverSettings | None = None) -> tuple[tuple[int, int], Equilibrium]:
+    """Snap the seed to the nearest node and solve it cold; :class:`FloodError` if that fails.
+
+    JS seeds are motor angles (rad), WS seeds EE positions (m). Default seed:
+    :func:`default_seed`.
+    """
+    p = default_seed(grid.space) if seed is None else np.asarray(seed, float)
+    ij = grid.nearest(p)
+    settings = settings or SolverSettings()
+    eq = solve_node(model, grid.space, grid.point(*ij), None, replace(settings, throw=False))
+    if not eq.success:
+        raise FloodError(f"the seed node {grid._fmt(grid.point(*ij))} does not converge ({eq.message}); "
+                         "choose a seed inside the workspace (e.g. the default "
+                         f"{grid._fmt(default_seed(grid.space))})")
+    return ij, eq
+
+
+# --------------------------------------------------------------------------- #
+# Breadth-first flood
+# --------------------------------------------------------------------------- #
+def _store(state: FloodState, i: int, j: int, eq: Equilibrium, vals: dict) -> None:
+    a = state.arrays
+    a["solved"][i, j] = True
+    for k in NODE_FIELDS:
+        if k in vals:
+            a[k][i, j] = vals[k]
+    state.z[i, j] = eq.z
+    state.lam[i, j] = eq.lam
+    if not vals.get("analysis_ok", True):
+        a["reason"][i, j] = StopReason.ANALYSIS_FAILED
+    elif not vals["strain_ok"]:
+        a["reason"][i, j] = StopReason.STRAIN_LIMIT
+    else:
+        a["reason"][i, j] = StopReason.EXPANDED
+
+
+def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
+          state: FloodState | None = None, settings: FloodSettings = FloodSettings(),
+          mask: np.ndarray | None = None, checkpoint: Callable[[FloodState], None] | None = None,
+          progress_position: int = 0, desc: str | None = None) -> FloodState:
+    """Breadth-first flood of ``grid`` (module docstring); returns the filled :class:`FloodState`.
+
+    ``state``: continue a previous (interrupted or partial) flood; without it
+    a new one starts at ``seed`` (checked before any other work).
+    ``mask``: restrict the exploration to these nodes (used by the tiled
+    parallel flood). ``checkpoint(state)`` is called every
+    ``settings.save_every`` attempted nodes and at the end.
+    """
+    if state is None:
+        ij, eq = seed_equilibrium(model, grid, seed, settings.solver)
+        state = FloodState.empty(grid, model, ij)
+        _store(state, *ij, eq, node_values(eq, grid.space))
+        if state.arrays["reason"][ij] != StopReason.EXPANDED:
+            raise FloodError(f"the seed node {grid._fmt(grid.point(*ij))} converged but cannot be expanded "
+                             f"({StopReason(state.arrays['reason'][ij]).name.lower()}); choose another seed")
+    elif state.grid.shape != grid.shape:
+        raise FloodError(f"the saved flood has grid shape {state.grid.shape}, not {grid.shape}")
+    a = state.arrays
+    n0, n1 = grid.shape
+    problem = "fgsp" if grid.space == "js" else "igsp"
+    inv_scale = 1.0 / scales(model).z
+    recent: deque[float] = deque(state.meta.get("recent_jumps", []), maxlen=256)
+    queue: deque[tuple[int, int]] = deque(state.frontier(mask))
+    bar = None
+    if settings.progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=None, desc=desc or f"{grid.space.upper()} flood ({model.variant})", unit="node",
+                   position=progress_position, leave=progress_position == 0, mininterval=0.5)
+    since_save = 0
+    t0 = time.perf_counter()
+    while queue:
+        i, j = queue.popleft()
+        for k, (di, dj) in enumerate(NEIGHBOURS):
+            ii, jj = i + di, j + dj
+            if not (0 <= ii < n0 and 0 <= jj < n1) or (a["tried"][i, j] >> k) & 1:
+                continue
+            if a["solved"][ii, jj] or (mask is not None and not mask[ii, jj]):
+                continue
+            a["tried"][i, j] |= np.uint8(1 << k)
+            start = state.equilibrium(model, i, j, problem)
+            eq = solve_node(model, grid.space, grid.point(ii, jj), start, settings.solver)
+            since_save += 1
+            if bar is not None:
+                bar.update(1)
+            if not eq.success:
+                a["reason"][ii, jj] = StopReason.NO_SOLUTION
+                continue
+            jump = _jump(model, eq.z, state.z[i, j], inv_scale)
+            if jump > max(settings.min_jump, settings.max_jump * (np.median(recent) if len(recent) >= 8 else 0.0)):
+                a["reason"][ii, jj] = StopReason.BRANCH_JUMP
+                continue
+            recent.append(jump)
+            vals = node_values(eq, grid.space)
+            _store(state, ii, jj, eq, vals)
+            # the node it came from need not be tried from here
+            back = NEIGHBOURS.index((-di, -dj))
+            a["tried"][ii, jj] |= np.uint8(1 << back)
+            if a["reason"][ii, jj] == StopReason.EXPANDED:
+                queue.append((ii, jj))
+            if checkpoint is not None and since_save >= settings.save_every:
+                checkpoint(state)
+                since_save = 0
+    if bar is not None:
+        bar.close()
+    state.meta["recent_jumps"] = list(recent)
+    state.meta["flood_seconds"] = state.meta.get("flood_seconds", 0.0) + time.perf_counter() - t0
+    if checkpoint is not None:
+        checkpoint(state)
+    return state

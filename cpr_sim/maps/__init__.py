@@ -1,0 +1,15 @@
+"""Joint-space and workspace maps: boundaries, parallel flooding, the full pipeline and the n_b sweep.
+
+* :mod:`.boundaries` — regions, crossing detection, location by bisection / regula falsi, classification;
+* :mod:`.parallel` — tiled flood and boundary location over local processes;
+* :mod:`.workspace` — :func:`compute_map` (flood → curves → saved data + summary.json), :func:`load_map`;
+* :mod:`.sweep` — the n_b sweep (paper Fig. 15), local processes or a Dask cluster.
+
+The flood itself is :mod:`cpr_sim.energy.flooding`; file formats :mod:`cpr_sim.energy.workspace_io`.
+"""
+
+from .boundaries import BoundarySettings, find_crossings, locate_crossing, region_areas, region_map
+from .workspace import WorkspaceMap, compute_map, load_map
+
+__all__ = ["BoundarySettings", "find_crossings", "locate_crossing", "region_areas", "region_map",
+           "WorkspaceMap", "compute_map", "load_map"]

@@ -1,0 +1,326 @@
+"""Regions and boundary curves of a flooded JS/WS map (paper Section 4.2, Figs. 6–7).
+
+Regions (per node): ``stable`` (solved, H_r ≻ 0, strain ok), ``unstable``
+(solved, H_r not positive definite), ``strain`` (solved beyond the strain
+limit), ``none`` (no solution / not reached).
+
+Boundaries are found between grid neighbours (i, j)–(i', j') and located on
+that segment, so the curves are not limited by the grid step:
+
+=============  =========================================  =====================================
+crossing       detected by                                located by
+=============  =========================================  =====================================
+stability      the number of negative H_r eigenvalues      regula falsi on the eigenvalue that
+               changes between two solved nodes            crosses zero (T2 ⟺ H_r singular)
+type1          oriented sign of det T1 changes (JS)        regula falsi on sign·(1/cond T1)
+fold           a solved node next to one without           bisection on "solvable from the
+               solution (or a branch jump)                 solved side" (the solver's limit)
+strain         solved node next to a strain violation      regula falsi on ε − ε_max
+=============  =========================================  =====================================
+
+Each located point is classified from the linearisation there:
+
+* stability crossing: ``TL`` if the null vector of T2 has (almost) no q_p
+  part (U singular, ``t2_null_qp_fraction < qp_tol``), else Type-2;
+* fold in the JS (FGSP limit): Type-2 if the lowest H_r eigenvalue is ≈ 0
+  there, else ``no_solution``;
+* fold in the WS (IGSP limit): ``T1a`` if 1/cond(T1) has dropped well
+  below its typical value, else ``no_solution``;
+* type1 crossing: ``T1a``; strain: ``strain``.
+
+Type-2 points are named ``T2b`` when the robot there is on the seed's side
+of every Type-1 curve (oriented sign of det T1 equal to the seed's: the
+configuration is reachable by imposing the EE position, so in the WS this
+curve encloses the unstable region (3)), and ``T2a`` otherwise (beyond T1a:
+it bounds the region (2) that only joint commands reach).
+
+The inverse condition numbers are ~5e-5 everywhere in the spatial model
+(K_y ≫ K_x), so the paper's 1e-5 threshold is not used to find curves; it is
+only stored.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..energy.flooding import NEIGHBOURS, FloodState, Grid, StopReason, node_values, solve_node
+from ..energy.robot import CprModel
+from ..energy.statics import Equilibrium, SolverSettings, scales
+from ..energy.stability import analyse
+
+__all__ = ["BoundarySettings", "Crossing", "BoundaryPoint", "find_crossings", "locate_crossing", "region_map",
+           "REGIONS", "region_areas", "curves_from_points", "CURVE_NAMES"]
+
+REGIONS = {0: "none", 1: "stable", 2: "unstable", 3: "strain"}
+CURVE_NAMES = ("T1a", "T2a", "T2b", "TL", "strain", "no_solution")
+
+
+@dataclass(frozen=True)
+class BoundarySettings:
+    """``t_tol``: location tolerance as a fraction of the grid segment (1e-3: 100× finer than the
+    refinement requirement of 0.1 step). ``qp_tol``: TL if the T2 null vector's q_p share is below it.
+    ``fold_eigenvalue_tol``: a JS fold is Type-2 if |λ(H_r)| at the limit is below it (EI_ref/L units;
+    regular states have ~0.04–0.9). ``type1_drop``: a WS fold is Type-1 if 1/cond(T1) at the limit is
+    below this fraction of its median over the map."""
+
+    t_tol: float = 1e-3
+    max_evaluations: int = 40
+    qp_tol: float = 0.05
+    fold_eigenvalue_tol: float = 0.02
+    type1_drop: float = 0.25
+    solver: SolverSettings = SolverSettings(max_iterations=20, min_step_fraction=0.5)
+
+
+@dataclass(frozen=True)
+class Crossing:
+    i: int
+    j: int
+    ii: int
+    jj: int
+    kind: str   # "stability" | "type1" | "fold" | "strain"
+
+
+@dataclass(frozen=True)
+class BoundaryPoint:
+    """A located boundary point: ``point`` in grid coordinates (rad or m), ``other`` in the other space."""
+
+    name: str
+    kind: str
+    point: tuple[float, float]
+    other: tuple[float, float]
+    t: float
+    segment: tuple[int, int, int, int]
+    inverse_condition_T1: float
+    inverse_condition_T2: float
+    inverse_condition_U: float
+    eigenvalue: float
+    t2_null_qp_fraction: float
+    evaluations: int
+
+    def row(self) -> list[float]:
+        return [*self.point, *self.other, self.t, *self.segment, self.inverse_condition_T1,
+                self.inverse_condition_T2, self.inverse_condition_U, self.eigenvalue, self.t2_null_qp_fraction]
+
+
+ROW_COLUMNS = ("p0", "p1", "o0", "o1", "t", "i", "j", "ii", "jj", "ic_T1", "ic_T2", "ic_U", "eigenvalue",
+               "t2_null_qp_fraction")
+
+
+# --------------------------------------------------------------------------- regions
+def region_map(state: FloodState) -> np.ndarray:
+    """Region code per node (see :data:`REGIONS`), int8, grid-shaped."""
+    a = state.arrays
+    r = np.zeros(state.grid.shape, np.int8)
+    solved = a["solved"]
+    r[solved & a["stable"]] = 1
+    r[solved & ~a["stable"]] = 2
+    r[solved & (a["reason"] == StopReason.STRAIN_LIMIT)] = 3
+    return r
+
+
+def region_areas(state: FloodState) -> dict[str, float]:
+    """Area of each region: node count × cell area (m² for the WS, rad² for the JS)."""
+    r = region_map(state)
+    ca = state.grid.cell_area
+    return {name: float(np.sum(r == code) * ca) for code, name in REGIONS.items() if name != "none"}
+
+
+# --------------------------------------------------------------------------- crossings
+def find_crossings(state: FloodState) -> list[Crossing]:
+    """Every grid edge across which the map changes (module table). ``i, j`` is the solved side."""
+    a = state.arrays
+    n0, n1 = state.grid.shape
+    ok = a["solved"] & (a["reason"] != StopReason.ANALYSIS_FAILED)
+    fail = (a["reason"] == StopReason.NO_SOLUTION) | (a["reason"] == StopReason.BRANCH_JUMP)
+    strain = a["solved"] & (a["reason"] == StopReason.STRAIN_LIMIT)
+    out: list[Crossing] = []
+    for di, dj in NEIGHBOURS[::2]:   # (1, 0) and (0, 1): every edge once
+        A = (slice(0, n0 - di), slice(0, n1 - dj))
+        B = (slice(di, n0), slice(dj, n1))
+        both = ok[A] & ok[B] & ~strain[A] & ~strain[B]
+        for name, diff in (("stability", a["negative_eigenvalues"][A] != a["negative_eigenvalues"][B]),
+                           ("type1", a["sign_T1"][A] != a["sign_T1"][B])):
+            for i, j in zip(*np.nonzero(both & diff)):
+                out.append(Crossing(int(i), int(j), int(i + di), int(j + dj), name))
+        for kind, bad in (("fold", fail), ("strain", strain)):
+            good = ok & ~strain
+            for i, j in zip(*np.nonzero(good[A] & bad[B])):
+                out.append(Crossing(int(i), int(j), int(i + di), int(j + dj), kind))
+            for i, j in zip(*np.nonzero(bad[A] & good[B])):
+                out.append(Crossing(int(i + di), int(j + dj), int(i), int(j), kind))
+    if state.grid.space == "ws":   # the WS map is one IGSP sheet: T1 is its edge (a fold), not a crossing
+        out = [c for c in out if c.kind != "type1"]
+    return out
+
+
+# --------------------------------------------------------------------------- locating
+class _Segment:
+    """Solves along the segment from the solved node A (t = 0) towards B (t = 1), warm-started."""
+
+    def __init__(self, model: CprModel, state: FloodState, c: Crossing, settings: BoundarySettings):
+        self.model, self.grid, self.settings = model, state.grid, settings
+        self.pa = state.grid.point(c.i, c.j)
+        self.pb = state.grid.point(c.ii, c.jj)
+        problem = "fgsp" if state.grid.space == "js" else "igsp"
+        self.known: dict[float, Equilibrium] = {0.0: state.equilibrium(model, c.i, c.j, problem)}
+        if state.arrays["solved"][c.ii, c.jj]:
+            self.known[1.0] = state.equilibrium(model, c.ii, c.jj, problem)
+        self.inv_scale = 1.0 / scales(model).z
+        self.evaluations = 0
+
+    def solve(self, t: float) -> Equilibrium | None:
+        t0 = min(self.known, key=lambda s: abs(s - t))
+        start = self.known[t0]
+        self.evaluations += 1
+        eq = solve_node(self.model, self.grid.space, self.pa + t * (self.pb - self.pa), start, self.settings.solver)
+        if not eq.success:
+            return None
+        d = self.model.layout.d
+        if np.max(np.abs((eq.z[d] - start.z[d]) * self.inv_scale[d])) > 0.5:   # branch jump (see FloodSettings)
+            return None
+        self.known[t] = eq
+        return eq
+
+
+def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySettings):
+    """Illinois regula falsi for g(t) = 0 on [0, 1] with g(0) = ga, g(1) = gb of opposite signs."""
+    lo, hi, glo, ghi = 0.0, 1.0, ga, gb
+    side = 0
+    best = None
+    while hi - lo > settings.t_tol and seg.evaluations < settings.max_evaluations:
+        t = (lo * ghi - hi * glo) / (ghi - glo) if ghi != glo else 0.5 * (lo + hi)
+        # keep the step inside and away from the ends (guards regula falsi's slow side)
+        t = min(max(t, lo + 0.02 * (hi - lo)), hi - 0.02 * (hi - lo))
+        eq = seg.solve(t)
+        if eq is None:
+            t = 0.5 * (lo + hi)
+            eq = seg.solve(t)
+            if eq is None:
+                return None
+        gt = g(eq)
+        best = (t, eq)
+        if abs(gt) < 1e-12:
+            break
+        if np.sign(gt) == np.sign(glo):
+            lo, glo = t, gt
+            if side == -1:
+                ghi *= 0.5
+            side = -1
+        else:
+            hi, ghi = t, gt
+            if side == 1:
+                glo *= 0.5
+            side = 1
+    if best is None or abs(best[0] - 0.5 * (lo + hi)) > settings.t_tol:
+        t = 0.5 * (lo + hi)
+        eq = seg.solve(t)
+        if eq is None:
+            return best
+        best = (t, eq)
+    return best
+
+
+def _bisect_fold(seg: _Segment, settings: BoundarySettings):
+    lo, hi = 0.0, 1.0
+    eq_lo = seg.known[0.0]
+    while hi - lo > settings.t_tol and seg.evaluations < settings.max_evaluations:
+        t = 0.5 * (lo + hi)
+        eq = seg.solve(t)
+        if eq is None:
+            hi = t
+        else:
+            lo, eq_lo = t, eq
+    return lo, eq_lo
+
+
+def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sign_T1: int,
+                    median_ic_T1: float, settings: BoundarySettings = BoundarySettings()) -> BoundaryPoint | None:
+    """Locate crossing ``c`` on its grid segment and classify it (module docstring); None if it cannot."""
+    seg = _Segment(model, state, c, settings)
+    a = state.arrays
+    space = state.grid.space
+    if c.kind == "stability":
+        k = int(min(a["negative_eigenvalues"][c.i, c.j], a["negative_eigenvalues"][c.ii, c.jj]))
+
+        def g(eq):
+            return float(analyse(eq).hessian_eigenvalues[k])
+        res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
+    elif c.kind == "type1":
+        def g(eq):
+            v = node_values(eq, space)
+            return v["sign_T1"] * v["inverse_condition_T1"]
+        res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
+    elif c.kind == "strain":
+        lim = model.strain_limit
+
+        def g(eq):
+            return float(analyse(eq).max_strain - lim)
+        if 1.0 not in seg.known:
+            eqb = seg.solve(1.0)
+            if eqb is None:
+                return None
+        res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
+    else:
+        res = _bisect_fold(seg, settings)
+    if res is None:
+        return None
+    t, eq = res
+    an = analyse(eq)
+    sZL = np.linalg.slogdet(np.hstack([an.Z, an.Lambda]))[0]
+    sign_t1 = int(np.linalg.slogdet(an.T1)[0] * sZL)
+    ev = an.hessian_eigenvalues
+    lam_near0 = float(ev[np.argmin(np.abs(ev))]) if ev.size else math.nan
+    type2_name = "T2b" if sign_t1 == seed_sign_T1 else "T2a"
+    if c.kind == "stability":
+        name = "TL" if an.t2_null_qp_fraction < settings.qp_tol else type2_name
+    elif c.kind == "type1":
+        name = "T1a"
+    elif c.kind == "strain":
+        name = "strain"
+    elif space == "js":
+        name = type2_name if abs(lam_near0) < settings.fold_eigenvalue_tol else "no_solution"
+        if name != "no_solution" and an.t2_null_qp_fraction < settings.qp_tol:
+            name = "TL"
+    else:
+        name = "T1a" if an.inverse_condition_T1 < settings.type1_drop * median_ic_T1 else "no_solution"
+    ee = eq.ee_position
+    p = seg.pa + t * (seg.pb - seg.pa)
+    other = (float(ee[0]), float(ee[1])) if space == "js" else (float(eq.z[0]), float(eq.z[1]))
+    return BoundaryPoint(name, c.kind, (float(p[0]), float(p[1])), other, float(t), (c.i, c.j, c.ii, c.jj),
+                         an.inverse_condition_T1, an.inverse_condition_T2, an.inverse_condition_U, lam_near0,
+                         an.t2_null_qp_fraction, seg.evaluations)
+
+
+def locate_all(model: CprModel, state: FloodState, crossings: list[Crossing],
+               settings: BoundarySettings = BoundarySettings(), progress: bool = False) -> list[BoundaryPoint]:
+    """Locate every crossing (sequentially; :mod:`cpr_sim.maps.workspace` spreads this over processes)."""
+    seed_sign, med = seed_reference(state)
+    it = crossings
+    if progress:
+        from tqdm.auto import tqdm
+
+        it = tqdm(crossings, desc="boundaries", unit="crossing", mininterval=0.5)
+    out = []
+    for c in it:
+        bp = locate_crossing(model, state, c, seed_sign_T1=seed_sign, median_ic_T1=med, settings=settings)
+        if bp is not None:
+            out.append(bp)
+    return out
+
+
+def seed_reference(state: FloodState) -> tuple[int, float]:
+    a = state.arrays
+    s = int(a["sign_T1"][state.seed_index])
+    ic = a["inverse_condition_T1"][a["solved"]]
+    return s, float(np.nanmedian(ic)) if ic.size else 0.0
+
+
+def curves_from_points(points: list[BoundaryPoint]) -> dict[str, np.ndarray]:
+    """Boundary points grouped by curve name: name -> (k, len(ROW_COLUMNS)) array (see ROW_COLUMNS)."""
+    out: dict[str, list] = {}
+    for p in points:
+        out.setdefault(p.name, []).append(p.row())
+    return {k: np.asarray(v, float) for k, v in sorted(out.items())}

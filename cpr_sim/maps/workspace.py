@@ -1,0 +1,140 @@
+"""One JS or WS map end to end: flood → boundaries → saved data and ``summary.json``.
+
+:func:`compute_map` is what ``cpr-sim workspace`` calls. With ``out_dir`` it
+checkpoints the flood (``flood.npz``/``flood.json``, see
+:mod:`cpr_sim.energy.workspace_io`) and, when run again on the same folder,
+resumes: a complete flood is reused, a partial one is continued, and the
+boundaries are recomputed only if ``curves.npz`` is missing.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid, flood
+from ..energy.robot import CprModel
+from ..energy.workspace_io import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
+                                   read_json, save_curves, save_flood, write_json)
+from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, locate_all,
+                         region_areas, region_map)
+from .parallel import default_workers, parallel_locate, tiled_flood
+
+__all__ = ["WorkspaceMap", "compute_map", "load_map", "summary"]
+
+
+@dataclass
+class WorkspaceMap:
+    """A computed map: the flood state, its boundary curves (name -> (k, 14) array, columns ``ROW_COLUMNS``)."""
+
+    model: CprModel | None
+    state: FloodState
+    curves: dict[str, np.ndarray]
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def grid(self) -> Grid:
+        return self.state.grid
+
+    @property
+    def regions(self) -> np.ndarray:
+        return region_map(self.state)
+
+    def areas(self) -> dict[str, float]:
+        return region_areas(self.state)
+
+
+def summary(m: WorkspaceMap, *, variant: str, timings: dict | None = None) -> dict:
+    g = m.grid
+    areas = m.areas()
+    unit = "m^2" if g.space == "ws" else "deg^2"
+    if g.space == "js":
+        areas = {k: v * (180.0 / np.pi) ** 2 for k, v in areas.items()}
+    return {
+        "space": g.space, "model_variant": variant,
+        "grid": {"shape": list(g.shape), "units": g.units, "lower": [g.axis0[0], g.axis1[0]],
+                 "upper": [g.axis0[-1], g.axis1[-1]], "step": g.step.tolist()},
+        "nodes": {"solved": m.state.n_solved, "attempted": m.state.n_attempted},
+        "area_units": unit, "areas": areas,
+        "curves": {k: {"points": int(len(v))} for k, v in m.curves.items()},
+        "robot": {"n_b": m.meta.get("n_b"), "file": m.meta.get("robot_file")},
+        "timings_s": timings or {}, "versions": library_versions(),
+    }
+
+
+def load_map(out_dir: Path) -> WorkspaceMap:
+    """Read a saved map (no recomputation): flood arrays, curves and metadata."""
+    out_dir = Path(out_dir)
+    state, meta = load_flood(out_dir)
+    curves = load_curves(out_dir) if (out_dir / CURVES_FILE).exists() else {}
+    return WorkspaceMap(None, state, curves, meta)
+
+
+def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None = None,
+                workers: int | None = None, settings: FloodSettings = FloodSettings(),
+                boundary_settings: BoundarySettings = BoundarySettings(), resume: bool = True,
+                extra_meta: dict | None = None) -> WorkspaceMap:
+    """Flood ``grid``, locate and classify the boundaries, save everything to ``out_dir`` (if given).
+
+    Bad input (seed outside the grid, non-converging seed, a saved flood of
+    another grid or model in ``out_dir``) raises :class:`FloodError` before
+    any node is flooded.
+    """
+    workers = default_workers() if workers is None else int(workers)
+    if workers < 1:
+        raise FloodError(f"workers must be >= 1, got {workers}")
+    out = Path(out_dir) if out_dir is not None else None
+    extra = dict(extra_meta or {})
+    state = None
+    if out is not None and resume and (out / FLOOD_FILE).exists():
+        state, meta = load_flood(out)
+        if state.grid.shape != grid.shape or not (np.allclose(state.grid.axis0, grid.axis0)
+                                                  and np.allclose(state.grid.axis1, grid.axis1)) \
+                or state.grid.space != grid.space or meta["model"]["variant"] != model.variant \
+                or meta["model"]["n_z"] != model.layout.n_z:
+            raise FloodError(f"{out / FLOOD_FILE} holds a {meta['space']} flood of the {meta['model']['variant']} "
+                             f"model on a {tuple(meta['grid']['shape'])} grid, not this one; use another --out "
+                             "folder or delete it")
+        complete = bool(meta.get("complete"))
+    else:
+        from ..energy.flooding import seed_equilibrium
+
+        seed_equilibrium(model, grid, seed, settings.solver)   # validate the seed before anything else
+        complete = False
+
+    def checkpoint(s: FloodState) -> None:
+        if out is not None:
+            save_flood(out, s, model, complete=False, extra=extra)
+
+    timings = {}
+    t0 = time.perf_counter()
+    if not complete:
+        state = tiled_flood(model, grid, seed=seed, state=state, settings=settings, workers=workers,
+                            checkpoint=checkpoint)
+        if out is not None:
+            save_flood(out, state, model, complete=True, extra=extra)
+    timings["flood"] = time.perf_counter() - t0
+    curves = None
+    if out is not None and resume and complete and (out / CURVES_FILE).exists():
+        curves = load_curves(out)
+    if curves is None:
+        t1 = time.perf_counter()
+        crossings = find_crossings(state)
+        pts = parallel_locate(model, state, crossings, settings=boundary_settings, workers=workers,
+                              progress=settings.progress)
+        curves = curves_from_points(pts)
+        timings["boundaries"] = time.perf_counter() - t1
+        timings["crossings"] = len(crossings)
+        if out is not None:
+            save_curves(out, curves, ROW_COLUMNS, {"space": grid.space, "variant": model.variant,
+                                                   "point_units": grid.units,
+                                                   "other_units": "m" if grid.space == "js" else "rad"})
+    m = WorkspaceMap(model, state, curves, {**extra, "robot_file": str(getattr(model.params, "path", None))})
+    timings["workers"] = workers
+    if out is not None:
+        write_json(out / SUMMARY_FILE, summary(m, variant=model.variant, timings=timings))
+    m.meta["timings"] = timings
+    return m

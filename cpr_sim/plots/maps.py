@@ -1,0 +1,160 @@
+"""Figures of JS/WS maps in the paper's style (Figs. 6, 7, 15), drawn from saved data only.
+
+Colours (paper): stable blue, unstable yellow, Type-1 red, Type-2 black,
+U singular (TL) green; strain limit magenta, no solution grey. The JS is
+drawn in degrees, the WS in metres. Every function takes a
+:class:`~cpr_sim.maps.workspace.WorkspaceMap` (from
+:func:`~cpr_sim.maps.workspace.load_map`, no recomputation) and returns a
+matplotlib Figure; matplotlib is used headless (Agg).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["REGION_COLOURS", "CURVE_STYLES", "draw_map", "figure_planar_vs_spatial", "figure_nb_sweep",
+           "save_figure"]
+
+REGION_COLOURS = {0: (1.0, 1.0, 1.0, 0.0), 1: (0.55, 0.70, 0.95, 1.0), 2: (1.0, 0.88, 0.30, 1.0),
+                  3: (0.85, 0.55, 0.85, 1.0)}
+CURVE_STYLES = {"T1a": dict(color="red", label="T1a (Type 1)"),
+                "T2a": dict(color="black", label="T2a (Type 2)"),
+                "T2b": dict(color="0.35", label="T2b (Type 2)"),
+                "TL": dict(color="green", label="TL (U singular)"),
+                "strain": dict(color="magenta", label="strain limit"),
+                "no_solution": dict(color="0.6", label="no solution")}
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _to_display(space: str, xy: np.ndarray) -> np.ndarray:
+    return np.degrees(xy) if space == "js" else xy
+
+
+def draw_map(ax, m, *, show: str | None = None, other_maps: Sequence = (), legend: bool = True, title: str = ""):
+    """Draw map ``m`` on ``ax``: regions (as cells) in its own space and its boundary curves.
+
+    ``show`` = "js" or "ws" draws in that space; if it differs from the
+    map's own space, the map's curves are drawn through their images (the
+    EE positions of JS boundary points, or the motor angles of WS ones) and
+    no cells. ``other_maps`` add their curves (e.g. the JS-found T2a on a WS
+    map).
+    """
+    from matplotlib.colors import ListedColormap
+
+    g = m.grid
+    show = show or g.space
+    if show == g.space:
+        reg = m.regions.T.astype(float)
+        reg[reg == 0] = np.nan
+        cmap = ListedColormap([REGION_COLOURS[k] for k in (1, 2, 3)])
+        a0, a1 = _to_display(g.space, g.axis0), _to_display(g.space, g.axis1)
+        ax.pcolormesh(_edges(a0), _edges(a1), reg, cmap=cmap, vmin=0.5, vmax=3.5, shading="flat",
+                      rasterized=True)
+    for mm in (m, *other_maps):
+        for name, pts in mm.curves.items():
+            if len(pts) == 0:
+                continue
+            own = mm.grid.space == show
+            xy = pts[:, 0:2] if own else pts[:, 2:4]
+            xy = _to_display(show, xy)
+            st = CURVE_STYLES.get(name, dict(color="cyan", label=name))
+            ax.plot(xy[:, 0], xy[:, 1], ".", ms=2.0, color=st["color"], label=st["label"])
+    if show == "js":
+        ax.set_xlabel("$q_{a1}$ [deg]")
+        ax.set_ylabel("$q_{a2}$ [deg]")
+    else:
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.plot([0], [0], "k+", ms=8)
+    ax.set_aspect("equal")
+    if title:
+        ax.set_title(title)
+    if legend:
+        handles, labels = ax.get_legend_handles_labels()
+        uniq = dict(zip(labels, handles))
+        from matplotlib.patches import Patch
+
+        uniq = {"stable": Patch(color=REGION_COLOURS[1]), "unstable": Patch(color=REGION_COLOURS[2]), **uniq}
+        ax.legend(uniq.values(), uniq.keys(), fontsize=7, loc="upper right", markerscale=4, framealpha=0.8)
+    return ax
+
+
+def _edges(c: np.ndarray) -> np.ndarray:
+    mid = 0.5 * (c[1:] + c[:-1])
+    return np.r_[c[0] - (mid[0] - c[0]), mid, c[-1] + (c[-1] - mid[-1])]
+
+
+def figure_planar_vs_spatial(maps: dict, *, title: str = ""):
+    """Figs. 6 and 7 side by side: ``maps[(variant, space)]`` for variants planar/spatial, spaces ws/js.
+
+    Each WS panel also shows the JS curves mapped to EE positions (T2a lies
+    beyond T1a, where imposing the EE cannot go), each JS panel the WS
+    curves mapped to motor angles.
+    """
+    plt = _plt()
+    variants = [v for v in ("planar", "spatial") if any(k[0] == v for k in maps)]
+    fig, axes = plt.subplots(len(variants), 2, figsize=(12, 5.6 * len(variants)), squeeze=False)
+    for r, v in enumerate(variants):
+        for c, space in enumerate(("ws", "js")):
+            ax = axes[r, c]
+            m = maps.get((v, space))
+            other = maps.get((v, "js" if space == "ws" else "ws"))
+            if m is None and other is None:
+                ax.set_visible(False)
+                continue
+            base = m if m is not None else other
+            draw_map(ax, base, show=space, other_maps=[other] if (m is not None and other is not None) else [],
+                     title=f"{v} model, {space.upper()}")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def figure_nb_sweep(rows: list[dict], maps: dict | None = None, *, show_nb: Sequence[int] | None = None):
+    """Fig. 15: stable and unstable WS area against n_b, with the WS maps for a few n_b.
+
+    ``rows``: dicts with ``n_b`` and ``areas`` (from each member's summary.json);
+    ``maps``: n_b -> WorkspaceMap for the panels.
+    """
+    plt = _plt()
+    rows = sorted(rows, key=lambda r: r["n_b"])
+    maps = maps or {}
+    show_nb = [nb for nb in (show_nb or sorted(maps)[:4]) if nb in maps]
+    ncol = max(1, len(show_nb))
+    fig = plt.figure(figsize=(4.2 * max(ncol, 2), 8.5))
+    gs = fig.add_gridspec(2, max(ncol, 2))
+    ax = fig.add_subplot(gs[0, :])
+    nb = [r["n_b"] for r in rows]
+    st = [r["areas"]["stable"] for r in rows]
+    un = [r["areas"]["unstable"] for r in rows]
+    ax.plot(nb, st, "o-", color=REGION_COLOURS[1][:3], label="stable WS area")
+    ax.plot(nb, un, "s-", color=(0.85, 0.65, 0.0), label="unstable WS area")
+    ax.set_xlabel("$n_b$ (connecting constraints)")
+    ax.set_ylabel("area [m$^2$]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    for k, n in enumerate(show_nb):
+        a = fig.add_subplot(gs[1, k])
+        draw_map(a, maps[n], legend=(k == 0), title=f"$n_b$ = {n}")
+    fig.tight_layout()
+    return fig
+
+
+def save_figure(fig, path: Path, dpi: int = 150) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi)
+    _plt().close(fig)
+    return path
