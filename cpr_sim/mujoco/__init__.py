@@ -28,3 +28,9 @@ try:
     __all__ += ["RenderResult", "render_ramp"]
 except ImportError:  # pragma: no cover
     pass
+
+# Commands that reproduce the measured events (see the module docs of runner.py):
+#   snap (T2a, in-plane fold, EE sideways, clamps spread apart):
+#     MUJOCO_GL=egl cpr-sim render --from 44 -44 --to 56 -56 --rate 1 --via 0 0 --playback 2 -o snap_t2a.mp4
+#   out-of-plane departure (TL, clamps far apart, EE pulled toward the axis):
+#     cpr-sim ramp --engine mujoco --from 30 -210 --to 87 -267 --rate 2 --via -50 -130

@@ -252,6 +252,12 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     detect_events(history, settings)
     if history.status == "failed":
         warnings.warn(history.message, RuntimeWarning, stacklevel=2)
+    elif history.status == "completed" and len(history):
+        ramp_rows = history["phase"] >= PHASES["ramp"]
+        history.message = (
+            f"{run.time_s:.1f} s simulated in {wall:.1f} s wall ({history.metadata['realtime_factor']:.1f}x real "
+            f"time); largest weld violation on the ramp {history['constraint_violation_m'][ramp_rows].max() * 1e6:.2f}"
+            f" um / {history['constraint_violation_rad'][ramp_rows].max():.2e} rad")
     if ckpt is not None:
         history.save(ckpt)
     return history
