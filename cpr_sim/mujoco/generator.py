@@ -137,11 +137,11 @@ class MujocoRobot:
             return 0.0, 0.0
         x1, R1 = data.xpos[self._w_b1], data.xmat[self._w_b1].reshape(-1, 3, 3)
         x2, R2 = data.xpos[self._w_b2], data.xmat[self._w_b2].reshape(-1, 3, 3)
-        p1 = x1 + np.einsum("kij,kj->ki", R1, self._w_a1)
-        p2 = x2 + np.einsum("kij,kj->ki", R2, self._w_a2)
-        # E = rel0^T R1^T R2; angle from its trace.
-        E = np.einsum("kji,klj,klm->kim", self._w_rel, R1, R2)
-        c = np.clip((np.trace(E, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+        p1 = x1 + np.matmul(R1, self._w_a1[:, :, None])[:, :, 0]
+        p2 = x2 + np.matmul(R2, self._w_a2[:, :, None])[:, :, 0]
+        # E = rel0^T R1^T R2; tr(E) = sum_ij (R1 rel0)_ij (R2)_ij; angle from the trace.
+        tr = np.sum(np.matmul(R1, self._w_rel) * R2, axis=(1, 2))
+        c = np.clip((tr - 1.0) / 2.0, -1.0, 1.0)
         return float(np.max(np.linalg.norm(p1 - p2, axis=1))), float(np.max(np.arccos(c)))
 
     def to_xml(self) -> str:

@@ -71,6 +71,7 @@ class MujocoRun:
         self._by, self._bz = m.jnt_qposadr[by], m.jnt_qposadr[bz]
         self._w = ei / m.jnt_stiffness[by]
         self._radius = robot.rods.radius_m
+        self._weld_cache: tuple[float, tuple[float, float]] = (float("nan"), (0.0, 0.0))
 
     @property
     def time_s(self) -> float:
@@ -100,15 +101,21 @@ class MujocoRun:
         for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL):
             if d.warning[w].number > 0:
                 return f"MuJoCo warning {w.name} (the simulation was reset)"
-        e_m, e_r = self.mr.weld_error(d)
+        e_m, e_r = self._weld()
         if e_m > s.max_weld_violation_m or e_r > s.max_weld_violation_rad:
             return (f"a weld opened to {e_m * 1e3:.3g} mm / {e_r:.3g} rad (bounds "
                     f"{s.max_weld_violation_m * 1e3:.3g} mm / {s.max_weld_violation_rad:.3g} rad)")
         return ""
 
+    def _weld(self) -> tuple[float, float]:
+        """Weld violation of the current state (cached per simulated time)."""
+        if self._weld_cache[0] != self.data.time:
+            self._weld_cache = (self.data.time, self.mr.weld_error(self.data))
+        return self._weld_cache[1]
+
     def measure(self) -> dict:
         d = self.data
-        e_m, e_r = self.mr.weld_error(d)
+        e_m, e_r = self._weld()
         return dict(time_s=float(d.time), q_a_rad=d.qpos[self.mr.motor_qpos].copy(),
                     ee_position_m=d.site_xpos[self.mr.ee_site_id].copy(),
                     ee_rotation=d.xmat[self.mr.ee_body_id].reshape(3, 3).copy(),
