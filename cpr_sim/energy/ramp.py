@@ -47,7 +47,7 @@ class ReferenceRampSettings:
     variant: str = "spatial"
     modes: int | None = None
     outer_legs: str | None = None
-    angle_tol_rad: float = 1e-7
+    angle_tol_rad: float = 1e-6
     solver: SolverSettings = SolverSettings()
 
     def __post_init__(self) -> None:
@@ -74,20 +74,25 @@ def _closure(eq: Equilibrium) -> np.ndarray:
 
 
 def locate_crossing(model: CprModel, lo: Equilibrium, q_hi: np.ndarray, *, tol_rad: float = 1e-7,
-                    settings: SolverSettings = SolverSettings()) -> tuple[Equilibrium, np.ndarray]:
-    """Bisect the segment lo.q_a -> q_hi for the last stable equilibrium before stability is lost.
+                    settings: SolverSettings = SolverSettings(),
+                    criterion: str = "stable") -> tuple[Equilibrium, np.ndarray]:
+    """Bisect the segment lo.q_a -> q_hi for the last state that meets ``criterion``.
 
-    Returns (last stable equilibrium, first unstable motor angles). Works for
-    both bifurcations (solutions on both sides) and folds (no solution
-    beyond): a failed solve counts as "beyond".
+    ``criterion="stable"``: the last stable equilibrium before stability is
+    lost (a failed solve also counts as "beyond"); ``"solvable"``: the last
+    equilibrium before the FGSP has no solution on this branch (a fold),
+    whatever its stability. Returns (last good equilibrium, first bad motor
+    angles).
     """
+    if criterion not in ("stable", "solvable"):
+        raise ValueError(f"criterion must be 'stable' or 'solvable', got {criterion!r}")
     q_lo = lo.q_a
     q_hi = np.asarray(q_hi, float)
     eq_lo = lo
     while float(np.max(np.abs(q_hi - q_lo))) > tol_rad:
         mid = 0.5 * (q_lo + q_hi)
         e = solve_fgsp(model, mid, initial=eq_lo, settings=settings)
-        if e.success and analyse(e).stable:
+        if e.success and (criterion == "solvable" or analyse(e).stable):
             q_lo, eq_lo = mid, e
         else:
             q_hi = mid
@@ -131,7 +136,7 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
             if not e.success:
                 # a fold between path[k-1] and path[k]: bracket it
                 last, _ = locate_crossing(model, eq, path[k], tol_rad=settings.angle_tol_rad,
-                                          settings=settings.solver)
+                                          settings=settings.solver, criterion="solvable")
                 f_last = _fraction(ramp, last.q_a)
                 _record(h, last, ramp.hold_s + f_last * travel, f_last)
                 h.add_event("limit_point", len(h) - 1,

@@ -206,6 +206,21 @@ def _system(model: CprModel, z: np.ndarray, lam: np.ndarray, unknown_z: np.ndarr
     return F, J, ev
 
 
+_TINY = 1e-100
+
+
+def _flush_tiny(v: np.ndarray) -> None:
+    """Set |v_i| < 1e-100 to 0 in place.
+
+    On a symmetric branch the out-of-plane unknowns are exactly zero and
+    Newton squares their round-off each iteration (1e-16, 1e-32, ...,
+    1e-256): products of such numbers become subnormal, which made the
+    compiled kernels ~30x slower. 1e-100 is far below any physical value in
+    SI units, so flushing changes no result.
+    """
+    v[np.abs(v) < _TINY] = 0.0
+
+
 def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndarray,
            settings: SolverSettings, platform_force_n=None):
     """Newton's method with a backtracking line search on ½‖F̃‖².
@@ -238,6 +253,8 @@ def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndar
             zt = z.copy()
             zt[unknown_z] += t * dz
             lt = lam + t * dl
+            _flush_tiny(zt)
+            _flush_tiny(lt)
             try:
                 Ft, Jt, _ = _system(model, zt, lt, unknown_z, sc, platform_force_n=platform_force_n)
                 ok = bool(np.all(np.isfinite(Ft)))
