@@ -44,12 +44,13 @@ def test_tl_bifurcation_on_a_symmetric_opening():
 
 def test_fold_is_a_limit_point_with_vanishing_eigenvalue(tmp_path):
     ramp = Ramp.from_degrees([-20, -90], [-20, 60], steps=30)
-    h = run_ramp(ROBOT, ramp, settings=ReferenceRampSettings(variant="planar"), progress=False,
-                 checkpoint=tmp_path / "h.npz")
+    h = run_ramp(ROBOT, ramp, settings=ReferenceRampSettings(variant="planar", angle_tol_rad=1e-9),
+                 progress=False, checkpoint=tmp_path / "h.npz")
     ev = h.event("limit_point")
     assert h.status == "limit_point" and ev is not None
     lam = h["lowest_eigenvalue"]
-    assert lam[-1] < 1e-3 * lam[0]       # H_r singular at the fold (bracketed to 1e-7 rad)
+    # H_r singular at the fold: near a fold lambda_min ~ sqrt(distance), so 1e-9 rad gives ~1e-4
+    assert lam[-1] < 3e-4 * lam[0]
     assert h["inv_cond_T2"][-1] < 1e-3 * h["inv_cond_T2"][0]
     saved = History.load(tmp_path / "h.npz")
     assert saved.events == h.events and len(saved) == len(h)
