@@ -335,11 +335,15 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     lay = model.layout
     unknown = np.arange(lay.n_a, lay.n_z)
     if initial is not None:
-        z0 = initial.z.copy()
-        z0[: lay.n_a] = q_a
-        z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
-        if st == Status.SUCCESS:
-            return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), "fgsp")
+        # A single Newton solve only for increments within one continuation
+        # step: a long jump can converge to another equilibrium branch.
+        if float(np.max(np.abs(q_a - initial.q_a))) <= settings.max_step_rad:
+            z0 = initial.z.copy()
+            z0[: lay.n_a] = q_a
+            z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
+            if st == Status.SUCCESS:
+                return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist),
+                                   "fgsp")
         start = initial
     else:
         start = _assembly(model)
@@ -415,11 +419,13 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
     unknown = np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)]
     pi = np.arange(lay.p.start, lay.p.stop)
     if initial is not None:
-        z0 = initial.z.copy()
-        z0[pi] = target
-        z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
-        if st == Status.SUCCESS:
-            return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), "igsp")
+        if float(np.linalg.norm(target - initial.z[pi])) <= settings.max_step_m:
+            z0 = initial.z.copy()
+            z0[pi] = target
+            z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
+            if st == Status.SUCCESS:
+                return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist),
+                                   "igsp")
         start = initial
     else:
         # The assembly pose is fully stretched (Type-1 singular: the EE cannot

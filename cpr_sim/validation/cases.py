@@ -1,0 +1,177 @@
+"""Validation cases: which robot, which engines, how many configurations, rates and thresholds (TOML).
+
+Cases live in ``validation/<name>.toml`` (``quick``: the README's main job;
+``full``: the paper's 38 + 22 configurations). :func:`load_case` accepts a
+case name or a path and validates every field before any work starts.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+from ..params import DEFAULT_ROBOT, RobotParams, load_robot
+
+__all__ = ["CaseError", "CurveSpec", "ValidationCase", "load_case", "case_names", "CASE_DIR", "ENGINES"]
+
+REPO_ROOT = DEFAULT_ROBOT.parent.parent
+CASE_DIR = REPO_ROOT / "validation"
+ENGINES = ("mujoco", "exudyn")
+
+
+class CaseError(ValueError):
+    """A validation case is unknown or ill-formed."""
+
+
+@dataclass(frozen=True)
+class CurveSpec:
+    """How the configurations of one predicted curve are sampled and approached."""
+
+    count: int
+    sigma_range_deg: tuple[float, float]
+    start_offset_deg: float
+    end_offset_deg: float
+    rate_deg_per_s: float
+    steps_per_deg: float
+
+    def sigmas_deg(self) -> list[float]:
+        lo, hi = self.sigma_range_deg
+        if self.count == 1:
+            return [0.5 * (lo + hi)]
+        return [lo + (hi - lo) * k / (self.count - 1) for k in range(self.count)]
+
+
+@dataclass(frozen=True)
+class ValidationCase:
+    name: str
+    robot_path: Path
+    engines: tuple[str, ...]
+    variant: str
+    torsion_reading: str
+    paper_reading: str
+    curve_step_deg: float
+    t2a: CurveSpec
+    tl: CurveSpec
+    stable_sigma_deg: tuple[float, ...]
+    stable_delta_deg: tuple[float, ...]
+    confusion_sigma_deg: tuple[float, ...]
+    confusion_margin_deg: float
+    stiffness_nb: tuple[int, ...]
+    out_of_plane_threshold_m: float
+    source: str = ""
+    extra: dict = field(default_factory=dict)
+
+    def robot(self) -> RobotParams:
+        """The robot with the case's primary torsion reading."""
+        return load_robot(self.robot_path).replace({"chains.torsion_reading": self.torsion_reading})
+
+    def robot_paper(self) -> RobotParams:
+        return load_robot(self.robot_path).replace({"chains.torsion_reading": self.paper_reading})
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["robot_path"] = str(self.robot_path)
+        return d
+
+
+def case_names() -> list[str]:
+    return sorted(p.stem for p in CASE_DIR.glob("*.toml"))
+
+
+def _need(d: dict, key: str, where: str, kind, path: str):
+    if key not in d:
+        raise CaseError(f"{path}: missing {where}{key}")
+    v = d[key]
+    ok = isinstance(v, kind) and not isinstance(v, bool) if kind is not bool else isinstance(v, bool)
+    if not ok:
+        raise CaseError(f"{path}: {where}{key} must be {getattr(kind, '__name__', kind)}, got {v!r}")
+    return v
+
+
+def _num(d, key, where, path, *, positive=True, allow_zero=False):
+    v = _need(d, key, where, (int, float), path)
+    if not math.isfinite(v) or (positive and (v < 0 or (v == 0 and not allow_zero))):
+        raise CaseError(f"{path}: {where}{key} must be a finite {'positive ' if positive else ''}number, got {v!r}")
+    return float(v)
+
+
+def _curve(d: dict, name: str, path: str) -> CurveSpec:
+    if name not in d:
+        raise CaseError(f"{path}: missing section [{name}]")
+    s = d[name]
+    w = f"[{name}] "
+    count = _need(s, "count", w, int, path)
+    if count < 1:
+        raise CaseError(f"{path}: {w}count must be >= 1, got {count}")
+    rng = _need(s, "sigma_range_deg", w, list, path)
+    if len(rng) != 2 or not all(isinstance(x, (int, float)) for x in rng) or rng[0] > rng[1]:
+        raise CaseError(f"{path}: {w}sigma_range_deg must be [low, high] in degrees, got {rng!r}")
+    return CurveSpec(count, (float(rng[0]), float(rng[1])), _num(s, "start_offset_deg", w, path),
+                     _num(s, "end_offset_deg", w, path), _num(s, "rate_deg_per_s", w, path),
+                     _num(s, "steps_per_deg", w, path))
+
+
+def load_case(name_or_path: str | Path) -> ValidationCase:
+    """Load a case by name (``quick``, ``full``) or path; raise :class:`CaseError` with the fix."""
+    p = Path(name_or_path)
+    if p.suffix != ".toml":
+        p = CASE_DIR / f"{name_or_path}.toml"
+    if not p.is_file():
+        raise CaseError(f"unknown validation case {str(name_or_path)!r}; available: {', '.join(case_names())} "
+                        f"(in {CASE_DIR}), or give a path to a case .toml")
+    path = str(p)
+    try:
+        d = tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{path}: not valid TOML: {exc}") from None
+    known = {"name", "robot", "engines", "reference", "t2a", "tl", "stable_points", "confusion", "stiffness",
+             "thresholds"}
+    unknown = set(d) - known
+    if unknown:
+        raise CaseError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}; expected {', '.join(sorted(known))}")
+    name = _need(d, "name", "", str, path)
+    robot = Path(_need(d, "robot", "", str, path))
+    if not robot.is_absolute():
+        robot = REPO_ROOT / robot
+    load_robot(robot)  # a robot file that fails validation fails here, before any work
+    engines = tuple(_need(d, "engines", "", list, path))
+    bad = [e for e in engines if e not in ENGINES]
+    if bad or not engines:
+        raise CaseError(f"{path}: engines must be a non-empty subset of {list(ENGINES)}, got {list(engines)}")
+    ref = d.get("reference", {})
+    variant = _need(ref, "variant", "[reference] ", str, path)
+    if variant not in ("planar", "spatial"):
+        raise CaseError(f"{path}: [reference] variant must be 'planar' or 'spatial', got {variant!r}")
+    from ..chains import TORSION_READINGS
+
+    readings = []
+    for key in ("torsion_reading", "paper_reading"):
+        r = _need(ref, key, "[reference] ", str, path)
+        if r not in TORSION_READINGS:
+            raise CaseError(f"{path}: [reference] {key} must be one of {TORSION_READINGS}, got {r!r}")
+        readings.append(r)
+    sp = d.get("stable_points", {})
+    cf = d.get("confusion", {})
+    st = d.get("stiffness", {})
+    th = d.get("thresholds", {})
+    nb = tuple(st.get("nb", []))
+    if not all(isinstance(n, int) and n >= 1 for n in nb):
+        raise CaseError(f"{path}: [stiffness] nb must be a list of integers >= 1, got {list(nb)}")
+    return ValidationCase(
+        name=name, robot_path=robot, engines=engines, variant=variant, torsion_reading=readings[0],
+        paper_reading=readings[1], curve_step_deg=_num(ref, "curve_step_deg", "[reference] ", path),
+        t2a=_curve(d, "t2a", path), tl=_curve(d, "tl", path),
+        stable_sigma_deg=tuple(float(x) for x in _need(sp, "sigma_deg", "[stable_points] ", list, path)),
+        stable_delta_deg=tuple(float(x) for x in _need(sp, "delta_deg", "[stable_points] ", list, path)),
+        confusion_sigma_deg=tuple(float(x) for x in _need(cf, "sigma_deg", "[confusion] ", list, path)),
+        confusion_margin_deg=_num(cf, "margin_deg", "[confusion] ", path),
+        stiffness_nb=nb, out_of_plane_threshold_m=_num(th, "out_of_plane_m", "[thresholds] ", path),
+        source=path)
