@@ -271,11 +271,11 @@ def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndar
         z, lam, F, J = zt, lt, Ft, Jt
         r = float(np.max(np.abs(F)))
         history.append(r)
-        # Newton from a good start contracts every iteration; four iterations
+        # Newton from a good start contracts every iteration; six iterations
         # without a 2x decrease mean it is not converging here (a singularity
         # or no nearby solution): give up early and let the caller shorten
         # its continuation step.
-        if len(history) > 4 and r > 0.5 * history[-5] and r > settings.tol:
+        if len(history) > 6 and r > 0.5 * history[-7] and r > settings.tol:
             return z, lam, Status.MAX_ITERATIONS, it, history
     if r < settings.tol:
         return z, lam, Status.SUCCESS, settings.max_iterations, history
