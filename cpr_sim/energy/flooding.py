@@ -9,7 +9,8 @@ exploration
 
 * continues through unstable nodes (the paper's unstable regions (3), (4)),
 * stops at nodes without a solution (no convergence from any solved
-  neighbour, or a jump to another branch, see ``FloodSettings.max_jump``),
+  neighbour, or a jump to another branch, see :class:`FloodSettings`; in
+  the JS also a step past an in-plane fold, see :func:`fold_sheet_jump`),
   at strain violations and at the grid edge.
 
 Every node's result is kept in a :class:`FloodState` (grid-shaped arrays,
@@ -46,7 +47,8 @@ from .stability import analyse
 from .statics import Equilibrium, SolverSettings, equilibrium_from_state, scales, solve_fgsp, solve_igsp
 
 __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
-           "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS"]
+           "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",
+           "same_branch", "fold_sheet_jump"]
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
 
@@ -205,30 +207,30 @@ def default_seed(space: str) -> np.ndarray:
 class FloodSettings:
     """Flood settings (frozen).
 
-    ``max_jump``: a node is accepted only if its scaled shape (q_e × L and
-    q_u: curvatures, out-of-plane offset / L, platform angles; ∞-norm)
-    differs from that of the neighbour it was started from by at most
-    ``max_jump`` × the median change of the last accepted steps (never less
-    than ``min_jump``). Another branch differs by O(1) (opposite bending),
-    a regular step by about the median, somewhat more near a fold; a larger
-    change means Newton converged onto another branch, counted as no
-    solution (``BRANCH_JUMP``).
-    ``solver`` is used for the node solves: a short continuation (the
-    neighbour is one grid step away) keeps failed nodes cheap.
+    Branch guard: a node's scaled shape (q_e × L and q_u: curvatures,
+    out-of-plane offset / L, platform angles; ∞-norm) is compared with that
+    of the neighbour it was started from. If the change exceeds ``max_jump``
+    × the median change of the recently accepted steps (``first_jump``
+    before 8 steps are known), Newton may have converged onto another
+    branch: the node is solved back at the neighbour's point, and accepted
+    only if that returns the neighbour's state (same branch); otherwise it
+    counts as no solution (``BRANCH_JUMP``).
+    ``solver`` is used for the node solves, with its continuation step set
+    to one grid step (the neighbour is one step away: Newton first, then
+    step halving down to ``min_step_fraction``), which keeps failed nodes
+    cheap.
     """
 
     solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=20,
-                                                                          max_step_rad=math.radians(2.0),
-                                                                          max_step_m=0.01,
                                                                           min_step_fraction=1.0 / 16))
-    max_jump: float = 6.0
-    min_jump: float = 0.5
+    max_jump: float = 4.0
+    first_jump: float = 1.0
     save_every: int = 2000
     progress: bool = True
 
     def __post_init__(self) -> None:
-        if not (self.max_jump > 0 and self.min_jump > 0):
-            raise ValueError("FloodSettings.max_jump and min_jump must be > 0")
+        if not (self.max_jump > 0 and self.first_jump > 0):
+            raise ValueError("FloodSettings.max_jump and first_jump must be > 0")
         if self.save_every < 1:
             raise ValueError("FloodSettings.save_every must be >= 1")
 
@@ -329,6 +331,28 @@ def _jump(model: CprModel, z_new: np.ndarray, z_old: np.ndarray, inv_scale: np.n
     return float(np.max(np.abs((z_new[d] - z_old[d]) * inv_scale[d])))
 
 
+def fold_sheet_jump(vals: dict, n_neg_parent: int) -> bool:
+    """JS only: did this step cross an in-plane Type-2 singularity (a fold of the FGSP)?
+
+    At an in-plane T2 the FGSP has no solution beyond (paper: T2a, T2b are JS
+    limits); if the stability index changes between neighbours while the new
+    lowest mode is in-plane, the step slipped past the fold onto the other
+    (unstable) sheet, which lies close to the stable one near the fold. Only
+    an out-of-plane mode (TL, a bifurcation where the in-plane branch goes
+    on) may change the index inside the JS.
+    """
+    if not vals.get("analysis_ok", True) or n_neg_parent < 0:
+        return False
+    return int(vals["negative_eigenvalues"]) != int(n_neg_parent) and not vals["lowest_mode_out_of_plane"] > 0.5
+
+
+def same_branch(model: CprModel, space: str, point: np.ndarray, eq: Equilibrium, ref: Equilibrium,
+                settings: SolverSettings, inv_scale: np.ndarray, tol: float = 1e-6) -> bool:
+    """Does Newton from ``eq`` at ``point`` return to ``ref`` (solved at ``point``)? Then both lie on one branch."""
+    back = solve_node(model, space, point, eq, replace(settings, min_step_fraction=1.0))
+    return bool(back.success and _jump(model, back.z, ref.z, inv_scale) < tol)
+
+
 def seed_equilibrium(model: CprModel, grid: Grid, seed: Sequence[float] | None = None,
                      settings: SolverSettings | None = None) -> tuple[tuple[int, int], Equilibrium]:
     """Snap the seed to the nearest node and solve it cold; :class:`FloodError` if that fails.
@@ -390,6 +414,9 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
     a = state.arrays
     n0, n1 = grid.shape
     problem = "fgsp" if grid.space == "js" else "igsp"
+    step = float(np.max(grid.step)) * 1.001
+    solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
+    settings = replace(settings, solver=solver)
     inv_scale = 1.0 / scales(model).z
     recent: deque[float] = deque(state.meta.get("recent_jumps", []), maxlen=256)
     queue: deque[tuple[int, int]] = deque(state.frontier(mask))
@@ -419,11 +446,17 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
                 a["reason"][ii, jj] = StopReason.NO_SOLUTION
                 continue
             jump = _jump(model, eq.z, state.z[i, j], inv_scale)
-            if jump > max(settings.min_jump, settings.max_jump * (np.median(recent) if len(recent) >= 8 else 0.0)):
+            limit = settings.max_jump * float(np.median(recent)) if len(recent) >= 8 else settings.first_jump
+            if jump > limit:
+                if not same_branch(model, grid.space, grid.point(i, j), eq, start, settings.solver, inv_scale):
+                    a["reason"][ii, jj] = StopReason.BRANCH_JUMP
+                    continue
+            else:
+                recent.append(jump)
+            vals = node_values(eq, grid.space)
+            if grid.space == "js" and fold_sheet_jump(vals, a["negative_eigenvalues"][i, j]):
                 a["reason"][ii, jj] = StopReason.BRANCH_JUMP
                 continue
-            recent.append(jump)
-            vals = node_values(eq, grid.space)
             _store(state, ii, jj, eq, vals)
             # the node it came from need not be tried from here
             back = NEIGHBOURS.index((-di, -dj))

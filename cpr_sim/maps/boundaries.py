@@ -42,11 +42,11 @@ only stored.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
-from ..energy.flooding import NEIGHBOURS, FloodState, Grid, StopReason, node_values, solve_node
+from ..energy.flooding import NEIGHBOURS, FloodState, Grid, StopReason, node_values, same_branch, solve_node
 from ..energy.robot import CprModel
 from ..energy.statics import Equilibrium, SolverSettings, scales
 from ..energy.stability import analyse
@@ -61,14 +61,16 @@ CURVE_NAMES = ("T1a", "T2a", "T2b", "TL", "strain", "no_solution")
 @dataclass(frozen=True)
 class BoundarySettings:
     """``t_tol``: location tolerance as a fraction of the grid segment (1e-3: 100× finer than the
-    refinement requirement of 0.1 step). ``qp_tol``: TL if the T2 null vector's q_p share is below it.
+    refinement requirement of 0.1 step). ``qp_tol``: TL if the T2 null vector's q_p share is below it (an
+    out-of-plane null vector on the in-plane branch has none, ~1e-16; planar Type-2 null vectors
+    have a few percent or more, 0.055–0.07 measured at the motor axis).
     ``fold_eigenvalue_tol``: a JS fold is Type-2 if |λ(H_r)| at the limit is below it (EI_ref/L units;
     regular states have ~0.04–0.9). ``type1_drop``: a WS fold is Type-1 if 1/cond(T1) at the limit is
     below this fraction of its median over the map."""
 
     t_tol: float = 1e-3
     max_evaluations: int = 40
-    qp_tol: float = 0.05
+    qp_tol: float = 1e-3
     fold_eigenvalue_tol: float = 0.02
     type1_drop: float = 0.25
     solver: SolverSettings = SolverSettings(max_iterations=20, min_step_fraction=0.5)
@@ -170,6 +172,8 @@ class _Segment:
             self.known[1.0] = state.equilibrium(model, c.ii, c.jj, problem)
         self.inv_scale = 1.0 / scales(model).z
         self.evaluations = 0
+        self.check_sheet = c.kind == "fold"
+        self.n_neg0 = int(state.arrays["negative_eigenvalues"][c.i, c.j])
 
     def solve(self, t: float) -> Equilibrium | None:
         t0 = min(self.known, key=lambda s: abs(s - t))
@@ -179,10 +183,21 @@ class _Segment:
         if not eq.success:
             return None
         d = self.model.layout.d
-        if np.max(np.abs((eq.z[d] - start.z[d]) * self.inv_scale[d])) > 0.5:   # branch jump (see FloodSettings)
-            return None
+        if np.max(np.abs((eq.z[d] - start.z[d]) * self.inv_scale[d])) > 0.5:   # maybe a branch jump (FloodSettings)
+            point = self.pa + t0 * (self.pb - self.pa)
+            if not same_branch(self.model, self.grid.space, point, eq, start, self.settings.solver, self.inv_scale):
+                return None
+        if self.grid.space == "js" and self.check_sheet:
+            n_neg, oop = _stability_signature(eq)
+            if n_neg != self.n_neg0 and not oop:
+                return None      # crossed an in-plane Type-2 fold onto the other sheet (see flooding.fold_sheet_jump)
         self.known[t] = eq
         return eq
+
+
+def _stability_signature(eq: Equilibrium) -> tuple[int, bool]:
+    an = analyse(eq)
+    return int(np.sum(an.hessian_eigenvalues < 0)), bool(an.lowest_mode_out_of_plane > 0.5)
 
 
 def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySettings):
@@ -214,6 +229,8 @@ def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySett
             if side == 1:
                 glo *= 0.5
             side = 1
+    if hi - lo > 2 * settings.t_tol and (best is None or abs(g(best[1])) > 1e-9):
+        return None     # not bracketed to the tolerance (g jumps on this segment): leave it out
     if best is None or abs(best[0] - 0.5 * (lo + hi)) > settings.t_tol:
         t = 0.5 * (lo + hi)
         eq = seg.solve(t)

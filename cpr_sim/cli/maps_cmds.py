@@ -1,0 +1,127 @@
+"""``cpr-sim workspace`` and ``cpr-sim sweep``: JS/WS maps and the n_b sweep (paper Figs. 6, 7, 15).
+
+Thin wrappers over :func:`cpr_sim.maps.workspace.compute_map` and
+:func:`cpr_sim.maps.sweep.run_sweep`; heavy imports happen inside the
+handlers. Both resume from what an earlier run saved in ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from .common import add_robot_argument
+
+__all__ = ["register"]
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "workspace", help="flood the joint space (FGSP) or the workspace (IGSP) and draw the map",
+        description=(
+            "Breadth-first flood of a grid over the motor angles (--space js, FGSP) or the EE position "
+            "(--space ws, IGSP), boundary curves (T1a, T2a, T2b, TL, strain, no solution) located between "
+            "grid neighbours, saved as npz + JSON with summary.json and a PNG. Default JS grid: q_a1, q_a2 in "
+            "[-330, 150] deg (+-240 deg about the hanging pose); default WS grid: |x|, |y| <= 0.6 m. "
+            "Re-running on the same --out resumes."))
+    p.add_argument("--space", choices=("js", "ws"), required=True, help="joint space or Cartesian workspace")
+    p.add_argument("--model", choices=("planar", "spatial"), default="spatial", help="model variant (default spatial)")
+    p.add_argument("--grid", type=int, default=101, metavar="N", help="N x N nodes (default 101)")
+    p.add_argument("--range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
+                   help="JS: motor angle range in deg (default -330 150); WS: half-size in m as 'HI' (LO ignored)")
+    p.add_argument("--seed", type=float, nargs=2, metavar=("A", "B"), default=None,
+                   help="seed node: JS motor angles in deg (default -70 -110), WS EE position in m (default 0 -0.45)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--modes", type=int, default=None, help="assumed modes per strain component (default: robot file)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
+    p.add_argument("--no-plot", action="store_true", help="skip the PNG")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    add_robot_argument(p)
+    p.set_defaults(func=_workspace)
+
+    s = subparsers.add_parser(
+        "sweep", help="WS maps for several n_b (connecting constraints): stable/unstable area (paper Fig. 15)",
+        description=("One WS flood of the spatial model per n_b, in parallel processes (default) or on a Dask "
+                     "cluster (--scheduler tcp://host:port). Members already in --out are reused; writes "
+                     "sweep.json and sweep.png."))
+    s.add_argument("--nb", type=int, nargs="+", default=[8, 16, 24, 32, 50, 64], metavar="N_B")
+    s.add_argument("--grid", type=int, default=41, metavar="N", help="WS grid N x N (default 41)")
+    s.add_argument("--model", choices=("planar", "spatial"), default="spatial")
+    s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
+    s.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786")
+    s.add_argument("--out", type=Path, required=True, metavar="DIR")
+    s.add_argument("--no-plot", action="store_true")
+    s.add_argument("--quiet", action="store_true")
+    add_robot_argument(s)
+    s.set_defaults(func=_sweep)
+
+
+def _workspace(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from ..energy import build_rfrfr
+    from ..energy.flooding import FloodError, FloodSettings, Grid, default_grid
+    from ..maps.workspace import compute_map
+    from .common import robot_from_args
+
+    if args.grid < 2:
+        raise FloodError(f"--grid must be at least 2 (nodes per axis), got {args.grid}")
+    if args.workers is not None and args.workers < 1:
+        raise FloodError(f"--workers must be >= 1, got {args.workers}")
+    robot = robot_from_args(args)
+    model = build_rfrfr(robot, variant=args.model, modes=args.modes)
+    if args.space == "js":
+        lo, hi = args.range if args.range else (-330.0, 150.0)
+        grid = Grid.uniform("js", np.radians([lo, lo]), np.radians([hi, hi]), args.grid) if args.range \
+            else default_grid("js", args.grid)
+        seed = None if args.seed is None else np.radians(args.seed)
+    else:
+        grid = default_grid("ws", args.grid, half_size_m=args.range[1]) if args.range else default_grid("ws", args.grid)
+        seed = None if args.seed is None else np.asarray(args.seed, float)
+    m = compute_map(model, grid, seed=seed, out_dir=args.out, workers=args.workers,
+                    settings=FloodSettings(progress=not args.quiet))
+    areas = m.areas()
+    unit = "m^2" if args.space == "ws" else "deg^2"
+    scale = 1.0 if args.space == "ws" else (180 / math.pi) ** 2
+    print(f"{args.space.upper()} map ({args.model}), grid {args.grid}x{args.grid}: "
+          + ", ".join(f"{k} {v * scale:.4g} {unit}" for k, v in areas.items()))
+    print("curves: " + (", ".join(f"{k} ({len(v)} points)" for k, v in m.curves.items()) or "none"))
+    if not args.no_plot:
+        from ..plots.maps import draw_map, save_figure
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6.5, 6))
+        draw_map(ax, m, title=f"{args.model} model, {args.space.upper()}")
+        path = save_figure(fig, args.out / f"{args.space}_{args.model}.png")
+        print(f"figure: {path}")
+    print(f"data: {args.out}/flood.npz, curves.npz, summary.json")
+    return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from ..maps.sweep import member_dir, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        from ..energy.flooding import FloodError
+
+        raise FloodError(f"--workers must be >= 1, got {args.workers}")
+    rows = run_sweep(args.nb, args.out, robot_file=args.robot, variant=args.model, grid_n=args.grid,
+                     workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
+    print("n_b  stable [m^2]  unstable [m^2]")
+    for r in rows:
+        print(f"{r['n_b']:4d}  {r['areas']['stable']:12.4f}  {r['areas']['unstable']:14.4f}")
+    if not args.no_plot:
+        from ..maps.workspace import load_map
+        from ..plots.maps import figure_nb_sweep, save_figure
+
+        nbs = [r["n_b"] for r in rows]
+        pick = sorted({nbs[0], nbs[len(nbs) // 3], nbs[(2 * len(nbs)) // 3], nbs[-1]})
+        maps = {n: load_map(member_dir(args.out, n)) for n in pick}
+        path = save_figure(figure_nb_sweep(rows, maps, show_nb=pick), args.out / "sweep.png")
+        print(f"figure: {path}")
+    print(f"data: {args.out}/sweep.json and nb_*/")
+    return 0

@@ -1,0 +1,233 @@
+"""JS/WS flooding, boundary location and classification (issue 4).
+
+Independent truths: the exact reach of the hanging robot (legs straight
+down, EE at y = -0.564 m: T1a there), a direct bisection of the lowest H_r
+eigenvalue along the symmetric opening (TL, spatial only), grid refinement
+(a bisected point must not move by more than 0.1 grid step), a sequential
+flood (against the tiled parallel one) and an uninterrupted flood (against
+an interrupted and resumed one).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp
+from cpr_sim.energy.flooding import FloodError, FloodSettings, Grid, StopReason, default_grid, flood
+from cpr_sim.energy.workspace_io import load_flood, save_flood
+from cpr_sim.maps import compute_map, load_map
+from cpr_sim.maps.boundaries import find_crossings, region_areas
+from cpr_sim.maps.parallel import tiled_flood
+from cpr_sim.params import load_robot
+
+ROBOT = load_robot()
+QUIET = FloodSettings(progress=False)
+REACH_M = ROBOT.geometry.flexible_length_m + ROBOT.geometry.rigid_base_length_m + ROBOT.geometry.rigid_tip_length_m
+
+
+@pytest.fixture(scope="module")
+def planar():
+    return build_rfrfr(ROBOT, variant="planar")
+
+
+@pytest.fixture(scope="module")
+def spatial():
+    return build_rfrfr(ROBOT, variant="spatial")
+
+
+def bottom_window(n):
+    """WS window around the lowest reach (x in [-0.3, 0.3], y in [-0.6, -0.3]), n x ~n/2 nodes."""
+    return Grid.uniform("ws", (-0.3, -0.6), (0.3, -0.3), (n, (n + 1) // 2))
+
+
+# --------------------------------------------------------------------------- bad input
+def test_bad_input_fails_before_any_work(planar):
+    with pytest.raises(FloodError, match="at least 2"):
+        Grid.uniform("ws", (-0.5, -0.5), (0.5, 0.5), 0)
+    with pytest.raises(FloodError, match="outside the WS grid"):
+        flood(planar, default_grid("ws", 5), seed=(2.0, 0.0), settings=QUIET)
+    with pytest.raises(FloodError, match="outside the JS grid"):
+        flood(planar, default_grid("js", 5), seed=np.radians([400.0, 0.0]), settings=QUIET)
+    # beyond the reach: the IGSP cold start cannot converge
+    with pytest.raises(FloodError, match="does not converge"):
+        compute_map(planar, default_grid("ws", 41), seed=(0.0, 0.595), settings=QUIET, workers=1)
+    with pytest.raises(FloodError, match="space"):
+        Grid("xs", np.arange(3.0), np.arange(3.0))
+
+
+# --------------------------------------------------------------------------- planar WS
+@pytest.fixture(scope="module")
+def planar_ws(planar):
+    return compute_map(planar, default_grid("ws", 25), settings=QUIET, workers=1)
+
+
+def test_planar_ws_structure(planar_ws):
+    """Planar WS (paper Fig. 6a): stable disk bounded by T1a at the reach, small unstable region (3) inside
+    T2b near the motor axis, no TL."""
+    m = planar_ws
+    names = set(m.curves)
+    assert "T1a" in names and "T2b" in names and "TL" not in names, names
+    t1 = m.curves["T1a"]
+    r = np.hypot(t1[:, 0], t1[:, 1])
+    # the outer boundary; a few IGSP limits also sit right at the motor axis (inside region (3))
+    assert np.all((r > 0.45) | (r < 0.1)) and np.all(r < REACH_M + 1e-6), r
+    assert np.sum(r < 0.1) <= 4 and np.sum(r > 0.45) >= 40
+    t2 = m.curves["T2b"]
+    assert np.all(np.hypot(t2[:, 0], t2[:, 1]) < 0.15)
+    areas = m.areas()
+    assert areas["stable"] > 0.8 and 0 < areas["unstable"] < 0.05, areas
+    a = m.state.arrays
+    unstable_r = np.hypot(*np.meshgrid(m.grid.axis0, m.grid.axis1, indexing="ij"))[a["solved"] & ~a["stable"]]
+    assert unstable_r.max() < 0.15
+
+
+def test_t1a_at_the_bottom_is_the_exact_reach(planar_ws):
+    """On x = 0 the last IGSP solution below the axis is the straight hanging robot, y = -0.564 m exactly.
+
+    The fold is located by bisection to 1e-3 of the 0.05 m step (5e-5 m); the IGSP near the stretched
+    state converges to its 1e-10 tolerance, so 1e-4 m is the stated bound.
+    """
+    t1 = planar_ws.curves["T1a"]
+    on_axis = t1[(np.abs(t1[:, 0]) < 1e-12) & (t1[:, 1] < -0.3)]
+    assert len(on_axis) == 1
+    assert abs(on_axis[0, 1] + REACH_M) < 1e-4, on_axis[0, 1]
+
+
+def test_bisected_points_move_less_than_a_tenth_of_a_step_under_refinement(planar):
+    """Coarse grid (step h) and a grid refined 2x with the same lines: every coarse boundary point has a
+    fine point of the same curve on the same grid line within 0.1 h."""
+    coarse = compute_map(planar, bottom_window(7), seed=(0.0, -0.45), settings=QUIET, workers=1)
+    fine = compute_map(planar, bottom_window(13), seed=(0.0, -0.45), settings=QUIET, workers=1)
+    h = float(np.max(coarse.grid.step))
+    pts_c, pts_f = coarse.curves["T1a"], fine.curves["T1a"]
+    assert len(pts_c) >= 6 and len(pts_f) >= 2 * len(pts_c) - 2
+    checked = 0
+    for p in pts_c:
+        along = 0 if p[5] != p[7] else 1          # the segment runs along axis `along`
+        same_line = np.abs(pts_f[:, 1 - along] - p[1 - along]) < 1e-12
+        assert same_line.any(), p
+        d = np.min(np.abs(pts_f[same_line, along] - p[along]))
+        assert d < 0.1 * h, (p[:2], d, h)
+        checked += 1
+    assert checked == len(pts_c)
+
+
+def test_parallel_tiled_flood_equals_sequential(planar):
+    g = default_grid("ws", 33)
+    seq = flood(planar, g, settings=QUIET)
+    par = tiled_flood(planar, g, settings=QUIET, workers=2)
+    assert np.array_equal(seq["solved"], par["solved"])
+    assert np.array_equal(seq["stable"], par["stable"])
+    both = seq["solved"]
+    assert np.allclose(seq.z[both], par.z[both], atol=1e-8)
+
+
+def test_interrupted_flood_resumes_to_the_same_map(planar, tmp_path):
+    g = default_grid("ws", 17)
+    full = flood(planar, g, settings=QUIET)
+
+    class Stop(Exception):
+        pass
+
+    def interrupt(state):
+        save_flood(tmp_path, state, planar, complete=False)
+        raise Stop
+
+    with pytest.raises(Stop):
+        flood(planar, g, settings=FloodSettings(progress=False, save_every=40), checkpoint=interrupt)
+    partial, meta = load_flood(tmp_path)
+    assert not meta["complete"] and 0 < partial.n_solved < full.n_solved
+    resumed = flood(planar, g, state=partial, settings=QUIET)
+    assert np.array_equal(resumed["solved"], full["solved"])
+    assert np.array_equal(resumed["stable"], full["stable"])
+
+
+def test_saved_map_is_self_describing_and_reused(planar, tmp_path):
+    import json
+
+    g = default_grid("ws", 11)
+    m1 = compute_map(planar, g, settings=QUIET, workers=1, out_dir=tmp_path)
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["model_variant"] == "planar" and s["grid"]["shape"] == [11, 11]
+    assert set(s["curves"]) == set(m1.curves) and all(v["points"] == len(m1.curves[k]) for k, v in s["curves"].items())
+    meta = json.loads((tmp_path / "flood.json").read_text())
+    assert meta["complete"] and meta["versions"]["numpy"] == np.__version__
+    assert meta["robot"]["chains"]["connecting_constraints"] == 8
+    assert meta["reason_legend"][str(int(StopReason.NO_SOLUTION))] == "no_solution"
+    # plain numpy reads it; and a second run reuses it without flooding
+    with np.load(tmp_path / "flood.npz") as d:
+        assert d["solved"].shape == (11, 11) and d["z"].shape == (11, 11, planar.layout.n_z)
+    m2 = compute_map(planar, g, settings=QUIET, workers=1, out_dir=tmp_path)
+    assert m2.meta["timings"]["flood"] < 0.5
+    assert np.array_equal(load_map(tmp_path).regions, m1.regions)
+    with pytest.raises(FloodError, match="not this one"):
+        compute_map(planar, default_grid("ws", 13), settings=QUIET, workers=1, out_dir=tmp_path)
+
+
+# --------------------------------------------------------------------------- spatial: TL
+def _tl_by_direct_bisection(model):
+    """d where the lowest H_r eigenvalue changes sign on q = (-90 + d, -90 - d) deg."""
+    def lam(d, eq):
+        e = solve_fgsp(model, np.radians([-90 + d, -90 - d]), initial=eq)
+        assert e.success
+        return analyse(e).lowest_eigenvalue, e
+    eq = None
+    for d in range(20, 121, 20):
+        _, eq = lam(d, eq)
+    lo, hi = 120.0, 140.0
+    glo, eq = lam(lo, eq)
+    ghi, _ = lam(hi, eq)
+    assert glo > 0 > ghi
+    while hi - lo > 1e-3:
+        mid = 0.5 * (lo + hi)
+        g, e = lam(mid, eq)
+        if g > 0:
+            lo, eq = mid, e
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def test_tl_on_the_symmetric_opening_spatial_only(spatial, planar):
+    """Spatial JS window around the symmetric opening: the flood's TL points lie on the TL found by a direct
+    bisection along the path (d ~ 127-130 deg); the planar model has no crossing there."""
+    d_tl = _tl_by_direct_bisection(spatial)
+    assert 124.0 < d_tl < 132.0, d_tl
+    lo, hi = np.radians([15.0, -245.0]), np.radians([55.0, -205.0])
+    g = Grid.uniform("js", lo, hi, 9)                      # 5 deg steps
+    seed = np.radians([-90 + 115.0, -90 - 115.0])
+    m = compute_map(spatial, g, seed=seed, settings=QUIET, workers=1)
+    tl = m.curves["TL"]
+    assert len(tl) >= 8
+    # the TL curve through the flood's points crosses the symmetric line q1 + q2 = -180 deg at d_tl:
+    # interpolate between the two points closest to that line, on either side
+    q = np.degrees(tl[:, :2])
+    s = q[:, 0] + q[:, 1] + 180.0
+    dd = 0.5 * (q[:, 0] - q[:, 1])
+    a, b = np.argmin(np.where(s < 0, -s, np.inf)), np.argmin(np.where(s >= 0, s, np.inf))
+    d_interp = dd[a] + (dd[b] - dd[a]) * (0 - s[a]) / (s[b] - s[a]) if s[b] != s[a] else dd[a]
+    # 0.5 deg: linear interpolation over a 5 deg cell of a smooth curve
+    assert abs(d_interp - d_tl) < 0.5, (d_interp, d_tl)
+    assert np.all(tl[:, 13] < 1e-3)     # U singular: no q_p in the T2 null vector
+    mp = compute_map(planar, g, seed=seed, settings=QUIET, workers=1)
+    assert "TL" not in mp.curves and np.all(mp.state["stable"][mp.state["solved"]])
+
+
+def test_spatial_ws_tl_bounds_an_unstable_region_near_the_axis(spatial):
+    """Spatial WS (paper Fig. 7a) on a coarse grid: TL between the stable outer ring and the unstable region
+    (4) around the motor axis; same T1a as the planar model."""
+    m = compute_map(spatial, default_grid("ws", 17), settings=QUIET, workers=1)
+    assert {"T1a", "TL"} <= set(m.curves)
+    tl = m.curves["TL"]
+    r_tl = np.hypot(tl[:, 0], tl[:, 1])
+    t1 = m.curves["T1a"]
+    assert np.median(r_tl) < np.median(np.hypot(t1[:, 0], t1[:, 1])) - 0.05
+    a = m.state.arrays
+    R = np.hypot(*np.meshgrid(m.grid.axis0, m.grid.axis1, indexing="ij"))
+    assert not a["stable"][R < 0.2].any() and a["solved"][R < 0.2].all()
+    areas = region_areas(m.state)
+    assert areas["unstable"] > 0.2
+    assert all(c.kind != "type1" for c in find_crossings(m.state))
