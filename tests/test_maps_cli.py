@@ -1,0 +1,76 @@
+"""``cpr-sim workspace`` / ``cpr-sim sweep`` and the n_b sweep (local processes and a Dask LocalCluster)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from cpr_sim.cli import main
+from cpr_sim.maps.sweep import member_dir, run_sweep
+
+
+def test_workspace_cli_writes_data_summary_and_figure_and_resumes(tmp_path, capsys):
+    out = tmp_path / "ws"
+    argv = ["workspace", "--space", "ws", "--model", "planar", "--grid", "13", "--out", str(out), "--quiet",
+            "--workers", "1"]
+    assert main(argv) == 0
+    for f in ("flood.npz", "flood.json", "curves.npz", "curves.json", "summary.json", "ws_planar.png"):
+        assert (out / f).exists(), f
+    s = json.loads((out / "summary.json").read_text())
+    assert s["model_variant"] == "planar" and s["space"] == "ws" and s["grid"]["shape"] == [13, 13]
+    assert "T1a" in s["curves"] and s["curves"]["T1a"]["points"] > 10
+    assert s["areas"]["stable"] > 0.5
+    first = capsys.readouterr().out
+    assert main(argv) == 0                        # resumes: the saved flood is reused
+    s2 = json.loads((out / "summary.json").read_text())
+    assert s2["timings_s"]["flood"] < 0.5 and s2["areas"] == s["areas"]
+    assert "T1a" in first
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--grid", "0"], "--grid must be at least 2"),
+    (["--seed", "0", "2.0"], "outside the WS grid"),
+    (["--seed", "0", "0.595", "--grid", "41"], "does not converge"),
+])
+def test_workspace_cli_bad_input_is_one_clear_line(tmp_path, capsys, argv, message):
+    rc = main(["workspace", "--space", "ws", "--model", "planar", "--grid", "9", "--out", str(tmp_path / "x"),
+               "--quiet", "--workers", "1", *argv])
+    err = capsys.readouterr().err
+    assert rc == 2 and message in err, err
+    assert not (tmp_path / "x" / "flood.npz").exists()
+
+
+def test_sweep_cli_local_processes_and_reuse(tmp_path, capsys):
+    out = tmp_path / "sweep"
+    argv = ["sweep", "--nb", "8", "16", "--grid", "9", "--model", "planar", "--workers", "2", "--out", str(out),
+            "--quiet"]
+    assert main(argv) == 0
+    sw = json.loads((out / "sweep.json").read_text())
+    assert [m["n_b"] for m in sw["members"]] == [8, 16] and (out / "sweep.png").exists()
+    assert (member_dir(out, 8) / "summary.json").exists()
+    # planar: n_b changes only out-of-plane stiffness, so the planar maps are identical
+    a8, a16 = (m["areas"] for m in sw["members"])
+    assert a8 == a16
+    assert main(argv) == 0
+    assert "reused" not in capsys.readouterr().err
+    assert main(["sweep", "--nb", "0", "--out", str(out), "--quiet"]) == 2
+
+
+def test_nb_sweep_on_a_dask_local_cluster_unstable_area_shrinks(tmp_path):
+    """Spatial WS on a coarse grid (15 x 15, 0.086 m cells) for n_b = 8, 24, 64 on a 2-worker LocalCluster:
+    the unstable area (TL region (4)) shrinks as n_b grows and nearly vanishes at 64 (paper Fig. 15)."""
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        rows = run_sweep([8, 24, 64], tmp_path, grid_n=15, scheduler=client, progress=False)
+    un = [r["areas"]["unstable"] for r in rows]
+    st = [r["areas"]["stable"] for r in rows]
+    assert un[0] > un[1] > un[2], un
+    total = np.array(un) + np.array(st)
+    assert un[2] < 0.1 * total[2], (un, st)
+    assert st[0] < st[1] < st[2] + 1e-12
+    sw = json.loads((tmp_path / "sweep.json").read_text())
+    assert sw["ran_on"].startswith("dask")
