@@ -1,0 +1,273 @@
+"""Figures of the validation report, drawn from cached results only (never recomputes physics).
+
+Every function takes a :class:`~cpr_sim.validation.report.Results` and
+returns a matplotlib Figure, or ``None`` when the results hold nothing to
+draw (the report then says "not run in this case"). matplotlib runs
+headless (Agg).
+
+Colours follow the paper (Fig. 9): predicted T2a black, TL green; the
+"paper reading" curves (the literal Eq. 15 torsion) are dashed. Engines get
+their own marker and colour, used in every figure.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .report import Results
+
+__all__ = ["ENGINE_STYLES", "CURVE_COLOURS", "figure_js_map", "figure_ws_map", "figure_curve_errors",
+           "figure_stable_points", "figure_confusion", "save_png"]
+
+CURVE_COLOURS = {"T2a": "black", "TL": "green"}
+ENGINE_STYLES = {
+    "mujoco": dict(color="#d95f02", marker="o"),
+    "exudyn": dict(color="#7570b3", marker="s"),
+    "reference": dict(color="#1b9e77", marker="^"),
+}
+_FALLBACK_STYLES = [dict(color="#e7298a", marker="D"), dict(color="#66a61e", marker="v"),
+                    dict(color="#a6761d", marker="P")]
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def engine_style(engine: str, engines: list[str] | None = None) -> dict:
+    if engine in ENGINE_STYLES:
+        return ENGINE_STYLES[engine]
+    others = [e for e in (engines or []) if e not in ENGINE_STYLES]
+    k = others.index(engine) if engine in others else 0
+    return _FALLBACK_STYLES[k % len(_FALLBACK_STYLES)]
+
+
+def save_png(fig, path: Path, *, dpi: int = 110) -> Path:
+    """Save ``fig`` as PNG at ``path`` (parents created) and close it."""
+    plt = _plt()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def _vec(v, n: int) -> np.ndarray | None:
+    """``v`` as a finite float vector of length >= n, or None."""
+    if v is None:
+        return None
+    try:
+        a = np.asarray(v, dtype=float).ravel()
+    except (TypeError, ValueError):
+        return None
+    if a.size < n or not np.all(np.isfinite(a[:n])):
+        return None
+    return a
+
+
+def _curve_xy(points: list, key: str, scale: float = 1.0) -> np.ndarray:
+    rows = []
+    for pt in points or []:
+        v = _vec(pt.get(key) if isinstance(pt, dict) else None, 2)
+        if v is not None:
+            rows.append(v[:2] * scale)
+    return np.array(rows).reshape(-1, 2)
+
+
+def _draw_predicted(ax, res: "Results", key: str, scale: float = 1.0, *, label: bool = True) -> bool:
+    """Predicted curves of the primary reading (solid) and of the paper reading (dashed)."""
+    drawn = False
+    readings = [(res.primary_reading, "-", 1.6, "")]
+    if res.paper_reading and res.paper_reading != res.primary_reading:
+        readings.append((res.paper_reading, "--", 1.2, f" ({res.paper_reading}, paper reading)"))
+    for reading, ls, lw, suffix in readings:
+        curves = res.curves.get(reading) or {}
+        for name in ("T2a", "TL"):
+            xy = _curve_xy(curves.get(name, []), key, scale)
+            if len(xy) == 0:
+                continue
+            ax.plot(xy[:, 0], xy[:, 1], ls, lw=lw, color=CURVE_COLOURS[name],
+                    label=(f"predicted {name}{suffix}" if label else None), zorder=2)
+            drawn = True
+    return drawn
+
+
+def _finish(ax, space: str):
+    if space == "js":
+        ax.set_xlabel("$q_{a1}$ [deg]")
+        ax.set_ylabel("$q_{a2}$ [deg]")
+    else:
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+        ax.plot([0], [0], "k+", ms=9, zorder=1)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, lw=0.3, alpha=0.5)
+
+
+def _event_points(res: "Results", space: str):
+    """Per (curve, engine): arrays of detected points and their predicted partners (q_t / p_t)."""
+    key_exp, key_t, scale = ("q_exp_deg", "q_t_deg", 1.0) if space == "js" else ("p_exp_m", "p_t_m", 1e3)
+    out = {}
+    for c in res.cases:
+        ev = c.get("event") or {}
+        e = _vec(ev.get(key_exp), 2) if isinstance(ev, dict) else None
+        if e is None:
+            continue
+        t = _vec(c.get(key_t), 2)
+        k = (c.get("curve", "?"), c.get("engine", "?"))
+        out.setdefault(k, []).append((e[:2] * scale, None if t is None else t[:2] * scale))
+    return out
+
+
+def _map_figure(res: "Results", space: str):
+    pts = _event_points(res, space)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.0, 6.2))
+    drawn = _draw_predicted(ax, res, "q_deg" if space == "js" else "p_m", 1.0 if space == "js" else 1e3)
+    if space == "js":  # the ramps (faint) so that a missing event still shows where it was looked for
+        for c in res.cases:
+            r = c.get("ramp") or {}
+            a, b = _vec(r.get("start_deg"), 2), _vec(r.get("end_deg"), 2)
+            if a is not None and b is not None:
+                ax.plot([a[0], b[0]], [a[1], b[1]], "-", lw=0.5, color="0.75", zorder=1)
+    if not drawn and not pts:
+        plt.close(fig)
+        return None
+    for (curve, engine), items in sorted(pts.items()):
+        st = engine_style(engine, res.engines)
+        e = np.array([i[0] for i in items])
+        for ee, tt in items:
+            if tt is not None:
+                ax.plot([ee[0], tt[0]], [ee[1], tt[1]], "-", lw=0.7, color=st["color"], alpha=0.6, zorder=3)
+        face = st["color"] if curve == "T2a" else "white"
+        ax.scatter(e[:, 0], e[:, 1], marker=st["marker"], s=30, facecolors=face, edgecolors=st["color"],
+                   linewidths=1.2, zorder=4, label=f"{engine}: {'$q_{exp}$' if space == 'js' else '$p_{exp}$'} "
+                                                   f"at {curve}")
+    _finish(ax, space)
+    ax.set_title("Joint space: predicted curves and detected events" if space == "js"
+                 else "Workspace: predicted curves and EE at the events")
+    ax.legend(fontsize=7, loc="best", framealpha=0.85)
+    return fig
+
+
+def figure_js_map(res: "Results"):
+    """Paper Fig. 9 (JS): predicted T2a/TL with each engine's q_exp (filled: T2a, open: TL), lines to q_t."""
+    return _map_figure(res, "js")
+
+
+def figure_ws_map(res: "Results"):
+    """Paper Fig. 9 (WS): the predicted curves' EE positions with each engine's p_exp, lines to p_t."""
+    return _map_figure(res, "ws")
+
+
+def figure_curve_errors(res: "Results"):
+    """e_q, e_p and e_m along each curve (against the curve parameter sigma), per engine."""
+    metrics = (("e_q_deg", "$e_q$ [deg]"), ("e_p_mm", "$e_p$ [mm]"), ("e_m_mm", "$e_m$ [mm]"))
+    have = [c for c in res.cases if any(isinstance(c.get(m), (int, float)) for m, _ in metrics)]
+    if not have:
+        return None
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(11.5, 3.4))
+    goal = (res.summary.get("goals") or {}).get("e_q_deg")
+    for ax, (m, lab) in zip(axes, metrics):
+        for curve, fill in (("T2a", True), ("TL", False)):
+            for engine in res.engines_in_cases():
+                rows = [(c.get("sigma_deg"), c.get(m)) for c in have
+                        if c.get("curve") == curve and c.get("engine") == engine
+                        and isinstance(c.get(m), (int, float)) and isinstance(c.get("sigma_deg"), (int, float))]
+                if not rows:
+                    continue
+                a = np.array(rows, dtype=float)
+                st = engine_style(engine, res.engines)
+                ax.scatter(a[:, 0], a[:, 1], marker=st["marker"], s=22, edgecolors=st["color"],
+                           facecolors=st["color"] if fill else "white", label=f"{engine} {curve}")
+        if m == "e_q_deg" and isinstance(goal, (int, float)):
+            ax.axhline(goal, color="red", lw=0.8, ls=":", label=f"goal {goal:g}°")
+        ax.set_xlabel("curve parameter σ [deg]")
+        ax.set_ylabel(lab)
+        ax.set_ylim(bottom=0)
+        ax.grid(True, lw=0.3, alpha=0.5)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Errors per configuration along the curves (filled: T2a, open: TL)", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def figure_stable_points(res: "Results"):
+    """JS map of the stable points, coloured by the EE disagreement |p_engine - p_reference| [mm], per engine."""
+    found = {s.get("engine", "?") for s in res.stable}
+    engines = [e for e in res.engines if e in found] + sorted(found - set(res.engines))
+    if not engines:
+        return None
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(engines), figsize=(5.6 * len(engines), 4.8), squeeze=False)
+    errs = [s.get("error_mm") for s in res.stable if isinstance(s.get("error_mm"), (int, float))]
+    vmax = max(errs) if errs else 1.0
+    vmax = vmax if vmax > 0 else 1.0
+    sc = None
+    for ax, engine in zip(axes[0], engines):
+        _draw_predicted(ax, res, "q_deg", label=False)
+        good, bad = [], []
+        for s in res.stable:
+            if s.get("engine") != engine:
+                continue
+            q = _vec(s.get("q_deg"), 2)
+            if q is None:
+                continue
+            e = s.get("error_mm")
+            (good if isinstance(e, (int, float)) and s.get("converged", True) else bad).append((q[0], q[1], e))
+        if good:
+            a = np.array([g[:2] for g in good])
+            sc = ax.scatter(a[:, 0], a[:, 1], c=[g[2] for g in good], cmap="viridis", vmin=0, vmax=vmax, s=40,
+                            edgecolors="k", linewidths=0.4, zorder=4)
+        if bad:
+            a = np.array([b[:2] for b in bad])
+            ax.scatter(a[:, 0], a[:, 1], marker="x", color="red", s=40, zorder=5, label="not converged")
+            ax.legend(fontsize=7)
+        _finish(ax, "js")
+        ax.set_title(f"{engine}: stable-point EE error", fontsize=10)
+    if sc is not None:
+        fig.colorbar(sc, ax=list(axes[0]), label="|p_engine − p_reference| [mm]", shrink=0.85)
+    return fig
+
+
+def figure_confusion(res: "Results"):
+    """JS scatter of the perturbed configurations, one panel per reference variant, coloured by agreement."""
+    variants = res.confusion_variants()
+    if not variants:
+        return None
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(variants), figsize=(5.4 * len(variants), 4.9), squeeze=False)
+    for ax, var in zip(axes[0], variants):
+        _draw_predicted(ax, res, "q_deg", label=False)
+        seen = set()
+        for c in res.confusion:
+            q = _vec(c.get("q_deg"), 2)
+            if q is None:
+                continue
+            st = engine_style(c.get("engine", "?"), res.engines)
+            ref = (c.get("reference_stable") or {}).get(var)
+            eng = c.get("engine_stable")
+            if c.get("status") != "ok" or not isinstance(eng, bool) or not isinstance(ref, bool):
+                col, lab = "0.6", "undetermined / failed"
+            elif eng == ref:
+                col, lab = "#1f77b4", "agree"
+            else:
+                col, lab = "#d62728", "disagree"
+            key = (lab, c.get("engine"))
+            ax.scatter([q[0]], [q[1]], marker=st["marker"], s=44, color=col, edgecolors="k", linewidths=0.4,
+                       zorder=4, label=None if key in seen else f"{c.get('engine')}: {lab}")
+            seen.add(key)
+        _finish(ax, "js")
+        ax.set_title(f"reference variant: {var}", fontsize=10)
+        ax.legend(fontsize=7)
+    fig.suptitle("Stability: engine perturbation response vs the reference model", fontsize=10)
+    return fig
