@@ -91,7 +91,7 @@ def locate_crossing(model: CprModel, lo: Equilibrium, q_hi: np.ndarray, *, tol_r
     eq_lo = lo
     while float(np.max(np.abs(q_hi - q_lo))) > tol_rad:
         mid = 0.5 * (q_lo + q_hi)
-        e = solve_fgsp(model, mid, initial=eq_lo, settings=settings)
+        e = solve_fgsp(model, mid, initial=eq_lo, settings=settings, continuation=False)
         if e.success and (criterion == "solvable" or analyse(e).stable):
             q_lo, eq_lo = mid, e
         else:

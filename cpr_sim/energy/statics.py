@@ -319,11 +319,13 @@ def _fail(model, z, lam, status, message, it, hist, problem, settings) -> Equili
 # --------------------------------------------------------------------------- #
 def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | None = None,
                waypoints: Sequence[Sequence[float]] | None = None,
-               settings: SolverSettings = SolverSettings(), platform_force_n=None) -> Equilibrium:
+               settings: SolverSettings = SolverSettings(), platform_force_n=None,
+               continuation: bool = True) -> Equilibrium:
     """Forward geometrico-static problem: the equilibrium at motor angles ``q_a`` (rad).
 
     ``initial``: warm start (a nearby solved equilibrium); if Newton from it
-    fails, a continuation from its motor angles is tried. Without
+    fails, a continuation from its motor angles is tried (unless
+    ``continuation=False``: bisections near a fold want a quick "no"). Without
     ``initial``, continuation from the assembly pose along straight
     joint-space segments through ``waypoints`` (rad) to ``q_a``.
     """
@@ -344,6 +346,9 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
             if st == Status.SUCCESS:
                 return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist),
                                    "fgsp")
+            if not continuation:
+                return _fail(model, z, lam, st, f"Newton from the warm start failed: {st.text}", it, hist, "fgsp",
+                             settings)
         start = initial
     else:
         start = _assembly(model)

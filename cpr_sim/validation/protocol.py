@@ -77,7 +77,7 @@ def _march(model: CprModel, eq: Equilibrium, sigma: float, delta: float, directi
     d = delta
     while (limit - d) * direction > 0:
         d_next = d + direction * min(_MARCH_DEG, abs(limit - d))
-        e = solve_fgsp(model, np.radians(sd_to_q(sigma, d_next)), initial=eq)
+        e = solve_fgsp(model, np.radians(sd_to_q(sigma, d_next)), initial=eq, continuation=False)
         bad = (not e.success) if criterion == "solvable" else (not e.success or not analyse(e).stable)
         if bad:
             last, _ = locate_crossing(model, eq, np.radians(sd_to_q(sigma, d_next)), tol_rad=_TOL_RAD,

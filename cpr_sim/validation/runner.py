@@ -1,0 +1,374 @@
+"""Run a validation case: reference curves, engine ramps, stable points, confusion, stiffness, video.
+
+Every unit of work is a *task* that writes one JSON file (atomically) into
+the output folder; a task whose file exists is not run again, so an
+interrupted run resumes where it stopped and loses nothing already
+computed. Tasks run in local processes (all cores by default), in this
+process (``jobs=1``) or on a Dask cluster (``scheduler="tcp://..."``). The
+reference curves are computed first (the engine tasks need them).
+
+Layout of the output folder: see :mod:`cpr_sim.validation.report`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import sys
+import time
+import traceback
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .cases import ValidationCase, load_case
+from .protocol import APPROACH_DELTA_DEG, approach_waypoints, closest_point, reference_state, sd_to_q, trace_curves
+
+__all__ = ["Task", "plan_tasks", "run_validation", "write_json", "read_json"]
+
+
+# --------------------------------------------------------------------------- files
+def write_json(path: Path, data: Any) -> None:
+    """Atomic JSON write (a crash never leaves a half-written result)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, default=_json_default))
+    tmp.replace(path)
+
+
+def read_json(path: Path) -> Any:
+    return json.loads(Path(path).read_text())
+
+
+def _json_default(o):
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(type(o).__name__)
+
+
+def versions() -> dict[str, str]:
+    out = {"python": platform.python_version(), "platform": platform.platform()}
+    for mod in ("numpy", "scipy", "numba", "mujoco", "exudyn", "matplotlib"):
+        try:
+            out[mod] = __import__(mod).__version__
+        except Exception as exc:  # noqa: BLE001 - recorded, not fatal
+            out[mod] = f"unavailable ({type(exc).__name__})"
+    from .. import __version__
+
+    out["cpr_sim"] = __version__
+    return out
+
+
+# --------------------------------------------------------------------------- tasks
+@dataclass(frozen=True)
+class Task:
+    kind: str           # "curve" | "stable" | "confusion" | "stiffness" | "video"
+    key: str            # output file, relative to the output folder
+    args: dict
+
+    def done(self, out: Path) -> bool:
+        return (out / self.key).is_file()
+
+
+def _curve_delta(curves: dict, reading: str, curve: str, sigma: float) -> float | None:
+    for c in curves[reading][curve]:
+        if abs(c["sigma_deg"] - sigma) < 1e-9:
+            return c["delta_deg"]
+    return None
+
+
+def plan_tasks(case: ValidationCase, curves: dict) -> list[Task]:
+    """All tasks of ``case`` given the traced reference curves."""
+    tasks: list[Task] = []
+    for curve, spec in (("T2a", case.t2a), ("TL", case.tl)):
+        for k, s in enumerate(spec.sigmas_deg()):
+            for eng in case.engines:
+                tasks.append(Task("curve", f"cases/{curve}_{k:02d}_{eng}.json",
+                                  {"curve": curve, "index": k, "sigma": s, "engine": eng}))
+    k = 0
+    for s in case.stable_sigma_deg:
+        for d in case.stable_delta_deg:
+            for eng in case.engines:
+                tasks.append(Task("stable", f"stable/{k:02d}_{eng}.json",
+                                  {"index": k, "sigma": s, "delta": d, "engine": eng}))
+            k += 1
+    k = 0
+    for s in case.confusion_sigma_deg:
+        tl = _curve_delta(curves, case.torsion_reading, "TL", s)
+        tlp = _curve_delta(curves, case.paper_reading, "TL", s)
+        if tl is None:
+            continue
+        m = case.confusion_margin_deg
+        configs = [("1", tl - 15.0), ("4", min(tl + m, 179.5))]
+        if tlp is not None and tlp + m < tl - m:
+            configs.insert(1, ("4_paper", 0.5 * (tlp + tl)))
+        for region, d in configs:
+            for eng in case.engines:
+                tasks.append(Task("confusion", f"confusion/{k:02d}_{eng}.json",
+                                  {"index": k, "sigma": s, "delta": d, "region": region, "engine": eng}))
+            k += 1
+    if case.stiffness_nb:
+        tasks.append(Task("stiffness", "stiffness.json", {"nb": list(case.stiffness_nb)}))
+    if "mujoco" in case.engines and case.t2a.count:
+        tasks.append(Task("video", "videos/snap_t2a.json", {"sigma": case.t2a.sigmas_deg()[0]}))
+    return tasks
+
+
+def _engine(name: str):
+    import importlib
+
+    return importlib.import_module(f"cpr_sim.{name}")
+
+
+def _event_for(curve: str, engine: str, history) -> Any:
+    kinds = ("snap", "limit_point") if curve == "T2a" else ("out_of_plane", "bifurcation")
+    evs = [e for e in history.events if e.kind in kinds]
+    if curve == "TL":
+        evs = [e for e in evs if e.kind == "out_of_plane" or "out of plane" in e.detail.lower()]
+    return min(evs, key=lambda e: e.time_s) if evs else None
+
+
+def _ramp_for(case: ValidationCase, curve: str, sigma: float, delta_c: float, engine: str):
+    from ..ramps import Ramp
+
+    spec = case.t2a if curve == "T2a" else case.tl
+    if curve == "T2a":
+        d0, d1 = delta_c + spec.start_offset_deg, delta_c - spec.end_offset_deg
+    else:
+        d0, d1 = delta_c - spec.start_offset_deg, min(delta_c + spec.end_offset_deg, 179.5)
+    steps = max(4, math.ceil(abs(d1 - d0) * spec.steps_per_deg))
+    return Ramp.from_degrees(sd_to_q(sigma, d0), sd_to_q(sigma, d1), spec.rate_deg_per_s, steps=steps,
+                             hold_s=1.0, dwell_s=2.0 if engine == "mujoco" else 0.0)
+
+
+def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+    from ..energy import build_rfrfr, solve_fgsp
+
+    curve, k, s, eng = a["curve"], a["index"], a["sigma"], a["engine"]
+    stem = f"{curve}_{k:02d}_{eng}"
+    delta_c = _curve_delta(curves, case.torsion_reading, curve, s)
+    base = {"curve": curve, "index": k, "engine": eng, "sigma_deg": s, "event": None, "q_t_deg": None,
+            "p_t_m": None, "p_m_m": None, "e_q_deg": None, "e_p_mm": None, "e_m_mm": None, "e_q_paper_deg": None,
+            "history": None}
+    if delta_c is None:
+        return {**base, "status": "failed", "message": f"the reference model predicts no {curve} at sigma = {s} deg",
+                "ramp": None, "predicted_q_deg": None, "wall_s": 0.0}
+    ramp = _ramp_for(case, curve, s, delta_c, eng)
+    approach = approach_waypoints(s)
+    robot = case.robot()
+    t0 = time.perf_counter()
+    hist = _engine(eng).run_ramp(robot, ramp, approach=approach, progress=False, checkpoint=out / "cases" / f"{stem}.npz")
+    wall = time.perf_counter() - t0
+    hist.save(out / "cases" / f"{stem}.npz")
+    ev = _event_for(curve, eng, hist)
+    res = {**base, "ramp": ramp.to_dict(), "predicted_q_deg": list(sd_to_q(s, delta_c)), "wall_s": wall,
+           "history": f"cases/{stem}.npz", "engine_status": hist.status}
+    if ev is None:
+        return {**res, "status": "failed" if hist.status == "failed" else "no_event",
+                "message": hist.message or f"no {curve} event on this ramp ({hist.status})"}
+    q_exp, p_exp = np.array(ev.q_exp_deg), np.array(ev.p_exp_m)
+    res.update(status="event", message=hist.message, event={"kind": ev.kind, "q_exp_deg": list(q_exp),
+                                                            "p_exp_m": list(p_exp), "detail": ev.detail})
+    cp = closest_point(curves[case.torsion_reading][curve], q_exp)
+    if cp is not None:
+        q_t, p_t, dist = cp
+        res.update(q_t_deg=list(q_t), p_t_m=list(p_t), e_q_deg=dist, e_p_mm=1e3 * float(np.linalg.norm(p_exp - p_t)))
+    cpp = closest_point(curves[case.paper_reading][curve], q_exp)
+    if cpp is not None:
+        res["e_q_paper_deg"] = cpp[2]
+    # p_m: the reference FGSP at q_exp, reached along the same path as the engine
+    model = build_rfrfr(robot, variant=case.variant)
+    start = solve_fgsp(model, np.radians(ramp.to_dict()["start_deg"]), waypoints=approach)
+    pm = solve_fgsp(model, np.radians(q_exp), initial=start) if start.success else start
+    if pm.success:
+        res["p_m_m"] = list(pm.ee_position)
+        res["e_m_mm"] = 1e3 * float(np.linalg.norm(p_exp - pm.ee_position))
+    else:
+        res["p_m_message"] = f"reference FGSP at q_exp failed (q_exp beyond the reference fold?): {pm.message}"
+    return res
+
+
+def _task_stable(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+    from ..energy import build_rfrfr
+
+    q = sd_to_q(a["sigma"], a["delta"])
+    robot = case.robot()
+    ref = reference_state(build_rfrfr(robot, variant=case.variant), q, a["sigma"])
+    t0 = time.perf_counter()
+    st = _engine(a["engine"]).settle(robot, np.radians(q), approach=approach_waypoints(a["sigma"]))
+    res = {"index": a["index"], "engine": a["engine"], "q_deg": list(q), "sigma_deg": a["sigma"],
+           "delta_deg": a["delta"], "converged": bool(st.converged), "message": st.message,
+           "ee_engine_m": list(st.ee_position_m), "ee_reference_m": list(ref.ee_position) if ref.success else None,
+           "reference_message": ref.message, "wall_s": time.perf_counter() - t0, "error_mm": None}
+    if ref.success and st.converged:
+        res["error_mm"] = 1e3 * float(np.linalg.norm(np.array(st.ee_position_m) - ref.ee_position))
+    return res
+
+
+def _engine_stability(engine: str, robot, q_deg, approach, threshold_m: float) -> tuple[bool | None, float, str]:
+    """Perturbed (imperfect) engine at rest at q: does it stay at the in-plane equilibrium?"""
+    q = np.radians(q_deg)
+    if engine == "mujoco":
+        st = _engine("mujoco").settle(robot, q, approach=approach)
+        dz = abs(st.ee_position_m[2])
+        stable = bool(st.converged and dz < threshold_m)
+        return stable, dz, st.message
+    from ..exudyn import build_robot
+    from ..exudyn.ramp import reach
+    from ..exudyn.stability import stability_eigenvalues
+
+    model = build_robot(robot)
+    _, ok, msg = reach(model, q, approach)
+    if not ok:
+        return None, math.nan, f"no static equilibrium reached: {msg}"
+    dz = abs(float(model.ee_position()[2]))
+    ev = stability_eigenvalues(model.mbs, out_of_plane_mask=model.out_of_plane_mask())
+    return bool(ev.stable and dz < threshold_m), dz, f"lowest omega^2 {ev.lowest:.4g}, |dp_z| {dz * 1e3:.3f} mm"
+
+
+def _task_confusion(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+    from ..energy import analyse, build_rfrfr
+
+    q = sd_to_q(a["sigma"], a["delta"])
+    robot, paper = case.robot(), case.robot_paper()
+    labels = {}
+    for name, r, variant in (("planar", robot, "planar"), ("spatial", robot, "spatial"),
+                             ("spatial_paper", paper, "spatial")):
+        e = reference_state(build_rfrfr(r, variant=variant), q, a["sigma"])
+        labels[name] = bool(analyse(e).stable) if e.success else None
+    # approach along the opening at this sigma so the engine crosses TL slowly, as in the ramps
+    approach = approach_waypoints(a["sigma"]) + [tuple(np.radians(sd_to_q(a["sigma"], max(APPROACH_DELTA_DEG,
+                                                                                        a["delta"] - 20.0))))]
+    t0 = time.perf_counter()
+    stable, dz, msg = _engine_stability(a["engine"], robot, q, approach, case.out_of_plane_threshold_m)
+    return {"index": a["index"], "engine": a["engine"], "q_deg": list(q), "sigma_deg": a["sigma"],
+            "delta_deg": a["delta"], "region": a["region"], "reference_stable": labels, "engine_stable": stable,
+            "delta_pz_mm": 1e3 * dz if math.isfinite(dz) else None, "status": "ok" if stable is not None else "failed",
+            "message": msg, "wall_s": time.perf_counter() - t0}
+
+
+def _task_stiffness(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+    from ..exudyn import identify
+
+    return identify.stiffness_report(case.robot(), a["nb"])
+
+
+def _task_video(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    from ..mujoco import render_ramp
+
+    s = a["sigma"]
+    d = _curve_delta(curves, case.torsion_reading, "T2a", s)
+    ramp = _ramp_for(case, "T2a", s, d, "mujoco")
+    res = render_ramp(case.robot(), ramp, out / "videos" / "snap_t2a.mp4", approach=approach_waypoints(s),
+                      progress=False)
+    return {"video": "videos/snap_t2a.mp4", "stills": [str(Path(p).relative_to(out)) for p in res.stills],
+            "frames": res.n_frames, "events": [e.to_dict() for e in res.history.events]}
+
+
+_TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
+                               "stiffness": _task_stiffness, "video": _task_video}
+
+
+def execute(case_source: str, out_dir: str, task: Task) -> str:
+    """Run one task in this process and write its JSON (also on failure, with the message). Returns the key."""
+    out = Path(out_dir)
+    case = load_case(case_source)
+    curves = read_json(out / "reference" / "curves.json")
+    t0 = time.perf_counter()
+    try:
+        res = _TASKS[task.kind](case, out, curves, task.args)
+    except KeyboardInterrupt:
+        raise
+    except Exception as exc:  # noqa: BLE001 - an engine failing on one configuration is recorded, not dropped
+        res = {**task.args, "status": "failed", "message": f"{type(exc).__name__}: {exc}",
+               "traceback": traceback.format_exc(limit=6), "wall_s": time.perf_counter() - t0}
+    write_json(out / task.key, res)
+    return task.key
+
+
+# --------------------------------------------------------------------------- the run
+def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
+    path = out / "reference" / "curves.json"
+    if path.is_file():
+        return read_json(path)
+    sig = set(np.round(np.arange(-90.0, 90.0 + 1e-9, case.curve_step_deg), 9).tolist())
+    sig |= set(case.t2a.sigmas_deg()) | set(case.tl.sigmas_deg()) | set(case.confusion_sigma_deg)
+    sig = sorted(s for s in sig if -90.0 <= s <= 90.0)
+    curves = {}
+    for reading, robot in ((case.torsion_reading, case.robot()), (case.paper_reading, case.robot_paper())):
+        if reading in curves:
+            continue
+        tr = trace_curves(robot, case.variant, sig, progress=progress)
+        curves[reading] = {k: [p.to_dict() for p in v] for k, v in tr.items()}
+    write_json(path, curves)
+    return curves
+
+
+def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int | None = None,
+                   scheduler: str | None = None, progress: bool = True, command: str | None = None) -> dict:
+    """Run (or resume) ``case`` into ``out_dir``; returns the summary (also written as summary.json)."""
+    from tqdm import tqdm
+
+    from .metrics import summarize
+
+    if isinstance(case, str):
+        case = load_case(case)
+    for eng in case.engines:  # fail before any work if an engine is missing
+        import importlib.util
+
+        if importlib.util.find_spec(eng) is None:
+            raise RuntimeError(f"engine {eng!r} of case {case.name!r} is not installed (pip install {eng})")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    robot = case.robot()
+    manifest = {"command": command or " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+                "case": case.to_dict(), "engines": list(case.engines),
+                "robot": {"name": robot.name, "path": str(case.robot_path),
+                          "parameters": [list(r) for r in robot.parameter_table()]},
+                "versions": versions(),
+                "reference": {"variant": case.variant, "torsion_reading": case.torsion_reading,
+                              "paper_reading": case.paper_reading}}
+    write_json(out / "manifest.json", manifest)
+    curves = _curves(case, out, progress)
+    tasks = plan_tasks(case, curves)
+    todo = [t for t in tasks if not t.done(out)]
+    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=f"validation ({case.name})", unit="task",
+               disable=not progress)
+    src = case.source
+    if scheduler:
+        from dask.distributed import Client
+
+        with Client(scheduler) as client:
+            futs = [client.submit(execute, src, str(out), t, pure=False) for t in todo]
+            from dask.distributed import as_completed as dask_completed
+
+            for f in dask_completed(futs):
+                f.result()
+                bar.update(1)
+    elif (jobs or os.cpu_count() or 1) > 1 and len(todo) > 1:
+        with ProcessPoolExecutor(max_workers=jobs or os.cpu_count()) as pool:
+            futs = [pool.submit(execute, src, str(out), t) for t in todo]
+            for f in as_completed(futs):
+                f.result()
+                bar.update(1)
+    else:
+        for t in todo:
+            execute(src, str(out), t)
+            bar.update(1)
+    bar.close()
+    summary = summarize(out, case)
+    summary["wall_time_s_this_run"] = time.perf_counter() - t0
+    write_json(out / "summary.json", summary)
+    return summary
