@@ -25,7 +25,8 @@ def register(subparsers) -> None:
             "grid neighbours, saved as npz + JSON with summary.json and a PNG. Default JS grid: q_a1, q_a2 in "
             "[-330, 150] deg (+-240 deg about the hanging pose); default WS grid: |x|, |y| <= 0.6 m. "
             "Re-running on the same --out resumes."))
-    p.add_argument("--space", choices=("js", "ws"), required=True, help="joint space or Cartesian workspace")
+    p.add_argument("--space", choices=("js", "ws"), default=None, help="joint space or Cartesian workspace (required "
+                   "unless --redraw)")
     p.add_argument("--model", choices=("planar", "spatial"), default="spatial", help="model variant (default spatial)")
     p.add_argument("--grid", type=int, default=101, metavar="N", help="N x N nodes (default 101)")
     p.add_argument("--range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
@@ -34,7 +35,11 @@ def register(subparsers) -> None:
                    help="seed node: JS motor angles in deg (default -70 -110), WS EE position in m (default 0 -0.45)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
     p.add_argument("--modes", type=int, default=None, help="assumed modes per strain component (default: robot file)")
-    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR",
+                   help="output folder (with --redraw: the PNG file to write)")
+    p.add_argument("--redraw", type=Path, nargs="+", metavar="MAP_DIR", default=None,
+                   help="no computation: draw the saved maps in these folders side by side (planar/spatial x WS/JS, "
+                        "paper Figs. 6-7) into --out")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_robot_argument(p)
@@ -65,6 +70,17 @@ def _workspace(args: argparse.Namespace) -> int:
     from ..maps.workspace import compute_map
     from .common import robot_from_args
 
+    if args.redraw:
+        from ..plots.maps import figure_from_folders, save_figure
+
+        for d in args.redraw:
+            if not (Path(d) / "flood.npz").exists():
+                raise FloodError(f"{d}: no saved map (flood.npz) there; run `cpr-sim workspace --out {d}` first")
+        path = save_figure(figure_from_folders(args.redraw), args.out)
+        print(f"figure: {path}")
+        return 0
+    if args.space is None:
+        raise FloodError("--space js|ws is required (or --redraw MAP_DIR...)")
     if args.grid < 2:
         raise FloodError(f"--grid must be at least 2 (nodes per axis), got {args.grid}")
     if args.workers is not None and args.workers < 1:

@@ -16,16 +16,21 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["REGION_COLOURS", "CURVE_STYLES", "draw_map", "figure_planar_vs_spatial", "figure_nb_sweep",
-           "save_figure"]
+           "figure_from_folders", "save_figure"]
 
-REGION_COLOURS = {0: (1.0, 1.0, 1.0, 0.0), 1: (0.55, 0.70, 0.95, 1.0), 2: (1.0, 0.88, 0.30, 1.0),
-                  3: (0.85, 0.55, 0.85, 1.0)}
-CURVE_STYLES = {"T1a": dict(color="red", label="T1a (Type 1)"),
-                "T2a": dict(color="black", label="T2a (Type 2)"),
-                "T2b": dict(color="0.35", label="T2b (Type 2)"),
-                "TL": dict(color="green", label="TL (U singular)"),
-                "strain": dict(color="magenta", label="strain limit"),
-                "no_solution": dict(color="0.6", label="no solution")}
+from matplotlib.colors import to_rgba
+
+from . import COLORS
+
+# cells are drawn lighter than the package colours so that the curves stay visible on them
+REGION_COLOURS = {0: (1.0, 1.0, 1.0, 0.0), 1: to_rgba(COLORS["stable"], 0.45), 2: to_rgba(COLORS["unstable"], 0.85),
+                  3: to_rgba(COLORS["strain"], 0.5)}
+CURVE_STYLES = {"T1a": dict(color=COLORS["T1"], label="T1a (Type 1)"),
+                "T2a": dict(color=COLORS["T2"], label="T2a (Type 2)"),
+                "T2b": dict(color="0.4", label="T2b (Type 2)"),
+                "TL": dict(color=COLORS["TL"], label="TL (U singular)"),
+                "strain": dict(color=COLORS["strain"], label="strain limit"),
+                "no_solution": dict(color=COLORS["no_solution"], label="no solution")}
 
 
 def _plt():
@@ -139,8 +144,8 @@ def figure_nb_sweep(rows: list[dict], maps: dict | None = None, *, show_nb: Sequ
     nb = [r["n_b"] for r in rows]
     st = [r["areas"]["stable"] for r in rows]
     un = [r["areas"]["unstable"] for r in rows]
-    ax.plot(nb, st, "o-", color=REGION_COLOURS[1][:3], label="stable WS area")
-    ax.plot(nb, un, "s-", color=(0.85, 0.65, 0.0), label="unstable WS area")
+    ax.plot(nb, st, "o-", color=COLORS["stable"], label="stable WS area")
+    ax.plot(nb, un, "s-", color=COLORS["unstable"], label="unstable WS area")
     ax.set_xlabel("$n_b$ (connecting constraints)")
     ax.set_ylabel("area [m$^2$]")
     ax.grid(alpha=0.3)
@@ -150,6 +155,18 @@ def figure_nb_sweep(rows: list[dict], maps: dict | None = None, *, show_nb: Sequ
         draw_map(a, maps[n], legend=(k == 0), title=f"$n_b$ = {n}")
     fig.tight_layout()
     return fig
+
+
+def figure_from_folders(folders: Sequence[Path]):
+    """Redraw Figs. 6/7 from saved map folders (no recomputation): each folder's flood.json says its variant
+    and space."""
+    from ..maps.workspace import load_map
+
+    maps = {}
+    for f in folders:
+        m = load_map(f)
+        maps[(m.meta["model"]["variant"], m.grid.space)] = m
+    return figure_planar_vs_spatial(maps)
 
 
 def save_figure(fig, path: Path, dpi: int = 150) -> Path:
