@@ -70,6 +70,7 @@ class Results:
     summary: dict = field(default_factory=dict)
     videos: list = field(default_factory=list)         # relative paths (str) of videos/*.mp4
     stills: list = field(default_factory=list)         # relative paths (str) of videos/*.png
+    video_tasks: list = field(default_factory=list)    # videos/*.json (render task records), if any
     load_errors: list = field(default_factory=list)    # (relative path, message)
 
     # -- derived views
@@ -165,8 +166,14 @@ def load_results(out_dir: str | Path) -> Results:
                                         s.get("index") if isinstance(s.get("index"), int) else 0))
     vd = out_dir / "videos"
     if vd.is_dir():
-        r.videos = [f"videos/{p.name}" for p in sorted(vd.glob("*.mp4"))]
-        r.stills = [f"videos/{p.name}" for p in sorted(vd.glob("*.png"))]
+        r.videos = sorted(p.relative_to(out_dir).as_posix() for p in vd.rglob("*.mp4"))
+        r.stills = sorted(p.relative_to(out_dir).as_posix() for p in vd.rglob("*.png"))
+        r.video_tasks = _read_dir(out_dir, "videos", errors)
+        for v in r.video_tasks:  # stills a render task lists elsewhere in out_dir
+            for s in v.get("stills") or []:
+                s = str(s)
+                if s not in r.stills and s.endswith(".png") and (out_dir / s).is_file():
+                    r.stills.append(s)
     r.load_errors = errors
     return r
 
@@ -179,12 +186,15 @@ def _num(v) -> float | None:
 
 
 def stats(values) -> dict:
-    """mean / median / max / std (population, ddof=0) / n of the finite numbers in ``values``."""
+    """mean / median / max / std (sample, ddof=1; 0 for one value) / n of the finite numbers in ``values``.
+
+    The same definition as :func:`cpr_sim.validation.metrics.stats` (the paper does not say which std).
+    """
     a = np.array([x for x in (_num(v) for v in values) if x is not None], dtype=float)
     if a.size == 0:
         return {"mean": None, "median": None, "max": None, "std": None, "n": 0}
     return {"mean": float(a.mean()), "median": float(np.median(a)), "max": float(a.max()),
-            "std": float(a.std()), "n": int(a.size)}
+            "std": float(a.std(ddof=1)) if a.size > 1 else 0.0, "n": int(a.size)}
 
 
 def _fmt(v, digits: int = 2) -> str:
@@ -236,6 +246,8 @@ def _h_inl(x) -> str:
         return f'<span class="flag">{html.escape(x[1])}</span>'
     if kind == "a":
         return f'<a href="{html.escape(x[2], quote=True)}">{html.escape(x[1])}</a>'
+    if kind == "tb":
+        return f"<details><summary>traceback</summary><pre>{html.escape(x[1])}</pre></details>"
     raise ValueError(kind)
 
 
@@ -257,6 +269,8 @@ def _m_inl(x) -> str:
         return f"*{_md_esc(x[1])}*"
     if kind == "a":
         return f"[{_md_esc(x[1])}]({x[2]})"
+    if kind == "tb":
+        return " (traceback in report.html)"
     raise ValueError(kind)
 
 
@@ -474,7 +488,7 @@ def _section_provenance(doc: Doc, r: Results, command: str | None):
         rows.append([Cell("reference model", "l", header=True),
                      Cell(f"variant {ref.get('variant', '?')}; torsion reading {ref.get('torsion_reading', '?')} "
                           f"(primary); paper reading {ref.get('paper_reading', '?')}", "l")])
-    wt = _num(r.summary.get("wall_time_s"))
+    wt = _num(r.summary.get("wall_time_s", r.summary.get("wall_time_s_this_run")))
     if wt is not None:
         rows.append([Cell("wall time", "l", header=True), Cell(f"{wt:.1f} s", "l")])
     rows.append([Cell("results directory", "l", header=True), Cell([("code", str(r.out_dir))], "l")])
@@ -547,8 +561,8 @@ def _section_tables(doc: Doc, r: Results, figs: dict):
     goals = r.summary.get("goals") or {}
     gq = _num(goals.get("e_q_deg"))
     doc.p("e_q = ‖q_exp − q_t‖ (motor angles, deg), e_p = ‖p_exp − p_t‖ (EE position, mm), "
-          "e_m = ‖p_exp − p_m‖ (model error, mm; p_m the reference FGSP at q_exp). Std is the population "
-          "standard deviation. The grey columns are the paper's experiment on the prototype: ",
+          "e_m = ‖p_exp − p_m‖ (model error, mm; p_m the reference FGSP at q_exp). Std is the sample "
+          "standard deviation (ddof = 1). The grey columns are the paper's experiment on the prototype: ",
           ("b", "context, not targets"), " — the simulators have no friction, belt elasticity or backlash."
           + (f" Goal of this validation: mean e_q ≤ {gq:g}°." if gq is not None else ""))
     engines = r.engines
@@ -724,6 +738,8 @@ def _section_confusion(doc: Doc, r: Results, figs: dict):
             ag = k["agreement"]
             cap = (f"{e} vs reference {v}: agreement "
                    + (f"{100 * ag:.1f} % ({k['agree']} of {k['decided']})" if ag is not None else "— (none decided)"))
+            if k["no_reference"]:
+                cap += f"; {k['no_reference']} without a reference label (reference FGSP failed)"
             rows = [[Cell("reference: stable", "l", header=True), Cell(str(k["ref_stable_eng_stable"]), "ok"),
                      Cell(str(k["ref_stable_eng_unstable"]), "miss" if k["ref_stable_eng_unstable"] else None),
                      str(k["ref_stable_undetermined"])],
@@ -762,6 +778,10 @@ def _section_confusion(doc: Doc, r: Results, figs: dict):
 def _section_stiffness(doc: Doc, r: Results):
     doc.h(2, "7. Equivalent stiffness: identified vs Eq. 15", "stiffness")
     st = r.stiffness
+    if isinstance(st, dict) and st.get("status") == "failed":
+        doc.p("Equivalent-stiffness identification failed (see Failures): " + str(st.get("message") or ""),
+              cls="notrun")
+        return
     if not st or not st.get("rows"):
         doc.p("Equivalent-stiffness identification: " + NOT_RUN + ".", cls="notrun")
         return
@@ -801,20 +821,37 @@ def _sci(v) -> str:
     return "—" if x is None else f"{x:.4g}"
 
 
-def failures(r: Results) -> list[tuple[str, str, str]]:
-    """(file, status, message) of every case, stable point and confusion case that did not complete."""
-    out = [(f, "unreadable", msg) for f, msg in r.load_errors]
+def failures(r: Results) -> list[tuple[str, str, str, str]]:
+    """(file, status, message, traceback) of every task that did not complete, and every unreadable file.
+
+    Ramp cases: status not in :data:`OK_STATUSES`; stable points: failed, not converged or no error
+    (reference FGSP failed); confusion: status not "ok"; stiffness.json and videos/*.json: status "failed".
+    """
+    out = [(f, "unreadable", msg, "") for f, msg in r.load_errors]
+
+    def tb(d):
+        return str(d.get("traceback") or "")
+
     for c in r.cases:
         st = str(c.get("status"))
         if st not in OK_STATUSES:
-            out.append((c["_file"], st, str(c.get("message") or "")))
+            out.append((c["_file"], st, str(c.get("message") or ""), tb(c)))
     for s in r.stable:
-        if not s.get("converged") or _num(s.get("error_mm")) is None:
-            out.append((s["_file"], "not converged" if not s.get("converged") else "no error",
-                        str(s.get("message") or "")))
+        if s.get("status") == "failed":
+            out.append((s["_file"], "failed", str(s.get("message") or ""), tb(s)))
+        elif not s.get("converged"):
+            out.append((s["_file"], "not converged", str(s.get("message") or ""), tb(s)))
+        elif _num(s.get("error_mm")) is None:
+            out.append((s["_file"], "no reference", str(s.get("reference_message") or s.get("message") or ""),
+                        tb(s)))
     for c in r.confusion:
         if c.get("status") != "ok":
-            out.append((c["_file"], str(c.get("status")), str(c.get("message") or "")))
+            out.append((c["_file"], str(c.get("status")), str(c.get("message") or ""), tb(c)))
+    if isinstance(r.stiffness, dict) and r.stiffness.get("status") == "failed":
+        out.append(("stiffness.json", "failed", str(r.stiffness.get("message") or ""), tb(r.stiffness)))
+    for v in r.video_tasks:
+        if v.get("status") == "failed":
+            out.append((v["_file"], "failed", str(v.get("message") or ""), tb(v)))
     return out
 
 
@@ -828,15 +865,29 @@ def _section_failures(doc: Doc, r: Results):
     doc.p(f"{len(f)} case(s) did not complete; they are recorded here, never dropped. (A ramp with status "
           "“no_event” reached its end without a detected event.)")
     doc.table(Table([Cell("file", "l"), Cell("status", "l"), Cell("message", "l")],
-                    [[Cell([("code", a)], "l"), Cell(b, "fail l"), Cell(c, "l")] for a, b, c in f]))
+                    [[Cell([("code", a)], "l"), Cell(b, "fail l"), Cell([c] + ([("tb", t)] if t else []), "l")]
+                     for a, b, c, t in f]))
+    pm = [(c["_file"], str(c["p_m_message"])) for c in r.cases if c.get("p_m_message")]
+    if pm:
+        doc.p("Events without a model error e_m (the reference FGSP at q_exp failed):")
+        doc.ul([[("code", a), ": " + b] for a, b in pm])
 
 
 def _section_videos(doc: Doc, r: Results):
     doc.h(2, "9. Videos", "videos")
+    for v in r.video_tasks:
+        if v.get("status") == "failed":
+            doc.p(f"Rendering {v['_file']} failed (see Failures): {v.get('message', '')}", cls="notrun")
+        else:
+            evs = v.get("events") or []
+            kinds = ", ".join(str(e.get("kind", "?")) for e in evs if isinstance(e, dict)) or "none"
+            doc.p(f"{v.get('video', v['_file'])}: {v.get('frames', '?')} frames; events in the rendered ramp: "
+                  f"{kinds}.")
     if not r.videos and not r.stills:
         doc.p("Videos: " + NOT_RUN + ".", cls="notrun")
         return
     if r.videos:
+        doc.p("Videos (relative links; open them next to this report):")
         doc.ul([[("a", v, v)] for v in r.videos])
     for s in r.stills:
         doc.img(s, f"still: {s}")
@@ -892,13 +943,14 @@ def _case_csv_rows(cases: list[dict]) -> tuple[list[dict], list[str]]:
         row.update(_vec_cols("ramp_start_deg", ramp.get("start_deg"), 2))
         row.update(_vec_cols("ramp_end_deg", ramp.get("end_deg"), 2))
         row.update({"ramp_rate_deg_per_s": ramp.get("rate_deg_per_s"), "ramp_steps": ramp.get("steps"),
-                    "event_detail": ev.get("detail"), "message": c.get("message")})
+                    "event_detail": ev.get("detail"), "message": c.get("message"),
+                    "p_m_message": c.get("p_m_message")})
         rows.append(row)
     cols = ["file", "curve", "index", "engine", "sigma_deg", "status", "event_kind", "q_exp_deg_0", "q_exp_deg_1",
             "p_exp_m_0", "p_exp_m_1", "p_exp_m_2", "q_t_deg_0", "q_t_deg_1", "p_t_m_0", "p_t_m_1", "p_t_m_2",
             "p_m_m_0", "p_m_m_1", "p_m_m_2", "predicted_q_deg_0", "predicted_q_deg_1", "e_q_deg", "e_p_mm",
             "e_m_mm", "e_q_paper_deg", "ramp_start_deg_0", "ramp_start_deg_1", "ramp_end_deg_0", "ramp_end_deg_1",
-            "ramp_rate_deg_per_s", "ramp_steps", "wall_s", "history", "event_detail", "message"]
+            "ramp_rate_deg_per_s", "ramp_steps", "wall_s", "history", "event_detail", "message", "p_m_message"]
     return rows, cols
 
 
@@ -912,13 +964,15 @@ def _write_csvs(r: Results) -> dict[str, Path]:
     rows = []
     for s in r.stable:
         row = {"file": s["_file"], "index": s.get("index"), "engine": s.get("engine"),
-               "converged": s.get("converged"), "error_mm": s.get("error_mm"), "message": s.get("message")}
+               "converged": s.get("converged"), "error_mm": s.get("error_mm"), "status": s.get("status"),
+               "message": s.get("message"), "reference_message": s.get("reference_message")}
         row.update(_vec_cols("q_deg", s.get("q_deg"), 2))
         row.update(_vec_cols("ee_engine_m", s.get("ee_engine_m"), 3))
         row.update(_vec_cols("ee_reference_m", s.get("ee_reference_m"), 3))
         rows.append(row)
     cols = ["file", "index", "engine", "q_deg_0", "q_deg_1", "converged", "ee_engine_m_0", "ee_engine_m_1",
-            "ee_engine_m_2", "ee_reference_m_0", "ee_reference_m_1", "ee_reference_m_2", "error_mm", "message"]
+            "ee_engine_m_2", "ee_reference_m_0", "ee_reference_m_1", "ee_reference_m_2", "error_mm", "status",
+            "message", "reference_message"]
     p = r.out_dir / "stable_points.csv"
     _write_csv(p, rows, cols)
     out["stable_points"] = p

@@ -21,6 +21,7 @@ import pytest
 ENGINES = ("mujoco", "exudyn")
 FAILED_MESSAGE = "TEST DATA: Newton did not converge at load step 17 (residual 3.2e-04)"
 NO_EVENT_MESSAGE = "TEST DATA: ramp ended without a detected event"
+STABLE_FAILED_MESSAGE = "TEST DATA: RuntimeError: settle did not converge in 2000 steps"
 
 
 def _tiny_png(width: int = 8, height: int = 6) -> bytes:
@@ -56,7 +57,7 @@ def _stats(values) -> dict:
     if a.size == 0:
         return {"mean": None, "median": None, "max": None, "std": None, "n": 0}
     return {"mean": float(a.mean()), "median": float(np.median(a)), "max": float(a.max()),
-            "std": float(a.std()), "n": int(a.size)}
+            "std": float(a.std(ddof=1)) if a.size > 1 else 0.0, "n": int(a.size)}
 
 
 def make_results_dir(root: Path, *, engines=ENGINES, stiffness: bool = True, confusion: bool = True,
@@ -145,6 +146,11 @@ def make_results_dir(root: Path, *, engines=ENGINES, stiffness: bool = True, con
                      "error_mm": err}
                 errs.append(err)
                 (root / "stable" / f"{k:02d}_{e}.json").write_text(json.dumps(s))
+            if e == engines[0]:  # a stable-point task that raised, recorded the way the runner does
+                (root / "stable" / f"03_{e}.json").write_text(json.dumps({
+                    "index": 3, "sigma": 10.0, "delta": 60.0, "engine": e, "status": "failed",
+                    "message": STABLE_FAILED_MESSAGE, "traceback": "Traceback (most recent call last):\n  ...",
+                    "wall_s": 0.1}))
             st = _stats(errs)
             summary["stable_points"][e] = {"mean_mm": st["mean"], "median_mm": st["median"], "max_mm": st["max"],
                                            "std_mm": st["std"], "n": st["n"]}
@@ -169,6 +175,9 @@ def make_results_dir(root: Path, *, engines=ENGINES, stiffness: bool = True, con
     if videos:
         (root / "videos" / "T2a_00_mujoco.png").write_bytes(_tiny_png())
         (root / "videos" / "T2a_00_mujoco.mp4").write_bytes(b"\x00\x00\x00\x18ftypmp42 test data")
+        (root / "videos" / "snap_t2a.json").write_text(json.dumps({
+            "video": "videos/T2a_00_mujoco.mp4", "stills": ["videos/T2a_00_mujoco.png"], "frames": 240,
+            "events": [{"kind": "snap", "time_s": 3.2}]}))
     (root / "summary.json").write_text(json.dumps(summary, indent=1))
     return root
 
