@@ -74,12 +74,24 @@ def _vec(v, n: int) -> np.ndarray | None:
 
 
 def _curve_xy(points: list, key: str, scale: float = 1.0) -> np.ndarray:
+    """The curve's points in order of sigma; NaN rows break the line where sigma samples are missing."""
     rows = []
     for pt in points or []:
         v = _vec(pt.get(key) if isinstance(pt, dict) else None, 2)
         if v is not None:
-            rows.append(v[:2] * scale)
-    return np.array(rows).reshape(-1, 2)
+            s = pt.get("sigma_deg")
+            rows.append((float(s) if isinstance(s, (int, float)) else float(len(rows)), v[0] * scale, v[1] * scale))
+    if not rows:
+        return np.zeros((0, 2))
+    a = np.array(sorted(rows))
+    if len(a) > 2:
+        gaps = np.diff(a[:, 0])
+        step = np.median(gaps[gaps > 0]) if np.any(gaps > 0) else 0.0
+        if step > 0:
+            cut = np.where(gaps > 1.5 * step)[0]
+            for k in cut[::-1]:
+                a = np.insert(a, k + 1, np.nan, axis=0)
+    return a[:, 1:3]
 
 
 def _draw_predicted(ax, res: "Results", key: str, scale: float = 1.0, *, label: bool = True) -> bool:
@@ -94,7 +106,7 @@ def _draw_predicted(ax, res: "Results", key: str, scale: float = 1.0, *, label: 
             xy = _curve_xy(curves.get(name, []), key, scale)
             if len(xy) == 0:
                 continue
-            ax.plot(xy[:, 0], xy[:, 1], ls, lw=lw, color=CURVE_COLOURS[name],
+            ax.plot(xy[:, 0], xy[:, 1], ls, marker=".", ms=2.5, lw=lw, color=CURVE_COLOURS[name],
                     label=(f"predicted {name}{suffix}" if label else None), zorder=2)
             drawn = True
     return drawn
