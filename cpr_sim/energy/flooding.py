@@ -44,7 +44,7 @@ import numpy as np
 
 from .robot import CprModel
 from .stability import analyse
-from .statics import Equilibrium, SolverSettings, equilibrium_from_state, scales, solve_fgsp, solve_igsp
+from .statics import Equilibrium, SolverSettings, scales, solve_fgsp, solve_igsp
 
 __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
            "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",

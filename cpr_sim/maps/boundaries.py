@@ -46,7 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..energy.flooding import NEIGHBOURS, FloodState, Grid, StopReason, node_values, same_branch, solve_node
+from ..energy.flooding import NEIGHBOURS, FloodState, StopReason, node_values, same_branch, solve_node
 from ..energy.robot import CprModel
 from ..energy.statics import Equilibrium, SolverSettings, scales
 from ..energy.stability import analyse

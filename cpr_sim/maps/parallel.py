@@ -18,7 +18,6 @@ merged state is checkpointed, so an interrupted run resumes.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -26,8 +25,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..energy.flooding import NODE_FIELDS, FloodSettings, FloodState, Grid, StopReason, flood, seed_equilibrium, \
-    node_values, _store
+from ..energy.flooding import NODE_FIELDS, FloodSettings, FloodState, Grid, _store, flood, node_values, \
+    seed_equilibrium
 from ..energy.robot import CprModel
 from .boundaries import BoundarySettings, Crossing, locate_crossing, seed_reference
 

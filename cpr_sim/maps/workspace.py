@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid, flood
+from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid
 from ..energy.robot import CprModel
 from ..energy.workspace_io import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
-                                   read_json, save_curves, save_flood, write_json)
-from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, locate_all,
-                         region_areas, region_map)
+                                   save_curves, save_flood, write_json)
+from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, region_areas,
+                         region_map)
 from .parallel import default_workers, parallel_locate, tiled_flood
 
 __all__ = ["WorkspaceMap", "compute_map", "load_map", "summary"]
