@@ -33,11 +33,21 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+import dataclasses
+import hashlib
+from collections import OrderedDict
+
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
 
-__all__ = ["StabilityResult", "TangentMatrices", "constrained_tangent", "stability_eigenvalues",
-           "builtin_eigenvalues", "static_residual", "mass_matrix"]
+__all__ = ["StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
+           "stability_eigenvalues", "builtin_eigenvalues", "static_residual", "mass_matrix"]
+
+#: ``method="auto"`` uses the sparse path from this many ODE2 coordinates up.
+SPARSE_MIN_COORDINATES = 200
+
 
 
 @dataclass(frozen=True)
@@ -52,6 +62,16 @@ class TangentMatrices:
 
 
 @dataclass(frozen=True)
+class SparseTangent:
+    """The same matrices in scipy sparse (CSR) form; C_q without its identically zero rows."""
+
+    stiffness: sps.csr_matrix            # (n, n)  K_t (unsymmetrised)
+    constraint_jacobian: sps.csr_matrix  # (m', n) C_q, zero rows dropped
+    mass: sps.csr_matrix                 # (n, n)
+    residual_norm: float
+
+
+@dataclass(frozen=True)
 class StabilityResult:
     """Stability eigenvalues at one state, ascending."""
 
@@ -63,6 +83,8 @@ class StabilityResult:
     residual_norm: float
     elapsed_s: float
     out_of_plane_fraction: float = 0.5
+    method: str = "dense"            # the path that ran: "dense" or "sparse" (module docstring)
+    note: str = ""                   # why the sparse path fell back to the dense one, if it did
 
     @property
     def lowest(self) -> float:
@@ -166,6 +188,137 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6, colored: bool = True
                            mass=mass, residual_norm=float(np.linalg.norm(r0)))
 
 
+class _Structure:
+    """What the sparse path needs to know about a system's coordinate coupling (cached per structure)."""
+
+    def __init__(self, mbs: Any, n: int) -> None:
+        self.n = n
+        adj = _coupling(mbs, n)
+        self.groups = _colour_groups(adj)
+        # per colour: the (row, column) pairs of K_t it fills, flattened once
+        self.colour_entries = []
+        for cols in self.groups:
+            rows = [adj[j] for j in cols]
+            self.colour_entries.append((np.concatenate(rows),
+                                        np.repeat(cols, [r.size for r in rows])))
+        sd = mbs.systemData
+        self.constraints = []  # (object index, AE rows, ODE2 columns) of every item with algebraic equations
+        for i in range(sd.NumberOfObjects()):
+            ae = np.asarray(sd.GetObjectLTGAE(i), dtype=int)
+            if ae.size:
+                self.constraints.append((i, ae, np.asarray(sd.GetObjectLTGODE2(i), dtype=int)))
+        self.n_ae = int(sd.AEsize())
+        self.last_lowest: float | None = None    # previous lowest omega^2 (chooses the shift)
+        self.last_vectors: np.ndarray | None = None  # previous modes (start block of the next evaluation)
+
+
+_STRUCTURES: "OrderedDict[bytes, _Structure]" = OrderedDict()
+_MAX_STRUCTURES = 8
+
+
+def _fingerprint(mbs: Any) -> bytes:
+    """Exact structural key of a system: sizes and every item's coordinate lists (a few ms)."""
+    sd = mbs.systemData
+    h = hashlib.blake2b(digest_size=20)
+    h.update(np.array([sd.ODE2Size(), sd.AEsize(), sd.NumberOfObjects(), sd.NumberOfNodes(), sd.NumberOfLoads()],
+                      dtype=np.int64).tobytes())
+    for i in range(sd.NumberOfObjects()):
+        h.update(np.asarray(sd.GetObjectLTGODE2(i), dtype=np.int64).tobytes() + b"|")
+        h.update(np.asarray(sd.GetObjectLTGAE(i), dtype=np.int64).tobytes() + b";")
+    for i in range(sd.NumberOfNodes()):
+        h.update(np.int64(mbs.GetNodeODE2Index(i)).tobytes())
+    return h.digest()
+
+
+def _structure(mbs: Any, n: int) -> _Structure:
+    key = _fingerprint(mbs)
+    st = _STRUCTURES.get(key)
+    if st is None:
+        st = _Structure(mbs, n)
+        _STRUCTURES[key] = st
+        while len(_STRUCTURES) > _MAX_STRUCTURES:
+            _STRUCTURES.popitem(last=False)
+    else:
+        _STRUCTURES.move_to_end(key)
+    return st
+
+
+def _constraint_jacobian(mbs: Any, st: _Structure) -> sps.csr_matrix:
+    """Sparse C_q from each constraint's analytic Jacobian (``mbs.ComputeItem``); zero rows dropped."""
+    exu = _exu()
+    what = exu.ComputeItemType.ConstraintJacobian
+    rows, cols, vals = [], [], []
+    for i, ae, ltg in st.constraints:
+        j = np.asarray(mbs.ComputeItem(exu.ObjectIndex(i), what), dtype=float)
+        if j.size == 0:
+            continue
+        j = j.reshape(ae.size, ltg.size)
+        r, c = np.nonzero(j)
+        ok = ltg[c] >= 0
+        rows.append(ae[r[ok]])
+        cols.append(ltg[c[ok]])
+        vals.append(j[r[ok], c[ok]])
+    if not rows:
+        return sps.csr_matrix((0, st.n))
+    rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+    used = np.unique(rows)
+    remap = np.full(st.n_ae, -1)
+    remap[used] = np.arange(used.size)
+    return sps.csr_matrix((vals, (remap[rows], cols)), shape=(used.size, st.n))
+
+
+def sparse_tangent(mbs: Any, *, fd_step: float = 1e-6) -> SparseTangent:
+    """K_t (coloured central differences, as :func:`constrained_tangent`), C_q and M, sparse.
+
+    Same K_t entries as the dense routine (same residual evaluations); C_q from
+    the constraints' analytic Jacobians; the current state is left unchanged.
+    """
+    exu = _exu()
+    cur = exu.ConfigurationType.Current
+    sd = mbs.systemData
+    q0 = np.array(sd.GetODE2Coordinates(cur), dtype=float)
+    v0 = np.array(sd.GetODE2Coordinates_t(cur), dtype=float)
+    lam = np.array(sd.GetAECoordinates(cur), dtype=float)
+    ss = _static_settings()
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(mbs, ss)
+    n = solver.GetODE2size()
+    st = _structure(mbs, n)
+    try:
+        def residual(q: np.ndarray) -> np.ndarray:
+            sd.SetODE2Coordinates(q, cur)
+            sd.SetAECoordinates(lam, cur)
+            solver.ComputeNewtonResidual(mbs, ss)
+            return np.array(solver.GetSystemResidual(), dtype=float)[:n]
+
+        steps = fd_step * np.maximum(1.0, np.abs(q0))
+        data, ri, ci = [], [], []
+        for cols, (rows, rep) in zip(st.groups, st.colour_entries):
+            qp = q0.copy()
+            qp[cols] += steps[cols]
+            rp = residual(qp)
+            qp[cols] -= 2 * steps[cols]
+            rm = residual(qp)
+            data.append(-(rp - rm)[rows] / (2 * steps[rep]))
+            ri.append(rows)
+            ci.append(rep)
+        sd.SetODE2Coordinates(q0, cur)
+        sd.SetAECoordinates(lam, cur)
+        solver.ComputeNewtonResidual(mbs, ss)
+        r_full = np.array(solver.GetSystemResidual(), dtype=float)
+        solver.ComputeMassMatrix(mbs)
+        mass = sps.csr_matrix(np.array(solver.GetSystemMassMatrix(), dtype=float))
+        cq = _constraint_jacobian(mbs, st)
+    finally:
+        solver.FinalizeSolver(mbs, ss)
+        sd.SetODE2Coordinates(q0, cur)
+        sd.SetODE2Coordinates_t(v0, cur)
+        sd.SetAECoordinates(lam, cur)
+    k = sps.csr_matrix((np.concatenate(data), (np.concatenate(ri), np.concatenate(ci))), shape=(n, n))
+    return SparseTangent(stiffness=k, constraint_jacobian=cq, mass=mass, residual_norm=float(np.linalg.norm(r_full)))
+
+
 def _coupling(mbs: Any, n: int) -> list[np.ndarray]:
     """For each ODE2 coordinate, the coordinates it shares an item (element, body, joint, load) with."""
     sd = mbs.systemData
@@ -261,9 +414,11 @@ def _null_space(c: np.ndarray) -> np.ndarray:
 
 
 def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = None, fd_step: float = 1e-6,
-                          out_of_plane_fraction: float = 0.5, tangent: TangentMatrices | None = None,
+                          out_of_plane_fraction: float = 0.5,
+                          tangent: TangentMatrices | SparseTangent | None = None,
                           use_constraint_stiffness: bool = True, colored: bool = True,
-                          n_modes: int | None = 12, stiffness_signs: bool = False) -> StabilityResult:
+                          n_modes: int | None = 12, stiffness_signs: bool = False,
+                          method: str = "auto") -> StabilityResult:
     """Stability eigenvalues ω² of ``mbs`` at its current (equilibrium) state, ascending.
 
     ``out_of_plane_mask``: boolean (n,) marking out-of-plane coordinates (e.g.
@@ -273,7 +428,52 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
     eigenvalues to compute (None: all); ``stiffness_signs``: also the eigenvalues
     of sym(K_r) with an orthonormal null-space basis (metric-dependent values,
     same signs by Sylvester's law of inertia).
+
+    ``method``: ``"dense"``, ``"sparse"`` or ``"auto"`` (sparse from
+    :data:`SPARSE_MIN_COORDINATES` coordinates up, unless an option only the
+    dense path offers is asked for: ``n_modes=None``, ``stiffness_signs``,
+    ``use_constraint_stiffness=False``, ``colored=False``). See the module
+    docstring. With a mask, the sparse path widens its mode count until the
+    set holds at least one in-plane and one out-of-plane mode (so that both
+    ``lowest_in_plane`` and ``lowest_out_of_plane`` are defined, as with the
+    dense path's 12 of all).
     """
+    if method not in ("auto", "dense", "sparse"):
+        raise ValueError(f"stability_eigenvalues: method must be 'auto', 'dense' or 'sparse', got {method!r}")
+    dense_only = n_modes is None or stiffness_signs or not use_constraint_stiffness or not colored
+    if method == "sparse" and dense_only:
+        raise ValueError("stability_eigenvalues: method='sparse' computes a few of the lowest eigenvalues of the "
+                         "full tangent; n_modes=None, stiffness_signs, use_constraint_stiffness=False and "
+                         "colored=False need method='dense'")
+    if method == "auto":
+        if isinstance(tangent, SparseTangent):
+            method = "sparse"
+        elif dense_only or isinstance(tangent, TangentMatrices):
+            method = "dense"
+        else:
+            method = "sparse" if int(mbs.systemData.ODE2Size()) >= SPARSE_MIN_COORDINATES else "dense"
+    if method == "sparse":
+        t0 = time.perf_counter()
+        try:
+            return _sparse_eigenvalues(mbs, t0, out_of_plane_mask, fd_step, out_of_plane_fraction, tangent,
+                                       int(n_modes))
+        except _NeedDense as exc:
+            if isinstance(tangent, SparseTangent):
+                raise RuntimeError(f"stability_eigenvalues: the sparse path failed on the given SparseTangent "
+                                   f"({exc}); call with method='dense' and no tangent") from None
+            note = f"sparse path failed ({exc}); dense fallback"
+            tangent = None  # fall through to the dense path
+            r = _dense_eigenvalues(mbs, out_of_plane_mask, fd_step, out_of_plane_fraction, None,
+                                   use_constraint_stiffness, colored, n_modes, stiffness_signs)
+            return dataclasses.replace(r, note=note, elapsed_s=time.perf_counter() - t0)
+    if isinstance(tangent, SparseTangent):
+        raise ValueError("stability_eigenvalues: method='dense' needs a dense TangentMatrices (or none)")
+    return _dense_eigenvalues(mbs, out_of_plane_mask, fd_step, out_of_plane_fraction, tangent,
+                              use_constraint_stiffness, colored, n_modes, stiffness_signs)
+
+
+def _dense_eigenvalues(mbs, out_of_plane_mask, fd_step, out_of_plane_fraction, tangent, use_constraint_stiffness,
+                       colored, n_modes, stiffness_signs) -> StabilityResult:
     t0 = time.perf_counter()
     tm = tangent or constrained_tangent(mbs, fd_step=fd_step, colored=colored)
     k = tm.stiffness if use_constraint_stiffness else tm.elastic_stiffness
@@ -286,17 +486,179 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
     k_modes = kr.shape[0] if n_modes is None else min(int(n_modes), kr.shape[0])
     w2, phi = sla.eigh(kr, mr)  # all of them: LAPACK's subset drivers were slower here
     w2, phi = w2[:k_modes], phi[:, :k_modes]
+    # Rayleigh quotients of the eigenvectors: eigh's eigenvalues carry the conditioning of M_r (rod-node
+    # rotary inertia ~1e-11 kg m^2 beside the 0.218 kg EE: ~5e-6 relative scatter on the robot), the
+    # quotient of its vectors is second order in their error (agrees with the sparse path to ~1e-9)
+    w2 = np.einsum("ij,ij->j", phi, kr @ phi) / np.einsum("ij,ij->j", phi, mr @ phi)
+    order = np.argsort(w2, kind="stable")
+    w2, phi = w2[order], phi[:, order]
     share = np.full(w2.shape, np.nan)
     if out_of_plane_mask is not None:
-        full = z @ phi
-        mfull = tm.mass @ full
-        energy = np.abs(full * mfull)
-        tot = energy.sum(axis=0)
-        share = energy[out_of_plane_mask].sum(axis=0) / np.where(tot > 0, tot, 1.0)
+        share = _shares(z @ phi, tm.mass, out_of_plane_mask)
     ks = np.linalg.eigvalsh(kr) if stiffness_signs else np.full(0, np.nan)
     return StabilityResult(omega2=w2, out_of_plane_share=share, stiffness_eigenvalues=ks, n_free=z.shape[1],
                            asymmetry=asym, residual_norm=tm.residual_norm, elapsed_s=time.perf_counter() - t0,
-                           out_of_plane_fraction=out_of_plane_fraction)
+                           out_of_plane_fraction=out_of_plane_fraction, method="dense")
+
+
+def _shares(full: np.ndarray, mass, mask: np.ndarray) -> np.ndarray:
+    """Mass-weighted share of the masked coordinates in each mode (columns of ``full``)."""
+    energy = np.abs(full * (mass @ full))
+    tot = energy.sum(axis=0)
+    return energy[np.asarray(mask, dtype=bool)].sum(axis=0) / np.where(tot > 0, tot, 1.0)
+
+
+class _NeedDense(Exception):
+    """The sparse path cannot answer (singular bordered matrix, too few free coordinates)."""
+
+
+def _to_sparse(tm: TangentMatrices) -> SparseTangent:
+    c = tm.constraint_jacobian
+    c = c[np.any(c != 0, axis=1)]
+    return SparseTangent(sps.csr_matrix(tm.stiffness), sps.csr_matrix(c), sps.csr_matrix(tm.mass), tm.residual_norm)
+
+
+def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, n_modes) -> StabilityResult:
+    if isinstance(tangent, TangentMatrices):
+        tangent = _to_sparse(tangent)
+    stg = tangent or sparse_tangent(mbs, fd_step=fd_step)
+    n = stg.stiffness.shape[0]
+    cache = _structure(mbs, n) if tangent is None else None
+    k_full = stg.stiffness
+    ks = (0.5 * (k_full + k_full.T)).tocsc()
+    ka = 0.5 * (k_full - k_full.T)
+    mass = (0.5 * (stg.mass + stg.mass.T)).tocsc()
+    c = stg.constraint_jacobian.tocsc()
+    m = c.shape[0]
+    n_free = n - m
+    k_modes = min(max(int(n_modes), 1), n_free // 3)
+    if k_modes < 1:
+        raise _NeedDense("fewer than 3 free coordinates")
+    last = cache.last_lowest if cache is not None else None
+    sigma = 0.0 if last is None else min(0.0, last) - 0.5 * abs(last)
+    x0 = cache.last_vectors if cache is not None else None
+    if x0 is not None and x0.shape[0] != n:
+        x0 = None
+    w = phi = None
+    for _ in range(4):
+        op, sigma = _shift_invert(ks, mass, c, sigma)
+        while True:
+            w, phi = _lowest_modes(op, ks, mass, k_modes, sigma, x0)
+            x0 = phi
+            if mask is None or k_modes >= min(48, n_free // 3):
+                break
+            share = _shares(phi, mass, mask)
+            if np.any(share >= out_of_plane_fraction) and np.any(share < out_of_plane_fraction):
+                break
+            k_modes = min(2 * k_modes, 48, n_free // 3)
+        if w[0] >= sigma:
+            break
+        # a mode lies below the shift: put the shift below everything found and look again
+        sigma = float(w[0]) - 0.5 * abs(float(w[0])) - 1e-9
+    if not np.all(np.isfinite(w)) or np.max(np.abs(c @ phi)) > 1e-8 * max(1.0, float(np.max(np.abs(phi)))):
+        raise _NeedDense("non-finite modes or modes violating C_q")
+    share = _shares(phi, mass, mask) if mask is not None else np.full(w.shape, np.nan)
+    pk = phi.T @ (ks @ phi)
+    asym = float(np.linalg.norm(phi.T @ (ka @ phi)) / max(np.linalg.norm(pk), 1e-300))
+    if cache is not None:
+        cache.last_lowest = float(w[0])
+        cache.last_vectors = phi.copy()
+    return StabilityResult(omega2=w, out_of_plane_share=share, stiffness_eigenvalues=np.full(0, np.nan),
+                           n_free=n_free, asymmetry=asym, residual_norm=stg.residual_norm,
+                           elapsed_s=time.perf_counter() - t0, out_of_plane_fraction=out_of_plane_fraction,
+                           method="sparse")
+
+
+def _shift_invert(ks, mass, c, sigma):
+    """X -> Z (Zᵀ(K_s - σM)Z)⁻¹ Zᵀ M X for a block X, by one sparse LU of the bordered matrix.
+
+    One step of iterative refinement: the bordered matrix mixes N/m (1e7) with kg (1e-11) entries,
+    and the refined solve satisfies C_q y = 0 to round-off (1e-14 instead of 1e-9)."""
+    n, m = ks.shape[0], c.shape[0]
+    lu = kkt = None
+    for trial in (sigma, sigma - 1e-3 * _pencil_scale(ks, mass)):
+        try:
+            kkt = sps.bmat([[ks - trial * mass, c.T], [c, None]], format="csc")
+            lu = spla.splu(kkt)
+            break
+        except RuntimeError:  # exactly singular: the shift is an eigenvalue, or redundant constraints
+            lu = None
+    if lu is None:
+        raise _NeedDense("bordered matrix singular")
+    if trial != sigma:
+        raise _NeedDense("shift hit an eigenvalue exactly")
+
+    def op(x: np.ndarray) -> np.ndarray:
+        r = np.zeros((n + m, x.shape[1]))
+        r[:n] = mass @ x
+        y = lu.solve(r)
+        y += lu.solve(r - kkt @ y)
+        return y[:n]
+    return op, trial
+
+
+def _eigh(a: np.ndarray):
+    # scipy's MRRR driver: numpy's eigh of a 60 x 60 matrix took 60 ms under OpenBLAS threading on a
+    # loaded 2-core machine (evr: 0.6 ms)
+    return sla.eigh(0.5 * (a + a.T), driver="evr")
+
+
+def _lowest_modes(op, ks, mass, k: int, sigma: float, x0: np.ndarray | None, *, tol: float = 1e-6,
+                  max_dim: int = 150, max_iter: int = 60) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest k eigenpairs of K φ = ω² M φ on the range of ``op`` (= null(C_q)): block shift-invert
+    subspace expansion with Rayleigh-Ritz on K itself (so the values are Rayleigh quotients of
+    admissible vectors, bounded below by the true ones), restarted from the Ritz vectors.
+
+    Converged when every wanted pair satisfies ‖φ - (ω² - σ) op(φ)‖_M <= tol with ‖φ‖_M = 1
+    (zero for an exact eigenpair; the eigenvalue error is second order in it).
+    ``x0``: start vectors (the previous evaluation's modes), completed by a fixed-seed random block.
+    """
+    n = ks.shape[0]
+    p = k + 4
+    x = np.random.default_rng(0).standard_normal((n, p))
+    if x0 is not None:
+        q = min(p, x0.shape[1])
+        x[:, :q] = x0[:, :q]
+    w = op(x)
+    v = np.zeros((n, 0))
+    mv = np.zeros((n, 0))
+    for _ in range(max_iter):
+        nb = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mass @ w)))
+        w = w / np.where(nb > 0, nb, 1.0)
+        for _ in range(2):
+            if v.shape[1]:
+                w = w - v @ (mv.T @ w)
+        na = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mass @ w)))
+        w = w[:, na > 1e-8]  # directions already in the basis (converged) add only noise
+        if w.shape[1]:
+            d, u = _eigh(w.T @ (mass @ w))
+            keep = d > 1e-10 * d.max()
+            w = w @ (u[:, keep] / np.sqrt(d[keep]))
+            if v.shape[1]:
+                w = w - v @ (mv.T @ w)
+            v = np.hstack([v, w])
+            mv = np.hstack([mv, mass @ w])
+        if v.shape[1] == 0:
+            raise _NeedDense("subspace collapsed")
+        th, s = _eigh(v.T @ (ks @ v))
+        pe = min(p, v.shape[1])
+        y = v @ s[:, :pe]
+        w = op(y)
+        e = y - w * (th[:pe] - sigma)
+        res = np.sqrt(np.abs(np.einsum("ij,ij->j", e, mass @ e)))
+        if pe >= k and np.all(res[:k] <= tol):
+            return th[:k], y[:, :k]
+        if pe < p:  # keep the block width: fresh directions while the basis is still thin
+            w = np.hstack([w, op(np.random.default_rng(v.shape[1]).standard_normal((n, p - pe)))])
+        if v.shape[1] + p > max_dim:
+            v, mv = y.copy(), mass @ y  # Ritz vectors: M-orthonormal
+    raise _NeedDense("no convergence")
+
+
+def _pencil_scale(ks, mass) -> float:
+    """A typical |K|/|M| ratio (rad²/s²) from the diagonals: only to step off an exact eigenvalue."""
+    dk, dm = np.abs(ks.diagonal()), np.abs(mass.diagonal())
+    return float(np.median(dk) / max(np.median(dm), 1e-300)) or 1.0
 
 
 def builtin_eigenvalues(mbs: Any) -> np.ndarray:

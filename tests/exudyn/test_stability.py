@@ -16,6 +16,11 @@
   lateral-torsional buckling at P_cr = 4.0126 sqrt(EI_weak GJ) / L^2 within 2 %
   (stiffness ratio EI_strong / EI_weak = 1000, so pre-buckling deflection
   changes P_cr by < 0.1 %).
+* The sparse path (bordered shift-invert, no null space formed) against the
+  dense one: the Euler column and the lateral-torsional buckling load again
+  with ``method="sparse"``, and the robot at one configuration, lowest 12
+  eigenvalues to 1e-6 relative (measured ~1e-8) with the same in-plane /
+  out-of-plane shares.
 """
 
 from __future__ import annotations
@@ -120,14 +125,14 @@ def _rod_section(ei_y, ei_z, gj, ea=1e7, ga=1e7):
     return np.diag([ea, ga, ga, gj, ei_y, ei_z])
 
 
-def _critical_load(make, p_lo, p_hi, *, use_builtin=False, iters=14):
+def _critical_load(make, p_lo, p_hi, *, use_builtin=False, iters=14, method="auto"):
     """Bisect the dead tip load between vectors p_lo (stable) and p_hi (unstable) at which the
     lowest eigenvalue changes sign; returns the load vector (accuracy 2^-14 of the bracket)."""
     def unstable(c):
         rod = make()
         rod.set_tip_load(force_n=(1 - c) * np.asarray(p_lo) + c * np.asarray(p_hi))
         solve_static(rod.mbs, load_steps=5)
-        w = builtin_eigenvalues(rod.mbs) if use_builtin else stability_eigenvalues(rod.mbs).omega2
+        w = builtin_eigenvalues(rod.mbs) if use_builtin else stability_eigenvalues(rod.mbs, method=method).omega2
         return w[0] <= 0
     assert not unstable(0.0) and unstable(1.0)
     a, b = 0.0, 1.0
@@ -141,24 +146,58 @@ def _critical_load(make, p_lo, p_hi, *, use_builtin=False, iters=14):
 EI, L_COL, N_EL = 0.02835, 0.56, 18
 
 
-def test_euler_column_critical_load():
+@pytest.mark.parametrize("method", ["dense", "sparse"])
+def test_euler_column_critical_load(method):
     pcr = math.pi**2 * EI / (4 * L_COL**2)
     make = lambda: build_cantilever(L_COL, _rod_section(EI, EI, 0.77 * EI, ea=1e5, ga=4e4), n_elements=N_EL,
                                     mass_per_length=6e-3, inertia_per_length=np.diag([1e-9, 5e-10, 5e-10]))
-    found = _critical_load(make, (-0.5 * pcr, 0.0, 0.0), (-1.5 * pcr, 0.0, 0.0))
+    found = _critical_load(make, (-0.5 * pcr, 0.0, 0.0), (-1.5 * pcr, 0.0, 0.0), method=method)
     assert -found[0] == pytest.approx(pcr, rel=1e-2)
+    if method == "sparse":
+        return
     found_b = _critical_load(make, (-0.5 * pcr, 0.0, 0.0), (-1.5 * pcr, 0.0, 0.0),
                              use_builtin=True)
     print(f"Euler column: P_cr exact {pcr:.5g} N, corrected {-found[0]:.5g} N, built-in {-found_b[0]:.5g} N")
 
 
-def test_lateral_torsional_buckling_of_narrow_cantilever():
+@pytest.mark.parametrize("method", ["dense", "sparse"])
+def test_lateral_torsional_buckling_of_narrow_cantilever(method):
     ei_w, ratio, gj = 0.02, 1000.0, 0.015
     pcr = 4.0126 * math.sqrt(ei_w * gj) / L_COL**2
     make = lambda: build_cantilever(L_COL, _rod_section(ei_w, ratio * ei_w, gj, ea=1e6, ga=4e5), n_elements=N_EL,
                                     mass_per_length=6e-3, inertia_per_length=np.diag([2e-9, 1e-9, 1e-9]))
-    found = _critical_load(make, (0.0, -0.5 * pcr, 0.0), (0.0, -1.5 * pcr, 0.0))
+    found = _critical_load(make, (0.0, -0.5 * pcr, 0.0), (0.0, -1.5 * pcr, 0.0), method=method)
     assert -found[1] == pytest.approx(pcr, rel=2e-2)
+    if method == "sparse":
+        return
     found_b = _critical_load(make, (0.0, -0.5 * pcr, 0.0), (0.0, -1.5 * pcr, 0.0),
                              use_builtin=True)
     print(f"LTB: P_cr exact {pcr:.5g} N, corrected {-found[1]:.5g} N, built-in {-found_b[1]:.5g} N")
+
+
+def test_sparse_path_equals_dense_path_on_the_robot():
+    from cpr_sim.exudyn import build_robot, sparse_tangent
+    from cpr_sim.exudyn.ramp import reach
+    from cpr_sim.params import load_robot
+
+    model = build_robot(load_robot())
+    _, ok, msg = reach(model, (math.radians(-60), math.radians(-120)))
+    assert ok, msg
+    mask = model.out_of_plane_mask()
+    dense = stability_eigenvalues(model.mbs, out_of_plane_mask=mask, method="dense")
+    fast = stability_eigenvalues(model.mbs, out_of_plane_mask=mask, method="sparse")
+    assert dense.method == "dense" and fast.method == "sparse" and not fast.note
+    assert fast.n_free == dense.n_free
+    np.testing.assert_allclose(fast.omega2[:6], dense.omega2[:6], rtol=1e-6)
+    np.testing.assert_allclose(fast.omega2, dense.omega2[:fast.omega2.size], rtol=1e-6)
+    np.testing.assert_allclose(fast.out_of_plane_share, dense.out_of_plane_share[:fast.omega2.size], atol=1e-4)
+    assert fast.lowest_in_plane == pytest.approx(dense.lowest_in_plane, rel=1e-6)
+    assert fast.lowest_out_of_plane == pytest.approx(dense.lowest_out_of_plane, rel=1e-6)
+    assert fast.asymmetry < 1e-6
+    # the default (auto) is the sparse path at this size, and a warm start gives the same values
+    again = stability_eigenvalues(model.mbs, out_of_plane_mask=mask)
+    assert again.method == "sparse"
+    np.testing.assert_allclose(again.omega2, fast.omega2, rtol=1e-6)
+    # the sparse K_t holds exactly the dense entries (same residual evaluations)
+    st = sparse_tangent(model.mbs)
+    assert np.array_equal(st.stiffness.toarray(), constrained_tangent(model.mbs).stiffness)
