@@ -66,6 +66,7 @@ class ValidationCase:
     confusion_margin_deg: float
     stiffness_nb: tuple[int, ...]
     out_of_plane_threshold_m: float
+    video: bool = True
     source: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -133,7 +134,7 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{path}: not valid TOML: {exc}") from None
     known = {"name", "robot", "engines", "reference", "t2a", "tl", "stable_points", "confusion", "stiffness",
-             "thresholds"}
+             "thresholds", "video"}
     unknown = set(d) - known
     if unknown:
         raise CaseError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}; expected {', '.join(sorted(known))}")
@@ -174,4 +175,4 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
         confusion_sigma_deg=tuple(float(x) for x in _need(cf, "sigma_deg", "[confusion] ", list, path)),
         confusion_margin_deg=_num(cf, "margin_deg", "[confusion] ", path),
         stiffness_nb=nb, out_of_plane_threshold_m=_num(th, "out_of_plane_m", "[thresholds] ", path),
-        source=path)
+        video=bool(_need(d, "video", "", bool, path)) if "video" in d else True, source=path)

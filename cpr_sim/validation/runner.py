@@ -109,7 +109,7 @@ def plan_tasks(case: ValidationCase, curves: dict) -> list[Task]:
         if tl is None:
             continue
         m = case.confusion_margin_deg
-        configs = [("1", tl - 15.0), ("4", min(tl + m, 179.5))]
+        configs = [("1", tl - 15.0), ("4", min(tl + m, 179.5))]  # 179.5: the clamps meet at 180
         if tlp is not None and tlp + m < tl - m:
             configs.insert(1, ("4_paper", 0.5 * (tlp + tl)))
         for region, d in configs:
@@ -119,7 +119,7 @@ def plan_tasks(case: ValidationCase, curves: dict) -> list[Task]:
             k += 1
     if case.stiffness_nb:
         tasks.append(Task("stiffness", "stiffness.json", {"nb": list(case.stiffness_nb)}))
-    if "mujoco" in case.engines and case.t2a.count:
+    if case.video and "mujoco" in case.engines and case.t2a.count:
         tasks.append(Task("video", "videos/snap_t2a.json", {"sigma": case.t2a.sigmas_deg()[0]}))
     return tasks
 
@@ -282,6 +282,7 @@ _TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "co
 
 def execute(case_source: str, out_dir: str, task: Task) -> str:
     """Run one task in this process and write its JSON (also on failure, with the message). Returns the key."""
+    os.environ.setdefault("MUJOCO_GL", "egl")  # before any mujoco import in this worker
     out = Path(out_dir)
     case = load_case(case_source)
     curves = read_json(out / "reference" / "curves.json")
@@ -331,6 +332,7 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
             raise RuntimeError(f"engine {eng!r} of case {case.name!r} is not installed (pip install {eng})")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    os.environ.setdefault("MUJOCO_GL", "egl")  # inherited by the worker processes
     t0 = time.perf_counter()
     robot = case.robot()
     manifest = {"command": command or " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),

@@ -1,0 +1,107 @@
+"""``cpr-sim validate`` (the main job) and ``cpr-sim report`` (rebuild the report from cached results)."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+
+from . import CliError
+
+__all__ = ["register"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "validate",
+        help="cross-model validation (the paper's Section 5 with MuJoCo and Exudyn): runs, caches, reports",
+        description=(
+            "Reproduce the paper's experimental section with the simulators standing in for the prototype: "
+            "trace the reference model's T2a and TL curves, ramp each engine across them at configurations "
+            "spread along the curves, compare settled stable points, perturb configurations the reference calls "
+            "stable or unstable, and write report.html / report.md / CSVs / summary.json to --out. Every task's "
+            "result is cached in --out as it finishes: rerunning resumes and recomputes nothing finished."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--case", default="quick", help="case name in validation/ (quick, full) or a path to a case .toml")
+    p.add_argument("--out", type=Path, default=Path("out/validation"), help="output folder (also the cache)")
+    p.add_argument("--jobs", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="run the tasks on this Dask cluster")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_validate)
+    r = sub.add_parser("report", help="rebuild summary.json and the report of a validation folder from its cache",
+                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    r.add_argument("out", type=Path, metavar="DIR", help="a folder written by cpr-sim validate")
+    r.set_defaults(func=_report)
+
+
+def _print_summary(summary: dict) -> None:
+    for curve in ("T2a", "TL"):
+        for eng, t in summary["tables"].get(curve, {}).items():
+            s = t["e_q_deg"]
+            p = t["e_q_paper_deg"]
+            txt = "no events" if s["n"] == 0 else (f"e_q mean {s['mean']:.2f} deg (max {s['max']:.2f}), "
+                                                  f"e_p mean {t['e_p_mm']['mean']:.2f} mm")
+            if p["n"]:
+                txt += f"; vs paper reading e_q mean {p['mean']:.2f} deg"
+            print(f"  {curve:4s} {eng:7s} {t['events']}/{t['cases']} events: {txt}")
+    for eng, s in summary["stable_points"].items():
+        if s["n"]:
+            print(f"  stable points {eng:7s} EE error mean {s['mean_mm']:.2f} mm, max {s['max_mm']:.2f} mm (n = {s['n']})")
+    for eng, c in summary["confusion"].items():
+        parts = [f"{v} {100 * d['agreement']:.0f} %" for v, d in c.items()]
+        print(f"  confusion {eng:7s} agreement: {', '.join(parts)}")
+    for f in summary.get("failures", []):
+        print(f"  FAILED {f['file']}: {f['message'][:160]}")
+
+
+def _write_report(out: Path, command: str | None) -> list[Path]:
+    import importlib.util
+
+    if importlib.util.find_spec("cpr_sim.validation.report") is None:
+        return []
+    from ..validation.report import write_report
+
+    return list(write_report(out, command=command).values())
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from ..validation.cases import load_case
+    from ..validation.runner import run_validation
+
+    case = load_case(args.case)  # unknown case / bad robot file: one-line error before any work
+    command = "cpr-sim " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("cpr-sim") else None
+    try:
+        summary = run_validation(case, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet,
+                                 command=command)
+    except RuntimeError as exc:
+        raise CliError(str(exc)) from None
+    written = _write_report(args.out, command)
+    print(f"validation case {case.name!r} -> {args.out}")
+    _print_summary(summary)
+    for p in written:
+        print(f"wrote {p}")
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from ..validation.metrics import summarize
+    from ..validation.runner import read_json, write_json
+
+    if not (args.out / "manifest.json").is_file():
+        raise CliError(f"{args.out} is not a validation folder (no manifest.json); run cpr-sim validate first")
+    from ..validation.cases import load_case
+
+    manifest = read_json(args.out / "manifest.json")
+    case = load_case(manifest["case"]["source"]) if manifest["case"].get("source") else None
+    summary = summarize(args.out, case)
+    old = args.out / "summary.json"
+    if old.is_file():
+        summary["wall_time_s_this_run"] = read_json(old).get("wall_time_s_this_run")
+    write_json(old, summary)
+    _print_summary(summary)
+    for p in _write_report(args.out, manifest.get("command")):
+        print(f"wrote {p}")
+    return 0

@@ -1,0 +1,174 @@
+"""Validation runner: cases, bad input before any work, caching/resume, Dask, the report command.
+
+The physics of every task is tested in the engine and reference test suites
+and end to end in the slow test at the bottom; here the orchestration is
+checked with the task functions replaced by cheap recorders (in-process, so
+the replacement is visible), against the real reference curves.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from cpr_sim.cli import main
+from cpr_sim.validation import runner
+from cpr_sim.validation.cases import CaseError, load_case
+
+TINY = """
+name = "tiny"
+robot = "{robot}"
+engines = ["mujoco", "exudyn"]
+video = false
+[reference]
+variant = "spatial"
+torsion_reading = "with_rod_torsion"
+paper_reading = "literal"
+curve_step_deg = 45.0
+[t2a]
+count = 2
+sigma_range_deg = [-45.0, 0.0]
+start_offset_deg = 8.0
+end_offset_deg = 4.0
+rate_deg_per_s = 1.0
+steps_per_deg = 1.0
+[tl]
+count = 1
+sigma_range_deg = [-90.0, -90.0]
+start_offset_deg = 8.0
+end_offset_deg = 5.0
+rate_deg_per_s = 2.0
+steps_per_deg = 1.0
+[stable_points]
+sigma_deg = [0.0]
+delta_deg = [60.0]
+[confusion]
+sigma_deg = [-90.0]
+margin_deg = 5.0
+[thresholds]
+out_of_plane_m = 2e-3
+"""
+
+
+@pytest.fixture()
+def tiny_case(tmp_path):
+    from cpr_sim.params import DEFAULT_ROBOT
+
+    p = tmp_path / "tiny.toml"
+    p.write_text(TINY.format(robot=DEFAULT_ROBOT))
+    return p
+
+
+@pytest.fixture()
+def fake_tasks(monkeypatch):
+    calls = []
+
+    def fake(kind):
+        def f(case, out, curves, a):
+            calls.append((kind, dict(a)))
+            if kind == "curve":
+                return {"curve": a["curve"], "index": a["index"], "engine": a["engine"], "status": "event",
+                        "e_q_deg": 0.5, "e_p_mm": 1.0, "e_m_mm": 2.0, "e_q_paper_deg": 30.0, "message": "fake"}
+            if kind == "stable":
+                return {"index": a["index"], "engine": a["engine"], "converged": True, "error_mm": 1.5}
+            return {"index": a["index"], "engine": a["engine"], "region": a["region"], "status": "ok",
+                    "reference_stable": {"planar": True, "spatial": a["region"] == "1"},
+                    "engine_stable": a["region"] == "1"}
+        return f
+
+    for kind in ("curve", "stable", "confusion"):
+        monkeypatch.setitem(runner._TASKS, kind, fake(kind))
+    return calls
+
+
+def test_cases_ship_and_validate():
+    quick, full = load_case("quick"), load_case("full")
+    assert (full.t2a.count, full.tl.count) == (38, 22)  # the paper's experiment
+    assert quick.engines == ("mujoco", "exudyn") and quick.t2a.count * 2 + quick.tl.count * 2 < 15
+    with pytest.raises(CaseError, match="unknown validation case 'nope'; available: full, quick"):
+        load_case("nope")
+
+
+def test_bad_input_fails_before_any_work(tmp_path, tiny_case, capsys):
+    out = tmp_path / "o"
+    assert main(["validate", "--case", "nope", "--out", str(out)]) == 2
+    assert "unknown validation case" in capsys.readouterr().err and not out.exists()
+    bad_robot = tmp_path / "bad.toml"
+    bad_robot.write_text(Path(load_case("quick").robot_path).read_text().replace("diameter_m = 0.002", "diameter_m = -1"))
+    case = tmp_path / "c.toml"
+    case.write_text(tiny_case.read_text().replace(str(load_case("quick").robot_path), str(bad_robot)))
+    assert main(["validate", "--case", str(case), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "diameter_m: must be > 0" in err and err.count("\n") == 1 and not out.exists()
+    case.write_text(tiny_case.read_text().replace('engines = ["mujoco", "exudyn"]', 'engines = ["drake"]'))
+    assert main(["validate", "--case", str(case), "--out", str(out)]) == 2
+    assert "engines must be a non-empty subset" in capsys.readouterr().err and not out.exists()
+
+
+def test_interrupted_run_resumes_without_recomputing(tmp_path, tiny_case, fake_tasks, monkeypatch):
+    out = tmp_path / "run"
+    case = load_case(tiny_case)
+
+    def killer(*a, **k):  # the run is killed while the first stable point runs
+        raise KeyboardInterrupt
+
+    monkeypatch.setitem(runner._TASKS, "stable", killer)
+    with pytest.raises(KeyboardInterrupt):
+        runner.run_validation(case, out, jobs=1, progress=False)
+    results = lambda: sorted(p.relative_to(out).as_posix() for p in out.glob("*/*.json"))  # noqa: E731
+    done_first = results()
+    assert "cases/T2a_00_mujoco.json" in done_first and not any(k.startswith("stable/") for k in done_first)
+    mtimes = {k: (out / k).stat().st_mtime_ns for k in done_first}
+    n_before = len(fake_tasks)
+    monkeypatch.setitem(runner._TASKS, "stable", lambda c, o, cv, a: {"index": a["index"], "engine": a["engine"],
+                                                                     "converged": True, "error_mm": 1.0})
+    summary = runner.run_validation(case, out, jobs=1, progress=False)
+    rerun = [a for _, a in fake_tasks[n_before:]]
+    # nothing finished was recomputed: the finished files (and the traced curves) are untouched,
+    # and only the unfinished tasks ran
+    assert all((out / k).stat().st_mtime_ns == t for k, t in mtimes.items())
+    assert "reference/curves.json" in mtimes
+    assert all("curve" not in a for a in rerun)
+    assert set(results()) > set(done_first)
+    assert summary["tables"]["T2a"]["mujoco"]["cases"] == 2 and summary["stable_points"]["exudyn"]["n"] == 1
+
+
+def test_report_command_rebuilds_from_cache(tmp_path, tiny_case, fake_tasks, capsys):
+    out = tmp_path / "run"
+    runner.run_validation(load_case(tiny_case), out, jobs=1, progress=False)
+    n = len(fake_tasks)
+    (out / "summary.json").unlink()
+    assert main(["report", str(out)]) == 0
+    assert len(fake_tasks) == n  # nothing recomputed
+    s = json.loads((out / "summary.json").read_text())
+    assert s["tables"]["TL"]["exudyn"]["e_q_deg"]["mean"] == 0.5
+    assert s["confusion"]["mujoco"]["spatial"]["agreement"] == 1.0
+    assert (out / "report.html").is_file() and (out / "report.md").is_file()
+    assert main(["report", str(tmp_path)]) == 2
+    assert "not a validation folder" in capsys.readouterr().err
+
+
+def test_tasks_run_on_a_dask_cluster(tmp_path, tiny_case, fake_tasks):
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, processes=False, threads_per_worker=2, dashboard_address=None) as cluster:
+        summary = runner.run_validation(load_case(tiny_case), tmp_path / "d", scheduler=cluster.scheduler_address,
+                                        progress=False)
+    assert summary["tables"]["T2a"]["exudyn"]["cases"] == 2
+    assert len({(k, json.dumps(a, sort_keys=True)) for k, a in fake_tasks}) == len(fake_tasks)
+
+
+@pytest.mark.slow
+def test_quick_case_end_to_end(tmp_path):
+    """The README's main job: every engine produces events near the predicted curves."""
+    out = tmp_path / "quick"
+    assert main(["validate", "--case", "quick", "--out", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    for eng in ("mujoco", "exudyn"):
+        assert s["tables"]["T2a"][eng]["events"] >= 2
+        assert s["tables"]["T2a"][eng]["e_q_deg"]["mean"] < 2.0
+        assert s["tables"]["TL"][eng]["e_q_deg"]["mean"] < 8.0
+        assert s["stable_points"][eng]["mean_mm"] < 3.0
+    assert (out / "report.html").stat().st_size > 100_000
