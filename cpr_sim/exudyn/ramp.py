@@ -12,8 +12,11 @@
 3. events: an eigenvalue crossing zero while Newton still converges is a
    ``bifurcation`` (out of plane: TL; in plane: recorded too); Newton failing
    with the step shrunk below ``ramp_min_step_fraction`` of the nominal step
-   is a ``limit_point`` (T2a) when the lowest in-plane eigenvalue had dropped
-   to below 25 % of its largest value on the ramp (the fold signature);
+   is a ``limit_point`` (T2a) when the lowest in-plane eigenvalue shows the
+   fold signature: near a fold ω² ∝ √(q_c − q), so (ω²)² falls linearly to
+   zero; extrapolated from the last two accepted steps it must vanish within
+   two nominal steps of the last accepted state (or ω² must have dropped below
+   25 % of its largest value on the ramp);
    otherwise the ramp stops with status ``failed`` and its message (the rows so
    far are kept);
 4. after a limit point, ``SolveDynamic`` (generalized-alpha, rods with
@@ -44,6 +47,20 @@ from .statics import StaticSolver, motor_path
 __all__ = ["run_ramp", "settle", "run_dynamic", "reach"]
 
 _FOLD_RATIO = 0.25
+
+
+def _fold_extrapolates(h: History, nominal: float) -> bool:
+    """(ω²)² of the last two accepted rows, extrapolated in the ramp fraction, vanishes within 2 nominal steps."""
+    lam = h["lowest_in_plane_eigenvalue"]
+    f = h["load_step"]
+    if len(lam) < 2 or not np.all(np.isfinite(lam[-2:])) or not np.all(np.isfinite(f[-2:])):
+        return False
+    s1, s2 = lam[-2] ** 2 * np.sign(lam[-2]), lam[-1] ** 2 * np.sign(lam[-1])
+    df = f[-1] - f[-2]
+    if df <= 0 or s2 >= s1:
+        return False
+    f_zero = f[-1] + s2 * df / (s1 - s2)
+    return bool(f_zero - f[-1] <= 2.0 * nominal)
 
 
 def _check_inputs(robot: Any, settings: Any) -> ExudynSettings:
@@ -266,7 +283,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
             lam = h["lowest_in_plane_eigenvalue"]
             last, top = float(lam[-1]), float(np.nanmax(lam))
             qd = np.degrees(start + f * delta)
-            if np.isfinite(last) and last < _FOLD_RATIO * top:
+            if np.isfinite(last) and (last < _FOLD_RATIO * top or _fold_extrapolates(h, nominal)):
                 limit = True
                 h.add_event("limit_point", len(h) - 1,
                             f"Newton fails beyond q = ({qd[0]:.3f}, {qd[1]:.3f}) deg with the step halved to "
@@ -280,7 +297,11 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     finally:
         if bar is not None:
             bar.close()
-    if limit:
+    if limit and not settings.dynamics_after_limit_point:
+        h.status = "limit_point"
+        h.message = (f"limit point at q = {tuple(round(v, 3) for v in h.event('limit_point').q_exp_deg)} deg "
+                     "(dynamic run after it disabled by the settings)")
+    elif limit:
         n0 = len(h)
         ok, msg = run_dynamic(model, h, start + f * delta, delta, rate_rad_per_s=ramp.rate_rad_per_s,
                               t0=float(h["time_s"][-1]))

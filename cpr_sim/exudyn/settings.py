@@ -46,7 +46,9 @@ class ExudynSettings:
         ``rayleigh_beta_s``: stiffness-proportional damping of the rods
         (damping matrix = beta * section stiffness); ``time_step_s``,
         ``dynamic_duration_s``, ``sample_interval_s`` of the dynamic run
-        through a snap; ``spectral_radius`` of the generalized-alpha integrator.
+        through a snap; ``spectral_radius`` of the generalized-alpha integrator;
+        ``dynamics_after_limit_point``: run that dynamic jump after a limit
+        point (the validation, which needs only the limit point, turns it off).
     """
 
     elements_per_segment: int = 2
@@ -64,12 +66,17 @@ class ExudynSettings:
     sample_interval_s: float = 5e-3
     spectral_radius: float = 0.8
     motor_increment_dynamic_deg: float = 0.5
+    dynamics_after_limit_point: bool = True
 
     def __post_init__(self) -> None:
         positive = {"newton_abs_tol", "newton_rel_tol", "approach_step_deg", "fd_step", "time_step_s",
                     "dynamic_duration_s", "sample_interval_s"}
         for f in fields(self):
             v = getattr(self, f.name)
+            if f.name == "dynamics_after_limit_point":
+                if not isinstance(v, bool):
+                    raise ExudynSettingsError(f"ExudynSettings.{f.name} must be True or False, got {v!r}")
+                continue
             if f.name in ("elements_per_segment", "newton_max_iterations"):
                 if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                     raise ExudynSettingsError(f"ExudynSettings.{f.name} must be an integer >= 1, got {v!r}")

@@ -167,7 +167,13 @@ def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
     approach = approach_waypoints(s)
     robot = case.robot()
     t0 = time.perf_counter()
-    hist = _engine(eng).run_ramp(robot, ramp, approach=approach, progress=False, checkpoint=out / "cases" / f"{stem}.npz")
+    settings = None
+    if eng == "exudyn":  # the validation needs the limit point, not the dynamic jump after it
+        from ..exudyn import ExudynSettings
+
+        settings = ExudynSettings(dynamics_after_limit_point=False)
+    hist = _engine(eng).run_ramp(robot, ramp, approach=approach, settings=settings, progress=False,
+                                 checkpoint=out / "cases" / f"{stem}.npz")
     wall = time.perf_counter() - t0
     hist.save(out / "cases" / f"{stem}.npz")
     ev = _event_for(curve, eng, hist)
