@@ -218,7 +218,12 @@ class FloodSettings:
     ``solver`` is used for the node solves, with its continuation step set
     to one grid step (the neighbour is one step away: Newton first, then
     step halving down to ``min_step_fraction``), which keeps failed nodes
-    cheap.
+    cheap. ``predictor`` (off by default): start Newton from the secant
+    extrapolation of the two previous nodes on the grid line, falling back
+    to the neighbour's own state. It cuts Newton iterations by a third but
+    CPU time by only ~10 % (the analysis dominates), and near the motor
+    axis of the WS it can land on another IGSP solution (22 of 1089 nodes
+    differed on a 33 × 33 planar WS), so the plain warm start is the default.
     """
 
     solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=20,
@@ -227,6 +232,7 @@ class FloodSettings:
     first_jump: float = 1.0
     save_every: int = 2000
     progress: bool = True
+    predictor: bool = False
 
     def __post_init__(self) -> None:
         if not (self.max_jump > 0 and self.first_jump > 0):
@@ -417,6 +423,10 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
     step = float(np.max(grid.step)) * 1.001
     solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
     settings = replace(settings, solver=solver)
+    predictor_solver = replace(solver, min_step_fraction=1.0)   # Newton only, no continuation
+
+    def limit_now(recent) -> float:
+        return settings.max_jump * float(np.median(recent)) if len(recent) >= 8 else settings.first_jump
     inv_scale = 1.0 / scales(model).z
     recent: deque[float] = deque(state.meta.get("recent_jumps", []), maxlen=256)
     queue: deque[tuple[int, int]] = deque(state.frontier(mask))
@@ -438,7 +448,17 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
                 continue
             a["tried"][i, j] |= np.uint8(1 << k)
             start = state.equilibrium(model, i, j, problem)
-            eq = solve_node(model, grid.space, grid.point(ii, jj), start, settings.solver)
+            eq = None
+            pi, pj = i - di, j - dj
+            if settings.predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
+                # secant predictor along the grid line: z ≈ 2 z(i, j) − z(i − di, j − dj); one Newton
+                # attempt from it, then the neighbour itself as usual
+                pred = replace(start, z=2.0 * state.z[i, j] - state.z[pi, pj], lam=2.0 * state.lam[i, j] - state.lam[pi, pj])
+                eq = solve_node(model, grid.space, grid.point(ii, jj), pred, predictor_solver)
+                if not eq.success or _jump(model, eq.z, start.z, inv_scale) > 2.0 * limit_now(recent):
+                    eq = None
+            if eq is None:
+                eq = solve_node(model, grid.space, grid.point(ii, jj), start, settings.solver)
             since_save += 1
             if bar is not None:
                 bar.update(1)
@@ -446,7 +466,7 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
                 a["reason"][ii, jj] = StopReason.NO_SOLUTION
                 continue
             jump = _jump(model, eq.z, state.z[i, j], inv_scale)
-            limit = settings.max_jump * float(np.median(recent)) if len(recent) >= 8 else settings.first_jump
+            limit = limit_now(recent)
             if jump > limit:
                 if not same_branch(model, grid.space, grid.point(i, j), eq, start, settings.solver, inv_scale):
                     a["reason"][ii, jj] = StopReason.BRANCH_JUMP
