@@ -24,10 +24,13 @@ class ExudynSettings:
 
     Discretisation
         ``elements_per_segment``: beam elements between two consecutive
-        spacers/clamps. A chain has ``n_b + 1`` segments, so the default 2 gives
-        18 elements per rod at n_b = 8 (nodes coincide with every spacer).
-        Measured single-rod error at 18 elements: < 0.1 % of the tip deflection
-        (tests/exudyn/test_rod.py).
+        spacers/clamps. A chain has ``n_b + 1`` segments, so the default 4 gives
+        36 elements per rod at n_b = 8 (nodes coincide with every spacer).
+        The chain's torsion is carried by the S-shaped bending of each rod
+        between spacers, which N_e elements over-stiffen by ~1/(N_e^2 - 1):
+        +33 % at 2, +6.4 % at 4, +1.4 % at 8 (cpr_sim.exudyn.identify); a single
+        rod's elastica error at 18 elements is already < 0.1 %
+        (tests/exudyn/test_rod.py), so 4 is chosen for the chain torsion (TL).
     Statics
         ``newton_abs_tol`` (Exudyn's default 1e-10 is below round-off with
         EA ~ 1e5 N), ``newton_rel_tol``, ``newton_max_iterations``;
@@ -51,7 +54,7 @@ class ExudynSettings:
         point (the validation, which needs only the limit point, turns it off).
     """
 
-    elements_per_segment: int = 2
+    elements_per_segment: int = 4
     newton_abs_tol: float = 1e-8
     newton_rel_tol: float = 1e-9
     newton_max_iterations: int = 30

@@ -100,6 +100,8 @@ def _draw_predicted(ax, res: "Results", key: str, scale: float = 1.0, *, label: 
     readings = [(res.primary_reading, "-", 1.6, "")]
     if res.paper_reading and res.paper_reading != res.primary_reading:
         readings.append((res.paper_reading, "--", 1.2, f" ({res.paper_reading}, paper reading)"))
+    if "identified" in (res.curves or {}):
+        readings.append(("identified", ":", 1.4, " (identified stiffness)"))
     for reading, ls, lw, suffix in readings:
         curves = res.curves.get(reading) or {}
         for name in ("T2a", "TL"):

@@ -54,7 +54,7 @@ def summarize(out: str | Path, case=None) -> dict:
             if not cs:
                 continue
             tables[curve][eng] = {k: stats(c.get(k) for c in cs)
-                                  for k in ("e_q_deg", "e_p_mm", "e_m_mm", "e_q_paper_deg")}
+                                  for k in ("e_q_deg", "e_p_mm", "e_m_mm", "e_q_paper_deg", "e_q_identified_deg")}
             tables[curve][eng]["cases"] = len(cs)
             tables[curve][eng]["events"] = sum(c.get("status") == "event" for c in cs)
             tables[curve][eng]["failed"] = sum(c.get("status") == "failed" for c in cs)
@@ -119,6 +119,14 @@ def _notes(tables, sp, conf, case) -> list[str]:
                     notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > 1 deg: the equivalent beam of the "
                                  "reference model (one beam per chain, N_f = 4, smeared spacer mass) versus "
                                  "the detailed rods and spacers.")
+            mi = t["e_q_identified_deg"]["mean"]
+            if curve == "TL" and mi is not None and m is not None and mi < m:
+                notes.append(f"TL/{eng}: with the chain stiffness identified from the detailed Exudyn chain (section "
+                             f"7) instead of the Eq. 15 formula, the reference model's TL moves to the engines: mean "
+                             f"e_q {mi:.2f} deg instead of {m:.2f} deg. What remains of the formula's error is the "
+                             "equivalent-beam torsion: the spacers' S-bending term of Appendix A counts n_b segments "
+                             "where the chain has n_b + 1, and the rods' bending between spacers is stiffer than "
+                             "clamped-clamped segments suggest.")
             mp = t["e_q_paper_deg"]["mean"]
             if curve == "TL" and mp is not None and m is not None and mp > 3 * max(m, 0.1):
                 notes.append(f"TL/{eng}: against the paper's literal Eq. 15 the mean e_q is {mp:.1f} deg "

@@ -31,7 +31,7 @@ from ..energy.statics import Equilibrium
 from ..params import RobotParams
 
 __all__ = ["APPROACH_DELTA_DEG", "sd_to_q", "approach_waypoints", "CurvePoint", "trace_curves", "closest_point",
-           "reference_state"]
+           "reference_state", "model_with_stiffness"]
 
 APPROACH_DELTA_DEG = 40.0
 _MARCH_DEG = 2.0
@@ -91,14 +91,33 @@ def _march(model: CprModel, eq: Equilibrium, sigma: float, delta: float, directi
     return None
 
 
-def trace_curves(robot: RobotParams, variant: str, sigmas_deg, *, progress: bool = False) -> dict[str, list[CurvePoint]]:
+def model_with_stiffness(robot: RobotParams, variant: str, stiffness: dict[str, tuple[float, float, float]]) -> CprModel:
+    """The reference model with each leg's (K_x, K_y, K_z) replaced, e.g. by identified values.
+
+    ``stiffness`` maps ``"inner"`` and ``"outer"`` (ONE outer chain; the
+    lumped outer leg gets twice it, as in :func:`cpr_sim.chains.leg_stiffnesses`).
+    """
+    import dataclasses
+
+    m = build_rfrfr(robot, variant=variant)
+    legs = []
+    for leg in m.legs:
+        k = np.asarray(stiffness["inner" if leg.name == "inner" else "outer"], float)
+        if leg.name == "outer":
+            k = 2.0 * k
+        legs.append(dataclasses.replace(leg, rod=dataclasses.replace(leg.rod, stiffness_nm2=tuple(k))))
+    return dataclasses.replace(m, legs=tuple(legs), name=m.name + " [identified stiffness]")
+
+
+def trace_curves(robot: RobotParams, variant: str, sigmas_deg, *, progress: bool = False,
+                 model: CprModel | None = None) -> dict[str, list[CurvePoint]]:
     """Predicted T2a (fold on closing) and TL (stability loss on opening) at each σ (ascending order).
 
     Continuation in σ at δ = 40°, then a march in δ and a bisection to 1e-6 rad
     for each σ. A σ where a curve is not met within δ ∈ (0.5°, 179.5°) is
     left out of that curve.
     """
-    model = build_rfrfr(robot, variant=variant)
+    model = build_rfrfr(robot, variant=variant) if model is None else model
     sig = sorted(float(s) for s in sigmas_deg)
     out = {"T2a": [], "TL": []}
     base = reference_state(model, sd_to_q(sig[0], APPROACH_DELTA_DEG), sig[0])

@@ -537,7 +537,7 @@ def _case_table_stats(r: Results, curve: str, engine: str) -> tuple[dict, bool]:
     cases = r.cases_for(curve, engine)
     if not cases:
         return {}, False
-    keys = [m for m, _ in METRICS] + ["e_q_paper_deg"]
+    keys = [m for m, _ in METRICS] + ["e_q_paper_deg", "e_q_identified_deg"]
     return {k: stats(c.get(k) for c in cases) for k in keys}, True
 
 
@@ -617,6 +617,17 @@ def _section_tables(doc: Doc, r: Results, figs: dict):
             doc.table(t)
         elif ran:
             doc.p(f"e_q against the paper-reading {curve} curve: not available in this case.", cls="notrun")
+        # e_q against the curve predicted with the stiffness identified from the detailed chain
+        pi = [e for e in ran if _num((per[e].get("e_q_identified_deg") or {}).get("n"))]
+        if pi:
+            t = Table([Cell("", "l")] + [f"{e} e_q [deg]" for e in pi],
+                      [[Cell(lab, "l", header=True)] + [_fmt((per[e]["e_q_identified_deg"] or {}).get(key))
+                                                        for e in pi] for key, lab in STATS]
+                      + [[Cell("n", "l", header=True)] + [str(int(per[e]["e_q_identified_deg"].get("n") or 0))
+                                                          for e in pi]],
+                      caption=f"{curve}: e_q against the curve the reference model predicts with the chain "
+                              "stiffness identified from the detailed Exudyn chain (section 7)")
+            doc.table(t)
         # per-case details
         if cases:
             sub = Doc()

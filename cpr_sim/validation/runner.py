@@ -192,6 +192,10 @@ def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
     cpp = closest_point(curves[case.paper_reading][curve], q_exp)
     if cpp is not None:
         res["e_q_paper_deg"] = cpp[2]
+    if "identified" in curves:
+        cpi = closest_point(curves["identified"][curve], q_exp)
+        if cpi is not None:
+            res["e_q_identified_deg"] = cpi[2]
     # p_m: the reference FGSP at q_exp, reached along the same path as the engine
     model = build_rfrfr(robot, variant=case.variant)
     start = solve_fgsp(model, np.radians(ramp.to_dict()["start_deg"]), waypoints=approach)
@@ -264,9 +268,41 @@ def _task_confusion(case: ValidationCase, out: Path, curves: dict, a: dict) -> d
 
 
 def _task_stiffness(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
-    from ..exudyn import identify
+    """Identify K of each chain in the detailed Exudyn model for several n_b; TL with each stiffness."""
+    from ..chains import chain_stiffness
+    from ..exudyn.identify import identified_robot_stiffness_table
+    from .protocol import model_with_stiffness
 
-    return identify.stiffness_report(case.robot(), a["nb"])
+    robot = case.robot()
+    rows_raw = identified_robot_stiffness_table(robot, a["nb"])
+    rows = []
+    for r in rows_raw:
+        n_rods = robot.chains.inner_rods if r["chain"] == "inner" else robot.chains.outer_rods
+        eq15 = {}
+        for reading in ("literal", "consistent", "with_rod_torsion"):
+            k = chain_stiffness(robot.rods.youngs_modulus_pa, robot.rods.diameter_m, n_rods, int(r["n_b"]),
+                                robot.chains.rod_spacing_m, robot.geometry.flexible_length_m, reading,
+                                robot.rods.poisson_ratio)
+            eq15[reading] = list(k.as_tuple())
+        rows.append({"chain": r["chain"], "n_b": int(r["n_b"]), "identified": [r["K_x"], r["K_y"], r["K_z"]],
+                     "eq15": eq15, "raw": r})
+    # where the reference model puts TL on the symmetric opening (sigma = -90) with each stiffness
+    nb0 = robot.chains.connecting_constraints
+    tl = {}
+    for reading in ("literal", "consistent", "with_rod_torsion"):
+        rb = robot.replace({"chains.torsion_reading": reading})
+        pts = trace_curves(rb, case.variant, [-90.0])["TL"]
+        tl[reading] = pts[0].delta_deg if pts else None
+    ident = {r["chain"]: tuple(r["identified"]) for r in rows if r["n_b"] == nb0}
+    if {"inner", "outer"} <= set(ident):
+        pts = trace_curves(robot, case.variant, [-90.0],
+                           model=model_with_stiffness(robot, case.variant, ident))["TL"]
+        tl["identified"] = pts[0].delta_deg if pts else None
+    eng = [read_json(p) for p in sorted((out / "cases").glob("TL_*.json"))] if (out / "cases").is_dir() else []
+    notes = [f"TL on the symmetric opening (sigma = -90 deg, n_b = {nb0}): the reference model puts it at "
+             + ", ".join(f"delta = {v:.2f} deg ({k})" for k, v in tl.items() if v is not None)
+             + "; the engines' measured TL events at sigma = -90 are listed in the TL table."]
+    return {"rows": rows, "tl_delta_deg": tl, "notes": notes}
 
 
 def _task_video(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
@@ -294,7 +330,12 @@ def execute(case_source: str, out_dir: str, task: Task) -> str:
     curves = read_json(out / "reference" / "curves.json")
     t0 = time.perf_counter()
     try:
-        res = _TASKS[task.kind](case, out, curves, task.args)
+        # one BLAS thread per task: tasks already run one per core, and OpenBLAS threading made the
+        # small dense solves of the Exudyn eigenvalue path ~100x slower on this 2-core machine
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1):
+            res = _TASKS[task.kind](case, out, curves, task.args)
     except KeyboardInterrupt:
         raise
     except Exception as exc:  # noqa: BLE001 - an engine failing on one configuration is recorded, not dropped
@@ -318,6 +359,20 @@ def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
             continue
         tr = trace_curves(robot, case.variant, sig, progress=progress)
         curves[reading] = {k: [p.to_dict() for p in v] for k, v in tr.items()}
+    if "exudyn" in case.engines:
+        # the same curves with each chain's stiffness identified from the detailed Exudyn chain (section 7)
+        from ..exudyn.identify import identify_chain_stiffness
+        from .protocol import model_with_stiffness
+
+        robot = case.robot()
+        ident = {c: identify_chain_stiffness(robot, c).identified.as_tuple() for c in ("inner", "outer")}
+        tr = trace_curves(robot, case.variant, sig, progress=progress,
+                          model=model_with_stiffness(robot, case.variant, ident))
+        curves["identified"] = {k: [p.to_dict() for p in v] for k, v in tr.items()}
+        write_json(out / "reference" / "identified_stiffness.json",
+                   {"chains_nm2": {k: list(v) for k, v in ident.items()},
+                    "note": "(K_x, K_y, K_z) of one chain of the detailed Exudyn model (cpr_sim.exudyn.identify), "
+                            "used for the 'identified' curves"})
     write_json(path, curves)
     return curves
 

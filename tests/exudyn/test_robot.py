@@ -32,7 +32,8 @@ def test_builder_handles_and_counts():
     assert set(m.spacer_bodies) == {"inner", "outer_pos", "outer_neg"}
     assert set(m.motor_constraints) == {"motor1", "motor2"}
     # every rod node carries 6 coordinates; rods, spacers, 2 motors, EE and outer tip are rigid nodes
-    n_nodes = n_rods * ((ch.connecting_constraints + 1) * 2 + 1) + 3 * ch.connecting_constraints + 4
+    ne = ExudynSettings().elements_per_segment
+    n_nodes = n_rods * ((ch.connecting_constraints + 1) * ne + 1) + 3 * ch.connecting_constraints + 4
     assert m.n_ode2 == 6 * n_nodes
     assert np.allclose(m.motor_angles(), (-math.pi / 2, -math.pi / 2))
     # rod z offsets: inner centred on 0, outer chains at +-z_o
