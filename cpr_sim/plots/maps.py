@@ -100,12 +100,14 @@ def _edges(c: np.ndarray) -> np.ndarray:
     return np.r_[c[0] - (mid[0] - c[0]), mid, c[-1] + (c[-1] - mid[-1])]
 
 
-def figure_planar_vs_spatial(maps: dict, *, title: str = ""):
+def figure_planar_vs_spatial(maps: dict, *, title: str = "", overlay: bool = False):
     """Figs. 6 and 7 side by side: ``maps[(variant, space)]`` for variants planar/spatial, spaces ws/js.
 
-    Each WS panel also shows the JS curves mapped to EE positions (T2a lies
-    beyond T1a, where imposing the EE cannot go), each JS panel the WS
-    curves mapped to motor angles.
+    ``overlay``: also draw each panel's partner curves through their images
+    (JS curves at their EE positions on the WS panel, WS curves at their
+    motor angles on the JS panel). Off by default: the JS has curves that
+    only joint commands reach (beyond T1a), and WS motor angles are only
+    defined up to common 2π turns, so the overlay is busy.
     """
     plt = _plt()
     variants = [v for v in ("planar", "spatial") if any(k[0] == v for k in maps)]
@@ -119,8 +121,8 @@ def figure_planar_vs_spatial(maps: dict, *, title: str = ""):
                 ax.set_visible(False)
                 continue
             base = m if m is not None else other
-            draw_map(ax, base, show=space, other_maps=[other] if (m is not None and other is not None) else [],
-                     title=f"{v} model, {space.upper()}")
+            partners = [other] if (overlay and m is not None and other is not None) else []
+            draw_map(ax, base, show=space, other_maps=partners, title=f"{v} model, {space.upper()}")
     if title:
         fig.suptitle(title)
     fig.tight_layout()
