@@ -123,10 +123,10 @@ def _notes(tables, sp, conf, case) -> list[str]:
             if curve == "TL" and mi is not None and m is not None and mi < m:
                 notes.append(f"TL/{eng}: with the chain stiffness identified from the detailed Exudyn chain (section "
                              f"7) instead of the Eq. 15 formula, the reference model's TL moves to the engines: mean "
-                             f"e_q {mi:.2f} deg instead of {m:.2f} deg. What remains of the formula's error is the "
-                             "equivalent-beam torsion: the spacers' S-bending term of Appendix A counts n_b segments "
-                             "where the chain has n_b + 1, and the rods' bending between spacers is stiffer than "
-                             "clamped-clamped segments suggest.")
+                             f"e_q {mi:.2f} deg instead of {m:.2f} deg. The formula's torsion is too low: Appendix A's "
+                             "spacer term counts n_b clamped-clamped segments where the chain has n_b + 1, and "
+                             "the printed outer-chain coefficient (12) is not what its derivation gives for two "
+                             "rods (6).")
             mp = t["e_q_paper_deg"]["mean"]
             if curve == "TL" and mp is not None and m is not None and mp > 3 * max(m, 0.1):
                 notes.append(f"TL/{eng}: against the paper's literal Eq. 15 the mean e_q is {mp:.1f} deg "
