@@ -82,8 +82,12 @@ def main(argv=None) -> int:
                 "curves": {k: len(v) for k, v in mp.curves.items()}}
         print(f"200 x 200 spatial JS: flood {tm['flood']:.1f} s ({mp.state.n_attempted} nodes), boundaries "
               f"{tm.get('boundaries', 0):.1f} s, total {total:.1f} s")
+    import os
+
+    # other jobs on a shared machine slow every case: the load average is recorded with the numbers
     args.out.write_text(json.dumps({"cases": rows, "full_200_spatial_js": full, "versions": library_versions(),
-                                    "command": " ".join(sys.argv)}, indent=2) + "\n")
+                                    "load_average_at_end": os.getloadavg(), "command": " ".join(sys.argv)},
+                                   indent=2) + "\n")
     return 0
 
 
