@@ -315,7 +315,7 @@ def node_values(eq: Equilibrium, space: str) -> dict:
     out = {"other_0": ee[0] if space == "js" else eq.z[0], "other_1": ee[1] if space == "js" else eq.z[1],
            "ee_z": ee[2], "iterations": eq.iterations}
     try:
-        a = analyse(eq)
+        a = analyse(eq, maps=False)
         ZL = np.hstack([a.Z, a.Lambda])
         sZL = np.linalg.slogdet(ZL)[0]
         out.update(

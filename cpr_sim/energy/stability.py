@@ -116,12 +116,21 @@ class Analysis:
         return {"T1": self.inverse_condition_T1, "T2": self.inverse_condition_T2, "U": self.inverse_condition_U}
 
 
-def analyse(eq: Equilibrium, *, threshold: float | None = None) -> Analysis:
-    """Linearise at ``eq`` and return stability, singularity measures, strains and J, C."""
+def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = True) -> Analysis:
+    """Linearise at ``eq`` and return stability, singularity measures, strains and J, C.
+
+    ``maps=False`` skips the kinemato-static maps J and C (floods need only
+    stability and singularities). The solver's last evaluation is reused when
+    it was made at exactly this state.
+    """
     model = eq.model
     lay = model.layout
     thr = model.singularity_threshold if threshold is None else threshold
-    ev = evaluate(model, eq.z, eq.lam, order=2)
+    cached = model.__dict__.get("_last_evaluation")
+    if cached is not None and cached[0] == eq.z.tobytes() and cached[1] == eq.lam.tobytes():
+        ev = cached[2]
+    else:
+        ev = evaluate(model, eq.z, eq.lam, order=2)
     sc = scales(model)
     zs = sc.z
     xs, a_, d_, p_ = lay.x, lay.a, lay.d, lay.p
@@ -168,6 +177,8 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None) -> Analysis:
     # maps in SI: Δ[q_p; q_d] = J Δq_a + C Δf_p
     J_si = C_si = None
     try:
+        if not maps:
+            raise np.linalg.LinAlgError("maps not requested")
         JC = -np.linalg.solve(T2, np.hstack([A, W]))
         Js, Cs = JC[:, : A.shape[1]], JC[:, A.shape[1]:]
         out_scale = np.r_[zs[p_], zs[d_]]

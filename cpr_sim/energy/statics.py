@@ -190,6 +190,10 @@ def _system(model: CprModel, z: np.ndarray, lam: np.ndarray, unknown_z: np.ndarr
             order: int = 2, platform_force_n=None):
     """Scaled residual and Jacobian for unknowns [z[unknown_z], λ]."""
     ev = evaluate(model, z, lam, order=order, platform_force_n=platform_force_n)
+    if order >= 2 and platform_force_n is None:
+        # the last full evaluation, keyed by the exact state: analyse() of the
+        # equilibrium Newton returns reuses it instead of evaluating again
+        model.__dict__["_last_evaluation"] = (z.tobytes(), lam.tobytes(), ev)
     lay = model.layout
     xs = lay.x
     gl = ev.gradient + ev.constraint_jacobian.T @ lam

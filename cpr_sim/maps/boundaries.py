@@ -196,7 +196,7 @@ class _Segment:
 
 
 def _stability_signature(eq: Equilibrium) -> tuple[int, bool]:
-    an = analyse(eq)
+    an = analyse(eq, maps=False)
     return int(np.sum(an.hessian_eigenvalues < 0)), bool(an.lowest_mode_out_of_plane > 0.5)
 
 
@@ -263,7 +263,7 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sig
         k = int(min(a["negative_eigenvalues"][c.i, c.j], a["negative_eigenvalues"][c.ii, c.jj]))
 
         def g(eq):
-            return float(analyse(eq).hessian_eigenvalues[k])
+            return float(analyse(eq, maps=False).hessian_eigenvalues[k])
         res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
     elif c.kind == "type1":
         def g(eq):
@@ -274,7 +274,7 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sig
         lim = model.strain_limit
 
         def g(eq):
-            return float(analyse(eq).max_strain - lim)
+            return float(analyse(eq, maps=False).max_strain - lim)
         if 1.0 not in seg.known:
             eqb = seg.solve(1.0)
             if eqb is None:
@@ -285,7 +285,7 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sig
     if res is None:
         return None
     t, eq = res
-    an = analyse(eq)
+    an = analyse(eq, maps=False)
     sZL = np.linalg.slogdet(np.hstack([an.Z, an.Lambda]))[0]
     sign_t1 = int(np.linalg.slogdet(an.T1)[0] * sZL)
     ev = an.hessian_eigenvalues
