@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import math
+from collections.abc import Sequence
 from pathlib import Path
 
 from ..params import DEFAULT_ROBOT, RobotParams, load_robot
@@ -15,3 +17,12 @@ def add_robot_argument(p: argparse.ArgumentParser) -> None:
 
 def robot_from_args(args: argparse.Namespace) -> RobotParams:
     return load_robot(args.robot)
+
+
+def waypoints_from_degrees(values: Sequence[float] | None) -> list[tuple[float, float]] | None:
+    """``--via Q1 Q2 [Q1 Q2 ...]`` (degrees) -> motor-angle waypoints in radians, or None."""
+    if not values:
+        return None
+    if len(values) % 2:
+        raise ValueError("--via takes pairs of motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...]")
+    return [(math.radians(values[i]), math.radians(values[i + 1])) for i in range(0, len(values), 2)]

@@ -11,7 +11,7 @@ import json
 import math
 from pathlib import Path
 
-from .common import add_robot_argument, robot_from_args
+from .common import add_robot_argument, robot_from_args, waypoints_from_degrees
 
 __all__ = ["register"]
 
@@ -38,14 +38,6 @@ def _settings(args: argparse.Namespace):
     return MujocoSettings(**kw)
 
 
-def _approach(values):
-    if not values:
-        return None
-    if len(values) % 2:
-        raise ValueError("--via takes pairs of motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...]")
-    return [(math.radians(values[i]), math.radians(values[i + 1])) for i in range(0, len(values), 2)]
-
-
 def _export(args: argparse.Namespace) -> int:
     from ..mujoco import export_mjcf
 
@@ -59,7 +51,7 @@ def _render(args: argparse.Namespace) -> int:
     from ..ramps import Ramp
 
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, hold_s=args.hold, dwell_s=args.dwell)
-    res = render_ramp(robot_from_args(args), ramp, args.output, approach=_approach(args.via),
+    res = render_ramp(robot_from_args(args), ramp, args.output, approach=waypoints_from_degrees(args.via),
                       settings=_settings(args), width=args.width, height=args.height, fps=args.fps,
                       playback=args.playback, camera=args.camera, progress=not args.quiet)
     h = res.history
@@ -84,7 +76,7 @@ def _settle(args: argparse.Namespace) -> int:
     from ..mujoco import settle
 
     st = settle(robot_from_args(args), tuple(math.radians(q) for q in args.q_deg),
-                approach=_approach(args.via), settings=_settings(args))
+                approach=waypoints_from_degrees(args.via), settings=_settings(args))
     print(json.dumps(st.to_dict(), indent=2))
     return 0 if st.converged else 1
 

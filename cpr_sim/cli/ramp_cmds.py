@@ -5,11 +5,10 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
-import math
 from pathlib import Path
 
 from . import CliError
-from .common import add_robot_argument, robot_from_args
+from .common import add_robot_argument, robot_from_args, waypoints_from_degrees
 
 __all__ = ["register", "ENGINES"]
 
@@ -46,14 +45,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_ramp)
 
 
-def _waypoints(values):
-    if not values:
-        return None
-    if len(values) % 2:
-        raise CliError("--via takes pairs of motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...]")
-    return [(math.radians(values[i]), math.radians(values[i + 1])) for i in range(0, len(values), 2)]
-
-
 def _engine_module(name: str):
     if name == "reference":
         from ..energy import ramp as mod
@@ -80,7 +71,7 @@ def _ramp(args: argparse.Namespace) -> int:
 
     robot = robot_from_args(args)
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, steps=args.steps)
-    approach = _waypoints(args.via)
+    approach = waypoints_from_degrees(args.via)
     _engine_module(args.engine)  # fail before any work if the engine is missing
     out = args.out or Path("out") / f"ramp_{args.engine}"
     out.mkdir(parents=True, exist_ok=True)
