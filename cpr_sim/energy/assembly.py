@@ -34,7 +34,7 @@ from .robot import CprModel
 from .rod import RodKinematics, evaluate_kinematics
 
 __all__ = ["Evaluation", "evaluate", "evaluate_reference", "platform_rotation", "platform_pose",
-           "assembly_state"]
+           "assembly_state", "stacked_assembly_data"]
 
 
 def _hat(w: np.ndarray) -> np.ndarray:
@@ -308,6 +308,39 @@ def _assembly_data(model: CprModel):
     data = (tuple(legs), g, np.asarray(lay.pose_index, dtype=np.int64),
             np.asarray(model.platform.com_m, dtype=float))
     model.__dict__["_assembly_data"] = data
+    return data
+
+
+def stacked_assembly_data(model: CprModel):
+    """The per-leg data of :func:`_assembly_data` stacked along a leading leg axis (cached on the model).
+
+    Returns a tuple (idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2,
+    pt3, st0, st1, sh, length, pidx, mass, com, g) for
+    :func:`~cpr_sim.energy.newton_kernel.newton_kernel`, or None when the legs'
+    index vectors or tables differ in shape (then only the per-leg Python
+    dispatch of :func:`evaluate` applies).
+    """
+    if "_stacked_assembly_data" in model.__dict__:
+        return model.__dict__["_stacked_assembly_data"]
+    legs, g, pidx, com = _assembly_data(model)
+    data = None
+    first = legs[0] if legs else None
+    homogeneous = first is not None and all(
+        leg.idx.shape == first.idx.shape and leg.kdiag.shape == first.kdiag.shape
+        and all(np.shape(a) == np.shape(b) for a, b in zip(leg.tables, first.tables))
+        for leg in legs)
+    if homogeneous:
+        def stack(values, dtype=float):
+            return np.ascontiguousarray(np.stack([np.asarray(v, dtype=dtype) for v in values]))
+
+        tabs = tuple(stack([leg.tables[k] for leg in legs]) for k in range(7))
+        data = (stack([leg.idx for leg in legs], np.int64), stack([leg.row0 for leg in legs], np.int64),
+                stack([leg.clamped for leg in legs], np.bool_), stack([leg.pc for leg in legs]),
+                stack([leg.d for leg in legs]), stack([leg.r for leg in legs]),
+                stack([leg.kdiag for leg in legs]), stack([leg.rho_g for leg in legs]),
+                *tabs, stack([leg.length for leg in legs]),
+                pidx, float(model.platform.mass_kg), com, g)
+    model.__dict__["_stacked_assembly_data"] = data
     return data
 
 

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .assembly import Evaluation, assembly_state, evaluate, platform_pose
+from .assembly import Evaluation, assembly_state, evaluate, platform_pose, stacked_assembly_data
 from .robot import CprModel
 
 __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp",
@@ -226,11 +226,20 @@ def _flush_tiny(v: np.ndarray) -> None:
 
 
 def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndarray,
-           settings: SolverSettings, platform_force_n=None):
+           settings: SolverSettings, platform_force_n=None, *, compiled: bool = True):
     """Newton's method with a backtracking line search on ½‖F̃‖².
 
     Returns (z, λ, status, iterations, residual_history).
+
+    ``compiled=True`` (default) runs the whole iteration in one numba call
+    (:func:`~cpr_sim.energy.newton_kernel.newton_kernel`) when every leg has
+    data of the same shapes; ``compiled=False`` (or heterogeneous legs) runs
+    the Python loop below. Both give the same iterates to round-off.
     """
+    if compiled:
+        stacked = stacked_assembly_data(model)
+        if stacked is not None:
+            return _newton_compiled(model, stacked, z0, lam0, unknown_z, settings, platform_force_n)
     sc = scales(model)
     z, lam = z0.copy(), lam0.copy()
     history: list[float] = []
@@ -284,6 +293,34 @@ def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndar
     if r < settings.tol:
         return z, lam, Status.SUCCESS, settings.max_iterations, history
     return z, lam, Status.MAX_ITERATIONS, settings.max_iterations, history
+
+
+def _newton_compiled(model: CprModel, stacked, z0, lam0, unknown_z, settings: SolverSettings, platform_force_n):
+    from .newton_kernel import newton_kernel
+
+    sc = scales(model)
+    lay = model.layout
+    fp = np.zeros(3) if platform_force_n is None else np.asarray(platform_force_n, dtype=float).reshape(3).copy()
+    if model.planar:
+        fp[2] = 0.0
+    (idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0, st1, sh, length,
+     pidx, mass, com, g) = stacked
+    z0 = np.ascontiguousarray(z0, dtype=float)
+    if z0.shape != (lay.n_z,):
+        raise ValueError(f"z must have {lay.n_z} entries for {model.name}, got {z0.shape}")
+    lam0 = np.ascontiguousarray(lam0, dtype=float)
+    unknown_z = np.ascontiguousarray(unknown_z, dtype=np.int64)
+    xs = lay.x
+    (z, lam, st, it, hist, nh, energy, grad, H, phi, dphi, Wz) = newton_kernel(
+        model.planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0, st1, sh, length,
+        pidx, mass, com, g, fp, z0, lam0, unknown_z, sc.z, sc.lam, sc.grad_rows, sc.con_rows,
+        xs.start, xs.stop, float(settings.tol), int(settings.max_iterations), bool(settings.line_search))
+    if platform_force_n is None:
+        # the evaluation at the returned state, keyed by it: analyse() of the
+        # equilibrium Newton returns reuses it instead of evaluating again
+        model.__dict__["_last_evaluation"] = (z.tobytes(), lam.tobytes(),
+                                              Evaluation(float(energy), grad, phi, dphi, H, Wz, ()))
+    return z, lam, Status(int(st)), int(it), hist[:nh].tolist()
 
 
 def _initial_multipliers(model: CprModel, z: np.ndarray) -> np.ndarray:

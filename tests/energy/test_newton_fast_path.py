@@ -1,0 +1,105 @@
+"""The compiled Newton iteration (newton_kernel) against the Python loop of statics.newton."""
+
+import numpy as np
+import pytest
+
+from cpr_sim.energy import build_rfrfr, solve_fgsp
+from cpr_sim.energy import statics
+from cpr_sim.energy.assembly import evaluate, stacked_assembly_data
+from cpr_sim.params import load_robot
+
+SETTINGS = statics.SolverSettings()
+Q0 = np.radians([-40.0, -140.0])
+
+
+@pytest.fixture(scope="module", params=[("planar", "lumped"), ("planar", "separate"),
+                                        ("spatial", "lumped"), ("spatial", "separate")],
+                ids=lambda p: "-".join(p))
+def case(request):
+    variant, outer = request.param
+    model = build_rfrfr(load_robot(), variant=variant, outer_legs=outer)
+    rng = np.random.default_rng({"planar": 1, "spatial": 2}[variant] * 10 + {"lumped": 1, "separate": 2}[outer])
+    bases = [solve_fgsp(model, Q0 + np.radians(rng.uniform(-8.0, 8.0, 2))) for _ in range(2)]
+    assert all(b.success for b in bases)
+    assert stacked_assembly_data(model) is not None
+    return model, bases, rng
+
+
+def _compare(model, z0, lam0, unknown, settings=SETTINGS, platform_force_n=None):
+    slow = statics.newton(model, z0, lam0, unknown, settings, platform_force_n, compiled=False)
+    fast = statics.newton(model, z0, lam0, unknown, settings, platform_force_n)  # last: its cache stays
+    assert fast[2] == slow[2]
+    assert fast[3] == slow[3]
+    assert len(fast[4]) == len(slow[4])
+    np.testing.assert_allclose(fast[4], slow[4], rtol=1e-9, atol=1e-14)
+    for a, b in ((fast[0], slow[0]), (fast[1], slow[1])):
+        scale = max(float(np.max(np.abs(b))), 1e-300)
+        assert float(np.max(np.abs(a - b))) <= 1e-12 * scale
+    return fast
+
+
+def test_fgsp_warm_solves_match_python_path(case):
+    model, bases, rng = case
+    lay = model.layout
+    unknown = np.arange(lay.n_a, lay.n_z)
+    for k in range(7):
+        base = bases[k % len(bases)]
+        z0 = base.z.copy()
+        z0[: lay.n_a] = base.q_a + np.radians(rng.uniform(-4.0, 4.0, lay.n_a))
+        z, lam, st, _, _ = _compare(model, z0, base.lam, unknown)
+        assert st == statics.Status.SUCCESS
+        # the cached evaluation analyse() reuses is that of the returned state
+        key_z, key_l, ev = model.__dict__["_last_evaluation"]
+        assert key_z == z.tobytes() and key_l == lam.tobytes()
+        ref = evaluate(model, z, lam)
+        for name in ("gradient", "constraints", "constraint_jacobian", "hessian", "platform_force_jacobian"):
+            np.testing.assert_array_equal(getattr(ev, name), getattr(ref, name))
+        assert ev.energy == ref.energy
+
+
+def test_igsp_warm_solves_match_python_path(case):
+    model, bases, rng = case
+    lay = model.layout
+    unknown = np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)]
+    pi = np.arange(lay.p.start, lay.p.stop)
+    for k in range(6):
+        base = bases[k % len(bases)]
+        z0 = base.z.copy()
+        z0[pi] = base.z[pi] + rng.uniform(-0.01, 0.01, 2)
+        _, _, st, _, _ = _compare(model, z0, base.lam, unknown)
+        assert st == statics.Status.SUCCESS
+
+
+def test_failures_and_platform_force_match_python_path(case):
+    model, bases, rng = case
+    lay = model.layout
+    unknown = np.arange(lay.n_a, lay.n_z)
+    base = bases[0]
+    # a long jump with few iterations: the same non-converged status and iterates
+    z0 = base.z.copy()
+    z0[: lay.n_a] = base.q_a + np.radians([25.0, -25.0])
+    st = _compare(model, z0, base.lam, unknown, statics.SolverSettings(max_iterations=2))[2]
+    assert st != statics.Status.SUCCESS
+    # without line search
+    z0[: lay.n_a] = base.q_a + np.radians([2.0, -1.0])
+    _compare(model, z0, base.lam, unknown, statics.SolverSettings(line_search=False))
+    # with a platform force
+    _compare(model, z0, base.lam, unknown, platform_force_n=np.array([0.3, -0.2, 0.1]))
+
+
+def test_fallback_when_legs_are_heterogeneous(case):
+    model, bases, _ = case
+    lay = model.layout
+    unknown = np.arange(lay.n_a, lay.n_z)
+    base = bases[0]
+    z0 = base.z.copy()
+    z0[: lay.n_a] = base.q_a + np.radians([1.0, -1.0])
+    saved = model.__dict__["_stacked_assembly_data"]
+    try:
+        model.__dict__["_stacked_assembly_data"] = None  # as for legs of different shapes
+        z, lam, st, it, _ = statics.newton(model, z0, base.lam, unknown, SETTINGS)
+    finally:
+        model.__dict__["_stacked_assembly_data"] = saved
+    zf, lf, stf, itf, _ = statics.newton(model, z0, base.lam, unknown, SETTINGS)
+    assert st == stf == statics.Status.SUCCESS and it == itf
+    np.testing.assert_allclose(zf, z, rtol=1e-12, atol=1e-15)
