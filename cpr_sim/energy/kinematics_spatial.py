@@ -111,8 +111,11 @@ def _exp_and_jac(o0, o1, o2, E, J):
 
 
 @njit(cache=True)
-def _magnus_node(q, nb, phi_a, phi_b, hx, comp, om, basis_vec):
+def _magnus_node(q, nb, phi, j, xi, hx, comp, om, basis_vec):
     """Ω (into ``om``) and the vectors (A_c, B_c) with ∂Ω/∂q_k = fa_k A_c + fb_k B_c.
+
+    fa_k, fb_k = phi[j, xi, 0 / 1, k mod nb] are the mode values at the two
+    Gauss points of Magnus interval ``xi`` of step ``j``.
 
     ``basis_vec`` (6, 3): row 2c is A_c = h/2 e_c + κh² e_c × u_b, row 2c+1 is
     B_c = h/2 e_c + κh² u_a × e_c, c the local strain component.
@@ -127,8 +130,8 @@ def _magnus_node(q, nb, phi_a, phi_b, hx, comp, om, basis_vec):
         sa = 0.0
         sb = 0.0
         for m in range(nb):
-            sa += q[b * nb + m] * phi_a[m]
-            sb += q[b * nb + m] * phi_b[m]
+            sa += q[b * nb + m] * phi[j, xi, 0, m]
+            sb += q[b * nb + m] * phi[j, xi, 1, m]
         c = comp[b]
         if c == 0:
             ua0 = sa
@@ -167,10 +170,80 @@ def _magnus_node(q, nb, phi_a, phi_b, hx, comp, om, basis_vec):
 
 
 @njit(cache=True)
+def _dj_tensor(R, om, al, be, da, db, bv, G, M, RM):
+    """G[i, jj] = R_j DJ_l(Ω)[bv_i] bv_jj for the 6 local basis vectors of ∂Ω.
+
+    DJ[δ]w = α δ×w + β(δ×(Ω×w) + Ω×(δ×w)) + (α'/θ)(Ω·δ) Ω×w + (β'/θ)(Ω·δ) Ω×(Ω×w)
+    is linear in δ: for each w = bv_jj the 3×3 matrix M (columns DJ[e_b]w, where
+    crosses with e_b are mere permutations) is built once, then
+    G[i, jj] = (R M) bv_i.  ``M`` and ``RM`` are (3, 3) scratch arrays.
+    """
+    o0, o1, o2 = om[0], om[1], om[2]
+    for jj in range(6):
+        w0, w1, w2 = bv[jj, 0], bv[jj, 1], bv[jj, 2]
+        ow0, ow1, ow2 = _cross(o0, o1, o2, w0, w1, w2)
+        oow0, oow1, oow2 = _cross(o0, o1, o2, ow0, ow1, ow2)
+        s0 = da * ow0 + db * oow0
+        s1 = da * ow1 + db * oow1
+        s2 = da * ow2 + db * oow2
+        for b in range(3):
+            # y = e_b × w, z = e_b × (Ω×w)
+            if b == 0:
+                y0, y1, y2 = 0.0, -w2, w1
+                z0, z1, z2 = 0.0, -ow2, ow1
+            elif b == 1:
+                y0, y1, y2 = w2, 0.0, -w0
+                z0, z1, z2 = ow2, 0.0, -ow0
+            else:
+                y0, y1, y2 = -w1, w0, 0.0
+                z0, z1, z2 = -ow1, ow0, 0.0
+            v0, v1, v2 = _cross(o0, o1, o2, y0, y1, y2)
+            ob = om[b]
+            M[0, b] = al * y0 + be * (z0 + v0) + ob * s0
+            M[1, b] = al * y1 + be * (z1 + v1) + ob * s1
+            M[2, b] = al * y2 + be * (z2 + v2) + ob * s2
+        for a in range(3):
+            for b in range(3):
+                RM[a, b] = R[a, 0] * M[0, b] + R[a, 1] * M[1, b] + R[a, 2] * M[2, b]
+        for i in range(6):
+            d0, d1, d2 = bv[i, 0], bv[i, 1], bv[i, 2]
+            for a in range(3):
+                G[i, jj, a] = RM[a, 0] * d0 + RM[a, 1] * d1 + RM[a, 2] * d2
+
+
+@njit(cache=True, inline="always")
+def _add_second(WL, WIL, l, k, w, wl, d0, d1, d2, a0, a1, a2, e0, e1, e2, t0, t1, t2):
+    """WL[l, k] += w z, WIL[l, k] += wl z with z = d × t + a × e (∂²t = DX_kl × t + η_k × (η_l × t))."""
+    x0, x1, x2 = _cross(d0, d1, d2, t0, t1, t2)
+    y0, y1, y2 = _cross(a0, a1, a2, e0, e1, e2)
+    x0 += y0
+    x1 += y1
+    x2 += y2
+    WL[l, k, 0] += w * x0
+    WL[l, k, 1] += w * x1
+    WL[l, k, 2] += w * x2
+    WIL[l, k, 0] += wl * x0
+    WIL[l, k, 1] += wl * x1
+    WIL[l, k, 2] += wl * x2
+
+
+@njit(cache=True)
 def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
     """Return (p_tip, R_tip, dp, twist, ddp, ddR, pint, dpint, ddpint).
 
     ``order`` 0, 1 or 2 selects how many derivative levels are filled.
+
+    Second order works on the lower triangle k ≥ l only.  D_kl is not
+    symmetric (D_kl − D_lk = η_l × η_k), but every output is: ∂²p, ∂²∫p and
+    ∂²R use D_kl for k ≥ l and are mirrored at the end.  The per-node update
+    of D is bilinear in (∂_kΩ, ∂_lΩ) with ∂_kΩ = fa_k A_c + fb_k B_c, so it is
+    split as  ΔD_kl = fa_k Q_l[2c_k] + fb_k Q_l[2c_k + 1]  with the vectors
+
+        Q_l[i] = η_l × R_j J bv_i + R_j DJ[∂_lΩ] bv_i + (∂²Ω term of bv_i, ∂_lΩ),
+
+    computed once per (l, i) (6n vectors instead of n² per node).  The
+    triangles are stored as [l, k, component] so inner loops over k are
+    contiguous.
     """
     steps = phi.shape[0]
     nb = phi.shape[3]
@@ -181,11 +254,13 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
     p = p0.copy()
     pint = length * p0
     eta = np.zeros((3, n))
-    D = np.zeros((3, n, n))
     dp = np.zeros((3, n))
-    ddp = np.zeros((3, n, n))
     dpint = np.zeros((3, n))
-    ddpint = np.zeros((3, n, n))
+    # lower triangles, DL[l, k, :] = D_kl, WL / WIL = ∂²p, ∂²∫p at (k, l), k ≥ l
+    nt = n if order >= 2 else 1
+    DL = np.zeros((nt, nt, 3))
+    WL = np.zeros((nt, nt, 3))
+    WIL = np.zeros((nt, nt, 3))
     if order >= 1:
         eta[2, ne] = 1.0
         dp[0, ne] = -p0[1]
@@ -193,10 +268,10 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
         dpint[0, ne] = -length * p0[1]
         dpint[1, ne] = length * p0[0]
     if order >= 2:
-        ddp[0, ne, ne] = -p0[0]
-        ddp[1, ne, ne] = -p0[1]
-        ddpint[0, ne, ne] = -length * p0[0]
-        ddpint[1, ne, ne] = -length * p0[1]
+        WL[ne, ne, 0] = -p0[0]
+        WL[ne, ne, 1] = -p0[1]
+        WIL[ne, ne, 0] = -length * p0[0]
+        WIL[ne, ne, 1] = -length * p0[1]
     E = np.empty((3, 3))
     J = np.empty((3, 3))
     RJ = np.empty((3, 3))
@@ -204,6 +279,10 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
     bv = np.empty((6, 3))  # local basis vectors of ∂Ω
     rbv = np.empty((6, 3))  # R_j J bv
     G = np.empty((6, 6, 3))  # R_j DJ[bv_i] bv_j
+    Q = np.empty((n, 6, 3))
+    XY = np.empty((3, 2, 6, 3))  # Q_l[i] = η_l × rbv_i + fa_l XY[c_l, 0, i] + fb_l XY[c_l, 1, i]
+    M = np.empty((3, 3))
+    RM = np.empty((3, 3))
     comp_of = np.empty(ne, dtype=np.int64)
     for k in range(ne):
         comp_of[k] = comp[k // nb]
@@ -211,14 +290,12 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
     fb = np.empty(ne)
     A = np.zeros((3, n))  # R_j J ∂_kΩ
     etaX = np.zeros((3, n))
-    DX = np.zeros((3, n, n))
     RX = np.empty((3, 3))
-    tmp = np.empty(3)
     for j in range(steps):
         s_j = j * h
         for xi in (1, 2, 0):  # sub-interval nodes first (they use the step-start state)
             hx = frac[xi] * h
-            kap = _magnus_node(q, nb, phi[j, xi, 0], phi[j, xi, 1], hx, comp, om, bv)
+            kap = _magnus_node(q, nb, phi, j, xi, hx, comp, om, bv)
             al, be, da, db = _exp_and_jac(om[0], om[1], om[2], E, J)
             for a in range(3):
                 for b in range(3):
@@ -241,55 +318,39 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                     for a in range(3):
                         etaX[a, k] = eta[a, k] + A[a, k]
             if order >= 2:
-                # G[i, jj] = R_j DJ[bv_i] bv_jj,  DJ[δ]w = α δ×w + β(δ×(Ω×w) + Ω×(δ×w))
-                #                                 + (α'/θ)(Ω·δ) Ω×w + (β'/θ)(Ω·δ) Ω×(Ω×w)
-                for jj in range(6):
-                    w0, w1, w2 = bv[jj, 0], bv[jj, 1], bv[jj, 2]
-                    ow0, ow1, ow2 = _cross(om[0], om[1], om[2], w0, w1, w2)
-                    oow0, oow1, oow2 = _cross(om[0], om[1], om[2], ow0, ow1, ow2)
+                _dj_tensor(R, om, al, be, da, db, bv, G, M, RM)
+                # the parts of Q_l that depend on l only through (c_l, fa_l, fb_l):
+                # R_j DJ[∂_lΩ] bv_i and R_j J ∂²Ω, ∂²Ω = κ h² (fa_k fb_l − fa_l fb_k) e_ck × e_cl
+                for cl in range(3):
+                    il = 2 * cl
                     for i in range(6):
-                        d0, d1, d2 = bv[i, 0], bv[i, 1], bv[i, 2]
-                        sd = om[0] * d0 + om[1] * d1 + om[2] * d2
-                        y0, y1, y2 = _cross(d0, d1, d2, w0, w1, w2)
-                        z0, z1, z2 = _cross(d0, d1, d2, ow0, ow1, ow2)
-                        v0, v1, v2 = _cross(om[0], om[1], om[2], y0, y1, y2)
-                        tmp[0] = al * y0 + be * (z0 + v0) + sd * (da * ow0 + db * oow0)
-                        tmp[1] = al * y1 + be * (z1 + v1) + sd * (da * ow1 + db * oow1)
-                        tmp[2] = al * y2 + be * (z2 + v2) + sd * (da * ow2 + db * oow2)
                         for a in range(3):
-                            G[i, jj, a] = R[a, 0] * tmp[0] + R[a, 1] * tmp[1] + R[a, 2] * tmp[2]
-                for k in range(n):
-                    ak0, ak1, ak2 = A[0, k], A[1, k], A[2, k]
-                    for l in range(n):
-                        x0, x1, x2 = _cross(eta[0, l], eta[1, l], eta[2, l], ak0, ak1, ak2)
-                        if k < ne and l < ne:
-                            ck = comp_of[k]
-                            cl = comp_of[l]
-                            # R_j DJ[∂_lΩ] ∂_kΩ, ∂Ω = fa A_c + fb B_c
-                            faa = fa[l] * fa[k]
-                            fab = fa[l] * fb[k]
-                            fba = fb[l] * fa[k]
-                            fbb = fb[l] * fb[k]
-                            il = 2 * cl
-                            ik = 2 * ck
+                            XY[cl, 0, i, a] = G[il, i, a]
+                            XY[cl, 1, i, a] = G[il + 1, i, a]
+                    for c in range(3):
+                        if c != cl:
+                            g = kap
+                            if (cl - c) % 3 != 1:
+                                g = -g
+                            cc = 3 - c - cl
                             for a in range(3):
-                                tmp[a] = (faa * G[il, ik, a] + fab * G[il, ik + 1, a]
-                                          + fba * G[il + 1, ik, a] + fbb * G[il + 1, ik + 1, a])
-                            if ck != cl:
-                                # R_j J ∂²Ω, ∂²Ω = κ h² (fa_k fb_l − fa_l fb_k) e_ck × e_cl
-                                g = kap * (fa[k] * fb[l] - fa[l] * fb[k])
-                                if (cl - ck) % 3 != 1:
-                                    g = -g
-                                cc = 3 - ck - cl
-                                tmp[0] += g * RJ[0, cc]
-                                tmp[1] += g * RJ[1, cc]
-                                tmp[2] += g * RJ[2, cc]
-                            x0 += tmp[0]
-                            x1 += tmp[1]
-                            x2 += tmp[2]
-                        DX[0, k, l] = D[0, k, l] + x0
-                        DX[1, k, l] = D[1, k, l] + x1
-                        DX[2, k, l] = D[2, k, l] + x2
+                                XY[cl, 1, 2 * c, a] += g * RJ[a, cc]
+                                XY[cl, 0, 2 * c + 1, a] -= g * RJ[a, cc]
+                for l in range(n):
+                    e0, e1, e2 = eta[0, l], eta[1, l], eta[2, l]
+                    for i in range(6):
+                        # η_l × (R_j J bv_i)
+                        x0, x1, x2 = _cross(e0, e1, e2, rbv[i, 0], rbv[i, 1], rbv[i, 2])
+                        Q[l, i, 0] = x0
+                        Q[l, i, 1] = x1
+                        Q[l, i, 2] = x2
+                    if l < ne:
+                        cl = comp_of[l]
+                        fal = fa[l]
+                        fbl = fb[l]
+                        for i in range(6):
+                            for a in range(3):
+                                Q[l, i, a] += fal * XY[cl, 0, i, a] + fbl * XY[cl, 1, i, a]
             if xi != 0:
                 w = 0.5 * h
                 wl = w * (length - (s_j + frac[xi] * h))
@@ -310,60 +371,74 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                         dpint[1, k] += wl * x1
                         dpint[2, k] += wl * x2
                 if order >= 2:
+                    # ∂²t = DX_kl × t + η_k × (η_l × t), DX_kl = D_kl + ΔD_kl at this node
                     for l in range(n):
-                        # η_l × t
                         e0, e1, e2 = _cross(etaX[0, l], etaX[1, l], etaX[2, l], t0, t1, t2)
-                        for k in range(l, n):
-                            x0, x1, x2 = _cross(DX[0, k, l], DX[1, k, l], DX[2, k, l], t0, t1, t2)
-                            y0, y1, y2 = _cross(etaX[0, k], etaX[1, k], etaX[2, k], e0, e1, e2)
-                            ddp[0, k, l] += w * (x0 + y0)
-                            ddp[1, k, l] += w * (x1 + y1)
-                            ddp[2, k, l] += w * (x2 + y2)
-                            ddpint[0, k, l] += wl * (x0 + y0)
-                            ddpint[1, k, l] += wl * (x1 + y1)
-                            ddpint[2, k, l] += wl * (x2 + y2)
+                        for bk in range(3):  # k in block bk: one strain component, one pair of Q_l vectors
+                            ik = 2 * comp[bk]
+                            qa0, qa1, qa2 = Q[l, ik, 0], Q[l, ik, 1], Q[l, ik, 2]
+                            qb0, qb1, qb2 = Q[l, ik + 1, 0], Q[l, ik + 1, 1], Q[l, ik + 1, 2]
+                            for k in range(max(l, bk * nb), (bk + 1) * nb):
+                                fak = fa[k]
+                                fbk = fb[k]
+                                _add_second(WL, WIL, l, k, w, wl,
+                                            DL[l, k, 0] + fak * qa0 + fbk * qb0,
+                                            DL[l, k, 1] + fak * qa1 + fbk * qb1,
+                                            DL[l, k, 2] + fak * qa2 + fbk * qb2,
+                                            etaX[0, k], etaX[1, k], etaX[2, k], e0, e1, e2, t0, t1, t2)
+                        # k = n_e (clamp angle): ∂_{q_a}Ω = 0, so DX = D
+                        _add_second(WL, WIL, l, ne, w, wl, DL[l, ne, 0], DL[l, ne, 1], DL[l, ne, 2],
+                                    etaX[0, ne], etaX[1, ne], etaX[2, ne], e0, e1, e2, t0, t1, t2)
             else:
                 R[:, :] = RX
+                if order >= 2:
+                    # D_kl += ΔD_kl (uses the step-start η through Q); D_{n_e, l} is unchanged
+                    for l in range(n):
+                        for bk in range(3):
+                            ik = 2 * comp[bk]
+                            for k in range(max(l, bk * nb), (bk + 1) * nb):
+                                fak = fa[k]
+                                fbk = fb[k]
+                                for a in range(3):
+                                    DL[l, k, a] += fak * Q[l, ik, a] + fbk * Q[l, ik + 1, a]
                 if order >= 1:
                     eta[:, :] = etaX
-                if order >= 2:
-                    D[:, :, :] = DX
+    ddp = np.zeros((3, n, n))
+    ddpint = np.zeros((3, n, n))
     ddR = np.zeros((3, 3, n, n))
     if order >= 2:
         for l in range(n):
-            for k in range(l + 1, n):
+            for k in range(l, n):
                 for a in range(3):
-                    ddp[a, l, k] = ddp[a, k, l]
-                    ddpint[a, l, k] = ddpint[a, k, l]
+                    ddp[a, k, l] = WL[l, k, a]
+                    ddp[a, l, k] = WL[l, k, a]
+                    ddpint[a, k, l] = WIL[l, k, a]
+                    ddpint[a, l, k] = WIL[l, k, a]
         M = np.empty((3, 3))
-        for k in range(n):
-            for l in range(k, n):
-                d0, d1, d2 = D[0, k, l], D[1, k, l], D[2, k, l]
+        for l in range(n):
+            for k in range(l, n):
+                d0, d1, d2 = DL[l, k, 0], DL[l, k, 1], DL[l, k, 2]
                 a0, a1, a2 = eta[0, k], eta[1, k], eta[2, k]
                 b0, b1, b2 = eta[0, l], eta[1, l], eta[2, l]
-                # hat(d) + hat(a) hat(b);  hat(a)hat(b) = b a^T − (a·b) I
+                # ∂²R/∂v_k∂v_l = (hat(D_kl) + hat(η_k) hat(η_l)) R;  hat(a)hat(b) = b a^T − (a·b) I
                 ab = a0 * b0 + a1 * b1 + a2 * b2
                 av = (a0, a1, a2)
-                bv = (b0, b1, b2)
+                bw = (b0, b1, b2)
                 for r in range(3):
                     for c in range(3):
-                        M[r, c] = bv[r] * av[c] - (ab if r == c else 0.0)
+                        M[r, c] = bw[r] * av[c] - (ab if r == c else 0.0)
                 M[0, 1] -= d2
                 M[0, 2] += d1
                 M[1, 0] += d2
                 M[1, 2] -= d0
                 M[2, 0] -= d1
                 M[2, 1] += d0
+                # symmetric in exact arithmetic: one triangle computed, mirrored
                 for r in range(3):
                     for c in range(3):
                         v = M[r, 0] * R[0, c] + M[r, 1] * R[1, c] + M[r, 2] * R[2, c]
                         ddR[r, c, k, l] = v
-        # symmetrise (exact in exact arithmetic; removes round-off asymmetry)
-        for k in range(n):
-            for l in range(k + 1, n):
-                for r in range(3):
-                    for c in range(3):
-                        ddR[r, c, l, k] = ddR[r, c, k, l]
+                        ddR[r, c, l, k] = v
     return p, R, dp, eta, ddp, ddR, pint, dpint, ddpint
 
 
@@ -385,7 +460,7 @@ def spatial_frames(q, phi, frac, h, R0, p0):
         R = Rs[j]
         pn = ps[j].copy()
         for xi in (1, 2, 0):
-            _magnus_node(q, nb, phi[j, xi, 0], phi[j, xi, 1], frac[xi] * h, comp, om, bv)
+            _magnus_node(q, nb, phi, j, xi, frac[xi] * h, comp, om, bv)
             _exp_and_jac(om[0], om[1], om[2], E, J)
             RX = R @ E
             if xi != 0:
