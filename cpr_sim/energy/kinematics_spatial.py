@@ -174,54 +174,57 @@ def _dj_tensor(R, om, al, be, da, db, bv, G, M, RM):
     """G[i, jj] = R_j DJ_l(Ω)[bv_i] bv_jj for the 6 local basis vectors of ∂Ω.
 
     DJ[δ]w = α δ×w + β(δ×(Ω×w) + Ω×(δ×w)) + (α'/θ)(Ω·δ) Ω×w + (β'/θ)(Ω·δ) Ω×(Ω×w)
-    is linear in δ: for each w = bv_jj the 3×3 matrix M (columns DJ[e_b]w, where
-    crosses with e_b are mere permutations) is built once, then
-    G[i, jj] = (R M) bv_i.  ``M`` and ``RM`` are (3, 3) scratch arrays.
+    is linear in δ: with Ω×(δ×w) = (Ω·w) δ − (Ω·δ) w it is M δ with
+
+        M = −hat(α w + β Ω×w) + (s_w − β w) Ωᵀ + β (Ω·w) I,
+        s_w = (α'/θ) Ω×w + (β'/θ) Ω×(Ω×w),
+
+    built once per w = bv_jj, then G[i, jj] = (R M) bv_i.  Only the entries
+    used by the kernel are filled: jj // 2 ≤ i // 2 (the component of ∂_kΩ,
+    k ≥ l, is at most that of ∂_lΩ in the block order).  ``M`` and ``RM``
+    are (3, 3) scratch arrays.
     """
     o0, o1, o2 = om[0], om[1], om[2]
     for jj in range(6):
         w0, w1, w2 = bv[jj, 0], bv[jj, 1], bv[jj, 2]
         ow0, ow1, ow2 = _cross(o0, o1, o2, w0, w1, w2)
         oow0, oow1, oow2 = _cross(o0, o1, o2, ow0, ow1, ow2)
-        s0 = da * ow0 + db * oow0
-        s1 = da * ow1 + db * oow1
-        s2 = da * ow2 + db * oow2
-        for b in range(3):
-            # y = e_b × w, z = e_b × (Ω×w)
-            if b == 0:
-                y0, y1, y2 = 0.0, -w2, w1
-                z0, z1, z2 = 0.0, -ow2, ow1
-            elif b == 1:
-                y0, y1, y2 = w2, 0.0, -w0
-                z0, z1, z2 = ow2, 0.0, -ow0
-            else:
-                y0, y1, y2 = -w1, w0, 0.0
-                z0, z1, z2 = -ow1, ow0, 0.0
-            v0, v1, v2 = _cross(o0, o1, o2, y0, y1, y2)
-            ob = om[b]
-            M[0, b] = al * y0 + be * (z0 + v0) + ob * s0
-            M[1, b] = al * y1 + be * (z1 + v1) + ob * s1
-            M[2, b] = al * y2 + be * (z2 + v2) + ob * s2
+        u0 = al * w0 + be * ow0
+        u1 = al * w1 + be * ow1
+        u2 = al * w2 + be * ow2
+        r0 = da * ow0 + db * oow0 - be * w0
+        r1 = da * ow1 + db * oow1 - be * w1
+        r2 = da * ow2 + db * oow2 - be * w2
+        gam = be * (o0 * w0 + o1 * w1 + o2 * w2)
+        M[0, 0] = r0 * o0 + gam
+        M[0, 1] = r0 * o1 + u2
+        M[0, 2] = r0 * o2 - u1
+        M[1, 0] = r1 * o0 - u2
+        M[1, 1] = r1 * o1 + gam
+        M[1, 2] = r1 * o2 + u0
+        M[2, 0] = r2 * o0 + u1
+        M[2, 1] = r2 * o1 - u0
+        M[2, 2] = r2 * o2 + gam
         for a in range(3):
             for b in range(3):
                 RM[a, b] = R[a, 0] * M[0, b] + R[a, 1] * M[1, b] + R[a, 2] * M[2, b]
-        for i in range(6):
+        for i in range(2 * (jj // 2), 6):
             d0, d1, d2 = bv[i, 0], bv[i, 1], bv[i, 2]
             for a in range(3):
                 G[i, jj, a] = RM[a, 0] * d0 + RM[a, 1] * d1 + RM[a, 2] * d2
 
 
 @njit(cache=True, inline="always")
-def _add_second(WL, WIL, l, k, w, wl, d0, d1, d2, a0, a1, a2, e0, e1, e2, t0, t1, t2):
-    """WL[l, k] += w z, WIL[l, k] += wl z with z = d × t + a × e (∂²t = DX_kl × t + η_k × (η_l × t))."""
+def _add_second(WL, WIL, l, k, wl, d0, d1, d2, a0, a1, a2, e0, e1, e2, t0, t1, t2):
+    """WL[l, k] += z, WIL[l, k] += wl z with z = d × t + a × e (∂²t = DX_kl × t + η_k × (η_l × t))."""
     x0, x1, x2 = _cross(d0, d1, d2, t0, t1, t2)
     y0, y1, y2 = _cross(a0, a1, a2, e0, e1, e2)
     x0 += y0
     x1 += y1
     x2 += y2
-    WL[l, k, 0] += w * x0
-    WL[l, k, 1] += w * x1
-    WL[l, k, 2] += w * x2
+    WL[l, k, 0] += x0
+    WL[l, k, 1] += x1
+    WL[l, k, 2] += x2
     WIL[l, k, 0] += wl * x0
     WIL[l, k, 1] += wl * x1
     WIL[l, k, 2] += wl * x2
@@ -241,9 +244,12 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
 
         Q_l[i] = η_l × R_j J bv_i + R_j DJ[∂_lΩ] bv_i + (∂²Ω term of bv_i, ∂_lΩ),
 
-    computed once per (l, i) (6n vectors instead of n² per node).  The
-    triangles are stored as [l, k, component] so inner loops over k are
-    contiguous.
+    computed once per (l, i) and node (at most 6n vectors instead of n²
+    products; only the i of the blocks k ≥ l are formed, none for l = n_e,
+    since ∂_{q_a}Ω = 0).  Inner loops over k run block by block (one strain
+    component, hence one pair of Q_l vectors, per block).  The triangles are
+    stored as [l, k, component], contiguous in k; the ∂²p triangle is
+    accumulated without the common weight h/2, which is applied at the end.
     """
     steps = phi.shape[0]
     nb = phi.shape[3]
@@ -256,7 +262,7 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
     eta = np.zeros((3, n))
     dp = np.zeros((3, n))
     dpint = np.zeros((3, n))
-    # lower triangles, DL[l, k, :] = D_kl, WL / WIL = ∂²p, ∂²∫p at (k, l), k ≥ l
+    # lower triangles, DL[l, k, :] = D_kl, WL = ∂²p / (h/2), WIL = ∂²∫p at (k, l), k ≥ l
     nt = n if order >= 2 else 1
     DL = np.zeros((nt, nt, 3))
     WL = np.zeros((nt, nt, 3))
@@ -268,8 +274,6 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
         dpint[0, ne] = -length * p0[1]
         dpint[1, ne] = length * p0[0]
     if order >= 2:
-        WL[ne, ne, 0] = -p0[0]
-        WL[ne, ne, 1] = -p0[1]
         WIL[ne, ne, 0] = -length * p0[0]
         WIL[ne, ne, 1] = -length * p0[1]
     E = np.empty((3, 3))
@@ -321,36 +325,36 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                 _dj_tensor(R, om, al, be, da, db, bv, G, M, RM)
                 # the parts of Q_l that depend on l only through (c_l, fa_l, fb_l):
                 # R_j DJ[∂_lΩ] bv_i and R_j J ∂²Ω, ∂²Ω = κ h² (fa_k fb_l − fa_l fb_k) e_ck × e_cl
+                # (only the vectors i = 2c, 2c + 1 with c ≤ c_l are used, see the Q_l loop below)
                 for cl in range(3):
                     il = 2 * cl
-                    for i in range(6):
+                    for i in range(2 * cl + 2):
                         for a in range(3):
                             XY[cl, 0, i, a] = G[il, i, a]
                             XY[cl, 1, i, a] = G[il + 1, i, a]
-                    for c in range(3):
-                        if c != cl:
-                            g = kap
-                            if (cl - c) % 3 != 1:
-                                g = -g
-                            cc = 3 - c - cl
-                            for a in range(3):
-                                XY[cl, 1, 2 * c, a] += g * RJ[a, cc]
-                                XY[cl, 0, 2 * c + 1, a] -= g * RJ[a, cc]
-                for l in range(n):
+                    for c in range(cl):
+                        g = kap
+                        if (cl - c) % 3 != 1:
+                            g = -g
+                        cc = 3 - c - cl
+                        for a in range(3):
+                            XY[cl, 1, 2 * c, a] += g * RJ[a, cc]
+                            XY[cl, 0, 2 * c + 1, a] -= g * RJ[a, cc]
+                # Q_l[i] is only used for k ≥ l < n_e, i.e. for the basis vectors i = 2c, 2c + 1
+                # of the components c = comp[bk] of the blocks bk ≥ block(l) = l // nb
+                for l in range(ne):
                     e0, e1, e2 = eta[0, l], eta[1, l], eta[2, l]
-                    for i in range(6):
-                        # η_l × (R_j J bv_i)
-                        x0, x1, x2 = _cross(e0, e1, e2, rbv[i, 0], rbv[i, 1], rbv[i, 2])
-                        Q[l, i, 0] = x0
-                        Q[l, i, 1] = x1
-                        Q[l, i, 2] = x2
-                    if l < ne:
-                        cl = comp_of[l]
-                        fal = fa[l]
-                        fbl = fb[l]
-                        for i in range(6):
-                            for a in range(3):
-                                Q[l, i, a] += fal * XY[cl, 0, i, a] + fbl * XY[cl, 1, i, a]
+                    cl = comp_of[l]
+                    fal = fa[l]
+                    fbl = fb[l]
+                    for bk in range(l // nb, 3):
+                        i0 = 2 * comp[bk]
+                        for i in range(i0, i0 + 2):
+                            # η_l × (R_j J bv_i) + fa_l XY[c_l, 0, i] + fb_l XY[c_l, 1, i]
+                            x0, x1, x2 = _cross(e0, e1, e2, rbv[i, 0], rbv[i, 1], rbv[i, 2])
+                            Q[l, i, 0] = x0 + (fal * XY[cl, 0, i, 0] + fbl * XY[cl, 1, i, 0])
+                            Q[l, i, 1] = x1 + (fal * XY[cl, 0, i, 1] + fbl * XY[cl, 1, i, 1])
+                            Q[l, i, 2] = x2 + (fal * XY[cl, 0, i, 2] + fbl * XY[cl, 1, i, 2])
             if xi != 0:
                 w = 0.5 * h
                 wl = w * (length - (s_j + frac[xi] * h))
@@ -381,13 +385,13 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                             for k in range(max(l, bk * nb), (bk + 1) * nb):
                                 fak = fa[k]
                                 fbk = fb[k]
-                                _add_second(WL, WIL, l, k, w, wl,
+                                _add_second(WL, WIL, l, k, wl,
                                             DL[l, k, 0] + fak * qa0 + fbk * qb0,
                                             DL[l, k, 1] + fak * qa1 + fbk * qb1,
                                             DL[l, k, 2] + fak * qa2 + fbk * qb2,
                                             etaX[0, k], etaX[1, k], etaX[2, k], e0, e1, e2, t0, t1, t2)
                         # k = n_e (clamp angle): ∂_{q_a}Ω = 0, so DX = D
-                        _add_second(WL, WIL, l, ne, w, wl, DL[l, ne, 0], DL[l, ne, 1], DL[l, ne, 2],
+                        _add_second(WL, WIL, l, ne, wl, DL[l, ne, 0], DL[l, ne, 1], DL[l, ne, 2],
                                     etaX[0, ne], etaX[1, ne], etaX[2, ne], e0, e1, e2, t0, t1, t2)
             else:
                 R[:, :] = RX
@@ -403,15 +407,24 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                                     DL[l, k, a] += fak * Q[l, ik, a] + fbk * Q[l, ik + 1, a]
                 if order >= 1:
                     eta[:, :] = etaX
-    ddp = np.zeros((3, n, n))
-    ddpint = np.zeros((3, n, n))
-    ddR = np.zeros((3, 3, n, n))
+    if order >= 2:  # every entry is written below
+        ddp = np.empty((3, n, n))
+        ddpint = np.empty((3, n, n))
+        ddR = np.empty((3, 3, n, n))
+    else:
+        ddp = np.zeros((3, n, n))
+        ddpint = np.zeros((3, n, n))
+        ddR = np.zeros((3, 3, n, n))
     if order >= 2:
+        hw = 0.5 * h  # WL holds Σ ∂²t over the sub-interval nodes, each of weight h/2
+        WL[ne, ne, 0] -= p0[0] / hw
+        WL[ne, ne, 1] -= p0[1] / hw
         for l in range(n):
             for k in range(l, n):
                 for a in range(3):
-                    ddp[a, k, l] = WL[l, k, a]
-                    ddp[a, l, k] = WL[l, k, a]
+                    v = hw * WL[l, k, a]
+                    ddp[a, k, l] = v
+                    ddp[a, l, k] = v
                     ddpint[a, k, l] = WIL[l, k, a]
                     ddpint[a, l, k] = WIL[l, k, a]
         M = np.empty((3, 3))
