@@ -18,8 +18,11 @@ import math
 import numpy as np
 from numba import njit
 
+from ._numba_cache import invalidate_if_changed
 from .kinematics_planar import planar_kernel
 from .kinematics_spatial import spatial_kernel
+
+invalidate_if_changed()  # before any cached kernel of this module is loaded
 
 __all__ = ["platform_rotation_kernel", "leg_kernel", "platform_kernel"]
 
