@@ -326,11 +326,18 @@ def centerline(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=(0.0, 0.0
     return s, p, R
 
 
+@functools.lru_cache(maxsize=64)
+def _curvature_table(length, modes, normalised, samples):
+    s = np.linspace(0.0, length, samples)
+    phi = np.ascontiguousarray(basis.mode_values(s, length, modes, normalised))
+    phi.setflags(write=False)
+    return phi
+
+
 def max_bending_curvature(rod: Rod, q_e, samples: int = 201) -> float:
     """max_s |bending curvature| = max √(u_2² + u_3²) (strain check ε = r κ)."""
     q = _check_q(rod, q_e)
-    s = np.linspace(0.0, rod.length_m, samples)
-    phi = basis.mode_values(s, rod.length_m, rod.modes, rod.normalised_modes)
+    phi = _curvature_table(rod.length_m, rod.modes, rod.normalised_modes, int(samples))
     n = rod.modes
     u3 = phi @ q[:n]
     u2 = np.zeros_like(u3) if rod.planar else phi @ q[n:2 * n]

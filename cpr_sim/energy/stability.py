@@ -72,8 +72,21 @@ class Analysis:
     H_r: np.ndarray
     J_si: np.ndarray | None
     C_si: np.ndarray | None
-    t2_null_qp_fraction: float
     lowest_mode_out_of_plane: float
+
+    @property
+    def t2_null_qp_fraction(self) -> float:
+        """Norm of the q_p part of T2's null vector (unit): ~0 at a T2 singularity means U is singular (TL).
+
+        Computed on first use (one SVD of T2): floods need it only at boundary points.
+        """
+        v = self.__dict__.get("_t2_qp")
+        if v is None:
+            _, _, V2 = np.linalg.svd(self.T2)
+            n_p = self.P.shape[1]
+            v = float(np.linalg.norm(V2[-1, :n_p]))
+            object.__setattr__(self, "_t2_qp", v)
+        return v
 
     @property
     def T1(self) -> np.ndarray:
@@ -160,12 +173,8 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     W = np.vstack([Z.T @ Ws[xi], np.zeros((lay.n_constraints, 3))])
     T1, T2 = np.hstack([A, U]), np.hstack([P, U])
     ic1, icu = inverse_condition(T1), inverse_condition(U)
-    # one SVD of T2 gives its inverse condition number and its null vector:
-    # how much of that vector is q_p (0 -> U singular, TL)
-    _, s2, V2 = np.linalg.svd(T2)
-    ic2 = float(s2[-1] / s2[0]) if s2[0] > 0 else 0.0
+    ic2 = inverse_condition(T2)
     n_p = p_.stop - p_.start
-    qp_frac = float(np.linalg.norm(V2[-1, :n_p]))
     # out-of-plane share of the lowest H_r mode (spatial): fraction of the mode in out-of-plane coordinates
     oop = 0.0
     if not model.planar and eig.size:
@@ -192,7 +201,7 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
         strains[leg.name] = leg.rod_radius_m * kappa
     res = Analysis(eig, bool(eig.size == 0 or eig[0] > 0.0), ic1, ic2, icu, thr,
                    max(strains.values()) if strains else 0.0, model.strain_limit, strains,
-                   A, U, P, W, Z, Phi_x.T, H_r, J_si, C_si, qp_frac, oop)
+                   A, U, P, W, Z, Phi_x.T, H_r, J_si, C_si, oop)
     if C_si is not None:
         nu = lay.u.stop - lay.u.start
         n_e = lay.e.stop - lay.e.start
