@@ -33,6 +33,7 @@ square |x|, |y| ≤ 0.6 m about the motor axis (the link is 0.564 m long).
 
 from __future__ import annotations
 
+import bisect
 import enum
 import math
 import time
@@ -230,7 +231,7 @@ class FloodSettings:
                                                                           min_step_fraction=1.0 / 16))
     max_jump: float = 4.0
     first_jump: float = 1.0
-    save_every: int = 2000
+    save_every: int = 5000
     progress: bool = True
     predictor: bool = False
 
@@ -284,17 +285,18 @@ class FloodState:
         """Expanded nodes with at least one in-grid neighbour not yet tried from them (restricted to ``mask``)."""
         a = self.arrays
         n0, n1 = self.grid.shape
-        out = []
-        for i, j in zip(*np.nonzero((a["reason"] == StopReason.EXPANDED) & a["solved"])):
-            if mask is not None and not mask[i, j]:
-                continue
-            for k, (di, dj) in enumerate(NEIGHBOURS):
-                ii, jj = i + di, j + dj
-                if 0 <= ii < n0 and 0 <= jj < n1 and not (a["tried"][i, j] >> k) & 1 and not a["solved"][ii, jj] \
-                        and (mask is None or mask[ii, jj]):
-                    out.append((int(i), int(j)))
-                    break
-        return out
+        solved, tried = a["solved"], a["tried"]
+        base = (a["reason"] == StopReason.EXPANDED) & solved
+        if mask is not None:
+            base &= mask
+        # open[i, j]: some in-grid neighbour k of (i, j) is unsolved (and in the mask) and not tried from (i, j)
+        free = ~solved if mask is None else (~solved & mask)
+        open_ = np.zeros((n0, n1), bool)
+        for k, (di, dj) in enumerate(NEIGHBOURS):
+            src = (slice(max(0, -di), n0 - max(0, di)), slice(max(0, -dj), n1 - max(0, dj)))
+            dst = (slice(max(0, di), n0 - max(0, -di)), slice(max(0, dj), n1 - max(0, -dj)))
+            open_[src] |= free[dst] & ((tried[src] >> k) & 1 == 0)
+        return [(int(i), int(j)) for i, j in zip(*np.nonzero(base & open_))]
 
 
 # --------------------------------------------------------------------------- #
@@ -316,14 +318,14 @@ def node_values(eq: Equilibrium, space: str) -> dict:
            "ee_z": ee[2], "iterations": eq.iterations}
     try:
         a = analyse(eq, maps=False)
-        ZL = np.hstack([a.Z, a.Lambda])
-        sZL = np.linalg.slogdet(ZL)[0]
+        # one batched LU for the three determinant signs (same LAPACK getrf per matrix as separate calls)
+        sT1, sT2, sZL = np.linalg.slogdet(np.stack([a.T1, a.T2, np.hstack([a.Z, a.Lambda])]))[0]
         out.update(
             stable=a.stable, lowest_eigenvalue=a.lowest_eigenvalue,
-            negative_eigenvalues=int(np.sum(a.hessian_eigenvalues < 0)),
+            negative_eigenvalues=int(np.count_nonzero(a.hessian_eigenvalues < 0)),
             inverse_condition_T1=a.inverse_condition_T1, inverse_condition_T2=a.inverse_condition_T2,
             inverse_condition_U=a.inverse_condition_U,
-            sign_T1=int(np.linalg.slogdet(a.T1)[0] * sZL), sign_T2=int(np.linalg.slogdet(a.T2)[0] * sZL),
+            sign_T1=int(sT1 * sZL), sign_T2=int(sT2 * sZL),
             max_strain=a.max_strain, lowest_mode_out_of_plane=a.lowest_mode_out_of_plane,
             strain_ok=a.strain_ok, analysis_ok=True)
     except (np.linalg.LinAlgError, ValueError):
@@ -380,6 +382,38 @@ def seed_equilibrium(model: CprModel, grid: Grid, seed: Sequence[float] | None =
 # --------------------------------------------------------------------------- #
 # Breadth-first flood
 # --------------------------------------------------------------------------- #
+class _RecentJumps:
+    """The last ``maxlen`` accepted jumps (a deque) with a sorted copy, so the median is O(1) per node.
+
+    ``median()`` equals ``float(np.median(list(self)))`` (middle value, or the mean of the two middle values).
+    """
+
+    def __init__(self, values, maxlen: int) -> None:
+        self._q: deque[float] = deque((float(v) for v in values), maxlen=maxlen)
+        self._sorted = sorted(self._q)
+        self._maxlen = maxlen
+
+    def __len__(self) -> int:
+        return len(self._q)
+
+    def __iter__(self):
+        return iter(self._q)
+
+    def append(self, v: float) -> None:
+        v = float(v)
+        if len(self._q) == self._maxlen:
+            old = self._q[0]
+            del self._sorted[bisect.bisect_left(self._sorted, old)]
+        self._q.append(v)
+        bisect.insort(self._sorted, v)
+
+    def median(self) -> float:
+        s, n = self._sorted, len(self._sorted)
+        if n % 2:
+            return s[n // 2]
+        return (s[n // 2 - 1] + s[n // 2]) / 2.0
+
+
 def _store(state: FloodState, i: int, j: int, eq: Equilibrium, vals: dict) -> None:
     a = state.arrays
     a["solved"][i, j] = True
@@ -425,10 +459,11 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
     settings = replace(settings, solver=solver)
     predictor_solver = replace(solver, min_step_fraction=1.0)   # Newton only, no continuation
 
-    def limit_now(recent) -> float:
-        return settings.max_jump * float(np.median(recent)) if len(recent) >= 8 else settings.first_jump
     inv_scale = 1.0 / scales(model).z
-    recent: deque[float] = deque(state.meta.get("recent_jumps", []), maxlen=256)
+    recent = _RecentJumps(state.meta.get("recent_jumps", []), 256)
+
+    def limit_now(recent) -> float:
+        return settings.max_jump * recent.median() if len(recent) >= 8 else settings.first_jump
     queue: deque[tuple[int, int]] = deque(state.frontier(mask))
     bar = None
     if settings.progress:

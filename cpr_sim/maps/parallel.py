@@ -37,6 +37,28 @@ def default_workers() -> int:
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
 
 
+def _single_threaded_blas() -> None:
+    """Worker initializer: one BLAS thread per process.
+
+    The matrices are small, so BLAS threads only oversubscribe the cores when
+    every core already runs a worker (2 workers x 2 OpenBLAS threads on 2 cores
+    made each node ~35 % slower); results are unchanged.
+    """
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:   # optional: without it the workers keep the BLAS default
+        return
+    global _BLAS_LIMIT
+    _BLAS_LIMIT = threadpool_limits(limits=1, user_api="blas")
+
+
+_BLAS_LIMIT = None
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers, initializer=_single_threaded_blas)
+
+
 def _substate(state: FloodState, sl: slice) -> FloodState:
     g = Grid(state.grid.space, state.grid.axis0[sl], state.grid.axis1)
     arrays = {k: v[sl].copy() for k, v in state.arrays.items()}
@@ -97,7 +119,7 @@ def tiled_flood(model: CprModel, grid: Grid, *, seed=None, state: FloodState | N
 
         bar = tqdm(total=n_strips, desc=f"{grid.space.upper()} flood ({model.variant}, {workers} processes)",
                    unit="strip", mininterval=0.5)
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with _pool(workers) as pool:
         futs = [pool.submit(_flood_strip, model, _substate(state, sl), settings, k) for k, sl in enumerate(strips)]
         for fut in as_completed(futs):
             k, sub = fut.result()
@@ -144,7 +166,7 @@ def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing
 
         bar = tqdm(total=len(crossings), desc=f"boundaries ({workers} processes)", unit="crossing", mininterval=0.5)
     results: list[list] = [None] * n_chunks  # type: ignore[list-item]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with _pool(workers) as pool:
         futs = {pool.submit(_locate_chunk, model, state, ch, seed_sign, med, settings): k for k, ch in enumerate(chunks)}
         for fut in as_completed(futs):
             k = futs[fut]
