@@ -49,6 +49,27 @@ __all__ = ["run_ramp", "settle", "run_dynamic", "reach"]
 _FOLD_RATIO = 0.25
 
 
+_JUMP_FACTOR = 25.0
+
+
+def _is_branch_jump(h: History, model, arc_m: float, ratios: list[float]) -> bool:
+    """EE displacement of an accepted step / (motor increment x link length), against the running median.
+
+    Near a fold dp/dq grows like 1/sqrt(distance): the ratio rises gradually as the
+    steps halve. A jump to another equilibrium branch moves the EE by centimetres for
+    a tiny increment: more than ``_JUMP_FACTOR`` times the median so far. The ratio
+    of an accepted step is appended to ``ratios``.
+    """
+    if arc_m <= 0 or len(h) == 0:
+        return False
+    d = float(np.linalg.norm(np.asarray(model.ee_position()) - h["ee_position_m"][-1]))
+    r = d / arc_m
+    if len(ratios) >= 3 and r > _JUMP_FACTOR * float(np.median(ratios)) and d > 1e-3:
+        return True
+    ratios.append(r)
+    return False
+
+
 def _fold_extrapolates(h: History, nominal: float) -> bool:
     """(ω²)² of the last two accepted rows, extrapolated in the ramp fraction, vanishes within 2 nominal steps."""
     lam = h["lowest_in_plane_eigenvalue"]
@@ -255,11 +276,20 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
         bar = tqdm(total=ramp.steps, desc="exudyn ramp", unit="step", leave=False)
     found = {"out": False, "in": False}
     limit = False
+    ratios: list[float] = []
     try:
+        link = robot.geometry.link_length_m
         while f < 1.0 - 1e-12:
             step = min(step, 1.0 - f)
             q = start + (f + step) * delta
+            prev_state, prev_q = solver._accepted, solver._accepted_q
             res = solver.solve(q)
+            if res.success and _is_branch_jump(h, model, step * float(np.max(np.abs(delta))) * link, ratios):
+                # Newton converged, but to another branch: the EE moved far more than the motors
+                # can explain (a silent snap across a fold); undo and halve the step like a failure
+                solver._accepted, solver._accepted_q = prev_state, prev_q
+                solver.restore()
+                res = type(res)(False, res.q_a_rad, "Newton converged to another branch (EE jump)", -1)
             if res.success:
                 f += step
                 _record_static(h, model, ramp.hold_s + f * travel, q, f, eig())

@@ -109,11 +109,19 @@ def test_short_ramp_records_eigenvalues(tmp_path):
 
 @pytest.mark.slow
 def test_ramp_across_fold_ends_in_limit_point_and_snap(tmp_path):
-    """Measured with the default model: fold at q = (-49.31, -59.31) deg on (-85,-95) -> (95,85)."""
-    ramp = Ramp.from_degrees((-55.0, -65.0), (-45.0, -55.0), steps=10)
-    h = run_ramp(ROBOT, ramp, progress=False, checkpoint=tmp_path / "t2a")
+    """A T2a ramp of the validation protocol (sigma = -60 deg, clamps closing from delta = 12 deg).
+
+    The reference model (with_rod_torsion reading) puts the fold at delta = 4.18 deg, i.e.
+    q = (-55.82, -64.18) deg; the static ramp must stop there (within 0.5 deg) and the dynamic
+    run from the last stable state must jump: kinetic energy above 1 mJ and the EE displaced
+    by more than 10 mm from the limit point.
+    """
+    approach = [(math.radians(-50), math.radians(-130)), (math.radians(-20), math.radians(-100))]
+    ramp = Ramp.from_degrees((-48.0, -72.0), (-56.0, -64.0), steps=16)
+    h = run_ramp(ROBOT, ramp, approach=approach, progress=False, checkpoint=tmp_path / "t2a")
     assert h.status == "limit_point", h.message
     lp = h.event("limit_point")
-    assert lp.q_exp_deg[0] == pytest.approx(-49.31, abs=0.2)
-    snap = h.event("snap")
-    assert snap is not None and np.nanmax(h["kinetic_energy_j"]) > 1e-3
+    assert lp.q_exp_deg[0] == pytest.approx(-55.82, abs=0.5)
+    assert np.nanmax(h["kinetic_energy_j"]) > 1e-3
+    jump = np.linalg.norm(h["ee_position_m"][-1] - np.asarray(lp.p_exp_m))
+    assert jump > 0.01, jump
