@@ -421,7 +421,13 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
                 f.result()
                 bar.update(1)
     elif (jobs or os.cpu_count() or 1) > 1 and len(todo) > 1:
-        with ProcessPoolExecutor(max_workers=jobs or os.cpu_count()) as pool:
+        # "spawn", not fork: a worker forked from a process whose threads (numba,
+        # OpenBLAS, Exudyn, a test runner) hold locks can deadlock -- the video task
+        # hung in EGL set-up that way when the run was started from pytest
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=jobs or os.cpu_count(), mp_context=ctx) as pool:
             futs = [pool.submit(execute, src, str(out), t) for t in todo]
             for f in as_completed(futs):
                 f.result()
