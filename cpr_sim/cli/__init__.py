@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import os
 import sys
 from collections.abc import Sequence
 
@@ -59,9 +58,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``cpr-sim`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code."""
-    # Off-screen rendering: MuJoCo picks its GL backend when first imported,
-    # so this must precede any import of mujoco (here and in worker processes).
-    os.environ.setdefault("MUJOCO_GL", "egl")
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

@@ -121,6 +121,15 @@ def _static_settings():
     return ss
 
 
+def _current_state(mbs: Any):
+    """(Current configuration type, systemData, q, q_t, λ) of ``mbs`` (copies, to restore it afterwards)."""
+    exu = _exu()
+    cur = exu.ConfigurationType.Current
+    sd = mbs.systemData
+    return (cur, sd, np.array(sd.GetODE2Coordinates(cur), dtype=float),
+            np.array(sd.GetODE2Coordinates_t(cur), dtype=float), np.array(sd.GetAECoordinates(cur), dtype=float))
+
+
 def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6, colored: bool = True) -> TangentMatrices:
     """K_t, -df/dq, C_q and M of ``mbs`` at its current state (coordinates and λ).
 
@@ -131,11 +140,7 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6, colored: bool = True
     colours) evaluations.
     """
     exu = _exu()
-    cur = exu.ConfigurationType.Current
-    sd = mbs.systemData
-    q0 = np.array(sd.GetODE2Coordinates(cur), dtype=float)
-    v0 = np.array(sd.GetODE2Coordinates_t(cur), dtype=float)
-    lam = np.array(sd.GetAECoordinates(cur), dtype=float)
+    cur, sd, q0, v0, lam = _current_state(mbs)
     ss = _static_settings()
     solver = exu.MainSolverStatic()
     exu.SuppressWarnings(True)  # the dense-solver size hint: dense matrices are what this routine needs
@@ -274,11 +279,7 @@ def sparse_tangent(mbs: Any, *, fd_step: float = 1e-6) -> SparseTangent:
     the constraints' analytic Jacobians; the current state is left unchanged.
     """
     exu = _exu()
-    cur = exu.ConfigurationType.Current
-    sd = mbs.systemData
-    q0 = np.array(sd.GetODE2Coordinates(cur), dtype=float)
-    v0 = np.array(sd.GetODE2Coordinates_t(cur), dtype=float)
-    lam = np.array(sd.GetAECoordinates(cur), dtype=float)
+    cur, sd, q0, v0, lam = _current_state(mbs)
     ss = _static_settings()
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     solver = exu.MainSolverStatic()

@@ -11,6 +11,13 @@ Public API::
     MujocoSettings                                           # frozen settings
 """
 
+import os
+
+# MuJoCo picks its GL backend when it is first imported; off-screen EGL is the
+# only one that works without a display. Set here, before any submodule
+# imports mujoco, so every entry point (CLI, validation workers, tests) gets it.
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 from .generator import CHAINS, ModelHandles, MujocoRobot, build_model, build_spec, export_mjcf
 from .rod import RodSection, build_cantilever, node_layout
 from .settings import MujocoSettings, SettingsError

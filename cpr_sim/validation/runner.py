@@ -306,7 +306,6 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: dict, a: dict) -> d
 
 
 def _task_video(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
-    os.environ.setdefault("MUJOCO_GL", "egl")
     from ..mujoco import render_ramp
 
     s = a["sigma"]
@@ -324,7 +323,6 @@ _TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "co
 
 def execute(case_source: str, out_dir: str, task: Task) -> str:
     """Run one task in this process and write its JSON (also on failure, with the message). Returns the key."""
-    os.environ.setdefault("MUJOCO_GL", "egl")  # before any mujoco import in this worker
     out = Path(out_dir)
     case = load_case(case_source)
     curves = read_json(out / "reference" / "curves.json")
@@ -393,7 +391,6 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
             raise RuntimeError(f"engine {eng!r} of case {case.name!r} is not installed (pip install {eng})")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    os.environ.setdefault("MUJOCO_GL", "egl")  # inherited by the worker processes
     t0 = time.perf_counter()
     robot = case.robot()
     manifest = {"command": command or " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
