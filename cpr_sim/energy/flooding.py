@@ -49,9 +49,10 @@ from .statics import Equilibrium, SolverSettings, scales, solve_fgsp, solve_igsp
 
 __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
            "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",
-           "same_branch", "fold_sheet_jump"]
+           "same_branch", "fold_sheet_jump", "mark_seams", "EDGE_BITS"]
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
+EDGE_BITS = ("tried", "failed", "seam")            # per-node bit fields over NEIGHBOURS (not copied between grids)
 
 
 class FloodError(ValueError):
@@ -79,6 +80,8 @@ NODE_FIELDS: dict[str, tuple[str, float, str]] = {
     "stable": ("bool", False, "H_r positive definite"),
     "reason": ("int8", 0, "StopReason code (see reason_legend)"),
     "tried": ("uint8", 0, "bit k set: this node was already used to warm-start neighbour k (NEIGHBOURS)"),
+    "failed": ("uint8", 0, "bit k set: solving neighbour k from this node failed (no solution, branch jump, fold)"),
+    "seam": ("uint8", 0, "bit k set: neighbour k is solved on another branch (a sheet seam, see mark_seams)"),
     "lowest_eigenvalue": ("float64", np.nan, "lowest eigenvalue of H_r (units EI_ref/L)"),
     "negative_eigenvalues": ("int16", -1, "number of negative H_r eigenvalues"),
     "inverse_condition_T1": ("float64", np.nan, "sigma_min/sigma_max of T1 = [A U] (scaled)"),
@@ -499,18 +502,21 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
                 bar.update(1)
             if not eq.success:
                 a["reason"][ii, jj] = StopReason.NO_SOLUTION
+                a["failed"][i, j] |= np.uint8(1 << k)
                 continue
             jump = _jump(model, eq.z, state.z[i, j], inv_scale)
             limit = limit_now(recent)
             if jump > limit:
                 if not same_branch(model, grid.space, grid.point(i, j), eq, start, settings.solver, inv_scale):
                     a["reason"][ii, jj] = StopReason.BRANCH_JUMP
+                    a["failed"][i, j] |= np.uint8(1 << k)
                     continue
             else:
                 recent.append(jump)
             vals = node_values(eq, grid.space)
             if grid.space == "js" and fold_sheet_jump(vals, a["negative_eigenvalues"][i, j]):
                 a["reason"][ii, jj] = StopReason.BRANCH_JUMP
+                a["failed"][i, j] |= np.uint8(1 << k)
                 continue
             _store(state, ii, jj, eq, vals)
             # the node it came from need not be tried from here
@@ -528,3 +534,69 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
     if checkpoint is not None:
         checkpoint(state)
     return state
+
+
+# --------------------------------------------------------------------------- #
+# Sheet seams
+# --------------------------------------------------------------------------- #
+def mark_seams(model: CprModel, state: FloodState, settings: FloodSettings = FloodSettings()) -> int:
+    """Mark grid edges whose two solved nodes lie on different branches (sheets); returns their number.
+
+    Where the solution set over the grid is multi-valued (the JS near the
+    stretched line q_a1 = q_a2: inside the cusp of the T2a folds two stable
+    configurations exist, the opened one and the sagging one, joined through
+    the hanging pose), two flood fronts can arrive on different sheets and
+    meet along a seam. A node that failed from one side (the fold) is then
+    solved from the other, and nothing in the per-node data shows the fold.
+    An edge between solved nodes is a seam candidate if solving across it
+    failed during the flood (``failed`` bit) or if its scaled shape change
+    exceeds ``settings.max_jump`` × the median over all edges; a candidate
+    is a seam unless Newton from one end, at the other end's point, returns
+    that end's stored state (:func:`same_branch`, either way round). Sets
+    the symmetric ``seam`` bits and ``state.meta["seams_checked"]``.
+    """
+    a = state.arrays
+    grid = state.grid
+    n0, n1 = grid.shape
+    d = model.layout.d
+    inv = (1.0 / scales(model).z)[d]
+    step = float(np.max(grid.step)) * 1.001
+    solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
+    problem = "fgsp" if grid.space == "js" else "igsp"
+    ok = a["solved"]
+    zd = state.z[..., d] * inv
+    edges = []
+    jumps = []
+    for k in (0, 2):                       # (1, 0) and (0, 1): every edge once, from its lower node
+        di, dj = NEIGHBOURS[k]
+        back = NEIGHBOURS.index((-di, -dj))
+        A = (slice(0, n0 - di), slice(0, n1 - dj))
+        B = (slice(di, n0), slice(dj, n1))
+        both = ok[A] & ok[B]
+        jump = np.where(both, np.max(np.abs(zd[B] - zd[A]), axis=-1, initial=0.0, where=both[..., None]), np.nan)
+        failed = (((a["failed"][A] >> k) & 1) | ((a["failed"][B] >> back) & 1)).astype(bool)
+        edges.append((k, back, both, jump, failed))
+        jumps.append(jump[both])
+    all_j = np.concatenate(jumps) if jumps else np.zeros(0)
+    if all_j.size == 0:
+        state.meta["seams_checked"] = True
+        return 0
+    limit = settings.max_jump * float(np.median(all_j))
+    a["seam"][:] = 0
+    count = 0
+    for k, back, both, jump, failed in edges:
+        di, dj = NEIGHBOURS[k]
+        cand = both & (failed | (jump > limit))
+        for i, j in zip(*np.nonzero(cand)):
+            i, j = int(i), int(j)
+            ii, jj = i + di, j + dj
+            ea = state.equilibrium(model, i, j, problem)
+            eb = state.equilibrium(model, ii, jj, problem)
+            if same_branch(model, grid.space, grid.point(ii, jj), ea, eb, solver, 1.0 / scales(model).z) or \
+                    same_branch(model, grid.space, grid.point(i, j), eb, ea, solver, 1.0 / scales(model).z):
+                continue
+            a["seam"][i, j] |= np.uint8(1 << k)
+            a["seam"][ii, jj] |= np.uint8(1 << back)
+            count += 1
+    state.meta["seams_checked"] = True
+    return count

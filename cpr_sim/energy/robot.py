@@ -198,6 +198,13 @@ class CprModel:
     def length_scale_m(self) -> float:
         return max(leg.rod.length_m for leg in self.legs)
 
+    @cached_property
+    def reach_m(self) -> float:
+        """Largest distance of the platform origin from the motor axis: the shortest leg, straight."""
+        return min(float(np.hypot(*leg.clamp_position_m[:2])) + leg.rod.length_m
+                   + float(np.linalg.norm(leg.tip_offset_m)) + float(np.linalg.norm(leg.attachment_m))
+                   for leg in self.legs)
+
     def variable_names(self) -> list[str]:
         lay = self.layout
         names = [f"q_a{i + 1}" for i in range(self.n_motors)]

@@ -39,7 +39,7 @@ __all__ = ["library_versions", "save_flood", "load_flood", "save_curves", "load_
 FLOOD_FILE = "flood.npz"
 CURVES_FILE = "curves.npz"
 SUMMARY_FILE = "summary.json"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2   # 2: per-node edge bits 'failed' and 'seam' (missing in version 1 files: zero)
 
 
 def library_versions() -> dict[str, str]:
@@ -138,10 +138,13 @@ def load_flood(path: Path) -> tuple[FloodState, dict]:
     with np.load(path, allow_pickle=False) as d:
         meta = json.loads(str(d["meta_json"]))
         grid = Grid(meta["space"], d["axis0"], d["axis1"])
-        arrays = {k: d[k].copy() for k in NODE_FIELDS}
+        shape = tuple(meta["grid"]["shape"])
+        arrays = {k: d[k].copy() if k in d.files else np.full(shape, fill, dtype=dt)
+                  for k, (dt, fill, _) in NODE_FIELDS.items()}
         state = FloodState(grid, arrays, d["z"].copy(), d["lam"].copy(), tuple(meta["seed_index"]),
                            {"recent_jumps": meta.get("recent_jumps", []),
-                            "flood_seconds": meta.get("flood_seconds", 0.0)})
+                            "flood_seconds": meta.get("flood_seconds", 0.0),
+                            "seams_checked": bool(meta.get("seams_checked", False))})
     return state, meta
 
 

@@ -15,6 +15,8 @@ stability      the number of negative H_r eigenvalues      regula falsi on the e
 type1          oriented sign of det T1 changes (JS)        regula falsi on sign·(1/cond T1)
 fold           a solved node next to one without           bisection on "solvable from the
                solution (or a branch jump)                 solved side" (the solver's limit)
+seam           two solved nodes on different branches      the same bisection from each end on
+               (``mark_seams``)                            its own branch (none if it goes on)
 strain         solved node next to a strain violation      regula falsi on ε − ε_max
 =============  =========================================  =====================================
 
@@ -28,11 +30,15 @@ Each located point is classified from the linearisation there:
   below its typical value, else ``no_solution``;
 * type1 crossing: ``T1a``; strain: ``strain``.
 
-Type-2 points are named ``T2b`` when the robot there is on the seed's side
-of every Type-1 curve (oriented sign of det T1 equal to the seed's: the
-configuration is reachable by imposing the EE position, so in the WS this
-curve encloses the unstable region (3)), and ``T2a`` otherwise (beyond T1a:
-it bounds the region (2) that only joint commands reach).
+Type-2 points are named by where the EE is (the paper names the two curves
+but gives no rule): ``T2a`` in the outer part of the reach (EE farther than
+``BoundarySettings.t2a_reach_fraction`` × :attr:`CprModel.reach_m` from the
+motor axis: the nearly stretched configurations just beyond T1a, bounding
+the region (2) that only joint commands reach), ``T2b`` in the inner part
+(the folded configurations around the motor axis, enclosing the unstable
+WS region (3)). On the default robot the two groups are far apart: T2a at
+0.45–0.564 m, T2b below 0.15 m. (An earlier rule, the side of T1 by the
+sign of det T1, broke down on the JS's multi-valued sheets near q_a1 = q_a2.)
 
 The inverse condition numbers are ~5e-5 everywhere in the spatial model
 (K_y ≫ K_x), so the paper's 1e-5 threshold is not used to find curves; it is
@@ -66,13 +72,15 @@ class BoundarySettings:
     have a few percent or more, 0.055–0.07 measured at the motor axis).
     ``fold_eigenvalue_tol``: a JS fold is Type-2 if |λ(H_r)| at the limit is below it (EI_ref/L units;
     regular states have ~0.04–0.9). ``type1_drop``: a WS fold is Type-1 if 1/cond(T1) at the limit is
-    below this fraction of its median over the map."""
+    below this fraction of its median over the map. ``t2a_reach_fraction``: Type-2 points with the EE
+    farther than this fraction of the reach from the motor axis are T2a, the others T2b (module docstring)."""
 
     t_tol: float = 1e-3
     max_evaluations: int = 40
     qp_tol: float = 1e-3
     fold_eigenvalue_tol: float = 0.02
     type1_drop: float = 0.25
+    t2a_reach_fraction: float = 0.5
     solver: SolverSettings = SolverSettings(max_iterations=20, min_step_fraction=0.5)
 
 
@@ -82,7 +90,7 @@ class Crossing:
     j: int
     ii: int
     jj: int
-    kind: str   # "stability" | "type1" | "fold" | "strain"
+    kind: str   # "stability" | "type1" | "fold" | "seam" | "strain"
 
 
 @dataclass(frozen=True)
@@ -132,21 +140,33 @@ def region_areas(state: FloodState) -> dict[str, float]:
 
 # --------------------------------------------------------------------------- crossings
 def find_crossings(state: FloodState) -> list[Crossing]:
-    """Every grid edge across which the map changes (module table). ``i, j`` is the solved side."""
+    """Every grid edge across which the map changes (module table). ``i, j`` is the solved side.
+
+    Seam edges (two solved nodes on different branches, see
+    :func:`~cpr_sim.energy.flooding.mark_seams`) are not stability or
+    Type-1 crossings (the two states are not joined along the edge); each
+    end gives a ``seam`` crossing instead: a fold searched on that end's
+    own branch towards the other node.
+    """
     a = state.arrays
     n0, n1 = state.grid.shape
     ok = a["solved"] & (a["reason"] != StopReason.ANALYSIS_FAILED)
     fail = (a["reason"] == StopReason.NO_SOLUTION) | (a["reason"] == StopReason.BRANCH_JUMP)
     strain = a["solved"] & (a["reason"] == StopReason.STRAIN_LIMIT)
     out: list[Crossing] = []
-    for di, dj in NEIGHBOURS[::2]:   # (1, 0) and (0, 1): every edge once
+    for k in (0, 2):   # (1, 0) and (0, 1): every edge once
+        di, dj = NEIGHBOURS[k]
         A = (slice(0, n0 - di), slice(0, n1 - dj))
         B = (slice(di, n0), slice(dj, n1))
+        seam = ((a["seam"][A] >> k) & 1).astype(bool)
         both = ok[A] & ok[B] & ~strain[A] & ~strain[B]
         for name, diff in (("stability", a["negative_eigenvalues"][A] != a["negative_eigenvalues"][B]),
                            ("type1", a["sign_T1"][A] != a["sign_T1"][B])):
-            for i, j in zip(*np.nonzero(both & diff)):
+            for i, j in zip(*np.nonzero(both & diff & ~seam)):
                 out.append(Crossing(int(i), int(j), int(i + di), int(j + dj), name))
+        for i, j in zip(*np.nonzero(both & seam)):
+            out.append(Crossing(int(i), int(j), int(i + di), int(j + dj), "seam"))
+            out.append(Crossing(int(i + di), int(j + dj), int(i), int(j), "seam"))
         for kind, bad in (("fold", fail), ("strain", strain)):
             good = ok & ~strain
             for i, j in zip(*np.nonzero(good[A] & bad[B])):
@@ -168,11 +188,12 @@ class _Segment:
         self.pb = state.grid.point(c.ii, c.jj)
         problem = "fgsp" if state.grid.space == "js" else "igsp"
         self.known: dict[float, Equilibrium] = {0.0: state.equilibrium(model, c.i, c.j, problem)}
-        if state.arrays["solved"][c.ii, c.jj]:
+        # across a seam the other node's state is on another branch: never start from it
+        if state.arrays["solved"][c.ii, c.jj] and c.kind != "seam":
             self.known[1.0] = state.equilibrium(model, c.ii, c.jj, problem)
         self.inv_scale = 1.0 / scales(model).z
         self.evaluations = 0
-        self.check_sheet = c.kind == "fold"
+        self.check_sheet = c.kind in ("fold", "seam")
         self.n_neg0 = int(state.arrays["negative_eigenvalues"][c.i, c.j])
 
     def solve(self, t: float) -> Equilibrium | None:
@@ -253,8 +274,7 @@ def _bisect_fold(seg: _Segment, settings: BoundarySettings):
     return lo, eq_lo
 
 
-def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sign_T1: int,
-                    median_ic_T1: float, settings: BoundarySettings = BoundarySettings()) -> BoundaryPoint | None:
+def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, median_ic_T1: float, settings: BoundarySettings = BoundarySettings()) -> BoundaryPoint | None:
     """Locate crossing ``c`` on its grid segment and classify it (module docstring); None if it cannot."""
     seg = _Segment(model, state, c, settings)
     a = state.arrays
@@ -282,15 +302,16 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sig
         res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
     else:
         res = _bisect_fold(seg, settings)
+        if c.kind == "seam" and res[0] > 1.0 - 2.0 * settings.t_tol:
+            return None      # this end's branch goes on across the seam: the fold belongs to the other end
     if res is None:
         return None
     t, eq = res
     an = analyse(eq, maps=False)
-    sZL = np.linalg.slogdet(np.hstack([an.Z, an.Lambda]))[0]
-    sign_t1 = int(np.linalg.slogdet(an.T1)[0] * sZL)
     ev = an.hessian_eigenvalues
     lam_near0 = float(ev[np.argmin(np.abs(ev))]) if ev.size else math.nan
-    type2_name = "T2b" if sign_t1 == seed_sign_T1 else "T2a"
+    ee = eq.ee_position
+    type2_name = "T2a" if math.hypot(ee[0], ee[1]) > settings.t2a_reach_fraction * model.reach_m else "T2b"
     if c.kind == "stability":
         name = "TL" if an.t2_null_qp_fraction < settings.qp_tol else type2_name
     elif c.kind == "type1":
@@ -303,7 +324,6 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sig
             name = "TL"
     else:
         name = "T1a" if an.inverse_condition_T1 < settings.type1_drop * median_ic_T1 else "no_solution"
-    ee = eq.ee_position
     p = seg.pa + t * (seg.pb - seg.pa)
     other = (float(ee[0]), float(ee[1])) if space == "js" else (float(eq.z[0]), float(eq.z[1]))
     return BoundaryPoint(name, c.kind, (float(p[0]), float(p[1])), other, float(t), (c.i, c.j, c.ii, c.jj),
@@ -314,7 +334,7 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, seed_sig
 def locate_all(model: CprModel, state: FloodState, crossings: list[Crossing],
                settings: BoundarySettings = BoundarySettings(), progress: bool = False) -> list[BoundaryPoint]:
     """Locate every crossing (sequentially; :mod:`cpr_sim.maps.workspace` spreads this over processes)."""
-    seed_sign, med = seed_reference(state)
+    med = median_inverse_condition_T1(state)
     it = crossings
     if progress:
         from tqdm.auto import tqdm
@@ -322,17 +342,17 @@ def locate_all(model: CprModel, state: FloodState, crossings: list[Crossing],
         it = tqdm(crossings, desc="boundaries", unit="crossing", mininterval=0.5)
     out = []
     for c in it:
-        bp = locate_crossing(model, state, c, seed_sign_T1=seed_sign, median_ic_T1=med, settings=settings)
+        bp = locate_crossing(model, state, c, median_ic_T1=med, settings=settings)
         if bp is not None:
             out.append(bp)
     return out
 
 
-def seed_reference(state: FloodState) -> tuple[int, float]:
+def median_inverse_condition_T1(state: FloodState) -> float:
+    """Median 1/cond(T1) over the solved nodes: the reference for a WS fold being Type-1."""
     a = state.arrays
-    s = int(a["sign_T1"][state.seed_index])
     ic = a["inverse_condition_T1"][a["solved"]]
-    return s, float(np.nanmedian(ic)) if ic.size else 0.0
+    return float(np.nanmedian(ic)) if ic.size else 0.0
 
 
 def curves_from_points(points: list[BoundaryPoint]) -> dict[str, np.ndarray]:

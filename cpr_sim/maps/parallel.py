@@ -25,10 +25,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..energy.flooding import NODE_FIELDS, FloodSettings, FloodState, Grid, _store, flood, node_values, \
+from ..energy.flooding import EDGE_BITS, NODE_FIELDS, FloodSettings, FloodState, Grid, _store, flood, node_values, \
     seed_equilibrium
 from ..energy.robot import CprModel
-from .boundaries import BoundarySettings, Crossing, locate_crossing, seed_reference
+from .boundaries import BoundarySettings, Crossing, locate_crossing, median_inverse_condition_T1
 
 __all__ = ["default_workers", "tiled_flood", "parallel_locate"]
 
@@ -81,7 +81,7 @@ def _embed_coarse(state: FloodState, coarse: FloodState, stride: int) -> None:
             if c["solved"][ci, cj]:
                 i, j = ci * stride, cj * stride
                 for key in NODE_FIELDS:
-                    if key != "tried":
+                    if key not in EDGE_BITS:      # neighbour bits of the coarse grid mean other nodes
                         a[key][i, j] = c[key][ci, cj]
                 state.z[i, j] = coarse.z[ci, cj]
                 state.lam[i, j] = coarse.lam[ci, cj]
@@ -139,10 +139,10 @@ def tiled_flood(model: CprModel, grid: Grid, *, seed=None, state: FloodState | N
     return flood(model, grid, state=state, settings=replace(settings, progress=False), checkpoint=checkpoint)
 
 
-def _locate_chunk(model, state, chunk, seed_sign, med, settings):
+def _locate_chunk(model, state, chunk, med, settings):
     out = []
     for c in chunk:
-        bp = locate_crossing(model, state, c, seed_sign_T1=seed_sign, median_ic_T1=med, settings=settings)
+        bp = locate_crossing(model, state, c, median_ic_T1=med, settings=settings)
         if bp is not None:
             out.append(bp)
     return out
@@ -153,7 +153,7 @@ def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing
                     progress: bool = True) -> list:
     """Locate ``crossings`` in ``workers`` processes (chunks of the list); order preserved."""
     workers = default_workers() if workers is None else int(workers)
-    seed_sign, med = seed_reference(state)
+    med = median_inverse_condition_T1(state)
     if workers <= 1 or len(crossings) < 16:
         from .boundaries import locate_all
 
@@ -167,7 +167,7 @@ def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing
         bar = tqdm(total=len(crossings), desc=f"boundaries ({workers} processes)", unit="crossing", mininterval=0.5)
     results: list[list] = [None] * n_chunks  # type: ignore[list-item]
     with _pool(workers) as pool:
-        futs = {pool.submit(_locate_chunk, model, state, ch, seed_sign, med, settings): k for k, ch in enumerate(chunks)}
+        futs = {pool.submit(_locate_chunk, model, state, ch, med, settings): k for k, ch in enumerate(chunks)}
         for fut in as_completed(futs):
             k = futs[fut]
             results[k] = fut.result()

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid
+from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid, mark_seams
 from ..energy.robot import CprModel
 from ..energy.workspace_io import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
                                    save_curves, save_flood, write_json)
@@ -114,9 +114,14 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
     if not complete:
         state = tiled_flood(model, grid, seed=seed, state=state, settings=settings, workers=workers,
                             checkpoint=checkpoint)
+    timings["flood"] = time.perf_counter() - t0
+    if not complete or not state.meta.get("seams_checked"):
+        t_s = time.perf_counter()
+        timings["seams"] = mark_seams(model, state, settings)
+        timings["seam_check"] = time.perf_counter() - t_s
+        complete = False      # the saved flood lacks the seam bits: rewrite it, and the curves below
         if out is not None:
             save_flood(out, state, model, complete=True, extra=extra)
-    timings["flood"] = time.perf_counter() - t0
     curves = None
     if out is not None and resume and complete and (out / CURVES_FILE).exists():
         curves = load_curves(out)

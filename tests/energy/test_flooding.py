@@ -231,3 +231,48 @@ def test_spatial_ws_tl_bounds_an_unstable_region_near_the_axis(spatial):
     areas = region_areas(m.state)
     assert areas["unstable"] > 0.2
     assert all(c.kind != "type1" for c in find_crossings(m.state))
+
+
+# --------------------------------------------------------------------------- planar JS: the T2a folds
+@pytest.fixture(scope="module")
+def planar_js_cusp(planar):
+    """JS window around the hanging pose, q_a1, q_a2 in [-140, -40] deg (2.56 deg steps): it holds the cusp
+    where the T2a folds of the opened configurations meet the stretched line q_a1 = q_a2."""
+    g = Grid.uniform("js", np.radians([-140.0, -140.0]), np.radians([-40.0, -40.0]), 40)
+    return compute_map(planar, g, seed=np.radians([-70.0, -110.0]), settings=QUIET, workers=1)
+
+
+def test_js_folds_are_found_across_sheet_seams_and_lie_on_the_traced_t2a(planar, planar_js_cusp):
+    """Near q_a1 = q_a2 the FGSP has two stable sheets (opened and sagging) joined through the hanging pose;
+    the flood reaches the band below the T2a fold on the sagging sheet, so the fold shows only as a seam
+    between solved nodes. Every T2a point located there must lie on the fold traced independently by the
+    validation protocol (march in delta at fixed sigma + bisection to 1e-6 rad).
+
+    Tolerance 0.02 deg: the traced delta_f(sigma) is interpolated linearly between sigma = 10 deg samples
+    (second differences ~0.03 deg, so <= 0.004 deg interpolation error), the flood's points are bisected to
+    1e-3 of a 2.56 deg step (0.003 deg); measured: <= 0.005 deg."""
+    from cpr_sim.validation.protocol import trace_curves
+
+    m = planar_js_cusp
+    a = m.state.arrays
+    # seam bits are symmetric: bit k at (i, j) <=> the opposite bit at the neighbour
+    n0, n1 = m.grid.shape
+    for i, j in zip(*np.nonzero(a["seam"])):
+        for k, (di, dj) in enumerate(((1, 0), (-1, 0), (0, 1), (0, -1))):
+            if (a["seam"][i, j] >> k) & 1:
+                back = {0: 1, 1: 0, 2: 3, 3: 2}[k]
+                assert (a["seam"][i + di, j + dj] >> back) & 1
+    assert int((a["seam"] != 0).sum()) > 0
+    t2a = m.curves["T2a"]
+    q = np.degrees(t2a[:, :2])
+    sigma, delta = 0.5 * (q[:, 0] + q[:, 1]), 0.5 * (q[:, 0] - q[:, 1])
+    opened = (delta > 0.3) & (np.abs(sigma + 90.0) > 12.0)     # the opened sheet's folds, off the cusp tip
+    assert np.sum(opened & (sigma < -90)) >= 4 and np.sum(opened & (sigma > -90)) >= 4, (sigma, delta)
+    traced = trace_curves(ROBOT, "planar", np.arange(-130.0, -49.0, 10.0))["T2a"]
+    ts = np.array([p.sigma_deg for p in traced])
+    td = np.array([p.delta_deg for p in traced])
+    for s, d in zip(sigma[opened], delta[opened]):
+        if ts[0] <= s <= ts[-1]:
+            assert abs(d - np.interp(s, ts, td)) < 0.02, (s, d, np.interp(s, ts, td))
+    # the EE there is nearly stretched: T2a, not T2b
+    assert np.all(np.hypot(t2a[opened, 2], t2a[opened, 3]) > 0.5 * planar.reach_m)
