@@ -7,7 +7,7 @@ number reported is attempted nodes / wall time of the flood (boundary
 location is timed separately in ``--full``).
 
     .venv/bin/python benchmarks/bench_flooding.py            # the 8 window cases
-    .venv/bin/python benchmarks/bench_flooding.py --full     # + the 200 x 200 spatial JS flood (target <= 30 s)
+    .venv/bin/python benchmarks/bench_flooding.py --full     # + the 200 x 200 spatial JS map (flood target <= 30 s)
 
 Writes ``benchmarks/flooding.json`` (and prints a table).
 """
@@ -77,11 +77,17 @@ def main(argv=None) -> int:
         mp = compute_map(models["spatial"], g, workers=2, settings=FloodSettings(progress=False))
         total = time.perf_counter() - t
         tm = mp.meta["timings"]
-        full = {"grid": [200, 200], "workers": 2, "flood_s": tm["flood"], "boundaries_s": tm.get("boundaries"),
+        sm = mp.state.meta
+        full = {"grid": [200, 200], "workers": 2, "flood_s": tm["flood"], "seam_check_s": tm.get("seam_check"),
+                "flood_and_seams_s": tm["flood"] + tm.get("seam_check", 0.0),
+                "flood_phases_s": {k: sm.get(k + "_wall_seconds") for k in ("coarse", "strips", "stitch")},
+                "boundaries_s": tm.get("boundaries"), "crossings": tm.get("crossings"), "seams": tm.get("seams"),
                 "total_s": total, "attempted": mp.state.n_attempted, "solved": mp.state.n_solved,
                 "curves": {k: len(v) for k, v in mp.curves.items()}}
-        print(f"200 x 200 spatial JS: flood {tm['flood']:.1f} s ({mp.state.n_attempted} nodes), boundaries "
-              f"{tm.get('boundaries', 0):.1f} s, total {total:.1f} s")
+        print(f"200 x 200 spatial JS: flood {tm['flood']:.1f} s ({mp.state.n_attempted} nodes; coarse / strips / "
+              f"stitch {sm.get('coarse_wall_seconds', 0):.1f} / {sm.get('strips_wall_seconds', 0):.1f} / "
+              f"{sm.get('stitch_wall_seconds', 0):.1f} s), seam check {tm.get('seam_check', 0):.1f} s, boundaries "
+              f"{tm.get('boundaries', 0):.1f} s ({tm.get('crossings')} crossings), total {total:.1f} s")
     import os
 
     # other jobs on a shared machine slow every case: the load average is recorded with the numbers

@@ -33,7 +33,7 @@ from .assembly_kernels import leg_kernel, platform_kernel
 from .robot import CprModel
 from .rod import RodKinematics, evaluate_kinematics
 
-__all__ = ["Evaluation", "evaluate", "evaluate_reference", "platform_rotation", "platform_pose",
+__all__ = ["Evaluation", "evaluate", "evaluate_reference", "platform_rotation", "platform_pose", "platform_position",
            "assembly_state", "stacked_assembly_data"]
 
 
@@ -78,6 +78,14 @@ def platform_rotation(angles: np.ndarray, planar: bool):
             else:
                 ddR[:, :, a, b] = prod([d1[i] if i in (a, b) else facs[i] for i in range(k)])
     return R, dR, ddR
+
+
+def platform_position(model: CprModel, z: np.ndarray) -> np.ndarray:
+    """Platform origin p_p (3,) at ``z`` (the first pose coordinates; z = 0 for a planar model)."""
+    idx = model.layout.pose_index
+    if model.planar:
+        return np.array([z[idx[0]], z[idx[1]], 0.0])
+    return np.array([z[idx[0]], z[idx[1]], z[idx[2]]])
 
 
 def platform_pose(model: CprModel, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -44,7 +44,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .robot import CprModel
-from .stability import analyse
+from .stability import measures
 from .statics import Equilibrium, SolverSettings, scales, solve_fgsp, solve_igsp
 
 __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
@@ -222,12 +222,14 @@ class FloodSettings:
     ``solver`` is used for the node solves, with its continuation step set
     to one grid step (the neighbour is one step away: Newton first, then
     step halving down to ``min_step_fraction``), which keeps failed nodes
-    cheap. ``predictor`` (off by default): start Newton from the secant
-    extrapolation of the two previous nodes on the grid line, falling back
-    to the neighbour's own state. It cuts Newton iterations by a third but
-    CPU time by only ~10 % (the analysis dominates), and near the motor
-    axis of the WS it can land on another IGSP solution (22 of 1089 nodes
-    differed on a 33 × 33 planar WS), so the plain warm start is the default.
+    cheap. ``predictor``: start Newton from the secant extrapolation of the
+    two previous nodes on the grid line, falling back to the neighbour's own
+    state. It cuts Newton iterations by a third (3.3 -> 2.2 per node) and
+    CPU time by ~10 % on a 2.4 deg spatial JS window. ``None`` (default):
+    on for the JS, where it gave the same map (every node's state within
+    1e-6, same seams) on the default 100 x 100 planar and spatial grids, off
+    for the WS, where near the motor axis it can land on another IGSP
+    solution (22 of 1089 nodes differed on a 33 x 33 planar WS).
     """
 
     solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=20,
@@ -236,7 +238,7 @@ class FloodSettings:
     first_jump: float = 1.0
     save_every: int = 5000
     progress: bool = True
-    predictor: bool = False
+    predictor: bool | None = None
 
     def __post_init__(self) -> None:
         if not (self.max_jump > 0 and self.first_jump > 0):
@@ -314,26 +316,20 @@ def solve_node(model: CprModel, space: str, point: np.ndarray, initial: Equilibr
 
 
 def node_values(eq: Equilibrium, space: str) -> dict:
-    """The stored per-node scalars (keys of :data:`NODE_FIELDS` except solved/reason/tried)."""
-    model = eq.model
+    """The stored per-node scalars (keys of :data:`NODE_FIELDS` except solved/reason/tried/failed/seam)."""
     ee = eq.ee_position
     out = {"other_0": ee[0] if space == "js" else eq.z[0], "other_1": ee[1] if space == "js" else eq.z[1],
            "ee_z": ee[2], "iterations": eq.iterations}
     try:
-        a = analyse(eq, maps=False)
-        # one batched LU for the three determinant signs (same LAPACK getrf per matrix as separate calls)
-        sT1, sT2, sZL = np.linalg.slogdet(np.stack([a.T1, a.T2, np.hstack([a.Z, a.Lambda])]))[0]
+        a = measures(eq)
         out.update(
-            stable=a.stable, lowest_eigenvalue=a.lowest_eigenvalue,
-            negative_eigenvalues=int(np.count_nonzero(a.hessian_eigenvalues < 0)),
+            stable=a.stable, lowest_eigenvalue=a.lowest_eigenvalue, negative_eigenvalues=a.negative_eigenvalues,
             inverse_condition_T1=a.inverse_condition_T1, inverse_condition_T2=a.inverse_condition_T2,
-            inverse_condition_U=a.inverse_condition_U,
-            sign_T1=int(sT1 * sZL), sign_T2=int(sT2 * sZL),
+            inverse_condition_U=a.inverse_condition_U, sign_T1=a.sign_T1, sign_T2=a.sign_T2,
             max_strain=a.max_strain, lowest_mode_out_of_plane=a.lowest_mode_out_of_plane,
             strain_ok=a.strain_ok, analysis_ok=True)
     except (np.linalg.LinAlgError, ValueError):
         out.update(analysis_ok=False, strain_ok=True, stable=False)
-    _ = model
     return out
 
 
@@ -461,6 +457,7 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
     solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
     settings = replace(settings, solver=solver)
     predictor_solver = replace(solver, min_step_fraction=1.0)   # Newton only, no continuation
+    use_predictor = (grid.space == "js") if settings.predictor is None else bool(settings.predictor)
 
     inv_scale = 1.0 / scales(model).z
     recent = _RecentJumps(state.meta.get("recent_jumps", []), 256)
@@ -488,7 +485,7 @@ def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
             start = state.equilibrium(model, i, j, problem)
             eq = None
             pi, pj = i - di, j - dj
-            if settings.predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
+            if use_predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
                 # secant predictor along the grid line: z ≈ 2 z(i, j) − z(i − di, j − dj); one Newton
                 # attempt from it, then the neighbour itself as usual
                 pred = replace(start, z=2.0 * state.z[i, j] - state.z[pi, pj], lam=2.0 * state.lam[i, j] - state.lam[pi, pj])
@@ -561,7 +558,9 @@ def mark_seams(model: CprModel, state: FloodState, settings: FloodSettings = Flo
     d = model.layout.d
     inv = (1.0 / scales(model).z)[d]
     step = float(np.max(grid.step)) * 1.001
-    solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
+    # Newton only (same_branch), full steps from one grid step away: where it converges it does so in a few
+    # iterations, and a line search only prolongs the failures (as for the boundary bisection)
+    solver = replace(settings.solver, max_step_rad=step, max_step_m=step, line_search=False, max_iterations=8)
     problem = "fgsp" if grid.space == "js" else "igsp"
     ok = a["solved"]
     zd = state.z[..., d] * inv

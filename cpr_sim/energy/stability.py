@@ -31,7 +31,7 @@ from .assembly import evaluate
 from .rod import max_bending_curvature
 from .statics import Equilibrium, scales
 
-__all__ = ["Analysis", "analyse", "inverse_condition"]
+__all__ = ["Analysis", "analyse", "inverse_condition", "Measures", "measures"]
 
 
 def inverse_condition(M: np.ndarray) -> float:
@@ -139,11 +139,7 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     model = eq.model
     lay = model.layout
     thr = model.singularity_threshold if threshold is None else threshold
-    cached = model.__dict__.get("_last_evaluation")
-    if cached is not None and cached[0] == eq.z.tobytes() and cached[1] == eq.lam.tobytes():
-        ev = cached[2]
-    else:
-        ev = evaluate(model, eq.z, eq.lam, order=2)
+    ev = _evaluation(eq)
     sc = scales(model)
     zs = sc.z
     xs, a_, d_, p_ = lay.x, lay.a, lay.d, lay.p
@@ -180,8 +176,7 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     if not model.planar and eig.size:
         w, V = np.linalg.eigh(H_r)
         mode = Z @ V[:, 0]  # in scaled x-space
-        names = model.variable_names()[lay.n_a:]
-        mask = np.array([(".q_y" in nm) or (".q_z" in nm) or nm in ("z", "beta", "gamma") for nm in names])
+        mask = _out_of_plane_mask(model)
         oop = float(np.linalg.norm(mode[mask]) / max(np.linalg.norm(mode), 1e-300))
     # maps in SI: Δ[q_p; q_d] = J Δq_a + C Δf_p
     J_si = C_si = None
@@ -195,10 +190,7 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
         C_si = Cs * out_scale[:, None] / (model.reference_stiffness_nm2 / model.length_scale_m**2)
     except np.linalg.LinAlgError:
         pass
-    strains = {}
-    for j, leg in enumerate(model.legs):
-        kappa = max_bending_curvature(leg.rod, eq.z[lay.leg_slices[j]])
-        strains[leg.name] = leg.rod_radius_m * kappa
+    strains = _strains(eq)
     res = Analysis(eig, bool(eig.size == 0 or eig[0] > 0.0), ic1, ic2, icu, thr,
                    max(strains.values()) if strains else 0.0, model.strain_limit, strains,
                    A, U, P, W, Z, Phi_x.T, H_r, J_si, C_si, oop)
@@ -207,3 +199,91 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
         n_e = lay.e.stop - lay.e.start
         object.__setattr__(res, "_c_u", C_si[n_p + n_e: n_p + n_e + nu])
     return res
+
+
+def _evaluation(eq: Equilibrium):
+    """The order-2 evaluation at ``eq``: the solver's last one if it was made at exactly this state."""
+    model = eq.model
+    cached = model.__dict__.get("_last_evaluation")
+    if cached is not None and cached[0] == eq.z.tobytes() and cached[1] == eq.lam.tobytes():
+        return cached[2]
+    return evaluate(model, eq.z, eq.lam, order=2)
+
+
+def _strains(eq: Equilibrium) -> dict[str, float]:
+    model, lay = eq.model, eq.model.layout
+    return {leg.name: leg.rod_radius_m * max_bending_curvature(leg.rod, eq.z[lay.leg_slices[j]])
+            for j, leg in enumerate(model.legs)}
+
+
+def _out_of_plane_mask(model) -> np.ndarray:
+    """(n_x,) bool: the out-of-plane coordinates of x (rod q_y, q_z modes; platform z, β, γ); cached."""
+    mask = model.__dict__.get("_oop_mask")
+    if mask is None:
+        names = model.variable_names()[model.layout.n_a:]
+        mask = np.array([(not model.planar) and ((".q_y" in nm) or (".q_z" in nm) or nm in ("z", "beta", "gamma"))
+                         for nm in names], dtype=np.bool_)
+        model.__dict__["_oop_mask"] = mask
+    return mask
+
+
+@dataclass(frozen=True)
+class Measures:
+    """The scalars of :class:`Analysis` a flood stores per node, from :func:`measures` (one compiled call).
+
+    Same definitions and units as the :class:`Analysis` fields of the same
+    names; ``sign_T1``/``sign_T2`` are the oriented signs
+    sign(det T · det[Z Λ]) (0 if the matrix is not square).
+    """
+
+    hessian_eigenvalues: np.ndarray
+    inverse_condition_T1: float
+    inverse_condition_T2: float
+    inverse_condition_U: float
+    sign_T1: int
+    sign_T2: int
+    lowest_mode_out_of_plane: float
+    max_strain: float
+    strain_limit: float
+
+    @property
+    def stable(self) -> bool:
+        ev = self.hessian_eigenvalues
+        return bool(ev.size == 0 or ev[0] > 0.0)
+
+    @property
+    def lowest_eigenvalue(self) -> float:
+        return float(self.hessian_eigenvalues[0]) if self.hessian_eigenvalues.size else float("nan")
+
+    @property
+    def negative_eigenvalues(self) -> int:
+        return int(np.count_nonzero(self.hessian_eigenvalues < 0))
+
+    @property
+    def strain_ok(self) -> bool:
+        return self.max_strain <= self.strain_limit
+
+
+def measures(eq: Equilibrium) -> Measures:
+    """Stability and singularity measures of ``eq`` (the flood's per-node data), compiled.
+
+    Equal to the corresponding :func:`analyse` results (eigenvalues and signs
+    to round-off, inverse condition numbers to the accuracy stated in
+    :mod:`~cpr_sim.energy.stability_kernel`; tested). Raises
+    ``numpy.linalg.LinAlgError`` where the linearisation fails.
+    """
+    from .stability_kernel import measures_kernel
+
+    model = eq.model
+    lay = model.layout
+    ev = _evaluation(eq)
+    sc = scales(model)
+    w, ic1, ic2, icu, s1, s2, oop = measures_kernel(
+        np.ascontiguousarray(ev.hessian), np.ascontiguousarray(ev.constraint_jacobian), sc.z, sc.con_rows,
+        model.reference_stiffness_nm2 / model.length_scale_m, lay.x.start, lay.x.stop, lay.a.start, lay.a.stop,
+        lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, _out_of_plane_mask(model))
+    if not (np.all(np.isfinite(w)) and np.isfinite(ic1) and np.isfinite(ic2)):
+        raise np.linalg.LinAlgError("non-finite linearisation")
+    strains = _strains(eq)
+    return Measures(w, float(ic1), float(ic2), float(icu), int(s1), int(s2), float(oop),
+                    max(strains.values()) if strains else 0.0, model.strain_limit)

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .assembly import Evaluation, assembly_state, evaluate, platform_pose, stacked_assembly_data
+from .assembly import Evaluation, assembly_state, evaluate, platform_pose, platform_position, stacked_assembly_data
 from .robot import CprModel
 
 __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp",
@@ -136,7 +136,7 @@ class Equilibrium:
     @property
     def ee_position(self) -> np.ndarray:
         """Platform origin (the EE joint axis point) in F0, (3,) [m]."""
-        return platform_pose(self.model, self.z)[0]
+        return platform_position(self.model, self.z)
 
     @property
     def ee_rotation(self) -> np.ndarray:
@@ -377,6 +377,7 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
                      f"q_a must be {model.n_motors} finite motor angles (rad), got {q_a!r}", 0, [], "fgsp", settings)
     lay = model.layout
     unknown = np.arange(lay.n_a, lay.n_z)
+    first_step = 1.0
     if initial is not None:
         # A single Newton solve only for increments within one continuation
         # step: a long jump can converge to another equilibrium branch.
@@ -387,9 +388,10 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
             if st == Status.SUCCESS:
                 return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist),
                                    "fgsp")
-            if not continuation:
+            if not continuation or settings.min_step_fraction > 0.5:
                 return _fail(model, z, lam, st, f"Newton from the warm start failed: {st.text}", it, hist, "fgsp",
                              settings)
+            first_step = 0.5    # the full step was just tried: the continuation starts with half of it
         start = initial
     else:
         start = _assembly(model)
@@ -397,7 +399,7 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     eq = start
     total_it = 0
     for k in range(1, len(path)):
-        eq, it = _continue_fgsp(model, eq, path[k], settings, platform_force_n)
+        eq, it = _continue_fgsp(model, eq, path[k], settings, platform_force_n, first_step if k == 1 else 1.0)
         total_it += it
         if not eq.success:
             q_deg = np.degrees(eq.q_a)
@@ -410,14 +412,14 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     return replace(eq, iterations=total_it, message="converged (continuation)")
 
 
-def _continue_fgsp(model, start: Equilibrium, target, settings, platform_force_n):
+def _continue_fgsp(model, start: Equilibrium, target, settings, platform_force_n, first_step: float = 1.0):
     lay = model.layout
     unknown = np.arange(lay.n_a, lay.n_z)
     q0 = start.q_a
     delta = target - q0
     dist = float(np.max(np.abs(delta)))
     n = max(1, math.ceil(dist / settings.max_step_rad))
-    frac, step = 0.0, 1.0 / n
+    frac, step = 0.0, first_step / n
     z, lam = start.z.copy(), start.lam.copy()
     z_prev = None
     total = 0
@@ -464,6 +466,7 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
                      f"ee_xy must be two finite coordinates (m), got {target!r}", 0, [], "igsp", settings)
     unknown = np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)]
     pi = np.arange(lay.p.start, lay.p.stop)
+    first_step = 1.0
     if initial is not None:
         if float(np.linalg.norm(target - initial.z[pi])) <= settings.max_step_m:
             z0 = initial.z.copy()
@@ -472,6 +475,10 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
             if st == Status.SUCCESS:
                 return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist),
                                    "igsp")
+            if settings.min_step_fraction > 0.5:
+                return _fail(model, z, lam, st, f"Newton from the warm start failed: {st.text}", it, hist, "igsp",
+                             settings)
+            first_step = 0.5    # the full step was just tried: the continuation starts with half of it
         start = initial
     else:
         # The assembly pose is fully stretched (Type-1 singular: the EE cannot
@@ -486,7 +493,7 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
     delta = target - p0
     dist = float(np.linalg.norm(delta))
     n = max(1, math.ceil(dist / settings.max_step_m))
-    frac, step = 0.0, 1.0 / n
+    frac, step = 0.0, first_step / n
     z, lam = start.z.copy(), start.lam.copy()
     total = 0
     hist: list[float] = []

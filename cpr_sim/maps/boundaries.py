@@ -52,10 +52,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..energy.flooding import NEIGHBOURS, FloodState, StopReason, node_values, same_branch, solve_node
+from ..energy.flooding import NEIGHBOURS, FloodState, StopReason, same_branch, solve_node
 from ..energy.robot import CprModel
 from ..energy.statics import Equilibrium, SolverSettings, scales
-from ..energy.stability import analyse
+from ..energy.stability import analyse, measures
 
 __all__ = ["BoundarySettings", "Crossing", "BoundaryPoint", "find_crossings", "locate_crossing", "region_map",
            "REGIONS", "region_areas", "curves_from_points", "CURVE_NAMES"]
@@ -71,7 +71,7 @@ class BoundarySettings:
     out-of-plane null vector on the in-plane branch has none, ~1e-16; planar Type-2 null vectors
     have a few percent or more, 0.055–0.07 measured at the motor axis).
     ``fold_eigenvalue_tol``: a JS fold is Type-2 if |λ(H_r)| at the limit is below it (EI_ref/L units;
-    regular states have ~0.04–0.9). ``type1_drop``: a WS fold is Type-1 if 1/cond(T1) at the limit is
+    regular states have ~0.04–0.9). ``solver``: see the comment at the field. ``type1_drop``: a WS fold is Type-1 if 1/cond(T1) at the limit is
     below this fraction of its median over the map. ``t2a_reach_fraction``: Type-2 points with the EE
     farther than this fraction of the reach from the motor axis are T2a, the others T2b (module docstring)."""
 
@@ -81,7 +81,10 @@ class BoundarySettings:
     fold_eigenvalue_tol: float = 0.02
     type1_drop: float = 0.25
     t2a_reach_fraction: float = 0.5
-    solver: SolverSettings = SolverSettings(max_iterations=20, min_step_fraction=0.5)
+    # Newton from a solved state at most half a segment away: full steps converge in a few iterations where
+    # a solution exists, and a line search only prolongs the failures beyond a fold (2x the cost; the
+    # located points moved by < 2e-5 of a segment on 200 crossings of the spatial JS when it was switched off)
+    solver: SolverSettings = SolverSettings(max_iterations=8, line_search=False, min_step_fraction=0.5)
 
 
 @dataclass(frozen=True)
@@ -217,8 +220,8 @@ class _Segment:
 
 
 def _stability_signature(eq: Equilibrium) -> tuple[int, bool]:
-    an = analyse(eq, maps=False)
-    return int(np.sum(an.hessian_eigenvalues < 0)), bool(an.lowest_mode_out_of_plane > 0.5)
+    an = measures(eq)
+    return an.negative_eigenvalues, bool(an.lowest_mode_out_of_plane > 0.5)
 
 
 def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySettings):
@@ -237,7 +240,7 @@ def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySett
             if eq is None:
                 return None
         gt = g(eq)
-        best = (t, eq)
+        best = (t, eq, gt)
         if abs(gt) < 1e-12:
             break
         if np.sign(gt) == np.sign(glo):
@@ -250,15 +253,15 @@ def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySett
             if side == 1:
                 glo *= 0.5
             side = 1
-    if hi - lo > 2 * settings.t_tol and (best is None or abs(g(best[1])) > 1e-9):
+    if hi - lo > 2 * settings.t_tol and (best is None or abs(best[2]) > 1e-9):
         return None     # not bracketed to the tolerance (g jumps on this segment): leave it out
     if best is None or abs(best[0] - 0.5 * (lo + hi)) > settings.t_tol:
         t = 0.5 * (lo + hi)
         eq = seg.solve(t)
         if eq is None:
-            return best
-        best = (t, eq)
-    return best
+            return None if best is None else best[:2]
+        return t, eq
+    return best[:2]
 
 
 def _bisect_fold(seg: _Segment, settings: BoundarySettings):
@@ -283,27 +286,32 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, median_i
         k = int(min(a["negative_eigenvalues"][c.i, c.j], a["negative_eigenvalues"][c.ii, c.jj]))
 
         def g(eq):
-            return float(analyse(eq, maps=False).hessian_eigenvalues[k])
-        res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
+            return float(measures(eq).hessian_eigenvalues[k])
+
+        def g_node(i, j, t):   # the flood stored the lowest eigenvalue (k = 0, the usual case)
+            return float(a["lowest_eigenvalue"][i, j]) if k == 0 else g(seg.known[t])
+        res = _regula_falsi(seg, g, g_node(c.i, c.j, 0.0), g_node(c.ii, c.jj, 1.0), settings)
     elif c.kind == "type1":
         def g(eq):
-            v = node_values(eq, space)
-            return v["sign_T1"] * v["inverse_condition_T1"]
-        res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
+            m = measures(eq)
+            return m.sign_T1 * m.inverse_condition_T1
+        # the flood stored the same measures at the two nodes
+        res = _regula_falsi(seg, g, float(a["sign_T1"][c.i, c.j] * a["inverse_condition_T1"][c.i, c.j]),
+                            float(a["sign_T1"][c.ii, c.jj] * a["inverse_condition_T1"][c.ii, c.jj]), settings)
     elif c.kind == "strain":
         lim = model.strain_limit
 
         def g(eq):
-            return float(analyse(eq, maps=False).max_strain - lim)
+            return float(measures(eq).max_strain - lim)
         if 1.0 not in seg.known:
             eqb = seg.solve(1.0)
             if eqb is None:
                 return None
         res = _regula_falsi(seg, g, g(seg.known[0.0]), g(seg.known[1.0]), settings)
     else:
-        res = _bisect_fold(seg, settings)
-        if c.kind == "seam" and res[0] > 1.0 - 2.0 * settings.t_tol:
+        if c.kind == "seam" and seg.solve(1.0) is not None:
             return None      # this end's branch goes on across the seam: the fold belongs to the other end
+        res = _bisect_fold(seg, settings)
     if res is None:
         return None
     t, eq = res

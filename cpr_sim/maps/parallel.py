@@ -19,6 +19,7 @@ merged state is checkpointed, so an interrupted run resumes.
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
@@ -95,9 +96,10 @@ def tiled_flood(model: CprModel, grid: Grid, *, seed=None, state: FloodState | N
     n0, n1 = grid.shape
     if workers <= 1 or n0 < 8 * workers:
         return flood(model, grid, seed=seed, state=state, settings=settings, checkpoint=checkpoint)
+    t_start = time.perf_counter()
     if state is None:
         ij, eq = seed_equilibrium(model, grid, seed, settings.solver)
-        stride = stride or max(2, min(n0, n1) // 40)
+        stride = stride or max(2, min(n0, n1) // 25)   # 8 on a 200 x 200 grid: 2.4 s of 24 s (5: 5.0 s)
         coarse_grid = grid.subgrid(stride)
         # snap the seed to a coarse node and solve it from the fine seed (one short continuation)
         cij = (min(round(ij[0] / stride), coarse_grid.shape[0] - 1), min(round(ij[1] / stride), coarse_grid.shape[1] - 1))
@@ -110,6 +112,8 @@ def tiled_flood(model: CprModel, grid: Grid, *, seed=None, state: FloodState | N
         state.meta["recent_jumps"] = coarse.meta.get("recent_jumps", [])
         if checkpoint:
             checkpoint(state)
+    state.meta["coarse_wall_seconds"] = time.perf_counter() - t_start
+    t_strips = time.perf_counter()
     n_strips = min(n0 // 4, 4 * workers)
     edges = np.linspace(0, n0, n_strips + 1).round().astype(int)
     strips = [slice(int(edges[k]), int(edges[k + 1])) for k in range(n_strips)]
@@ -135,8 +139,14 @@ def tiled_flood(model: CprModel, grid: Grid, *, seed=None, state: FloodState | N
                 checkpoint(state)
     if bar is not None:
         bar.close()
+    state.meta["strips_wall_seconds"] = time.perf_counter() - t_strips
     # strip borders: a node's "tried" bits towards the next strip are unset, so the frontier holds them
-    return flood(model, grid, state=state, settings=replace(settings, progress=False), checkpoint=checkpoint)
+    t_stitch = time.perf_counter()
+    n_before = state.n_attempted
+    state = flood(model, grid, state=state, settings=replace(settings, progress=False), checkpoint=checkpoint)
+    state.meta["stitch_wall_seconds"] = time.perf_counter() - t_stitch
+    state.meta["stitch_nodes"] = state.n_attempted - n_before
+    return state
 
 
 def _locate_chunk(model, state, chunk, med, settings):

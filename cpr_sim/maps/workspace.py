@@ -23,7 +23,9 @@ from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find
                          region_map)
 from .parallel import default_workers, parallel_locate, tiled_flood
 
-__all__ = ["WorkspaceMap", "compute_map", "load_map", "summary"]
+__all__ = ["WorkspaceMap", "compute_map", "load_map", "summary", "CHECKPOINT_INTERVAL_S"]
+
+CHECKPOINT_INTERVAL_S = 10.0
 
 
 @dataclass
@@ -105,9 +107,14 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
         seed_equilibrium(model, grid, seed, settings.solver)   # validate the seed before anything else
         complete = False
 
+    last_save = [time.perf_counter()]
+
     def checkpoint(s: FloodState) -> None:
-        if out is not None:
+        # at most every CHECKPOINT_INTERVAL_S: a 200 x 200 spatial flood takes 0.26 s to write, and the
+        # floods call this after every strip; an interrupted run loses at most that much work
+        if out is not None and time.perf_counter() - last_save[0] >= CHECKPOINT_INTERVAL_S:
             save_flood(out, s, model, complete=False, extra=extra)
+            last_save[0] = time.perf_counter()
 
     timings = {}
     t0 = time.perf_counter()
