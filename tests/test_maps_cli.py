@@ -33,6 +33,7 @@ def test_workspace_cli_writes_data_summary_and_figure_and_resumes(tmp_path, caps
     (["--grid", "0"], "--grid must be at least 2"),
     (["--seed", "0", "2.0"], "outside the WS grid"),
     (["--seed", "0", "0.595", "--grid", "41"], "does not converge"),
+    (["--zoom-sigma", "-150"], "use it with --space js"),
 ])
 def test_workspace_cli_bad_input_is_one_clear_line(tmp_path, capsys, argv, message):
     rc = main(["workspace", "--space", "ws", "--model", "planar", "--grid", "9", "--out", str(tmp_path / "x"),
@@ -40,6 +41,21 @@ def test_workspace_cli_bad_input_is_one_clear_line(tmp_path, capsys, argv, messa
     err = capsys.readouterr().err
     assert rc == 2 and message in err, err
     assert not (tmp_path / "x" / "flood.npz").exists()
+
+
+def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys):
+    out = tmp_path / "js"
+    assert main(["workspace", "--space", "js", "--model", "planar", "--grid", "21", "--out", str(out), "--quiet",
+                 "--workers", "1", "--zoom-sigma", "-150"]) == 0
+    text = capsys.readouterr().out
+    assert "region (2)" in text and (out / "js_planar_region2.png").exists()
+    w = json.loads((out / "t2a_window" / "summary.json").read_text())
+    assert {"T1a", "T2a"} <= set(w["curves"])
+    meta = json.loads((out / "t2a_window" / "flood.json").read_text())
+    assert abs(meta["t2a_window"]["delta_deg"] - 8.30) < 0.01      # the traced fold (see test_flooding)
+    assert main(["workspace", "--space", "js", "--model", "planar", "--grid", "21", "--out", str(out), "--quiet",
+                 "--workers", "1", "--zoom-sigma", "-90"]) == 2
+    assert "no T2a fold at sigma = -90" in capsys.readouterr().err
 
 
 def test_sweep_cli_local_processes_and_reuse(tmp_path, capsys):

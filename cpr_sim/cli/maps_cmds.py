@@ -40,6 +40,10 @@ def register(subparsers) -> None:
     p.add_argument("--redraw", type=Path, nargs="+", metavar="MAP_DIR", default=None,
                    help="no computation: draw the saved maps in these folders side by side (planar/spatial x WS/JS, "
                         "paper Figs. 6-7) into --out")
+    p.add_argument("--zoom-sigma", type=float, default=None, metavar="DEG",
+                   help="JS only: also flood a magnified window (5 deg, 51 x 51 nodes) across the T2a fold at this "
+                        "sigma = (q_a1 + q_a2)/2, e.g. -150, where the small stable region (2) between T1a and T2a "
+                        "is resolved; saved in DIR/t2a_window/ and drawn in DIR/js_<model>_region2.png")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_robot_argument(p)
@@ -81,6 +85,8 @@ def _workspace(args: argparse.Namespace) -> int:
         return 0
     if args.space is None:
         raise FloodError("--space js|ws is required (or --redraw MAP_DIR...)")
+    if args.zoom_sigma is not None and args.space != "js":
+        raise FloodError("--zoom-sigma magnifies the T2a fold of the JS map: use it with --space js")
     if args.grid < 2:
         raise FloodError(f"--grid must be at least 2 (nodes per axis), got {args.grid}")
     if args.workers is not None and args.workers < 1:
@@ -115,6 +121,19 @@ def _workspace(args: argparse.Namespace) -> int:
         path = save_figure(fig, args.out / f"{args.space}_{args.model}.png")
         print(f"figure: {path}")
     print(f"data: {args.out}/flood.npz, curves.npz, summary.json")
+    if args.zoom_sigma is not None:
+        from ..maps.zoom import compute_t2a_window, region2_width_deg
+
+        w = compute_t2a_window(model, args.zoom_sigma, out_dir=args.out / "t2a_window", workers=args.workers,
+                               settings=FloodSettings(progress=not args.quiet))
+        info = w.meta["t2a_window"]
+        print(f"T2a window at sigma = {info['sigma_deg']:.1f} deg: fold at delta = {info['delta_deg']:.3f} deg, "
+              f"region (2) {region2_width_deg(w):.3f} deg wide in delta; data: {args.out}/t2a_window/")
+        if not args.no_plot:
+            from ..plots.maps import figure_t2a_window, save_figure
+
+            path = save_figure(figure_t2a_window(w, m), args.out / f"js_{args.model}_region2.png")
+            print(f"figure: {path}")
     return 0
 
 

@@ -360,17 +360,24 @@ def same_branch(model: CprModel, space: str, point: np.ndarray, eq: Equilibrium,
     return bool(back.success and _jump(model, back.z, ref.z, inv_scale) < tol)
 
 
-def seed_equilibrium(model: CprModel, grid: Grid, seed: Sequence[float] | None = None,
+def seed_equilibrium(model: CprModel, grid: Grid, seed: "Sequence[float] | Equilibrium | None" = None,
                      settings: SolverSettings | None = None) -> tuple[tuple[int, int], Equilibrium]:
-    """Snap the seed to the nearest node and solve it cold; :class:`FloodError` if that fails.
+    """Snap the seed to the nearest node and solve it; :class:`FloodError` if that fails.
 
-    JS seeds are motor angles (rad), WS seeds EE positions (m). Default seed:
-    :func:`default_seed`.
+    JS seeds are motor angles (rad), WS seeds EE positions (m), solved cold
+    (continuation from the assembly pose). An :class:`Equilibrium` seed
+    picks the branch: the node nearest its motor angles (JS) or EE (WS) is
+    solved warm from it. Default seed: :func:`default_seed`.
     """
-    p = default_seed(grid.space) if seed is None else np.asarray(seed, float)
+    settings = replace(settings or SolverSettings(), throw=False)
+    initial = None
+    if isinstance(seed, Equilibrium):
+        initial = seed
+        p = seed.q_a if grid.space == "js" else seed.ee_position[:2]
+    else:
+        p = default_seed(grid.space) if seed is None else np.asarray(seed, float)
     ij = grid.nearest(p)
-    settings = settings or SolverSettings()
-    eq = solve_node(model, grid.space, grid.point(*ij), None, replace(settings, throw=False))
+    eq = solve_node(model, grid.space, grid.point(*ij), initial, settings)
     if not eq.success:
         raise FloodError(f"the seed node {grid._fmt(grid.point(*ij))} does not converge ({eq.message}); "
                          "choose a seed inside the workspace (e.g. the default "
@@ -429,7 +436,7 @@ def _store(state: FloodState, i: int, j: int, eq: Equilibrium, vals: dict) -> No
         a["reason"][i, j] = StopReason.EXPANDED
 
 
-def flood(model: CprModel, grid: Grid, *, seed: Sequence[float] | None = None,
+def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
           state: FloodState | None = None, settings: FloodSettings = FloodSettings(),
           mask: np.ndarray | None = None, checkpoint: Callable[[FloodState], None] | None = None,
           progress_position: int = 0, desc: str | None = None) -> FloodState:

@@ -88,6 +88,14 @@ def _embed_coarse(state: FloodState, coarse: FloodState, stride: int) -> None:
                 state.lam[i, j] = coarse.lam[ci, cj]
 
 
+def _coarse_seed(model: CprModel, grid: Grid, coarse_grid: Grid, cij, eq):
+    """The fine seed's equilibrium continued to the coarse seed node (same branch); its point if that fails."""
+    from ..energy.flooding import solve_node
+
+    e = solve_node(model, grid.space, coarse_grid.point(*cij), eq, replace(FloodSettings().solver, throw=False))
+    return e if e.success else coarse_grid.point(*cij)
+
+
 def tiled_flood(model: CprModel, grid: Grid, *, seed=None, state: FloodState | None = None,
                 settings: FloodSettings = FloodSettings(), workers: int | None = None,
                 stride: int | None = None, checkpoint: Callable[[FloodState], None] | None = None) -> FloodState:
@@ -101,9 +109,9 @@ def tiled_flood(model: CprModel, grid: Grid, *, seed=None, state: FloodState | N
         ij, eq = seed_equilibrium(model, grid, seed, settings.solver)
         stride = stride or max(2, min(n0, n1) // 25)   # 8 on a 200 x 200 grid: 2.4 s of 24 s (5: 5.0 s)
         coarse_grid = grid.subgrid(stride)
-        # snap the seed to a coarse node and solve it from the fine seed (one short continuation)
+        # snap the seed to a coarse node and solve it warm from the fine seed: same branch
         cij = (min(round(ij[0] / stride), coarse_grid.shape[0] - 1), min(round(ij[1] / stride), coarse_grid.shape[1] - 1))
-        coarse = flood(model, coarse_grid, seed=coarse_grid.point(*cij), settings=replace(settings, progress=settings.progress),
+        coarse = flood(model, coarse_grid, seed=_coarse_seed(model, grid, coarse_grid, cij, eq), settings=settings,
                        desc=f"coarse pass (every {stride}th node)")
         state = FloodState.empty(grid, model, ij)
         _store(state, *ij, eq, node_values(eq, grid.space))

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["REGION_COLOURS", "CURVE_STYLES", "draw_map", "figure_planar_vs_spatial", "figure_nb_sweep",
-           "figure_from_folders", "save_figure"]
+           "figure_from_folders", "figure_t2a_window", "save_figure"]
 
 from matplotlib.colors import to_rgba
 
@@ -155,6 +155,49 @@ def figure_nb_sweep(rows: list[dict], maps: dict | None = None, *, show_nb: Sequ
     for k, n in enumerate(show_nb):
         a = fig.add_subplot(gs[1, k])
         draw_map(a, maps[n], legend=(k == 0), title=f"$n_b$ = {n}")
+    fig.tight_layout()
+    return fig
+
+
+def figure_t2a_window(window, main=None):
+    """The magnified T2a window (:mod:`cpr_sim.maps.zoom`) with regions (1) and (2) labelled; beside it the
+    whole JS map ``main`` (if given) with the window marked."""
+    from matplotlib.patches import Rectangle
+
+    from ..maps.zoom import region2_nodes, region2_width_deg
+
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2 if main is not None else 1, figsize=(12 if main is not None else 6.5, 5.8),
+                             squeeze=False)
+    g = window.grid
+    lo = np.degrees([g.axis0[0], g.axis1[0]])
+    hi = np.degrees([g.axis0[-1], g.axis1[-1]])
+    info = window.meta.get("t2a_window", {})
+    variant = window.meta.get("model", {}).get("variant") or getattr(window.model, "variant", "")
+    if main is not None:
+        ax = axes[0, 0]
+        draw_map(ax, main, title=f"{variant} model, JS")
+        pad = 6.0   # the window is a few degrees wide: mark it with a larger square
+        ax.add_patch(Rectangle(lo - pad, *(hi - lo + 2 * pad), fill=False, ec="m", lw=1.5))
+        ax.annotate("magnified", xy=hi + pad, xytext=hi + pad + 25, color="m", fontsize=8,
+                    arrowprops=dict(arrowstyle="->", color="m"))
+    ax = axes[0, -1]
+    draw_map(ax, window, legend=True,
+             title=f"across T2a at sigma = {info.get('sigma_deg', float('nan')):.0f} deg: region (2) is "
+                   f"{region2_width_deg(window):.2f} deg wide in delta")
+    r1, r2 = region2_nodes(window)
+    Q = np.degrees(np.stack(np.meshgrid(g.axis0, g.axis1, indexing="ij"), axis=-1))
+    for mask, label in ((r1, "(1)"), (r2, "(2)")):
+        if mask.any():
+            c = np.median(Q[mask], axis=0)
+            ax.text(c[0], c[1], label, fontsize=14, ha="center", va="center", weight="bold")
+    miss = ~window.state.arrays["solved"]
+    if miss.any():
+        c = np.median(Q[miss], axis=0)
+        ax.text(c[0], c[1], "no solution on this branch\n(snap beyond T2a)", fontsize=8, ha="center",
+                va="center", color="0.3")
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
     fig.tight_layout()
     return fig
 

@@ -1,94 +1,23 @@
 """The paper's experimental protocol (Section 5) with simulators standing in for the prototype.
 
-Joint space is described by σ = (q₁ + q₂)/2 (direction of the chains' bisector,
-roughly the EE direction) and δ = (q₁ − q₂)/2 (half the angle between the
-clamps). Every configuration is reached from the hanging assembly pose
-(σ, δ) = (−90°, 0) through (−90°, 40°) and then (σ, 40°): a path that stays in
-the stable region (1) of every model on the default robot.
-
-* **T2a** (exterior boundary, in-plane fold → snap): at fixed σ the clamps
-  are closed (δ decreasing) until the chains can no longer carry the EE.
-* **TL** (inner boundary, out-of-plane leg singularity): at fixed σ the
-  clamps are opened (δ increasing) until the twist mode goes soft.
-
-:func:`trace_curves` follows both curves with the reference model by
-continuation in σ and bisection in δ; the curve points are the predicted
-curves of the report, and the closest point q_t to an engine's q_exp is
-found on their polyline (:func:`closest_point`).
+The σ/δ coordinates, the approach path and the traced T2a/TL curves are the
+reference model's (:mod:`cpr_sim.energy.curves`, re-exported here); this
+module adds what only the validation needs: the closest point q_t of a
+traced curve to an engine's q_exp (:func:`closest_point`) and the reference
+model with identified chain stiffnesses (:func:`model_with_stiffness`).
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass
-
 import numpy as np
 
-from ..energy import analyse, build_rfrfr, solve_fgsp
-from ..energy.ramp import locate_crossing
+from ..energy.curves import APPROACH_DELTA_DEG, CurvePoint, approach_waypoints, reference_state, sd_to_q, trace_curves
 from ..energy.robot import CprModel
-from ..energy.statics import Equilibrium
 from ..params import RobotParams
+from ..energy import build_rfrfr
 
 __all__ = ["APPROACH_DELTA_DEG", "sd_to_q", "approach_waypoints", "CurvePoint", "trace_curves", "closest_point",
            "reference_state", "model_with_stiffness"]
-
-APPROACH_DELTA_DEG = 40.0
-_MARCH_DEG = 2.0
-_TOL_RAD = 1e-6
-
-
-def sd_to_q(sigma_deg: float, delta_deg: float) -> tuple[float, float]:
-    """(σ, δ) → motor angles (q₁, q₂) in degrees."""
-    return (sigma_deg + delta_deg, sigma_deg - delta_deg)
-
-
-def approach_waypoints(sigma_deg: float) -> list[tuple[float, float]]:
-    """Waypoints (rad) from the assembly pose to (σ, 40°), through (−90°, 40°)."""
-    pts = [sd_to_q(-90.0, APPROACH_DELTA_DEG)]
-    if abs(sigma_deg + 90.0) > 1e-9:
-        pts.append(sd_to_q(sigma_deg, APPROACH_DELTA_DEG))
-    return [(math.radians(a), math.radians(b)) for a, b in pts]
-
-
-@dataclass(frozen=True)
-class CurvePoint:
-    sigma_deg: float
-    delta_deg: float
-    q_deg: tuple[float, float]
-    p_m: tuple[float, float, float]
-    kind: str          # "fold" or "TL"/"T2" (classification of the stability loss)
-
-    def to_dict(self):
-        return asdict(self)
-
-
-def reference_state(model: CprModel, q_deg, sigma_deg: float | None = None) -> Equilibrium:
-    """The reference FGSP at ``q_deg`` reached along the protocol's approach path."""
-    q = np.radians(q_deg)
-    if sigma_deg is None:
-        sigma_deg = 0.5 * (q_deg[0] + q_deg[1])
-    return solve_fgsp(model, q, waypoints=approach_waypoints(sigma_deg))
-
-
-def _march(model: CprModel, eq: Equilibrium, sigma: float, delta: float, direction: float, limit: float,
-           criterion: str):
-    """Step δ from ``delta`` in ``direction`` until the criterion fails; bisect. Returns (CurvePoint | None)."""
-    d = delta
-    while (limit - d) * direction > 0:
-        d_next = d + direction * min(_MARCH_DEG, abs(limit - d))
-        e = solve_fgsp(model, np.radians(sd_to_q(sigma, d_next)), initial=eq, continuation=False)
-        bad = (not e.success) if criterion == "solvable" else (not e.success or not analyse(e).stable)
-        if bad:
-            last, _ = locate_crossing(model, eq, np.radians(sd_to_q(sigma, d_next)), tol_rad=_TOL_RAD,
-                                      criterion=criterion)
-            a = analyse(last)
-            kind = "fold" if criterion == "solvable" else ("TL" if a.t2_null_qp_fraction < 1e-3 else "T2")
-            qd = np.degrees(last.q_a)
-            return CurvePoint(sigma, float(0.5 * (qd[0] - qd[1])), (float(qd[0]), float(qd[1])),
-                              tuple(float(v) for v in last.ee_position), kind)
-        eq, d = e, d_next
-    return None
 
 
 def model_with_stiffness(robot: RobotParams, variant: str, stiffness: dict[str, tuple[float, float, float]]) -> CprModel:
@@ -107,47 +36,6 @@ def model_with_stiffness(robot: RobotParams, variant: str, stiffness: dict[str, 
             k = 2.0 * k
         legs.append(dataclasses.replace(leg, rod=dataclasses.replace(leg.rod, stiffness_nm2=tuple(k))))
     return dataclasses.replace(m, legs=tuple(legs), name=m.name + " [identified stiffness]")
-
-
-def trace_curves(robot: RobotParams, variant: str, sigmas_deg, *, progress: bool = False,
-                 model: CprModel | None = None) -> dict[str, list[CurvePoint]]:
-    """Predicted T2a (fold on closing) and TL (stability loss on opening) at each σ (ascending order).
-
-    Continuation in σ at δ = 40°, then a march in δ and a bisection to 1e-6 rad
-    for each σ. A σ where a curve is not met within δ ∈ (0.5°, 179.5°) is
-    left out of that curve.
-    """
-    model = build_rfrfr(robot, variant=variant) if model is None else model
-    sig = sorted(float(s) for s in sigmas_deg)
-    out = {"T2a": [], "TL": []}
-    base = reference_state(model, sd_to_q(sig[0], APPROACH_DELTA_DEG), sig[0])
-    if not base.success:
-        raise RuntimeError(f"reference model: cannot reach sigma = {sig[0]} deg: {base.message}")
-    it = sig
-    if progress:
-        from tqdm import tqdm
-
-        it = tqdm(sig, desc=f"tracing curves ({variant}, {robot.chains.torsion_reading})", unit="sigma", leave=False)
-    prev = {"T2a": None, "TL": None}
-    for s in it:
-        e = solve_fgsp(model, np.radians(sd_to_q(s, APPROACH_DELTA_DEG)), initial=base)
-        if not e.success:
-            raise RuntimeError(f"reference model: continuation in sigma failed at {s} deg: {e.message}")
-        base = e
-        for kind, direction, limit, crit in (("T2a", -1.0, 0.5, "solvable"), ("TL", 1.0, 179.5, "stable")):
-            start_delta = APPROACH_DELTA_DEG
-            start_eq = base
-            if prev[kind] is not None:  # start a little on the stable side of the previous crossing
-                guess = prev[kind] - direction * 8.0
-                if (guess - APPROACH_DELTA_DEG) * direction > 0:
-                    e2 = solve_fgsp(model, np.radians(sd_to_q(s, guess)), initial=base)
-                    if e2.success and analyse(e2).stable:
-                        start_delta, start_eq = guess, e2
-            pt = _march(model, start_eq, s, start_delta, direction, limit, crit)
-            if pt is not None:
-                out[kind].append(pt)
-                prev[kind] = pt.delta_deg
-    return out
 
 
 def closest_point(curve: list[dict], q_deg) -> tuple[np.ndarray, np.ndarray, float] | None:

@@ -276,3 +276,46 @@ def test_js_folds_are_found_across_sheet_seams_and_lie_on_the_traced_t2a(planar,
             assert abs(d - np.interp(s, ts, td)) < 0.02, (s, d, np.interp(s, ts, td))
     # the EE there is nearly stretched: T2a, not T2b
     assert np.all(np.hypot(t2a[opened, 2], t2a[opened, 3]) > 0.5 * planar.reach_m)
+
+
+def test_region_2_lies_between_t1a_and_t2a_on_a_magnified_window(planar):
+    """Paper Fig. 6(b), magnified: closing the clamps at sigma = -150 deg the opened branch crosses T1a, stays
+    stable in the thin region (2) and ends at the fold T2a (no solution beyond on this branch).
+
+    The window's T2a points lie on the fold traced by the protocol (march + bisection to 1e-6 rad) at three
+    sigmas across the window (0.02 deg: linear interpolation over 2.5 deg of sigma); every region-(2) node
+    lies between T2a and T1a; region (2) is between 0.3 and 1.5 deg wide in delta (measured 0.71 deg)."""
+    from cpr_sim.energy.curves import trace_curves
+    from cpr_sim.maps.zoom import compute_t2a_window, region2_nodes, region2_width_deg
+
+    m = compute_t2a_window(planar, -150.0, half_size_deg=2.5, n=31, settings=QUIET, workers=1)
+    assert {"T1a", "T2a"} <= set(m.curves)
+    traced = trace_curves(ROBOT, "planar", [-152.5, -150.0, -147.5], model=planar)["T2a"]
+    ts, td = np.array([p.sigma_deg for p in traced]), np.array([p.delta_deg for p in traced])
+
+    def sd(pts):
+        q = np.degrees(pts[:, :2])
+        return 0.5 * (q[:, 0] + q[:, 1]), 0.5 * (q[:, 0] - q[:, 1])
+
+    s2, d2 = sd(m.curves["T2a"])
+    inside = (s2 >= ts[0]) & (s2 <= ts[-1])
+    assert inside.sum() >= 10
+    assert np.max(np.abs(d2[inside] - np.interp(s2[inside], ts, td))) < 0.02
+    s1, d1 = sd(m.curves["T1a"])
+    in1 = (s1 >= ts[0]) & (s1 <= ts[-1])
+    assert in1.sum() >= 10 and np.all(d1[in1] > np.interp(s1[in1], ts, td))     # T1a on the opened side of T2a
+    r1, r2 = region2_nodes(m)
+    assert r1.sum() > 50 and r2.sum() > 10
+    g = m.grid
+    Q = np.degrees(np.stack(np.meshgrid(g.axis0, g.axis1, indexing="ij"), axis=-1))
+    sig, dlt = 0.5 * (Q[..., 0] + Q[..., 1]), 0.5 * (Q[..., 0] - Q[..., 1])
+    order = np.argsort(s1)
+    fold = np.interp(sig, ts, td)
+    t1 = np.interp(sig, s1[order], d1[order])
+    both_known = (sig >= max(ts[0], s1.min())) & (sig <= min(ts[-1], s1.max()))
+    sel = r2 & both_known
+    assert sel.sum() > 5
+    assert np.all(dlt[sel] > fold[sel] - 1e-9) and np.all(dlt[sel] < t1[sel] + 0.05)
+    # beyond the fold (smaller delta) the opened branch has no solution
+    assert not m.state["solved"][both_known & (dlt < fold - 0.2)].any()
+    assert 0.3 < region2_width_deg(m) < 1.5
