@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp, solve_igsp
+from cpr_sim.energy.stability import measures
 from cpr_sim.energy.shooting import solve_fgsp_shooting
 from cpr_sim.params import load_robot
 
@@ -55,7 +56,8 @@ def main(argv=None):
         ig = solve_igsp(m, target, initial=near)
         t_i = median_time(lambda: solve_igsp(m, target, initial=near), args.repeats)
         t_a = median_time(lambda: analyse(near), args.repeats)
-        rows.append((variant, t_f, near.iterations, t_i, ig.iterations, t_a))
+        t_m = median_time(lambda: measures(near), args.repeats)
+        rows.append((variant, t_f, near.iterations, t_i, ig.iterations, t_a, t_m))
 
     # scipy shooting of the planar problem at matched accuracy
     mp = build_rfrfr(robot, variant="planar")
@@ -83,11 +85,12 @@ def main(argv=None):
         f"numpy {np.__version__}; median of {args.repeats} runs; N_f = 4, default robot, warm start from "
         "q_a = (-40, -140) deg with a (+0.5, -0.5) deg increment (IGSP: 2 mm).",
         "",
-        "| model | warm FGSP | Newton its | warm IGSP | Newton its | stability + singularity analysis |",
-        "|---|---|---|---|---|---|",
+        "| model | warm FGSP | Newton its | warm IGSP | Newton its | analyse() (incl. J, C) | measures() (flood node) |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for v, tf, nf, ti, ni, ta in rows:
-        lines.append(f"| {v} | {tf * 1e3:.3f} ms | {nf} | {ti * 1e3:.3f} ms | {ni} | {ta * 1e3:.3f} ms |")
+    for v, tf, nf, ti, ni, ta, tm in rows:
+        lines.append(f"| {v} | {tf * 1e3:.3f} ms | {nf} | {ti * 1e3:.3f} ms | {ni} | {ta * 1e3:.3f} ms | "
+                     f"{tm * 1e3:.3f} ms |")
     lines += [
         "",
         f"Plain scipy shooting (DOP853 inside `scipy.optimize.root`, warm-started from the previous clamp "
