@@ -6,6 +6,8 @@ import json
 
 import numpy as np
 
+import pytest
+
 from cpr_sim.cli import main
 
 
@@ -63,3 +65,29 @@ def test_plot_and_demo_write_files(tmp_path, capsys):
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
     assert 120 <= summary["spatial_stability_lost_at_d_deg"] <= 140 and summary["planar_stable_everywhere"]
     assert {"cantilevers.png", "opening_path.png", "shapes.png"} <= {p.name for p in (tmp_path / "demo").iterdir()}
+
+
+@pytest.mark.parametrize("command", ["solve", "ramp", "workspace", "sweep", "calibrate", "demo", "export-mjcf",
+                                     "render", "mujoco-settle", "export-exudyn", "exudyn-settle", "validate", "report"])
+def test_every_command_has_working_help(command, capsys):
+    from cpr_sim.cli import main as cli_main
+
+    with pytest.raises(SystemExit) as e:
+        cli_main([command, "--help"])
+    assert e.value.code == 0
+    assert "usage: cpr-sim " + command in capsys.readouterr().out
+
+
+def test_engine_setting_defaults_in_the_help_are_the_settings_defaults():
+    """The CLI states the engines' defaults without importing them (cli/common.SettingSpec); they must be the
+    dataclass defaults."""
+    import dataclasses
+
+    from cpr_sim.cli import exudyn_cmds, mujoco_cmds
+    from cpr_sim.exudyn import ExudynSettings
+    from cpr_sim.mujoco import MujocoSettings
+
+    for cls, spec in ((MujocoSettings, mujoco_cmds._SETTINGS), (ExudynSettings, exudyn_cmds._SETTINGS)):
+        defaults = {f.name: f.default for f in dataclasses.fields(cls)}
+        for flag, name, _, _, _, stated in spec:
+            assert defaults[name] == stated, (cls.__name__, flag, defaults[name], stated)

@@ -6,6 +6,7 @@ import argparse
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from ..params import DEFAULT_ROBOT, RobotParams, load_robot
 
@@ -26,3 +27,29 @@ def waypoints_from_degrees(values: Sequence[float] | None) -> list[tuple[float, 
     if len(values) % 2:
         raise ValueError("--via takes pairs of motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...]")
     return [(math.radians(values[i]), math.radians(values[i + 1])) for i in range(0, len(values), 2)]
+
+
+# (flag, settings field, type, metavar, help, default): one command-line option per engine setting. The
+# default is written here so that `cpr-sim --help` needs no engine import; tests/test_cli_solve.py checks
+# it against the settings dataclass.
+SettingSpec = tuple[str, str, type, str, str, Any]
+
+
+def add_settings_arguments(p: argparse.ArgumentParser, spec: Sequence[SettingSpec]) -> None:
+    """Options for fields of an engine settings dataclass; each help text ends with the field's default."""
+    for flag, name, typ, metavar, text, default in spec:
+        p.add_argument(flag, dest=name, type=typ, default=None, metavar=metavar, help=f"{text} (default {default:g})")
+
+
+def settings_from_args(cls: type, args: argparse.Namespace, spec: Sequence[SettingSpec], **extra: Any):
+    """``cls`` with the fields given on the command line (others at their defaults) and ``extra``."""
+    kw = {name: getattr(args, name) for _, name, *_ in spec if getattr(args, name, None) is not None}
+    return cls(**{**kw, **extra})
+
+
+def add_settle_arguments(p: argparse.ArgumentParser) -> None:
+    """The motor angles to settle at and the approach waypoints, in degrees (``*-settle`` commands)."""
+    # a tuple metavar on a positional breaks --help in Python 3.11 (argparse), hence "Q"
+    p.add_argument("q_deg", type=float, nargs=2, metavar="Q", help="the two motor angles Q1 Q2 (deg)")
+    p.add_argument("--via", type=float, nargs="+", default=None, metavar="DEG",
+                   help="approach waypoints from the assembly pose (-90, -90): Q1 Q2 [Q1 Q2 ...]")

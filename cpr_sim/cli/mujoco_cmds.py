@@ -11,31 +11,28 @@ import json
 import math
 from pathlib import Path
 
-from .common import add_robot_argument, robot_from_args, waypoints_from_degrees
+from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
+                     settings_from_args, waypoints_from_degrees)
 
 __all__ = ["register"]
 
 
+_SETTINGS: list[SettingSpec] = [
+    ("--segments-per-span", "segments_per_span", int, "N", "rod nodes between two spacers", 2),
+    ("--timestep", "timestep_s", float, "S", "MuJoCo timestep in s", 0.01),
+    ("--imperfection", "imperfection_force_n", float, "F", "out-of-plane (z) force on the EE in N", 1e-3),
+]
+
+
 def _settings_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--segments-per-span", type=int, default=None, metavar="N",
-                   help="rod nodes between two spacers (default 2)")
-    p.add_argument("--timestep", type=float, default=None, metavar="S", help="MuJoCo timestep (default 0.01 s)")
-    p.add_argument("--imperfection", type=float, default=None, metavar="N",
-                   help="out-of-plane z force on the EE (default 1e-3 N)")
+    add_settings_arguments(p, _SETTINGS)
 
 
 def _settings(args: argparse.Namespace):
     from ..mujoco import MujocoSettings
 
-    kw = {}
-    if args.segments_per_span is not None:
-        kw["segments_per_span"] = args.segments_per_span
-    if args.timestep is not None:
-        kw["timestep_s"] = args.timestep
-        kw["record_interval_s"] = max(args.timestep, 0.01)
-    if args.imperfection is not None:
-        kw["imperfection_force_n"] = args.imperfection
-    return MujocoSettings(**kw)
+    extra = {"record_interval_s": max(args.timestep_s, 0.01)} if args.timestep_s is not None else {}
+    return settings_from_args(MujocoSettings, args, _SETTINGS, **extra)
 
 
 def _export(args: argparse.Namespace) -> int:
@@ -119,7 +116,6 @@ def register(subparsers) -> None:
                               description="Settle the MuJoCo model at motor angles (deg), reached from the "
                                           "assembly pose via optional waypoints; print the EE pose as JSON.")
     add_robot_argument(p)
-    p.add_argument("q_deg", type=float, nargs=2, metavar=("Q1", "Q2"))
-    p.add_argument("--via", type=float, nargs="+", default=None, metavar="DEG")
+    add_settle_arguments(p)
     _settings_args(p)
     p.set_defaults(func=_settle)

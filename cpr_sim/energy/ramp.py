@@ -36,7 +36,8 @@ import numpy as np
 from ..params import RobotParams
 from ..ramps import History, Ramp
 from .robot import CprModel, build_rfrfr
-from .stability import analyse
+from .bisection import last_good
+from .stability import analyse, measures
 from .statics import Equilibrium, SolverSettings, solve_fgsp
 
 __all__ = ["ReferenceRampSettings", "run_ramp", "locate_crossing"]
@@ -87,16 +88,17 @@ def locate_crossing(model: CprModel, lo: Equilibrium, q_hi: np.ndarray, *, tol_r
     if criterion not in ("stable", "solvable"):
         raise ValueError(f"criterion must be 'stable' or 'solvable', got {criterion!r}")
     q_lo = lo.q_a
-    q_hi = np.asarray(q_hi, float)
-    eq_lo = lo
-    while float(np.max(np.abs(q_hi - q_lo))) > tol_rad:
-        mid = 0.5 * (q_lo + q_hi)
-        e = solve_fgsp(model, mid, initial=eq_lo, settings=settings, continuation=False)
-        if e.success and (criterion == "solvable" or analyse(e).stable):
-            q_lo, eq_lo = mid, e
-        else:
-            q_hi = mid
-    return eq_lo, q_hi
+    dq = np.asarray(q_hi, float) - q_lo
+    span = float(np.max(np.abs(dq)))
+    if span <= tol_rad:
+        return lo, np.asarray(q_hi, float)
+
+    def solve(t: float, start: Equilibrium) -> Equilibrium | None:
+        e = solve_fgsp(model, q_lo + t * dq, initial=start, settings=settings, continuation=False)
+        return e if e.success and (criterion == "solvable" or measures(e).stable) else None
+
+    _, eq_lo, t_bad = last_good(solve, lo, t_tol=tol_rad / span)
+    return eq_lo, q_lo + t_bad * dq
 
 
 def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,

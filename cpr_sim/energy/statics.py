@@ -399,7 +399,8 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     eq = start
     total_it = 0
     for k in range(1, len(path)):
-        eq, it = _continue_fgsp(model, eq, path[k], settings, platform_force_n, first_step if k == 1 else 1.0)
+        eq, it = _continue(model, eq, path[k], problem="fgsp", settings=settings, platform_force_n=platform_force_n,
+                           first_step=first_step if k == 1 else 1.0)
         total_it += it
         if not eq.success:
             q_deg = np.degrees(eq.q_a)
@@ -412,23 +413,42 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     return replace(eq, iterations=total_it, message="converged (continuation)")
 
 
-def _continue_fgsp(model, start: Equilibrium, target, settings, platform_force_n, first_step: float = 1.0):
+def _continue(model: CprModel, start: Equilibrium, target: np.ndarray, *, problem: str, settings: SolverSettings,
+              platform_force_n, first_step: float = 1.0) -> tuple[Equilibrium, int]:
+    """Continuation of the FGSP (parameter: motor angles) or IGSP (parameter: EE x, y) from ``start`` to ``target``.
+
+    Equal steps of at most ``settings.max_step_rad`` (FGSP, ∞-norm) or
+    ``max_step_m`` (IGSP, Euclidean), starting at ``first_step`` of one;
+    after a success the next step grows by 1.5 up to one step, after a
+    failure it is halved, and the continuation stalls below
+    ``min_step_fraction`` of a step. FGSP steps start Newton from the secant
+    extrapolation of the last two states (for the IGSP it was not needed).
+    Returns (equilibrium (success=False with the last good state if stalled),
+    Newton iterations).
+    """
     lay = model.layout
-    unknown = np.arange(lay.n_a, lay.n_z)
-    q0 = start.q_a
-    delta = target - q0
-    dist = float(np.max(np.abs(delta)))
-    n = max(1, math.ceil(dist / settings.max_step_rad))
+    if problem == "fgsp":
+        param = np.arange(0, lay.n_a)
+        unknown = np.arange(lay.n_a, lay.n_z)
+        max_step = settings.max_step_rad
+    else:
+        param = np.arange(lay.p.start, lay.p.stop)
+        unknown = np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)]
+        max_step = settings.max_step_m
+    p0 = start.z[param].copy()
+    delta = np.asarray(target, float) - p0
+    dist = float(np.max(np.abs(delta))) if problem == "fgsp" else float(np.linalg.norm(delta))
+    n = max(1, math.ceil(dist / max_step))
     frac, step = 0.0, first_step / n
     z, lam = start.z.copy(), start.lam.copy()
-    z_prev = None
+    z_prev, last_h = None, 1.0
     total = 0
     hist: list[float] = []
     while frac < 1.0 - 1e-15:
         h = min(step, 1.0 - frac)
         z_try = z.copy()
-        z_try[: lay.n_a] = q0 + (frac + h) * delta
-        if z_prev is not None:  # secant predictor
+        z_try[param] = p0 + (frac + h) * delta
+        if problem == "fgsp" and z_prev is not None:  # secant predictor
             z_try[unknown] += (z[unknown] - z_prev[unknown]) * (h / last_h)
         zn, ln, st, it, hist = newton(model, z_try, lam, unknown, settings, platform_force_n)
         total += it
@@ -440,12 +460,11 @@ def _continue_fgsp(model, start: Equilibrium, target, settings, platform_force_n
         else:
             step = h / 2
             if step < settings.min_step_fraction / n:
-                eq = Equilibrium(model, z, lam, False, Status.CONTINUATION_STALLED,
-                                 f"Newton failed ({st.text}) with the smallest step", total,
-                                 hist[-1] if hist else math.nan, tuple(hist), "fgsp")
-                return eq, total
+                return Equilibrium(model, z, lam, False, Status.CONTINUATION_STALLED,
+                                   f"Newton failed ({st.text}) with the smallest step", total,
+                                   hist[-1] if hist else math.nan, tuple(hist), problem), total
     return Equilibrium(model, z, lam, True, Status.SUCCESS, "converged", total, hist[-1] if hist else 0.0,
-                       tuple(hist), "fgsp"), total
+                       tuple(hist), problem), total
 
 
 # --------------------------------------------------------------------------- #
@@ -489,32 +508,13 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
         if not start.success:
             return _fail(model, start.z, start.lam, start.status, "IGSP cold start failed: " + start.message,
                          start.iterations, list(start.residual_history), "igsp", settings)
-    p0 = start.z[pi].copy()
-    delta = target - p0
-    dist = float(np.linalg.norm(delta))
-    n = max(1, math.ceil(dist / settings.max_step_m))
-    frac, step = 0.0, first_step / n
-    z, lam = start.z.copy(), start.lam.copy()
-    total = 0
-    hist: list[float] = []
-    while frac < 1.0 - 1e-15:
-        h = min(step, 1.0 - frac)
-        z_try = z.copy()
-        z_try[pi] = p0 + (frac + h) * delta
-        zn, ln, st, it, hist = newton(model, z_try, lam, unknown, settings, platform_force_n)
-        total += it
-        if st == Status.SUCCESS:
-            z, lam = zn, ln
-            frac += h
-            step = min(1.0 / n, 1.5 * h)
-        else:
-            step = h / 2
-            if step < settings.min_step_fraction / n:
-                reached = z[pi]
-                return _fail(model, z, lam, Status.CONTINUATION_STALLED,
-                             f"IGSP toward EE ({target[0]:.4f}, {target[1]:.4f}) m stalled at ({reached[0]:.4f}, "
-                             f"{reached[1]:.4f}) m ({st.text}): the target is outside the workspace reachable "
-                             "on this branch (Type-1 singularity / no solution); try another initial "
-                             "configuration", total, hist, "igsp", settings)
-    return Equilibrium(model, z, lam, True, Status.SUCCESS, "converged (continuation)", total,
-                       hist[-1] if hist else 0.0, tuple(hist), "igsp")
+    eq, total = _continue(model, start, target, problem="igsp", settings=settings, platform_force_n=platform_force_n,
+                          first_step=first_step)
+    if not eq.success:
+        reached = eq.z[pi]
+        return _fail(model, eq.z, eq.lam, Status.CONTINUATION_STALLED,
+                     f"IGSP toward EE ({target[0]:.4f}, {target[1]:.4f}) m stalled at ({reached[0]:.4f}, "
+                     f"{reached[1]:.4f}) m ({eq.message}): the target is outside the workspace reachable "
+                     "on this branch (Type-1 singularity / no solution); try another initial "
+                     "configuration", total, list(eq.residual_history), "igsp", settings)
+    return replace(eq, message="converged (continuation)")

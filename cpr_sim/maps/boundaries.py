@@ -52,6 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..energy.bisection import last_good
 from ..energy.flooding import NEIGHBOURS, FloodState, StopReason, same_branch, solve_node
 from ..energy.robot import CprModel
 from ..energy.statics import Equilibrium, SolverSettings, scales
@@ -265,16 +266,9 @@ def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySett
 
 
 def _bisect_fold(seg: _Segment, settings: BoundarySettings):
-    lo, hi = 0.0, 1.0
-    eq_lo = seg.known[0.0]
-    while hi - lo > settings.t_tol and seg.evaluations < settings.max_evaluations:
-        t = 0.5 * (lo + hi)
-        eq = seg.solve(t)
-        if eq is None:
-            hi = t
-        else:
-            lo, eq_lo = t, eq
-    return lo, eq_lo
+    t, eq, _ = last_good(lambda t, _start: seg.solve(t), seg.known[0.0], t_tol=settings.t_tol,
+                         max_evaluations=max(0, settings.max_evaluations - seg.evaluations))
+    return t, eq
 
 
 def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, median_ic_T1: float, settings: BoundarySettings = BoundarySettings()) -> BoundaryPoint | None:

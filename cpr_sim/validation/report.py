@@ -606,28 +606,18 @@ def _section_tables(doc: Doc, r: Results, figs: dict):
         if recomputed:
             doc.p("Statistics for " + ", ".join(recomputed) + " are not in summary.json; computed here from the "
                   "case files.", cls="context")
-        # e_q against the paper-reading curve
-        pr = [e for e in ran if _num((per[e].get("e_q_paper_deg") or {}).get("n"))]
-        if pr:
-            t = Table([Cell("", "l")] + [f"{e} e_q [deg]" for e in pr],
-                      [[Cell(lab, "l", header=True)] + [_fmt((per[e]["e_q_paper_deg"] or {}).get(key)) for e in pr]
-                       for key, lab in STATS]
-                      + [[Cell("n", "l", header=True)] + [str(int(per[e]["e_q_paper_deg"].get("n") or 0)) for e in pr]],
-                      caption=f"{curve}: e_q against the paper-reading curve ({r.paper_reading})")
-            doc.table(t)
-        elif ran:
-            doc.p(f"e_q against the paper-reading {curve} curve: not available in this case.", cls="notrun")
-        # e_q against the curve predicted with the stiffness identified from the detailed chain
-        pi = [e for e in ran if _num((per[e].get("e_q_identified_deg") or {}).get("n"))]
-        if pi:
-            t = Table([Cell("", "l")] + [f"{e} e_q [deg]" for e in pi],
-                      [[Cell(lab, "l", header=True)] + [_fmt((per[e]["e_q_identified_deg"] or {}).get(key))
-                                                        for e in pi] for key, lab in STATS]
-                      + [[Cell("n", "l", header=True)] + [str(int(per[e]["e_q_identified_deg"].get("n") or 0))
-                                                          for e in pi]],
-                      caption=f"{curve}: e_q against the curve the reference model predicts with the chain "
-                              "stiffness identified from the detailed Exudyn chain (section 7)")
-            doc.table(t)
+        # e_q against the paper-reading curve, and against the curve the reference model predicts with the
+        # chain stiffness identified from the detailed Exudyn chain
+        for key, caption, missing in (
+                ("e_q_paper_deg", f"{curve}: e_q against the paper-reading curve ({r.paper_reading})",
+                 f"e_q against the paper-reading {curve} curve: not available in this case."),
+                ("e_q_identified_deg", f"{curve}: e_q against the curve the reference model predicts with the "
+                                       "chain stiffness identified from the detailed Exudyn chain (section 7)", None)):
+            t = _eq_table(per, ran, key, caption)
+            if t is not None:
+                doc.table(t)
+            elif ran and missing:
+                doc.p(missing, cls="notrun")
         # per-case details
         if cases:
             sub = Doc()
@@ -635,6 +625,18 @@ def _section_tables(doc: Doc, r: Results, figs: dict):
             doc.details(f"{curve}: all {len(cases)} cases", sub)
     if "curve_errors" in figs:
         doc.img("curve_errors", figs["curve_errors"])
+
+
+def _eq_table(per: dict, engines: list[str], key: str, caption: str) -> Table | None:
+    """Statistics of one e_q column (``key``) per engine, or None if no engine has it."""
+    have = [e for e in engines if _num((per[e].get(key) or {}).get("n"))]
+    if not have:
+        return None
+    return Table([Cell("", "l")] + [f"{e} e_q [deg]" for e in have],
+                 [[Cell(lab, "l", header=True)] + [_fmt((per[e][key] or {}).get(k)) for e in have]
+                  for k, lab in STATS]
+                 + [[Cell("n", "l", header=True)] + [str(int(per[e][key].get("n") or 0)) for e in have]],
+                 caption=caption)
 
 
 def _case_rows_table(cases: list[dict]) -> Table:
