@@ -23,9 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from cpr_sim.energy import build_rfrfr
-from cpr_sim.energy.flooding import FloodSettings, Grid, default_grid
+from cpr_sim.energy.flooding import FloodSettings, Grid, default_grid, flood
 from cpr_sim.energy.workspace_io import library_versions
-from cpr_sim.maps.parallel import tiled_flood
 from cpr_sim.params import load_robot
 
 
@@ -43,7 +42,7 @@ def window(space: str, n: int) -> tuple[Grid, np.ndarray]:
 def run_case(model, space, n, workers):
     g, seed = window(space, n)
     t = time.perf_counter()
-    st = tiled_flood(model, g, seed=seed, settings=FloodSettings(progress=False), workers=workers)
+    st = flood(model, g, seed=seed, settings=FloodSettings(progress=False), workers=workers)
     dt = time.perf_counter() - t
     return {"space": space, "variant": model.variant, "workers": workers, "grid": list(g.shape),
             "attempted": st.n_attempted, "solved": st.n_solved, "seconds": dt, "nodes_per_s": st.n_attempted / dt}
@@ -80,13 +79,12 @@ def main(argv=None) -> int:
         sm = mp.state.meta
         full = {"grid": [200, 200], "workers": 2, "flood_s": tm["flood"], "seam_check_s": tm.get("seam_check"),
                 "flood_and_seams_s": tm["flood"] + tm.get("seam_check", 0.0),
-                "flood_phases_s": {k: sm.get(k + "_wall_seconds") for k in ("coarse", "strips", "stitch")},
+                "levels": sm.get("levels"),
                 "boundaries_s": tm.get("boundaries"), "crossings": tm.get("crossings"), "seams": tm.get("seams"),
                 "total_s": total, "attempted": mp.state.n_attempted, "solved": mp.state.n_solved,
                 "curves": {k: len(v) for k, v in mp.curves.items()}}
-        print(f"200 x 200 spatial JS: flood {tm['flood']:.1f} s ({mp.state.n_attempted} nodes; coarse / strips / "
-              f"stitch {sm.get('coarse_wall_seconds', 0):.1f} / {sm.get('strips_wall_seconds', 0):.1f} / "
-              f"{sm.get('stitch_wall_seconds', 0):.1f} s), seam check {tm.get('seam_check', 0):.1f} s, boundaries "
+        print(f"200 x 200 spatial JS: flood {tm['flood']:.1f} s ({mp.state.n_attempted} nodes, {sm.get('levels')} "
+              f"levels), seam check {tm.get('seam_check', 0):.1f} s, boundaries "
               f"{tm.get('boundaries', 0):.1f} s ({tm.get('crossings')} crossings), total {total:.1f} s")
     import os
 

@@ -13,6 +13,13 @@ exploration
   the JS also a step past an in-plane fold, see :func:`fold_sheet_jump`),
   at strain violations and at the grid edge.
 
+It runs level by level (all nodes one grid step further from the seed
+at once, in a fixed order), which makes the map independent of how many
+processes solve a level. Where the solution set is multi-valued over the
+grid (the JS near q_a1 = q_a2, see :func:`mark_seams`), each node holds the
+state the breadth-first front reached first; the seams between sheets are
+marked afterwards.
+
 Every node's result is kept in a :class:`FloodState` (grid-shaped arrays,
 documented in :data:`NODE_FIELDS`), including the full state ``z``/``λ`` of
 solved nodes so that an interrupted flood resumes (:func:`flood` continues
@@ -22,12 +29,12 @@ neighbour not yet tried from it).
 Node (i, j) is ``grid.point(i, j) = (axis0[i], axis1[j])``: (q_a1, q_a2) in
 rad for the JS, (x, y) in m for the WS.
 
-Defaults (see :func:`default_grid`): JS q_a1, q_a2 ∈ [−270°, 90°], i.e. ±180°
+Defaults (see :func:`default_grid`): JS q_a1, q_a2 ∈ [−330°, 150°], i.e. ±240°
 about the hanging assembly pose (−90°, −90°). The configuration depends on
 the difference q_a1 − q_a2 without periodicity (the chains wind up) and on
 the mean angle with period 2π; gravity breaks the rotation invariance, so
-the mean angle matters too. ±180° covers every distinct mean angle at small
-differences and differences up to ±360°, more than the folds allow. WS: the
+the mean angle matters too. ±240° covers every distinct mean angle at small
+differences and the differences up to the T2b folds that end the JS. WS: the
 square |x|, |y| ≤ 0.6 m about the motor axis (the link is 0.564 m long).
 """
 
@@ -39,20 +46,21 @@ import math
 import time
 from collections import deque
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .robot import CprModel
 from .stability import measures
-from .statics import Equilibrium, SolverSettings, scales, solve_fgsp, solve_igsp
+from .statics import Equilibrium, SolverSettings, Status, scales, solve_fgsp, solve_igsp
 
 __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
            "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",
            "same_branch", "fold_sheet_jump", "mark_seams", "EDGE_BITS"]
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
-EDGE_BITS = ("tried", "failed", "seam")            # per-node bit fields over NEIGHBOURS (not copied between grids)
+EDGE_BITS = ("tried", "failed", "seam")            # per-node bit fields over NEIGHBOURS
 
 
 class FloodError(ValueError):
@@ -82,6 +90,7 @@ NODE_FIELDS: dict[str, tuple[str, float, str]] = {
     "tried": ("uint8", 0, "bit k set: this node was already used to warm-start neighbour k (NEIGHBOURS)"),
     "failed": ("uint8", 0, "bit k set: solving neighbour k from this node failed (no solution, branch jump, fold)"),
     "seam": ("uint8", 0, "bit k set: neighbour k is solved on another branch (a sheet seam, see mark_seams)"),
+    "depth": ("int32", -1, "breadth-first level: grid steps from the seed along the flood (0 at the seed)"),
     "lowest_eigenvalue": ("float64", np.nan, "lowest eigenvalue of H_r (units EI_ref/L)"),
     "negative_eigenvalues": ("int16", -1, "number of negative H_r eigenvalues"),
     "inverse_condition_T1": ("float64", np.nan, "sigma_min/sigma_max of T1 = [A U] (scaled)"),
@@ -286,16 +295,13 @@ class FloodState:
     def n_attempted(self) -> int:
         return int((self.arrays["reason"] != StopReason.NOT_REACHED).sum())
 
-    def frontier(self, mask: np.ndarray | None = None) -> list[tuple[int, int]]:
-        """Expanded nodes with at least one in-grid neighbour not yet tried from them (restricted to ``mask``)."""
+    def frontier(self) -> list[tuple[int, int]]:
+        """Expanded nodes with at least one unsolved in-grid neighbour not yet tried from them."""
         a = self.arrays
         n0, n1 = self.grid.shape
         solved, tried = a["solved"], a["tried"]
         base = (a["reason"] == StopReason.EXPANDED) & solved
-        if mask is not None:
-            base &= mask
-        # open[i, j]: some in-grid neighbour k of (i, j) is unsolved (and in the mask) and not tried from (i, j)
-        free = ~solved if mask is None else (~solved & mask)
+        free = ~solved
         open_ = np.zeros((n0, n1), bool)
         for k, (di, dj) in enumerate(NEIGHBOURS):
             src = (slice(max(0, -di), n0 - max(0, di)), slice(max(0, -dj), n1 - max(0, dj)))
@@ -436,22 +442,146 @@ def _store(state: FloodState, i: int, j: int, eq: Equilibrium, vals: dict) -> No
         a["reason"][i, j] = StopReason.EXPANDED
 
 
+@dataclass(frozen=True)
+class _Candidate:
+    """A solved neighbour (i, j) offered to warm-start node (i, j) + NEIGHBOURS[k]."""
+
+    i: int
+    j: int
+    k: int
+    point: np.ndarray              # the neighbour's grid point
+    z: np.ndarray
+    lam: np.ndarray
+    z_pred: np.ndarray | None      # secant predictor 2 z(i, j) - z(i - di, j - dj), if that node is solved
+    lam_pred: np.ndarray | None
+    n_neg: int                     # the neighbour's number of negative H_r eigenvalues
+
+
+@dataclass(frozen=True)
+class _Outcome:
+    failed_from: tuple[int, ...]   # positions of the candidates whose attempt failed
+    reason: int                    # StopReason of the node if none succeeded
+    used: int = -1                 # position of the candidate it was solved from
+    z: np.ndarray | None = None
+    lam: np.ndarray | None = None
+    iterations: int = 0
+    vals: dict | None = None
+    jump: float | None = None      # its shape change, if within the limit (it then joins the running median)
+
+
+@dataclass(frozen=True)
+class _LevelRules:
+    space: str
+    problem: str
+    solver: SolverSettings
+    predictor_solver: SolverSettings
+    use_predictor: bool
+    limit: float
+
+
+def _solve_target(model: CprModel, point: np.ndarray, cands: list[_Candidate], rules: _LevelRules,
+                  inv_scale: np.ndarray) -> _Outcome:
+    """Solve one node from its candidate neighbours in order (module docstring: the node rules)."""
+    failed: list[int] = []
+    reason = int(StopReason.NO_SOLUTION)
+    space = rules.space
+    for pos, c in enumerate(cands):
+        start = Equilibrium(model, c.z.copy(), c.lam.copy(), True, Status.SUCCESS, "flood neighbour", 0, 0.0, (),
+                            rules.problem)
+        eq = None
+        if rules.use_predictor and c.z_pred is not None:
+            pred = replace(start, z=c.z_pred.copy(), lam=c.lam_pred.copy())
+            eq = solve_node(model, space, point, pred, rules.predictor_solver)
+            if not eq.success or _jump(model, eq.z, c.z, inv_scale) > 2.0 * rules.limit:
+                eq = None
+        if eq is None:
+            eq = solve_node(model, space, point, start, rules.solver)
+        if not eq.success:
+            failed.append(pos)
+            reason = int(StopReason.NO_SOLUTION)
+            continue
+        jump = _jump(model, eq.z, c.z, inv_scale)
+        if jump > rules.limit and not same_branch(model, space, c.point, eq, start, rules.solver, inv_scale):
+            failed.append(pos)
+            reason = int(StopReason.BRANCH_JUMP)
+            continue
+        vals = node_values(eq, space)
+        if space == "js" and fold_sheet_jump(vals, c.n_neg):
+            failed.append(pos)
+            reason = int(StopReason.BRANCH_JUMP)
+            continue
+        return _Outcome(tuple(failed), reason, pos, eq.z, eq.lam, eq.iterations, vals,
+                        jump if jump <= rules.limit else None)
+    return _Outcome(tuple(failed), reason)
+
+
+# worker processes of a parallel flood: the model is sent once, at start-up
+_WORKER_MODEL: CprModel | None = None
+
+
+def _worker_init(model: CprModel) -> None:
+    global _WORKER_MODEL, _BLAS_LIMIT
+    _WORKER_MODEL = model
+    try:   # one BLAS thread per process: the matrices are small and every core already runs a worker
+        from threadpoolctl import threadpool_limits
+
+        _BLAS_LIMIT = threadpool_limits(limits=1, user_api="blas")
+    except ImportError:
+        pass
+
+
+_BLAS_LIMIT = None
+
+
+def _solve_chunk(rules: _LevelRules, tasks: list) -> list[_Outcome]:
+    model = _WORKER_MODEL
+    inv_scale = 1.0 / scales(model).z
+    return [_solve_target(model, point, cands, rules, inv_scale) for point, cands in tasks]
+
+
+def _guided_chunks(n: int, n_procs: int, salt: int) -> list[np.ndarray]:
+    """Split task indices 0..n-1 for ``n_procs`` processes: shuffled (a fixed permutation per level, so that
+    the costly nodes next to a fold do not share a chunk), in chunks that shrink as the level proceeds
+    (guided scheduling: size = remaining / (2 n_procs), at least 2), so the processes finish together.
+    Fixed chunks of 16 left ~20 % of the processes' time idle at the level ends on the 200 x 200 JS."""
+    perm = np.random.default_rng(salt).permutation(n)
+    out, pos = [], 0
+    while pos < n:
+        size = max(2, -(-(n - pos) // (2 * n_procs)))
+        out.append(perm[pos:pos + size])
+        pos += size
+    return out
+
+
+def flood_pool(model: CprModel, workers: int):
+    """Processes for :func:`flood` (``pool=``): each holds ``model`` and one BLAS thread."""
+    return ProcessPoolExecutor(max_workers=int(workers), initializer=_worker_init, initargs=(model,))
+
+
 def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
-          state: FloodState | None = None, settings: FloodSettings = FloodSettings(),
-          mask: np.ndarray | None = None, checkpoint: Callable[[FloodState], None] | None = None,
-          progress_position: int = 0, desc: str | None = None) -> FloodState:
+          state: FloodState | None = None, settings: FloodSettings = FloodSettings(), workers: int = 1,
+          pool=None, checkpoint: Callable[[FloodState], None] | None = None, desc: str | None = None) -> FloodState:
     """Breadth-first flood of ``grid`` (module docstring); returns the filled :class:`FloodState`.
+
+    The flood goes level by level: every node of the current frontier (in
+    order of BFS depth, then index) claims its untried unsolved neighbours;
+    each claimed node is solved from its claimants in that order, the
+    first success wins. The nodes of a level are independent, so with
+    ``workers > 1`` (or a ``pool`` from :func:`flood_pool`) they are solved
+    in parallel; the map does not depend on the number of workers (tested).
+    The branch-jump limit comes from the running median of the accepted
+    jumps at the start of each level.
 
     ``state``: continue a previous (interrupted or partial) flood; without it
     a new one starts at ``seed`` (checked before any other work).
-    ``mask``: restrict the exploration to these nodes (used by the tiled
-    parallel flood). ``checkpoint(state)`` is called every
-    ``settings.save_every`` attempted nodes and at the end.
+    ``checkpoint(state)`` is called after a level once ``settings.save_every``
+    nodes were attempted since the last call, and at the end.
     """
     if state is None:
         ij, eq = seed_equilibrium(model, grid, seed, settings.solver)
         state = FloodState.empty(grid, model, ij)
         _store(state, *ij, eq, node_values(eq, grid.space))
+        state.arrays["depth"][ij] = 0
         if state.arrays["reason"][ij] != StopReason.EXPANDED:
             raise FloodError(f"the seed node {grid._fmt(grid.point(*ij))} converged but cannot be expanded "
                              f"({StopReason(state.arrays['reason'][ij]).name.lower()}); choose another seed")
@@ -462,79 +592,98 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     problem = "fgsp" if grid.space == "js" else "igsp"
     step = float(np.max(grid.step)) * 1.001
     solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
-    settings = replace(settings, solver=solver)
     predictor_solver = replace(solver, min_step_fraction=1.0)   # Newton only, no continuation
     use_predictor = (grid.space == "js") if settings.predictor is None else bool(settings.predictor)
-
     inv_scale = 1.0 / scales(model).z
     recent = _RecentJumps(state.meta.get("recent_jumps", []), 256)
-
-    def limit_now(recent) -> float:
-        return settings.max_jump * recent.median() if len(recent) >= 8 else settings.first_jump
-    queue: deque[tuple[int, int]] = deque(state.frontier(mask))
+    own_pool = None
+    if pool is None and workers > 1:
+        pool = own_pool = flood_pool(model, workers)
+    n_procs = max(1, workers if own_pool is not None else getattr(pool, "_max_workers", 2))
     bar = None
     if settings.progress:
         from tqdm.auto import tqdm
 
-        bar = tqdm(total=None, desc=desc or f"{grid.space.upper()} flood ({model.variant})", unit="node",
-                   position=progress_position, leave=progress_position == 0, mininterval=0.5)
+        bar = tqdm(total=None, desc=desc or f"{grid.space.upper()} flood ({model.variant}"
+                   + (f", {workers} processes)" if workers > 1 else ")"), unit="node", mininterval=0.5)
     since_save = 0
+    levels = 0
     t0 = time.perf_counter()
-    while queue:
-        i, j = queue.popleft()
-        for k, (di, dj) in enumerate(NEIGHBOURS):
-            ii, jj = i + di, j + dj
-            if not (0 <= ii < n0 and 0 <= jj < n1) or (a["tried"][i, j] >> k) & 1:
-                continue
-            if a["solved"][ii, jj] or (mask is not None and not mask[ii, jj]):
-                continue
-            a["tried"][i, j] |= np.uint8(1 << k)
-            start = state.equilibrium(model, i, j, problem)
-            eq = None
-            pi, pj = i - di, j - dj
-            if use_predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
-                # secant predictor along the grid line: z ≈ 2 z(i, j) − z(i − di, j − dj); one Newton
-                # attempt from it, then the neighbour itself as usual
-                pred = replace(start, z=2.0 * state.z[i, j] - state.z[pi, pj], lam=2.0 * state.lam[i, j] - state.lam[pi, pj])
-                eq = solve_node(model, grid.space, grid.point(ii, jj), pred, predictor_solver)
-                if not eq.success or _jump(model, eq.z, start.z, inv_scale) > 2.0 * limit_now(recent):
-                    eq = None
-            if eq is None:
-                eq = solve_node(model, grid.space, grid.point(ii, jj), start, settings.solver)
-            since_save += 1
-            if bar is not None:
-                bar.update(1)
-            if not eq.success:
-                a["reason"][ii, jj] = StopReason.NO_SOLUTION
-                a["failed"][i, j] |= np.uint8(1 << k)
-                continue
-            jump = _jump(model, eq.z, state.z[i, j], inv_scale)
-            limit = limit_now(recent)
-            if jump > limit:
-                if not same_branch(model, grid.space, grid.point(i, j), eq, start, settings.solver, inv_scale):
-                    a["reason"][ii, jj] = StopReason.BRANCH_JUMP
-                    a["failed"][i, j] |= np.uint8(1 << k)
-                    continue
+    frontier = sorted(state.frontier(), key=lambda ij: (int(a["depth"][ij]), ij))
+    try:
+        while frontier:
+            levels += 1
+            limit = settings.max_jump * recent.median() if len(recent) >= 8 else settings.first_jump
+            rules = _LevelRules(grid.space, problem, solver, predictor_solver, use_predictor, limit)
+            claims: dict[tuple[int, int], list[_Candidate]] = {}
+            for i, j in frontier:
+                for k, (di, dj) in enumerate(NEIGHBOURS):
+                    ii, jj = i + di, j + dj
+                    if not (0 <= ii < n0 and 0 <= jj < n1) or (a["tried"][i, j] >> k) & 1 or a["solved"][ii, jj]:
+                        continue
+                    a["tried"][i, j] |= np.uint8(1 << k)
+                    pi, pj = i - di, j - dj
+                    zp = lp = None
+                    if use_predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
+                        zp = 2.0 * state.z[i, j] - state.z[pi, pj]
+                        lp = 2.0 * state.lam[i, j] - state.lam[pi, pj]
+                    claims.setdefault((ii, jj), []).append(_Candidate(
+                        i, j, k, grid.point(i, j), state.z[i, j].copy(), state.lam[i, j].copy(), zp, lp,
+                        int(a["negative_eigenvalues"][i, j])))
+            targets = list(claims)
+            tasks = [(grid.point(ii, jj), claims[(ii, jj)]) for ii, jj in targets]
+            nxt: list[tuple[int, int]] = []
+            jumps: list[tuple[int, float]] = []
+
+            def merge(index: Sequence[int], outcomes: list[_Outcome]) -> None:
+                # every target of a level is a different node: merging in any order gives the same state
+                # (the running-median jumps are appended in target order after the level)
+                for t, out in zip(index, outcomes):
+                    ii, jj = targets[t]
+                    cands = tasks[t][1]
+                    for pos in out.failed_from:
+                        c = cands[pos]
+                        a["failed"][c.i, c.j] |= np.uint8(1 << c.k)
+                    if out.used < 0:
+                        a["reason"][ii, jj] = out.reason
+                        continue
+                    c = cands[out.used]
+                    eq = Equilibrium(model, out.z, out.lam, True, Status.SUCCESS, "flood node", out.iterations, 0.0,
+                                     (), problem)
+                    _store(state, ii, jj, eq, out.vals)
+                    a["depth"][ii, jj] = a["depth"][c.i, c.j] + 1
+                    di, dj = NEIGHBOURS[c.k]
+                    a["tried"][ii, jj] |= np.uint8(1 << NEIGHBOURS.index((-di, -dj)))   # not back where it came from
+                    if out.jump is not None:
+                        jumps.append((t, out.jump))
+                    if a["reason"][ii, jj] == StopReason.EXPANDED:
+                        nxt.append((ii, jj))
+
+            if pool is None or len(tasks) < 16:
+                merge(range(len(tasks)), [_solve_target(model, pt, cands, rules, inv_scale) for pt, cands in tasks])
             else:
-                recent.append(jump)
-            vals = node_values(eq, grid.space)
-            if grid.space == "js" and fold_sheet_jump(vals, a["negative_eigenvalues"][i, j]):
-                a["reason"][ii, jj] = StopReason.BRANCH_JUMP
-                a["failed"][i, j] |= np.uint8(1 << k)
-                continue
-            _store(state, ii, jj, eq, vals)
-            # the node it came from need not be tried from here
-            back = NEIGHBOURS.index((-di, -dj))
-            a["tried"][ii, jj] |= np.uint8(1 << back)
-            if a["reason"][ii, jj] == StopReason.EXPANDED:
-                queue.append((ii, jj))
+                futs = {pool.submit(_solve_chunk, rules, [tasks[t] for t in idx]): idx
+                        for idx in _guided_chunks(len(tasks), n_procs, levels)}
+                for fut in as_completed(futs):
+                    merge(futs[fut], fut.result())
+            for _, jv in sorted(jumps):
+                recent.append(jv)
+            since_save += len(tasks)
+            if bar is not None:
+                bar.update(len(tasks))
+            frontier = sorted(nxt)
             if checkpoint is not None and since_save >= settings.save_every:
+                state.meta["recent_jumps"] = list(recent)
                 checkpoint(state)
                 since_save = 0
-    if bar is not None:
-        bar.close()
+    finally:
+        if own_pool is not None:
+            own_pool.shutdown()
+        if bar is not None:
+            bar.close()
     state.meta["recent_jumps"] = list(recent)
     state.meta["flood_seconds"] = state.meta.get("flood_seconds", 0.0) + time.perf_counter() - t0
+    state.meta["levels"] = state.meta.get("levels", 0) + levels
     if checkpoint is not None:
         checkpoint(state)
     return state

@@ -1,7 +1,7 @@
 """Joint-space and workspace maps: boundaries, parallel flooding, the full pipeline and the n_b sweep.
 
 * :mod:`.boundaries` — regions, crossing detection, location by bisection / regula falsi, classification;
-* :mod:`.parallel` — tiled flood and boundary location over local processes;
+* :mod:`.parallel` — boundary location over local processes (the flood parallelises itself by levels);
 * :mod:`.workspace` — :func:`compute_map` (flood → curves → saved data + summary.json), :func:`load_map`;
 * :mod:`.sweep` — the n_b sweep (paper Fig. 15), local processes or a Dask cluster.
 

@@ -15,13 +15,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid, mark_seams
+from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid, flood, mark_seams
 from ..energy.robot import CprModel
 from ..energy.workspace_io import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
                                    save_curves, save_flood, write_json)
 from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, region_areas,
                          region_map)
-from .parallel import default_workers, parallel_locate, tiled_flood
+from .parallel import default_workers, parallel_locate
 
 __all__ = ["WorkspaceMap", "compute_map", "load_map", "summary", "CHECKPOINT_INTERVAL_S"]
 
@@ -111,7 +111,7 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
 
     def checkpoint(s: FloodState) -> None:
         # at most every CHECKPOINT_INTERVAL_S: a 200 x 200 spatial flood takes 0.26 s to write, and the
-        # floods call this after every strip; an interrupted run loses at most that much work
+        # floods call this every save_every nodes; an interrupted run loses at most that much work
         if out is not None and time.perf_counter() - last_save[0] >= CHECKPOINT_INTERVAL_S:
             save_flood(out, s, model, complete=False, extra=extra)
             last_save[0] = time.perf_counter()
@@ -119,8 +119,8 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
     timings = {}
     t0 = time.perf_counter()
     if not complete:
-        state = tiled_flood(model, grid, seed=seed, state=state, settings=settings, workers=workers,
-                            checkpoint=checkpoint)
+        state = flood(model, grid, seed=seed, state=state, settings=settings, workers=workers,
+                      checkpoint=checkpoint)
     timings["flood"] = time.perf_counter() - t0
     if not complete or not state.meta.get("seams_checked"):
         t_s = time.perf_counter()

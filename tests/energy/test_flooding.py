@@ -16,11 +16,10 @@ import numpy as np
 import pytest
 
 from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp
-from cpr_sim.energy.flooding import FloodError, FloodSettings, Grid, StopReason, default_grid, flood
+from cpr_sim.energy.flooding import FloodError, FloodSettings, Grid, StopReason, default_grid, flood, mark_seams
 from cpr_sim.energy.workspace_io import load_flood, save_flood
 from cpr_sim.maps import compute_map, load_map
 from cpr_sim.maps.boundaries import find_crossings, region_areas
-from cpr_sim.maps.parallel import tiled_flood
 from cpr_sim.params import load_robot
 
 ROBOT = load_robot()
@@ -115,14 +114,20 @@ def test_bisected_points_move_less_than_a_tenth_of_a_step_under_refinement(plana
     assert checked == len(pts_c)
 
 
-def test_parallel_tiled_flood_equals_sequential(planar):
-    g = default_grid("ws", 33)
+@pytest.mark.parametrize("space", ["ws", "js"])
+def test_parallel_flood_equals_sequential(planar, space):
+    """The level-synchronous flood gives the same map on 1 and 2 processes, also in the multi-valued JS
+    band near q_a1 = q_a2 (same nodes solved, same states, same seams)."""
+    g = default_grid(space, 33)
     seq = flood(planar, g, settings=QUIET)
-    par = tiled_flood(planar, g, settings=QUIET, workers=2)
-    assert np.array_equal(seq["solved"], par["solved"])
-    assert np.array_equal(seq["stable"], par["stable"])
+    par = flood(planar, g, settings=QUIET, workers=2)
+    for key in ("solved", "stable", "reason", "depth", "tried", "failed"):
+        assert np.array_equal(seq[key], par[key]), key
     both = seq["solved"]
-    assert np.allclose(seq.z[both], par.z[both], atol=1e-8)
+    assert np.array_equal(seq.z[both], par.z[both])
+    mark_seams(planar, seq)
+    mark_seams(planar, par)
+    assert np.array_equal(seq["seam"], par["seam"])
 
 
 def test_interrupted_flood_resumes_to_the_same_map(planar, tmp_path):
