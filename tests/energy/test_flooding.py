@@ -324,3 +324,22 @@ def test_region_2_lies_between_t1a_and_t2a_on_a_magnified_window(planar):
     # beyond the fold (smaller delta) the opened branch has no solution
     assert not m.state["solved"][both_known & (dlt < fold - 0.2)].any()
     assert 0.3 < region2_width_deg(m) < 1.5
+
+
+def test_js_fold_points_move_less_than_a_tenth_of_a_step_under_refinement(planar):
+    """The refinement check of the WS's T1a, on the JS's T2a and T1a: a 5 deg window across the fold at
+    sigma = -150 deg with 11 and with 21 nodes per axis (the coarse lines are fine lines)."""
+    from cpr_sim.maps.zoom import compute_t2a_window
+
+    coarse = compute_t2a_window(planar, -150.0, half_size_deg=2.5, n=11, settings=QUIET, workers=1)
+    fine = compute_t2a_window(planar, -150.0, half_size_deg=2.5, n=21, settings=QUIET, workers=1)
+    h = float(np.max(coarse.grid.step))
+    for name in ("T2a", "T1a"):
+        pts_c, pts_f = coarse.curves[name], fine.curves[name]
+        assert len(pts_c) >= 5, name
+        for p in pts_c:
+            along = 0 if p[5] != p[7] else 1
+            same_line = np.abs(pts_f[:, 1 - along] - p[1 - along]) < 1e-12
+            assert same_line.any(), (name, p[:2])
+            d = np.min(np.abs(pts_f[same_line, along] - p[along]))
+            assert d < 0.1 * h, (name, np.degrees(p[:2]), np.degrees(d), np.degrees(h))
