@@ -39,6 +39,7 @@ import numpy as np
 
 from ..params import RobotParams
 from ..ramps import History, Ramp, SettledState, detect_sign_change, detect_snap
+from ._quiet import no_solution_file
 from .builder import ExudynModel, build_robot
 from .settings import ExudynSettings
 from .stability import mass_matrix, stability_eigenvalues, static_residual
@@ -213,8 +214,7 @@ def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], d
     ti.verboseMode = 0
     ti.adaptiveStep = True
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    ss.solutionSettings.writeSolutionToFile = False
-    ss.solution.file.writeInitialValues = False
+    no_solution_file(ss)
     mbs.SetPreStepUserFunction(prestep)
     try:
         ok = bool(mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha))

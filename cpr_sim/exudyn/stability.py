@@ -42,6 +42,8 @@ import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
+from ._quiet import no_solution_file, quiet
+
 __all__ = ["StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
            "stability_eigenvalues", "builtin_eigenvalues", "static_residual", "mass_matrix"]
 
@@ -116,8 +118,7 @@ def _static_settings():
     ss.staticSolver.useLoadFactor = False
     ss.staticSolver.verboseMode = 0
     ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
-    ss.solutionSettings.writeSolutionToFile = False
-    ss.solution.file.writeInitialValues = False
+    no_solution_file(ss)
     return ss
 
 
@@ -143,11 +144,8 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6, colored: bool = True
     cur, sd, q0, v0, lam = _current_state(mbs)
     ss = _static_settings()
     solver = exu.MainSolverStatic()
-    exu.SuppressWarnings(True)  # the dense-solver size hint: dense matrices are what this routine needs
-    try:
+    with quiet():  # the dense-solver size hint: dense matrices are what this routine needs
         solver.InitializeSolver(mbs, ss)
-    finally:
-        exu.SuppressWarnings(False)
     n = solver.GetODE2size()
     try:
         def residual(q: np.ndarray) -> np.ndarray:
@@ -390,14 +388,13 @@ def mass_matrix(mbs: Any) -> np.ndarray:
     solver = exu.MainSolverStatic()
     sd = mbs.systemData
     state = sd.GetSystemState(exu.ConfigurationType.Current)
-    exu.SuppressWarnings(True)
     try:
-        solver.InitializeSolver(mbs, ss)
+        with quiet():
+            solver.InitializeSolver(mbs, ss)
         sd.SetSystemState(state, exu.ConfigurationType.Current)
         solver.ComputeMassMatrix(mbs)
         m = np.array(solver.GetSystemMassMatrix(), dtype=float)
     finally:
-        exu.SuppressWarnings(False)
         solver.FinalizeSolver(mbs, ss)
         sd.SetSystemState(state, exu.ConfigurationType.Current)
     return m

@@ -17,6 +17,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..ramps import ASSEMBLY_ANGLE_RAD
+from ._quiet import hide_statistics, no_solution_file, quiet
 
 __all__ = ["StaticResult", "StaticSolver", "motor_path", "solve_static"]
 
@@ -32,6 +33,7 @@ class StaticResult:
 def _exu():
     import exudyn as exu
     return exu
+
 
 
 class StaticSolver:
@@ -52,10 +54,8 @@ class StaticSolver:
         st.newton.maxIterations = s.newton_max_iterations
         st.newton.useModifiedNewton = False
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-        ss.solutionSettings.writeSolutionToFile = False
-        ss.solution.file.writeInitialValues = False
-        ss.displayComputationTime = False
-        ss.displayStatistics = False
+        no_solution_file(ss)
+        hide_statistics(ss)
         self.simulation_settings = ss
         self._accepted = self._state()
         self._accepted_q = model.motor_angles()
@@ -81,7 +81,8 @@ class StaticSolver:
         sd.SetSystemState(self._accepted, exu.ConfigurationType.Initial)
         msg = ""
         try:
-            ok = bool(mbs.SolveStatic(self.simulation_settings))
+            with quiet():       # a failure is handled here (step halving); Exudyn's banner only adds noise
+                ok = bool(mbs.SolveStatic(self.simulation_settings))
         except Exception as exc:  # Exudyn raises SolverError (and RuntimeError on singular systems)
             ok, msg = False, f"{type(exc).__name__}: {str(exc).strip().splitlines()[0] if str(exc).strip() else ''}"
         its = -1
@@ -155,8 +156,7 @@ def solve_static(mbs: Any, *, load_steps: int = 1, warm_start: bool = True, abs_
     st.newton.absoluteTolerance = abs_tol
     st.newton.maxIterations = max_iterations
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    ss.solutionSettings.writeSolutionToFile = False
-    ss.solution.file.writeInitialValues = False
+    no_solution_file(ss)
     sd = mbs.systemData
     if warm_start:
         sd.SetSystemState(sd.GetSystemState(exu.ConfigurationType.Current), exu.ConfigurationType.Initial)

@@ -282,6 +282,9 @@ def figure_confusion(res: "Results"):
             seen.add(key)
         _finish(ax, "js")
         ax.set_title(f"reference variant: {var}", fontsize=10)
-        ax.legend(fontsize=7)
+        if seen:
+            ax.legend(fontsize=7)
+        else:
+            ax.text(0.5, 0.5, "no confusion cases in this run", transform=ax.transAxes, ha="center", color="0.4")
     fig.suptitle("Stability: engine perturbation response vs the reference model", fontsize=10)
     return fig

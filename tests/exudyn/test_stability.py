@@ -108,7 +108,7 @@ def test_inverted_pendulum_free_vibration_frequency():
     ss.timeIntegration.numberOfSteps = int(t_end / dt)
     ss.timeIntegration.verboseMode = 0
     ss.timeIntegration.generalizedAlpha.spectralRadius = 1.0
-    ss.solutionSettings.writeSolutionToFile = False
+    ss.solution.file.write = False
     rec = []
     mbs.SetPreStepUserFunction(lambda m, t: rec.append((t, m.systemData.GetODE2Coordinates()[5])) or True)
     mbs.SolveDynamic(ss)
