@@ -329,7 +329,11 @@ def detect_snap(history: History, *, factor: float = 100.0, window: int = 50, fl
     n = len(ke)
     for i in range(max(start_index, 1), n):
         lo = max(start_index, i - window)
-        level = max(float(np.nanmedian(ke[lo:i])), floor_j)
+        win = ke[lo:i]
+        win = win[np.isfinite(win)]     # static steps record no kinetic energy (NaN): no running level yet
+        if not win.size:
+            continue
+        level = max(float(np.median(win)), floor_j)
         if ke[i] > factor * level:
             j = i
             onset = math.sqrt(factor) * level
