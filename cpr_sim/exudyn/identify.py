@@ -205,13 +205,10 @@ def _solve(model: ChainModel, force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), sca
     # until Newton stops on that floor; the two-level linearity check sees a bad solve.
     for tol in (max(1e-8, 1e-7 * scale), 1e-7, 1e-6):
         try:
-            exu.config.suppressWarnings = True
-            solve_static(model.mbs, load_steps=1, warm_start=False, abs_tol=tol, max_iterations=12)
+            solve_static(model.mbs, load_steps=1, warm_start=False, abs_tol=tol, max_iterations=12)  # quiet
             break
         except exu.SolverError:
             continue
-        finally:
-            exu.config.suppressWarnings = False
     else:
         model.set_tip_load()
         raise RuntimeError(f"identify_chain_stiffness: static solve failed under tip force {force}, torque {torque}")

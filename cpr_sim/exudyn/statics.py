@@ -160,6 +160,8 @@ def solve_static(mbs: Any, *, load_steps: int = 1, warm_start: bool = True, abs_
     sd = mbs.systemData
     if warm_start:
         sd.SetSystemState(sd.GetSystemState(exu.ConfigurationType.Current), exu.ConfigurationType.Initial)
-    if not mbs.SolveStatic(ss):
+    with quiet():    # the caller gets the failure as an exception; Exudyn's banner would only repeat it
+        ok = mbs.SolveStatic(ss)
+    if not ok:
         raise RuntimeError("solve_static: Exudyn's SolveStatic did not converge")
     return True
