@@ -342,9 +342,15 @@ def locate_all(model: CprModel, state: FloodState, crossings: list[Crossing],
         from tqdm.auto import tqdm
 
         it = tqdm(crossings, desc="boundaries", unit="crossing", mininterval=0.5)
+    return locate_list(model, state, it, med, settings)
+
+
+def locate_list(model: CprModel, state: FloodState, crossings, median_ic_T1: float,
+                settings: BoundarySettings) -> list[BoundaryPoint]:
+    """The located points of ``crossings`` in order (those that cannot be located are left out)."""
     out = []
-    for c in it:
-        bp = locate_crossing(model, state, c, median_ic_T1=med, settings=settings)
+    for c in crossings:
+        bp = locate_crossing(model, state, c, median_ic_T1=median_ic_T1, settings=settings)
         if bp is not None:
             out.append(bp)
     return out

@@ -17,7 +17,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from ..energy.flooding import FloodState
 from ..energy.robot import CprModel
-from .boundaries import BoundarySettings, Crossing, locate_crossing, median_inverse_condition_T1
+from .boundaries import BoundarySettings, Crossing, locate_list, median_inverse_condition_T1
 
 __all__ = ["default_workers", "parallel_locate"]
 
@@ -44,12 +44,7 @@ def _pool(workers: int) -> ProcessPoolExecutor:
 
 
 def _locate_chunk(model, state, chunk, med, settings):
-    out = []
-    for c in chunk:
-        bp = locate_crossing(model, state, c, median_ic_T1=med, settings=settings)
-        if bp is not None:
-            out.append(bp)
-    return out
+    return locate_list(model, state, chunk, med, settings)
 
 
 def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing], *,
