@@ -109,7 +109,7 @@ def flood_metadata(state: FloodState, model, *, complete: bool, extra: dict | No
         "versions": library_versions(), "command": " ".join(sys.argv),
     }
     meta.update({k: v for k, v in state.meta.items() if k != "recent_jumps"})
-    meta["recent_jumps"] = list(state.meta.get("recent_jumps", []))[-64:]
+    meta["recent_jumps"] = list(state.meta.get("recent_jumps", []))     # all (<= 256): a resumed flood decides alike
     if extra:
         meta.update(extra)
     return meta

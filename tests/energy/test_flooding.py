@@ -343,3 +343,32 @@ def test_js_fold_points_move_less_than_a_tenth_of_a_step_under_refinement(planar
             assert same_line.any(), (name, p[:2])
             d = np.min(np.abs(pts_f[same_line, along] - p[along]))
             assert d < 0.1 * h, (name, np.degrees(p[:2]), np.degrees(d), np.degrees(h))
+
+
+def test_interrupted_map_run_resumes_from_its_checkpoint(planar, tmp_path, monkeypatch):
+    """compute_map (what `cpr-sim workspace` runs) killed mid-flood: the next run on the same folder continues
+    from the saved checkpoint and ends with the map of an uninterrupted run."""
+    import cpr_sim.maps.workspace as W
+
+    g = default_grid("ws", 21)
+    full = compute_map(planar, g, settings=QUIET, workers=1)
+    monkeypatch.setattr(W, "CHECKPOINT_INTERVAL_S", 0.0)
+    real_save = W.save_flood
+    calls = {"partial": 0}
+
+    def save_then_die(out, state, model, *, complete, extra=None):
+        real_save(out, state, model, complete=complete, extra=extra)
+        if not complete:
+            calls["partial"] += 1
+            if calls["partial"] == 2:
+                raise KeyboardInterrupt
+    monkeypatch.setattr(W, "save_flood", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        compute_map(planar, g, settings=FloodSettings(progress=False, save_every=60), workers=1, out_dir=tmp_path)
+    partial, meta = load_flood(tmp_path)
+    assert not meta["complete"] and 0 < partial.n_solved < full.state.n_solved
+    monkeypatch.setattr(W, "save_flood", real_save)
+    resumed = compute_map(planar, g, settings=QUIET, workers=1, out_dir=tmp_path)
+    assert np.array_equal(resumed.state["solved"], full.state["solved"])
+    assert np.array_equal(resumed.state["stable"], full.state["stable"])
+    assert set(resumed.curves) == set(full.curves)
