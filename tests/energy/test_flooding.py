@@ -372,3 +372,19 @@ def test_interrupted_map_run_resumes_from_its_checkpoint(planar, tmp_path, monke
     assert np.array_equal(resumed.state["solved"], full.state["solved"])
     assert np.array_equal(resumed.state["stable"], full.state["stable"])
     assert set(resumed.curves) == set(full.curves)
+
+
+def test_default_js_maps_have_the_papers_curves(planar, spatial):
+    """Paper Figs. 6(b), 7(b) on coarse default JS grids: the planar JS is bounded by T2a (nearly stretched
+    configurations, EE beyond 0.45 m) with T1a beside it and T2b at the folded ends (EE at the motor axis),
+    all stable, no TL; the spatial JS has the same curves plus TL (U singular) around an unstable region."""
+    mp = compute_map(planar, default_grid("js", 41), settings=QUIET, workers=1)
+    assert {"T1a", "T2a", "T2b"} <= set(mp.curves) and "TL" not in mp.curves
+    assert mp.areas()["unstable"] == 0.0
+    r = {k: np.hypot(v[:, 2], v[:, 3]) for k, v in mp.curves.items()}
+    assert np.all(r["T2a"] > 0.45) and np.all(r["T1a"] > 0.45) and np.all(r["T2b"] < 0.1)
+    ms = compute_map(spatial, default_grid("js", 31), settings=QUIET, workers=1)
+    assert {"T1a", "T2a", "T2b", "TL"} <= set(ms.curves)
+    assert np.all(ms.curves["TL"][:, 13] < 1e-3)            # no q_p in the T2 null vector: U singular
+    areas = ms.areas()
+    assert areas["unstable"] > 0.3 * (areas["stable"] + areas["unstable"])
