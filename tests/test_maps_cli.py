@@ -43,7 +43,7 @@ def test_workspace_cli_bad_input_is_one_clear_line(tmp_path, capsys, argv, messa
     assert not (tmp_path / "x" / "flood.npz").exists()
 
 
-def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys):
+def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys, monkeypatch):
     out = tmp_path / "js"
     assert main(["workspace", "--space", "js", "--model", "planar", "--grid", "21", "--out", str(out), "--quiet",
                  "--workers", "1", "--zoom-sigma", "-150"]) == 0
@@ -56,6 +56,16 @@ def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys):
     assert main(["workspace", "--space", "js", "--model", "planar", "--grid", "21", "--out", str(out), "--quiet",
                  "--workers", "1", "--zoom-sigma", "-90"]) == 2
     assert "no T2a fold at sigma = -90" in capsys.readouterr().err
+    # Figs. 6/7 redrawn from the saved data alone, with the window as an inset of the JS panel
+    from cpr_sim.plots import maps as plots_maps
+
+    drawn = []
+    real_inset = plots_maps._inset_window
+    monkeypatch.setattr(plots_maps, "_inset_window", lambda ax, w: (drawn.append(w.grid.shape), real_inset(ax, w)))
+    assert main(["workspace", "--redraw", str(out), "--out", str(tmp_path / "fig.png")]) == 0
+    assert (tmp_path / "fig.png").stat().st_size > 10_000 and drawn == [(51, 51)]
+    assert main(["workspace", "--redraw", str(tmp_path / "nothing"), "--out", str(tmp_path / "f2.png")]) == 2
+    assert "no saved map" in capsys.readouterr().err
 
 
 def test_sweep_cli_local_processes_and_reuse(tmp_path, capsys):

@@ -100,7 +100,7 @@ def _edges(c: np.ndarray) -> np.ndarray:
     return np.r_[c[0] - (mid[0] - c[0]), mid, c[-1] + (c[-1] - mid[-1])]
 
 
-def figure_planar_vs_spatial(maps: dict, *, title: str = "", overlay: bool = False):
+def figure_planar_vs_spatial(maps: dict, *, title: str = "", overlay: bool = False, windows: dict | None = None):
     """Figs. 6 and 7 side by side: ``maps[(variant, space)]`` for variants planar/spatial, spaces ws/js.
 
     ``overlay``: also draw each panel's partner curves through their images
@@ -123,10 +123,35 @@ def figure_planar_vs_spatial(maps: dict, *, title: str = "", overlay: bool = Fal
             base = m if m is not None else other
             partners = [other] if (overlay and m is not None and other is not None) else []
             draw_map(ax, base, show=space, other_maps=partners, title=f"{v} model, {space.upper()}")
+            w = (windows or {}).get(v)
+            if space == "js" and m is not None and w is not None:
+                _inset_window(ax, w)
     if title:
         fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+def _inset_window(ax, window) -> None:
+    """The magnified T2a window as an inset of a JS panel, its square marked on the panel."""
+    from ..maps.zoom import region2_nodes
+
+    ins = ax.inset_axes([0.56, 0.04, 0.4, 0.4])
+    draw_map(ins, window, legend=False)
+    g = window.grid
+    lo = np.degrees([g.axis0[0], g.axis1[0]])
+    hi = np.degrees([g.axis0[-1], g.axis1[-1]])
+    ins.set_xlim(lo[0], hi[0])
+    ins.set_ylim(lo[1], hi[1])
+    ins.set_xlabel("")
+    ins.set_ylabel("")
+    ins.tick_params(labelsize=6)
+    Q = np.degrees(np.stack(np.meshgrid(g.axis0, g.axis1, indexing="ij"), axis=-1))
+    for mask, label in zip(region2_nodes(window), ("(1)", "(2)")):
+        if mask.any():
+            c = np.median(Q[mask], axis=0)
+            ins.text(c[0], c[1], label, fontsize=9, ha="center", va="center", weight="bold")
+    ax.indicate_inset_zoom(ins, edgecolor="m")
 
 
 def figure_nb_sweep(rows: list[dict], maps: dict | None = None, *, show_nb: Sequence[int] | None = None):
@@ -204,14 +229,18 @@ def figure_t2a_window(window, main=None):
 
 def figure_from_folders(folders: Sequence[Path]):
     """Redraw Figs. 6/7 from saved map folders (no recomputation): each folder's flood.json says its variant
-    and space."""
+    and space; a JS folder's ``t2a_window/`` (``--zoom-sigma``) is drawn as an inset."""
     from ..maps.workspace import load_map
 
-    maps = {}
+    maps, windows = {}, {}
     for f in folders:
         m = load_map(f)
-        maps[(m.meta["model"]["variant"], m.grid.space)] = m
-    return figure_planar_vs_spatial(maps)
+        variant = m.meta["model"]["variant"]
+        maps[(variant, m.grid.space)] = m
+        w = Path(f) / "t2a_window"
+        if m.grid.space == "js" and (w / "flood.npz").exists():     # written by --zoom-sigma
+            windows[variant] = load_map(w)
+    return figure_planar_vs_spatial(maps, windows=windows)
 
 
 def save_figure(fig, path: Path, dpi: int = 150) -> Path:
