@@ -57,10 +57,9 @@ from .statics import Equilibrium, SolverSettings, Status, scales, solve_fgsp, so
 
 __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
            "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",
-           "same_branch", "fold_sheet_jump", "mark_seams", "EDGE_BITS"]
+           "same_branch", "fold_sheet_jump", "mark_seams", "flood_pool"]
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
-EDGE_BITS = ("tried", "failed", "seam")            # per-node bit fields over NEIGHBOURS
 
 
 class FloodError(ValueError):
