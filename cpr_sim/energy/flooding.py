@@ -340,7 +340,30 @@ def node_values(eq: Equilibrium, space: str) -> dict:
 
 def _jump(model: CprModel, z_new: np.ndarray, z_old: np.ndarray, inv_scale: np.ndarray) -> float:
     d = model.layout.d
-    return float(np.max(np.abs((z_new[d] - z_old[d]) * inv_scale[d])))
+    return float(np.max(np.abs((_unwound(model, z_new, z_old)[d] - z_old[d]) * inv_scale[d])))
+
+
+def _turns(model: CprModel, z: np.ndarray, z_ref: np.ndarray) -> np.ndarray:
+    """Whole turns k (..., ) by which all motors of ``z`` differ from ``z_ref`` alike (0 where they do not)."""
+    n_a = model.n_motors
+    k = np.round((z[..., :n_a] - z_ref[..., :n_a]) / (2.0 * math.pi))
+    same = np.all(k == k[..., :1], axis=-1) & np.all(np.isfinite(k), axis=-1)
+    return np.where(same, k[..., 0], 0.0)
+
+
+def _unwound(model: CprModel, z: np.ndarray, z_ref: np.ndarray) -> np.ndarray:
+    """``z`` with a common whole turn of the motors relative to ``z_ref`` removed from the motor angles and the
+    in-plane platform angle: the same physical configuration, reached around the motor axis the other way
+    (two WS flood fronts meet like this above the axis). Works on stacks of states (leading axes)."""
+    k = _turns(model, z, z_ref)
+    if not np.any(k):
+        return z
+    out = np.array(z, dtype=float, copy=True)
+    shift = 2.0 * math.pi * k
+    out[..., : model.n_motors] -= shift[..., None]
+    phi = model.layout.pose_index[2 if model.planar else 3]
+    out[..., phi] -= shift
+    return out
 
 
 def fold_sheet_jump(vals: dict, n_neg_parent: int) -> bool:
@@ -718,7 +741,6 @@ def mark_seams(model: CprModel, state: FloodState, settings: FloodSettings = Flo
     solver = replace(settings.solver, max_step_rad=step, max_step_m=step, line_search=False, max_iterations=8)
     problem = "fgsp" if grid.space == "js" else "igsp"
     ok = a["solved"]
-    zd = state.z[..., d] * inv
     edges = []
     jumps = []
     for k in (0, 2):                       # (1, 0) and (0, 1): every edge once, from its lower node
@@ -727,7 +749,9 @@ def mark_seams(model: CprModel, state: FloodState, settings: FloodSettings = Flo
         A = (slice(0, n0 - di), slice(0, n1 - dj))
         B = (slice(di, n0), slice(dj, n1))
         both = ok[A] & ok[B]
-        jump = np.where(both, np.max(np.abs(zd[B] - zd[A]), axis=-1, initial=0.0, where=both[..., None]), np.nan)
+        zb = _unwound(model, np.nan_to_num(state.z[B]), np.nan_to_num(state.z[A]))
+        dz = (zb[..., d] - state.z[A][..., d]) * inv
+        jump = np.where(both, np.max(np.abs(dz), axis=-1, initial=0.0, where=both[..., None]), np.nan)
         failed = (((a["failed"][A] >> k) & 1) | ((a["failed"][B] >> back) & 1)).astype(bool)
         edges.append((k, back, both, jump, failed))
         jumps.append(jump[both])

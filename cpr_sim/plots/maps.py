@@ -1,7 +1,9 @@
 """Figures of JS/WS maps in the paper's style (Figs. 6, 7, 15), drawn from saved data only.
 
 Colours (paper): stable blue, unstable yellow, Type-1 red, Type-2 black,
-U singular (TL) green; strain limit magenta, no solution grey. The JS is
+U singular (TL) green; strain limit magenta, no solution grey; thin dark
+grey cell borders mark sheet seams (neighbours holding states of different
+branches, where the map is multi-valued). The JS is
 drawn in degrees, the WS in metres. Every function takes a
 :class:`~cpr_sim.maps.workspace.WorkspaceMap` (from
 :func:`~cpr_sim.maps.workspace.load_map`, no recomputation) and returns a
@@ -66,6 +68,7 @@ def draw_map(ax, m, *, show: str | None = None, other_maps: Sequence = (), legen
         a0, a1 = _to_display(g.space, g.axis0), _to_display(g.space, g.axis1)
         ax.pcolormesh(_edges(a0), _edges(a1), reg, cmap=cmap, vmin=0.5, vmax=3.5, shading="flat",
                       rasterized=True)
+        _draw_seams(ax, m)
     for mm in (m, *other_maps):
         for name, pts in mm.curves.items():
             if len(pts) == 0:
@@ -93,6 +96,26 @@ def draw_map(ax, m, *, show: str | None = None, other_maps: Sequence = (), legen
         uniq = {"stable": Patch(color=REGION_COLOURS[1]), "unstable": Patch(color=REGION_COLOURS[2]), **uniq}
         ax.legend(uniq.values(), uniq.keys(), fontsize=7, loc="upper right", markerscale=4, framealpha=0.8)
     return ax
+
+
+def _draw_seams(ax, m) -> None:
+    """Thin grey cell borders where two neighbouring nodes hold states of different branches (``seam`` bits,
+    :func:`~cpr_sim.energy.flooding.mark_seams`): a multi-valued region, not a crossing."""
+    from matplotlib.collections import LineCollection
+
+    seam = m.state.arrays.get("seam")
+    if seam is None or not seam.any():
+        return
+    g = m.grid
+    a0, a1 = _to_display(g.space, g.axis0), _to_display(g.space, g.axis1)
+    e0, e1 = _edges(a0), _edges(a1)
+    segs = []
+    for i, j in zip(*np.nonzero(seam & 1)):            # neighbour (i + 1, j): the border x = e0[i + 1]
+        segs.append([(e0[i + 1], e1[j]), (e0[i + 1], e1[j + 1])])
+    for i, j in zip(*np.nonzero(seam & 4)):            # neighbour (i, j + 1): the border y = e1[j + 1]
+        segs.append([(e0[i], e1[j + 1]), (e0[i + 1], e1[j + 1])])
+    if segs:
+        ax.add_collection(LineCollection(segs, colors="0.3", linewidths=0.7, label="sheet seam"))
 
 
 def _edges(c: np.ndarray) -> np.ndarray:

@@ -81,6 +81,10 @@ def test_planar_ws_structure(planar_ws):
     a = m.state.arrays
     unstable_r = np.hypot(*np.meshgrid(m.grid.axis0, m.grid.axis1, indexing="ij"))[a["solved"] & ~a["stable"]]
     assert unstable_r.max() < 0.15
+    # the two fronts that go round the motor axis meet above it with the motors one turn apart: the same
+    # configurations, not a seam; real IGSP multiplicity (seams) only at the axis, inside region (3)
+    R = np.hypot(*np.meshgrid(m.grid.axis0, m.grid.axis1, indexing="ij"))
+    assert np.all(R[a["seam"] != 0] < 0.15)
 
 
 def test_t1a_at_the_bottom_is_the_exact_reach(planar_ws):
