@@ -7,7 +7,7 @@ number reported is attempted nodes / wall time of the flood (boundary
 location is timed separately in ``--full``).
 
     .venv/bin/python benchmarks/bench_flooding.py            # the 8 window cases
-    .venv/bin/python benchmarks/bench_flooding.py --full     # + the 200 x 200 spatial JS map (flood target <= 30 s)
+    .venv/bin/python benchmarks/bench_flooding.py --full     # + the 200 x 200 spatial JS map, 3 runs (flood target <= 30 s)
 
 Writes ``benchmarks/flooding.json`` (and prints a table).
 """
@@ -52,6 +52,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--n", type=int, default=40, help="window nodes per axis (default 40)")
     p.add_argument("--full", action="store_true", help="also the full 200 x 200 spatial JS map")
+    p.add_argument("--repeats", type=int, default=3,
+                   help="runs of the full map (default 3; the median run is reported, all flood times listed)")
     p.add_argument("--out", type=Path, default=Path(__file__).with_name("flooding.json"))
     args = p.parse_args(argv)
     robot = load_robot()
@@ -72,18 +74,24 @@ def main(argv=None) -> int:
         from cpr_sim.maps.workspace import compute_map
 
         g = default_grid("js", 200)
-        t = time.perf_counter()
-        mp = compute_map(models["spatial"], g, workers=2, settings=FloodSettings(progress=False))
-        total = time.perf_counter() - t
+        runs = []
+        for _ in range(max(1, args.repeats)):
+            t = time.perf_counter()
+            mp = compute_map(models["spatial"], g, workers=2, settings=FloodSettings(progress=False))
+            runs.append((mp.meta["timings"]["flood"], time.perf_counter() - t, mp))
+        runs.sort(key=lambda r: r[0])
+        _, total, mp = runs[len(runs) // 2]
         tm = mp.meta["timings"]
         sm = mp.state.meta
         full = {"grid": [200, 200], "workers": 2, "flood_s": tm["flood"], "seam_check_s": tm.get("seam_check"),
                 "flood_and_seams_s": tm["flood"] + tm.get("seam_check", 0.0),
+                "flood_s_all_runs": [r[0] for r in runs],
                 "levels": sm.get("levels"),
                 "boundaries_s": tm.get("boundaries"), "crossings": tm.get("crossings"), "seams": tm.get("seams"),
                 "total_s": total, "attempted": mp.state.n_attempted, "solved": mp.state.n_solved,
                 "curves": {k: len(v) for k, v in mp.curves.items()}}
-        print(f"200 x 200 spatial JS: flood {tm['flood']:.1f} s ({mp.state.n_attempted} nodes, {sm.get('levels')} "
+        print(f"200 x 200 spatial JS, median of {len(runs)} runs: flood {tm['flood']:.1f} s "
+              f"(all: {', '.join(f'{r[0]:.1f}' for r in runs)} s; {mp.state.n_attempted} nodes, {sm.get('levels')} "
               f"levels), seam check {tm.get('seam_check', 0):.1f} s, boundaries "
               f"{tm.get('boundaries', 0):.1f} s ({tm.get('crossings')} crossings), total {total:.1f} s")
     import os

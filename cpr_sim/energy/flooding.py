@@ -340,7 +340,10 @@ def node_values(eq: Equilibrium, space: str) -> dict:
 
 def _jump(model: CprModel, z_new: np.ndarray, z_old: np.ndarray, inv_scale: np.ndarray) -> float:
     d = model.layout.d
-    return float(np.max(np.abs((_unwound(model, z_new, z_old)[d] - z_old[d]) * inv_scale[d])))
+    n_a = model.n_motors
+    if abs(z_new[0] - z_old[0]) > math.pi or abs(z_new[n_a - 1] - z_old[n_a - 1]) > math.pi:
+        z_new = _unwound(model, z_new, z_old)      # (rare) a whole turn apart: compare the same configuration
+    return float(np.max(np.abs((z_new[d] - z_old[d]) * inv_scale[d])))
 
 
 def _turns(model: CprModel, z: np.ndarray, z_ref: np.ndarray) -> np.ndarray:
