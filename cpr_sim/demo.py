@@ -21,6 +21,7 @@ import numpy as np
 
 from .chains import inner_chain_stiffness
 from .params import RobotParams
+from .plots import save_figure
 
 __all__ = ["run_demo"]
 
@@ -65,8 +66,7 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "cantilevers.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, out / "cantilevers.png", dpi=120)
 
     # 2. symmetric opening path -------------------------------------------------------------
     models = {v: build_rfrfr(robot, variant=v) for v in ("planar", "spatial")}
@@ -106,8 +106,7 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     ax.set_title("stability along a symmetric opening of the clamps")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "opening_path.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, out / "opening_path.png", dpi=120)
     crossing = next((float(ds[i]) for i in range(1, len(ds)) if sp[i - 1] > 0 >= sp[i]), None)
     summary["spatial_stability_lost_at_d_deg"] = crossing
     summary["planar_stable_everywhere"] = bool(np.all(np.array(lam["planar"])[np.isfinite(lam["planar"])] > 0))
@@ -120,8 +119,7 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     ax.grid(alpha=0.3)
     ax.set_title("chain shapes along the opening (spatial model)")
     fig.tight_layout()
-    fig.savefig(out / "shapes.png", dpi=120)
-    plt.close(fig)
+    save_figure(fig, out / "shapes.png", dpi=120)
 
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
     return {"out": str(out), "spatial_stability_lost_at_d_deg": crossing,

@@ -737,7 +737,8 @@ def mark_seams(model: CprModel, state: FloodState, settings: FloodSettings = Flo
     grid = state.grid
     n0, n1 = grid.shape
     d = model.layout.d
-    inv = (1.0 / scales(model).z)[d]
+    inv_z = 1.0 / scales(model).z
+    inv = inv_z[d]
     step = float(np.max(grid.step)) * 1.001
     # Newton only (same_branch), full steps from one grid step away: where it converges it does so in a few
     # iterations, and a line search only prolongs the failures (as for the boundary bisection)
@@ -773,8 +774,8 @@ def mark_seams(model: CprModel, state: FloodState, settings: FloodSettings = Flo
             ii, jj = i + di, j + dj
             ea = state.equilibrium(model, i, j, problem)
             eb = state.equilibrium(model, ii, jj, problem)
-            if same_branch(model, grid.space, grid.point(ii, jj), ea, eb, solver, 1.0 / scales(model).z) or \
-                    same_branch(model, grid.space, grid.point(i, j), eb, ea, solver, 1.0 / scales(model).z):
+            if same_branch(model, grid.space, grid.point(ii, jj), ea, eb, solver, inv_z) or \
+                    same_branch(model, grid.space, grid.point(i, j), eb, ea, solver, inv_z):
                 continue
             a["seam"][i, j] |= np.uint8(1 << k)
             a["seam"][ii, jj] |= np.uint8(1 << back)

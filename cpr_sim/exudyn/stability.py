@@ -159,26 +159,24 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6, colored: bool = True
         jac = np.array(solver.GetSystemJacobian(), dtype=float)
         steps = fd_step * np.maximum(1.0, np.abs(q0))
         k = np.zeros((n, n))
+        # central differences column by column, or for a group of structurally independent columns at once
+        # (colouring): each residual row then belongs to one column of the group
         if colored:
             adj = _coupling(mbs, n)
-            for cols in _colour_groups(adj):
-                qp = q0.copy()
-                qp[cols] += steps[cols]
-                rp = residual(qp)[:n]
-                qp[cols] -= 2 * steps[cols]
-                rm = residual(qp)[:n]
-                d = -(rp - rm)
-                for j in cols:
-                    rows = adj[j]
-                    k[rows, j] = d[rows] / (2 * steps[j])
+            groups = _colour_groups(adj)
         else:
-            for j in range(n):
-                qp = q0.copy()
-                qp[j] += steps[j]
-                rp = residual(qp)[:n]
-                qp[j] -= 2 * steps[j]
-                rm = residual(qp)[:n]
-                k[:, j] = -(rp - rm) / (2 * steps[j])
+            adj = [slice(None)] * n
+            groups = [[j] for j in range(n)]
+        for cols in groups:
+            qp = q0.copy()
+            qp[cols] += steps[cols]
+            rp = residual(qp)[:n]
+            qp[cols] -= 2 * steps[cols]
+            rm = residual(qp)[:n]
+            d = -(rp - rm)
+            for j in cols:
+                rows = adj[j]
+                k[rows, j] = d[rows] / (2 * steps[j])
         sd.SetODE2Coordinates(q0, cur)
         solver.ComputeMassMatrix(mbs)
         mass = np.array(solver.GetSystemMassMatrix(), dtype=float)

@@ -13,3 +13,22 @@ COLORS = {
     "strain": "#9467bd",
     "no_solution": "#bbbbbb",
 }
+
+
+def save_figure(fig, path, *, dpi: int = 150, tight: bool = False):
+    """Save ``fig`` at ``path`` (parent folders created), close it, return the path.
+
+    ``tight``: crop to the drawn content (``bbox_inches="tight"``).
+    """
+    from pathlib import Path
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi, **({"bbox_inches": "tight"} if tight else {}))
+    plt.close(fig)
+    return path

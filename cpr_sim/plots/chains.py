@@ -8,6 +8,7 @@ import numpy as np
 
 from ..energy.rod import centerline
 from ..energy.statics import Equilibrium
+from . import save_figure
 
 __all__ = ["leg_centerlines", "plot_equilibrium", "draw_chains"]
 
@@ -77,8 +78,4 @@ def plot_equilibrium(eq: Equilibrium, path: str | Path, title: str | None = None
         ax3.set_box_aspect((1, 1, 1))
         ax3.set_title(f"3-D view (max |z| = {np.max(np.abs(pts[:, 2])) * 1e3:.2f} mm)")
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=120)

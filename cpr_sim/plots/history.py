@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..ramps import History
+from . import save_figure
 
 __all__ = ["plot_history"]
 
@@ -59,8 +60,4 @@ def plot_history(h: History, path: str | Path, title: str | None = None) -> Path
         axs[0, 1].plot(ev.p_exp_m[0] * 1e3, ev.p_exp_m[1] * 1e3, "o", color=_EVENT_STYLE.get(ev.kind, ("r",))[0])
     fig.suptitle(title or f"{h.engine} ramp: {h.status} — {h.message}"[:120], fontsize=10)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)

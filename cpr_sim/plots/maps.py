@@ -22,7 +22,7 @@ __all__ = ["REGION_COLOURS", "CURVE_STYLES", "draw_map", "figure_planar_vs_spati
 
 from matplotlib.colors import to_rgba
 
-from . import COLORS
+from . import COLORS, save_figure  # noqa: F401 (save_figure: re-exported for the CLI)
 
 # cells are drawn lighter than the package colours so that the curves stay visible on them
 REGION_COLOURS = {0: (1.0, 1.0, 1.0, 0.0), 1: to_rgba(COLORS["stable"], 0.45), 2: to_rgba(COLORS["unstable"], 0.85),
@@ -157,24 +157,34 @@ def figure_planar_vs_spatial(maps: dict, *, title: str = "", overlay: bool = Fal
 
 def _inset_window(ax, window) -> None:
     """The magnified T2a window as an inset of a JS panel, its square marked on the panel."""
-    from ..maps.zoom import region2_nodes
-
     ins = ax.inset_axes([0.56, 0.04, 0.4, 0.4])
     draw_map(ins, window, legend=False)
-    g = window.grid
-    lo = np.degrees([g.axis0[0], g.axis1[0]])
-    hi = np.degrees([g.axis0[-1], g.axis1[-1]])
+    lo, hi = _window_extent_deg(window)
     ins.set_xlim(lo[0], hi[0])
     ins.set_ylim(lo[1], hi[1])
     ins.set_xlabel("")
     ins.set_ylabel("")
     ins.tick_params(labelsize=6)
+    _label_regions(ins, window, fontsize=9)
+    ax.indicate_inset_zoom(ins, edgecolor="m")
+
+
+def _window_extent_deg(window) -> tuple[np.ndarray, np.ndarray]:
+    g = window.grid
+    return np.degrees([g.axis0[0], g.axis1[0]]), np.degrees([g.axis0[-1], g.axis1[-1]])
+
+
+def _label_regions(ax, window, *, fontsize: float) -> np.ndarray:
+    """Write (1) and (2) at the median node of each region of a T2a window; returns the nodes (deg)."""
+    from ..maps.zoom import region2_nodes
+
+    g = window.grid
     Q = np.degrees(np.stack(np.meshgrid(g.axis0, g.axis1, indexing="ij"), axis=-1))
     for mask, label in zip(region2_nodes(window), ("(1)", "(2)")):
         if mask.any():
             c = np.median(Q[mask], axis=0)
-            ins.text(c[0], c[1], label, fontsize=9, ha="center", va="center", weight="bold")
-    ax.indicate_inset_zoom(ins, edgecolor="m")
+            ax.text(c[0], c[1], label, fontsize=fontsize, ha="center", va="center", weight="bold")
+    return Q
 
 
 def figure_nb_sweep(rows: list[dict], maps: dict | None = None, *, show_nb: Sequence[int] | None = None):
@@ -212,14 +222,12 @@ def figure_t2a_window(window, main=None):
     whole JS map ``main`` (if given) with the window marked."""
     from matplotlib.patches import Rectangle
 
-    from ..maps.zoom import region2_nodes, region2_width_deg
+    from ..maps.zoom import region2_width_deg
 
     plt = _plt()
     fig, axes = plt.subplots(1, 2 if main is not None else 1, figsize=(12 if main is not None else 6.5, 5.8),
                              squeeze=False)
-    g = window.grid
-    lo = np.degrees([g.axis0[0], g.axis1[0]])
-    hi = np.degrees([g.axis0[-1], g.axis1[-1]])
+    lo, hi = _window_extent_deg(window)
     info = window.meta.get("t2a_window", {})
     variant = window.meta.get("model", {}).get("variant") or getattr(window.model, "variant", "")
     if main is not None:
@@ -233,12 +241,7 @@ def figure_t2a_window(window, main=None):
     draw_map(ax, window, legend=True,
              title=f"across T2a at sigma = {info.get('sigma_deg', float('nan')):.0f} deg: region (2) is "
                    f"{region2_width_deg(window):.2f} deg wide in delta")
-    r1, r2 = region2_nodes(window)
-    Q = np.degrees(np.stack(np.meshgrid(g.axis0, g.axis1, indexing="ij"), axis=-1))
-    for mask, label in ((r1, "(1)"), (r2, "(2)")):
-        if mask.any():
-            c = np.median(Q[mask], axis=0)
-            ax.text(c[0], c[1], label, fontsize=14, ha="center", va="center", weight="bold")
+    Q = _label_regions(ax, window, fontsize=14)
     miss = ~window.state.arrays["solved"]
     if miss.any():
         c = np.median(Q[miss], axis=0)
@@ -264,11 +267,3 @@ def figure_from_folders(folders: Sequence[Path]):
         if m.grid.space == "js" and (w / "flood.npz").exists():     # written by --zoom-sigma
             windows[variant] = load_map(w)
     return figure_planar_vs_spatial(maps, windows=windows)
-
-
-def save_figure(fig, path: Path, dpi: int = 150) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
-    _plt().close(fig)
-    return path

@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..plots import save_figure
+
 if TYPE_CHECKING:  # pragma: no cover
     from .report import Results
 
@@ -51,13 +53,8 @@ def engine_style(engine: str, engines: list[str] | None = None) -> dict:
 
 
 def save_png(fig, path: Path, *, dpi: int = 110) -> Path:
-    """Save ``fig`` as PNG at ``path`` (parents created) and close it."""
-    plt = _plt()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
-    return path
+    """Save ``fig`` as PNG at ``path``, cropped to its content (:func:`cpr_sim.plots.save_figure`)."""
+    return save_figure(fig, path, dpi=dpi, tight=True)
 
 
 def _vec(v, n: int) -> np.ndarray | None:
