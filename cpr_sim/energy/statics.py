@@ -375,23 +375,11 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
         z = np.zeros(model.layout.n_z)
         return _fail(model, z, np.zeros(model.layout.n_constraints), Status.BAD_INPUT,
                      f"q_a must be {model.n_motors} finite motor angles (rad), got {q_a!r}", 0, [], "fgsp", settings)
-    lay = model.layout
-    unknown = np.arange(lay.n_a, lay.n_z)
     first_step = 1.0
     if initial is not None:
-        # A single Newton solve only for increments within one continuation
-        # step: a long jump can converge to another equilibrium branch.
-        if float(np.max(np.abs(q_a - initial.q_a))) <= settings.max_step_rad:
-            z0 = initial.z.copy()
-            z0[: lay.n_a] = q_a
-            z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
-            if st == Status.SUCCESS:
-                return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist),
-                                   "fgsp")
-            if not continuation or settings.min_step_fraction > 0.5:
-                return _fail(model, z, lam, st, f"Newton from the warm start failed: {st.text}", it, hist, "fgsp",
-                             settings)
-            first_step = 0.5    # the full step was just tried: the continuation starts with half of it
+        done, first_step = _warm_start(model, initial, q_a, "fgsp", settings, platform_force_n, continuation)
+        if done is not None:
+            return done
         start = initial
     else:
         start = _assembly(model)
@@ -413,6 +401,45 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     return replace(eq, iterations=total_it, message="converged (continuation)")
 
 
+def _problem(model: CprModel, problem: str, settings: SolverSettings) -> tuple[np.ndarray, np.ndarray, float]:
+    """(indices of the imposed parameter in z, indices of the unknowns in z, continuation step) of a problem:
+    FGSP — motor angles imposed, shape and platform unknown; IGSP — EE x, y imposed, motors and shape unknown."""
+    lay = model.layout
+    if problem == "fgsp":
+        return np.arange(0, lay.n_a), np.arange(lay.n_a, lay.n_z), settings.max_step_rad
+    return (np.arange(lay.p.start, lay.p.stop), np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)],
+            settings.max_step_m)
+
+
+def _distance(problem: str, delta: np.ndarray) -> float:
+    """Length of a parameter increment: ∞-norm of motor angles (FGSP), Euclidean EE distance (IGSP)."""
+    return float(np.max(np.abs(delta))) if problem == "fgsp" else float(np.linalg.norm(delta))
+
+
+def _warm_start(model: CprModel, initial: Equilibrium, target: np.ndarray, problem: str, settings: SolverSettings,
+                platform_force_n, continuation: bool) -> tuple[Equilibrium | None, float]:
+    """One Newton solve from ``initial`` if ``target`` is within one continuation step of it.
+
+    (A long jump can converge to another equilibrium branch, so farther
+    targets go to the continuation at once.) Returns (the result if it is
+    final — converged, or failed with no continuation allowed — else None;
+    the continuation's first step: half of one if the full step was just
+    tried).
+    """
+    param, unknown, max_step = _problem(model, problem, settings)
+    if _distance(problem, target - initial.z[param]) > max_step:
+        return None, 1.0
+    z0 = initial.z.copy()
+    z0[param] = target
+    z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
+    if st == Status.SUCCESS:
+        return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), problem), 1.0
+    if not continuation or settings.min_step_fraction > 0.5:
+        return _fail(model, z, lam, st, f"Newton from the warm start failed: {st.text}", it, hist, problem,
+                     settings), 1.0
+    return None, 0.5
+
+
 def _continue(model: CprModel, start: Equilibrium, target: np.ndarray, *, problem: str, settings: SolverSettings,
               platform_force_n, first_step: float = 1.0) -> tuple[Equilibrium, int]:
     """Continuation of the FGSP (parameter: motor angles) or IGSP (parameter: EE x, y) from ``start`` to ``target``.
@@ -426,18 +453,10 @@ def _continue(model: CprModel, start: Equilibrium, target: np.ndarray, *, proble
     Returns (equilibrium (success=False with the last good state if stalled),
     Newton iterations).
     """
-    lay = model.layout
-    if problem == "fgsp":
-        param = np.arange(0, lay.n_a)
-        unknown = np.arange(lay.n_a, lay.n_z)
-        max_step = settings.max_step_rad
-    else:
-        param = np.arange(lay.p.start, lay.p.stop)
-        unknown = np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)]
-        max_step = settings.max_step_m
+    param, unknown, max_step = _problem(model, problem, settings)
     p0 = start.z[param].copy()
     delta = np.asarray(target, float) - p0
-    dist = float(np.max(np.abs(delta))) if problem == "fgsp" else float(np.linalg.norm(delta))
+    dist = _distance(problem, delta)
     n = max(1, math.ceil(dist / max_step))
     frac, step = 0.0, first_step / n
     z, lam = start.z.copy(), start.lam.copy()
@@ -483,21 +502,12 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
     if target.shape != (2,) or not np.all(np.isfinite(target)):
         return _fail(model, np.zeros(lay.n_z), np.zeros(lay.n_constraints), Status.BAD_INPUT,
                      f"ee_xy must be two finite coordinates (m), got {target!r}", 0, [], "igsp", settings)
-    unknown = np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)]
     pi = np.arange(lay.p.start, lay.p.stop)
     first_step = 1.0
     if initial is not None:
-        if float(np.linalg.norm(target - initial.z[pi])) <= settings.max_step_m:
-            z0 = initial.z.copy()
-            z0[pi] = target
-            z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
-            if st == Status.SUCCESS:
-                return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist),
-                                   "igsp")
-            if settings.min_step_fraction > 0.5:
-                return _fail(model, z, lam, st, f"Newton from the warm start failed: {st.text}", it, hist, "igsp",
-                             settings)
-            first_step = 0.5    # the full step was just tried: the continuation starts with half of it
+        done, first_step = _warm_start(model, initial, target, "igsp", settings, platform_force_n, True)
+        if done is not None:
+            return done
         start = initial
     else:
         # The assembly pose is fully stretched (Type-1 singular: the EE cannot
