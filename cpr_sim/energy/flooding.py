@@ -453,7 +453,6 @@ class _RecentJumps:
 
 def _store(state: FloodState, i: int, j: int, eq: Equilibrium, vals: dict) -> None:
     a = state.arrays
-    a["solved"][i, j] = True
     for k in NODE_FIELDS:
         if k in vals:
             a[k][i, j] = vals[k]
@@ -465,6 +464,7 @@ def _store(state: FloodState, i: int, j: int, eq: Equilibrium, vals: dict) -> No
         a["reason"][i, j] = StopReason.STRAIN_LIMIT
     else:
         a["reason"][i, j] = StopReason.EXPANDED
+    a["solved"][i, j] = True       # last: an interrupted store leaves the node unsolved
 
 
 @dataclass(frozen=True)
@@ -635,18 +635,20 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     levels = 0
     t0 = time.perf_counter()
     frontier = sorted(state.frontier(), key=lambda ij: (int(a["depth"][ij]), ij))
+    claims: dict[tuple[int, int], list[_Candidate]] = {}
+    merged: set[tuple[int, int]] = set()
     try:
         while frontier:
             levels += 1
             limit = settings.max_jump * recent.median() if len(recent) >= 8 else settings.first_jump
             rules = _LevelRules(grid.space, problem, solver, predictor_solver, use_predictor, limit)
-            claims: dict[tuple[int, int], list[_Candidate]] = {}
+            claims = {}
+            merged = set()          # targets of this level whose outcome is stored
             for i, j in frontier:
                 for k, (di, dj) in enumerate(NEIGHBOURS):
                     ii, jj = i + di, j + dj
                     if not (0 <= ii < n0 and 0 <= jj < n1) or (a["tried"][i, j] >> k) & 1 or a["solved"][ii, jj]:
                         continue
-                    a["tried"][i, j] |= np.uint8(1 << k)
                     pi, pj = i - di, j - dj
                     zp = lp = None
                     if use_predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
@@ -655,6 +657,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                     claims.setdefault((ii, jj), []).append(_Candidate(
                         i, j, k, grid.point(i, j), state.z[i, j].copy(), state.lam[i, j].copy(), zp, lp,
                         int(a["negative_eigenvalues"][i, j])))
+                    a["tried"][i, j] |= np.uint8(1 << k)      # after the claim: an interrupt can undo it
             targets = list(claims)
             tasks = [(grid.point(ii, jj), claims[(ii, jj)]) for ii, jj in targets]
             nxt: list[tuple[int, int]] = []
@@ -671,14 +674,16 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                         a["failed"][c.i, c.j] |= np.uint8(1 << c.k)
                     if out.used < 0:
                         a["reason"][ii, jj] = out.reason
+                        merged.add((ii, jj))
                         continue
                     c = cands[out.used]
-                    eq = Equilibrium(model, out.z, out.lam, True, Status.SUCCESS, "flood node", out.iterations, 0.0,
-                                     (), problem)
-                    _store(state, ii, jj, eq, out.vals)
                     a["depth"][ii, jj] = a["depth"][c.i, c.j] + 1
                     di, dj = NEIGHBOURS[c.k]
                     a["tried"][ii, jj] |= np.uint8(1 << NEIGHBOURS.index((-di, -dj)))   # not back where it came from
+                    eq = Equilibrium(model, out.z, out.lam, True, Status.SUCCESS, "flood node", out.iterations, 0.0,
+                                     (), problem)
+                    _store(state, ii, jj, eq, out.vals)
+                    merged.add((ii, jj))
                     if out.jump is not None:
                         jumps.append((t, out.jump))
                     if a["reason"][ii, jj] == StopReason.EXPANDED:
@@ -701,6 +706,18 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 state.meta["recent_jumps"] = list(recent)
                 checkpoint(state)
                 since_save = 0
+    except KeyboardInterrupt:
+        # keep what this level finished; the claims it did not finish are untried again, so a resumed
+        # flood solves those nodes as the uninterrupted one would
+        for target, cands in claims.items():
+            if target not in merged:
+                for c in cands:
+                    a["tried"][c.i, c.j] &= np.uint8(~(1 << c.k) & 0xFF)
+        state.meta["recent_jumps"] = list(recent)
+        if checkpoint is not None:
+            state.meta["interrupted"] = True       # the checkpoint saves now, whatever its own schedule
+            checkpoint(state)
+        raise
     finally:
         if own_pool is not None:
             own_pool.shutdown()

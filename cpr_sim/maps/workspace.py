@@ -112,7 +112,8 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
     def checkpoint(s: FloodState) -> None:
         # at most every CHECKPOINT_INTERVAL_S: a 200 x 200 spatial flood takes 0.26 s to write, and the
         # floods call this every save_every nodes; an interrupted run loses at most that much work
-        if out is not None and time.perf_counter() - last_save[0] >= CHECKPOINT_INTERVAL_S:
+        forced = bool(s.meta.pop("interrupted", False))      # set by an interrupted flood
+        if out is not None and (forced or time.perf_counter() - last_save[0] >= CHECKPOINT_INTERVAL_S):
             save_flood(out, s, model, complete=False, extra=extra)
             last_save[0] = time.perf_counter()
 

@@ -392,3 +392,30 @@ def test_default_js_maps_have_the_papers_curves(planar, spatial):
     assert np.all(ms.curves["TL"][:, 13] < 1e-3)            # no q_p in the T2 null vector: U singular
     areas = ms.areas()
     assert areas["unstable"] > 0.3 * (areas["stable"] + areas["unstable"])
+
+
+def test_ctrl_c_mid_level_saves_and_resumes_to_the_same_map(planar, tmp_path, monkeypatch):
+    """Ctrl-C while a level is being solved, before the first scheduled checkpoint: the flood saves what the
+    finished levels and nodes hold (the unfinished claims stay untried), and the next run completes it to
+    the map of an uninterrupted run."""
+    import cpr_sim.energy.flooding as F
+
+    g = default_grid("ws", 21)
+    full = compute_map(planar, g, settings=QUIET, workers=1)
+    real = F._solve_target
+    calls = {"n": 0}
+
+    def interrupt_later(*args, **kw):
+        calls["n"] += 1
+        if calls["n"] == 150:
+            raise KeyboardInterrupt
+        return real(*args, **kw)
+    monkeypatch.setattr(F, "_solve_target", interrupt_later)
+    with pytest.raises(KeyboardInterrupt):
+        compute_map(planar, g, settings=QUIET, workers=1, out_dir=tmp_path)
+    partial, meta = load_flood(tmp_path)
+    assert not meta["complete"] and 100 < partial.n_solved < full.state.n_solved
+    monkeypatch.setattr(F, "_solve_target", real)
+    resumed = compute_map(planar, g, settings=QUIET, workers=1, out_dir=tmp_path)
+    for key in ("solved", "stable", "reason"):
+        assert np.array_equal(resumed.state[key], full.state[key]), key
