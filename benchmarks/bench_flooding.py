@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from cpr_sim.energy import build_rfrfr
-from cpr_sim.energy.flooding import FloodSettings, Grid, default_grid, flood
-from cpr_sim.energy.workspace_io import library_versions
+from cpr_sim.maps.flood import FloodSettings, Grid, default_grid, flood
+from cpr_sim.maps.files import library_versions
 from cpr_sim.params import load_robot
 
 
@@ -71,7 +71,7 @@ def main(argv=None) -> int:
                       f"{r['nodes_per_s']:7.1f} nodes/s", flush=True)
     full = None
     if args.full:
-        from cpr_sim.maps.workspace import compute_map
+        from cpr_sim.maps.pipeline import compute_map
 
         g = default_grid("js", 200)
         runs = []

@@ -13,12 +13,10 @@ time, which is what the machine delivers when other jobs share its cores
 from __future__ import annotations
 
 import argparse
-import math
 import platform
 import time
 
 import mujoco
-import numpy as np
 
 from cpr_sim.mujoco import MujocoSettings, run_ramp
 from cpr_sim.params import load_robot

@@ -10,18 +10,14 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from cpr_sim.energy import Rod, RodLoads, evaluate_kinematics, rod_energy, solve_rod  # noqa: E402
-from cpr_sim.energy.rod import _planar_tables, _spatial_tables  # noqa: E402
-from cpr_sim.energy.kinematics_planar import planar_kernel  # noqa: E402
-from cpr_sim.energy.kinematics_spatial import spatial_kernel  # noqa: E402
+from cpr_sim.energy import Rod, RodLoads, evaluate_kinematics, rod_energy, solve_rod
+from cpr_sim.energy.rod import planar_tables, spatial_tables
+from cpr_sim.energy.kernels.planar import planar_kernel
+from cpr_sim.energy.kernels.spatial import spatial_kernel
 
 
 def median_time(fn, repeats):
@@ -47,11 +43,11 @@ def main(argv=None):
         name = "planar " if planar else "spatial"
         t_k = median_time(lambda: evaluate_kinematics(rod, q, 0.3), args.repeats)
         if planar:
-            tabs = _planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            tabs = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
             p0 = np.zeros(3)
             t_raw = median_time(lambda: planar_kernel(q, 0.3, p0, *tabs, rod.length_m, 2), args.repeats)
         else:
-            phi, frac, h = _spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            phi, frac, h = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
             R0, p0 = np.eye(3), np.zeros(3)
             t_raw = median_time(lambda: spatial_kernel(q, phi, frac, h, R0, p0, rod.length_m, 2), args.repeats)
         loads = RodLoads((0.0, -5.0, 0.0), (0, 0, 0), (0, -9.81, 0))

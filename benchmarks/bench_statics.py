@@ -22,7 +22,7 @@ import numpy as np
 
 from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp, solve_igsp
 from cpr_sim.energy.stability import measures
-from cpr_sim.energy.shooting import solve_fgsp_shooting
+from cpr_sim.oracles.shooting import solve_fgsp_shooting
 from cpr_sim.params import load_robot
 
 

@@ -18,25 +18,19 @@ import platform
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
+from tqdm import tqdm
 
 from .chains import inner_chain_stiffness
 from .params import RobotParams
-from .plots import save_figure
+from .energy import Rod, RodLoads, analyse, build_rfrfr, centerline, solve_fgsp, solve_rod
+from .plots import COLORS, save_figure
+from .plots.chains import draw_chains
 
 __all__ = ["run_demo"]
 
 
 def run_demo(robot: RobotParams, out: str | Path) -> dict:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from tqdm import tqdm
-
-    from .energy import Rod, RodLoads, analyse, build_rfrfr, centerline, solve_fgsp, solve_rod
-    from .plots import COLORS
-    from .plots.chains import draw_chains
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     L = robot.geometry.flexible_length_m
@@ -44,7 +38,8 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     summary: dict = {"robot": str(robot.path), "python": platform.python_version(), "cantilevers": [], "path": []}
 
     # 1. cantilevers ------------------------------------------------------------------------
-    fig, ax = plt.subplots(figsize=(6, 5))
+    fig = Figure(figsize=(6, 5))
+    ax = fig.subplots()
     for variant in ("planar", "spatial"):
         rod = Rod(L, k.as_tuple(), modes=8, planar=variant == "planar")
         q0 = None
@@ -92,7 +87,8 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
             if v == "spatial" and d in (30.0, 90.0, 150.0):
                 shapes[d] = eq
         summary["path"].append(row)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig = Figure(figsize=(7, 4.5))
+    ax = fig.subplots()
     for v, style in (("planar", "-"), ("spatial", "--")):
         ax.plot(ds, lam[v], style, color="k", label=f"{v} model")
     sp = np.array(lam["spatial"])
@@ -111,7 +107,8 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     summary["spatial_stability_lost_at_d_deg"] = crossing
     summary["planar_stable_everywhere"] = bool(np.all(np.array(lam["planar"])[np.isfinite(lam["planar"])] > 0))
 
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig = Figure(figsize=(6, 6))
+    ax = fig.subplots()
     for d, eq in shapes.items():
         draw_chains(ax, eq, label=d == 30.0)
         ax.annotate(f"d = {d:g}°", eq.ee_position[:2], textcoords="offset points", xytext=(6, 6))

@@ -73,10 +73,6 @@ def _choice(options: tuple[str, ...], *, doc: str = "") -> Any:
     return field(metadata={"kind": "choice", "options": options, "doc": doc})
 
 
-def _text(*, doc: str = "") -> Any:
-    return field(metadata={"kind": "text", "doc": doc})
-
-
 def _check_value(where: str, meta: Mapping[str, Any], value: Any) -> Any:
     """Validate one value against its field metadata; return the normalised value."""
     kind = meta["kind"]
@@ -115,10 +111,6 @@ def _check_value(where: str, meta: Mapping[str, Any], value: Any) -> Any:
     if kind == "choice":
         if value not in meta["options"]:
             raise ParameterError(f"{where}: expected one of {', '.join(map(repr, meta['options']))}, got {value!r}")
-        return value
-    if kind == "text":
-        if not isinstance(value, str) or not value.strip():
-            raise ParameterError(f"{where}: expected a non-empty string, got {value!r}")
         return value
     raise AssertionError(kind)  # pragma: no cover
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -26,7 +26,6 @@ from typing import Any
 import numpy as np
 
 __all__ = [
-    "ASSEMBLY_ANGLE_RAD",
     "SettledState",
     "RampError",
     "Ramp",
@@ -36,13 +35,6 @@ __all__ = [
     "detect_out_of_plane",
     "detect_sign_change",
 ]
-
-
-#: Motor angles at which every engine assembles the robot: both clamps at
-#: -90 deg, i.e. all rods straight and hanging along gravity (-y). This is the
-#: unstressed state, stable under the EE weight, and the cold start of the
-#: reference model's continuation; engines reach a ramp's start from here.
-ASSEMBLY_ANGLE_RAD = (-math.pi / 2, -math.pi / 2)
 
 
 @dataclass(frozen=True)
@@ -365,8 +357,3 @@ def detect_sign_change(history: History, column: str, *, kind: str = "bifurcatio
         if v[i - 1] > 0 and v[i] <= 0:
             return history.add_event(kind, i - 1, f"{column} changed sign: {v[i - 1]:.4g} -> {v[i]:.4g}")
     return None
-
-
-def summarize_events(events: Iterable[Event]) -> list[Mapping[str, Any]]:
-    """Events as plain dicts (for JSON reports)."""
-    return [e.to_dict() for e in events]

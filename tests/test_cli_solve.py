@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -78,16 +79,25 @@ def test_every_command_has_working_help(command, capsys):
     assert "usage: cpr-sim " + command in capsys.readouterr().out
 
 
-def test_engine_setting_defaults_in_the_help_are_the_settings_defaults():
-    """The CLI states the engines' defaults without importing them (cli/common.SettingSpec); they must be the
-    dataclass defaults."""
-    import dataclasses
+def test_engine_setting_defaults_in_the_help_are_the_settings_defaults(capsys):
+    """The engine options' help states the settings dataclasses' own defaults, read without importing an engine."""
+    import subprocess
+    import sys
 
-    from cpr_sim.cli import exudyn_cmds, mujoco_cmds
+    from cpr_sim.cli import main as cli_main
     from cpr_sim.exudyn import ExudynSettings
     from cpr_sim.mujoco import MujocoSettings
 
-    for cls, spec in ((MujocoSettings, mujoco_cmds._SETTINGS), (ExudynSettings, exudyn_cmds._SETTINGS)):
-        defaults = {f.name: f.default for f in dataclasses.fields(cls)}
-        for flag, name, _, _, _, stated in spec:
-            assert defaults[name] == stated, (cls.__name__, flag, defaults[name], stated)
+    for command, cls, flag, field_name in (("export-mjcf", MujocoSettings, "--timestep", "timestep_s"),
+                                           ("export-exudyn", ExudynSettings, "--elements-per-segment",
+                                            "elements_per_segment")):
+        with pytest.raises(SystemExit):
+            cli_main([command, "--help"])
+        text = " ".join(capsys.readouterr().out.split())
+        default = {f.name: f.default for f in dataclasses.fields(cls)}[field_name]
+        assert f"(default {default:g})" in text.rsplit(flag, 1)[1][:200], (command, flag)
+    # building the parser imports neither engine
+    code = ("import sys; from cpr_sim.cli import build_parser; build_parser(); "
+            "print(any(m in sys.modules for m in ('mujoco', 'exudyn')))")
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True).stdout.strip() == "False"

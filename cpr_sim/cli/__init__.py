@@ -17,10 +17,10 @@ from collections.abc import Sequence
 
 __all__ = ["main", "build_parser", "CliError"]
 
-# Modules that contribute commands, in --help order. A module that does not
-# exist yet is skipped, so concerns can land independently.
+# Modules that contribute commands, in --help order.
 _COMMAND_MODULES = (
     "cpr_sim.cli.energy_cmds",
+    "cpr_sim.cli.calibrate_cmds",
     "cpr_sim.cli.maps_cmds",
     "cpr_sim.cli.mujoco_cmds",
     "cpr_sim.cli.exudyn_cmds",
@@ -46,13 +46,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in _COMMAND_MODULES:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name == name:
-                continue
-            raise
-        module.register(sub)
+        importlib.import_module(name).register(sub)
     return parser
 
 

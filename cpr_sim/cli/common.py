@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -29,16 +30,17 @@ def waypoints_from_degrees(values: Sequence[float] | None) -> list[tuple[float, 
     return [(math.radians(values[i]), math.radians(values[i + 1])) for i in range(0, len(values), 2)]
 
 
-# (flag, settings field, type, metavar, help, default): one command-line option per engine setting. The
-# default is written here so that `cpr-sim --help` needs no engine import; tests/test_cli_solve.py checks
-# it against the settings dataclass.
-SettingSpec = tuple[str, str, type, str, str, Any]
+# (flag, settings field, type, metavar, help): one command-line option per engine setting; the default
+# shown in --help is the settings dataclass's own (the settings modules import no engine).
+SettingSpec = tuple[str, str, type, str, str]
 
 
-def add_settings_arguments(p: argparse.ArgumentParser, spec: Sequence[SettingSpec]) -> None:
-    """Options for fields of an engine settings dataclass; each help text ends with the field's default."""
-    for flag, name, typ, metavar, text, default in spec:
-        p.add_argument(flag, dest=name, type=typ, default=None, metavar=metavar, help=f"{text} (default {default:g})")
+def add_settings_arguments(p: argparse.ArgumentParser, cls: type, spec: Sequence[SettingSpec]) -> None:
+    """Options for fields of the engine settings dataclass ``cls``; each help text ends with the field's default."""
+    defaults = {f.name: f.default for f in dataclasses.fields(cls)}
+    for flag, name, typ, metavar, text in spec:
+        p.add_argument(flag, dest=name, type=typ, default=None, metavar=metavar,
+                       help=f"{text} (default {defaults[name]:g})")
 
 
 def settings_from_args(cls: type, args: argparse.Namespace, spec: Sequence[SettingSpec], **extra: Any):

@@ -1,4 +1,4 @@
-"""Reference-model commands: ``solve`` (FGSP / IGSP with stability), ``demo``; ``calibrate`` is registered from its module."""
+"""Reference-model commands: ``solve`` (FGSP / IGSP with stability), ``demo``."""
 
 from __future__ import annotations
 
@@ -48,13 +48,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_robot_argument(d)
     d.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
     d.set_defaults(func=_demo)
-
-    import importlib.util
-
-    if importlib.util.find_spec(f"{__package__}.energy_calibrate") is not None:
-        from . import energy_calibrate
-
-        energy_calibrate.register(sub)
 
 
 def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=None, modes=None) -> dict:

@@ -11,6 +11,7 @@ import json
 import math
 from pathlib import Path
 
+from ..exudyn.settings import ExudynSettings
 from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
                      settings_from_args, waypoints_from_degrees)
 
@@ -18,19 +19,16 @@ _DEFAULT_OUT = Path(__file__).resolve().parents[2] / "models" / "generated"
 
 
 _SETTINGS: list[SettingSpec] = [
-    ("--elements-per-segment", "elements_per_segment", int, "N", "beam elements between consecutive spacers/clamps",
-     4),
-    ("--imperfection", "imperfection_force_n", float, "F", "out-of-plane (z) force on the EE in N", 1e-4),
+    ("--elements-per-segment", "elements_per_segment", int, "N", "beam elements between consecutive spacers/clamps"),
+    ("--imperfection", "imperfection_force_n", float, "F", "out-of-plane (z) force on the EE in N"),
 ]
 
 
 def _add_settings_arguments(p: argparse.ArgumentParser) -> None:
-    add_settings_arguments(p, _SETTINGS)
+    add_settings_arguments(p, ExudynSettings, _SETTINGS)
 
 
 def _settings(args: argparse.Namespace):
-    from ..exudyn import ExudynSettings
-
     return settings_from_args(ExudynSettings, args, _SETTINGS)
 
 

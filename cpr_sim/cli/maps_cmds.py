@@ -1,6 +1,6 @@
 """``cpr-sim workspace`` and ``cpr-sim sweep``: JS/WS maps and the n_b sweep (paper Figs. 6, 7, 15).
 
-Thin wrappers over :func:`cpr_sim.maps.workspace.compute_map` and
+Thin wrappers over :func:`cpr_sim.maps.pipeline.compute_map` and
 :func:`cpr_sim.maps.sweep.run_sweep`; heavy imports happen inside the
 handlers. Both resume from what an earlier run saved in ``--out``.
 """
@@ -70,8 +70,8 @@ def _workspace(args: argparse.Namespace) -> int:
     import numpy as np
 
     from ..energy import build_rfrfr
-    from ..energy.flooding import FloodError, FloodSettings, Grid, default_grid
-    from ..maps.workspace import compute_map
+    from ..maps.flood import FloodError, FloodSettings, Grid, default_grid
+    from ..maps.pipeline import compute_map
     from .common import robot_from_args
 
     if args.redraw:
@@ -110,13 +110,12 @@ def _workspace(args: argparse.Namespace) -> int:
           + ", ".join(f"{k} {v * scale:.4g} {unit}" for k, v in areas.items()))
     print("curves: " + (", ".join(f"{k} ({len(v)} points)" for k, v in m.curves.items()) or "none"))
     if not args.no_plot:
+        from matplotlib.figure import Figure
+
         from ..plots.maps import draw_map, save_figure
-        import matplotlib
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(6.5, 6))
+        fig = Figure(figsize=(6.5, 6))
+        ax = fig.subplots()
         draw_map(ax, m, title=f"{args.model} model, {args.space.upper()}")
         path = save_figure(fig, args.out / f"{args.space}_{args.model}.png")
         print(f"figure: {path}")
@@ -141,7 +140,7 @@ def _sweep(args: argparse.Namespace) -> int:
     from ..maps.sweep import member_dir, run_sweep
 
     if args.workers is not None and args.workers < 1:
-        from ..energy.flooding import FloodError
+        from ..maps.flood import FloodError
 
         raise FloodError(f"--workers must be >= 1, got {args.workers}")
     rows = run_sweep(args.nb, args.out, robot_file=args.robot, variant=args.model, grid_n=args.grid,
@@ -150,7 +149,7 @@ def _sweep(args: argparse.Namespace) -> int:
     for r in rows:
         print(f"{r['n_b']:4d}  {r['areas']['stable']:12.4f}  {r['areas']['unstable']:14.4f}")
     if not args.no_plot:
-        from ..maps.workspace import load_map
+        from ..maps.pipeline import load_map
         from ..plots.maps import figure_nb_sweep, save_figure
 
         nbs = [r["n_b"] for r in rows]

@@ -11,6 +11,7 @@ import json
 import math
 from pathlib import Path
 
+from ..mujoco.settings import MujocoSettings
 from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
                      settings_from_args, waypoints_from_degrees)
 
@@ -18,19 +19,17 @@ __all__ = ["register"]
 
 
 _SETTINGS: list[SettingSpec] = [
-    ("--segments-per-span", "segments_per_span", int, "N", "rod nodes between two spacers", 2),
-    ("--timestep", "timestep_s", float, "S", "MuJoCo timestep in s", 0.01),
-    ("--imperfection", "imperfection_force_n", float, "F", "out-of-plane (z) force on the EE in N", 1e-3),
+    ("--segments-per-span", "segments_per_span", int, "N", "rod nodes between two spacers"),
+    ("--timestep", "timestep_s", float, "S", "MuJoCo timestep in s"),
+    ("--imperfection", "imperfection_force_n", float, "F", "out-of-plane (z) force on the EE in N"),
 ]
 
 
 def _settings_args(p: argparse.ArgumentParser) -> None:
-    add_settings_arguments(p, _SETTINGS)
+    add_settings_arguments(p, MujocoSettings, _SETTINGS)
 
 
 def _settings(args: argparse.Namespace):
-    from ..mujoco import MujocoSettings
-
     extra = {"record_interval_s": max(args.timestep_s, 0.01)} if args.timestep_s is not None else {}
     return settings_from_args(MujocoSettings, args, _SETTINGS, **extra)
 

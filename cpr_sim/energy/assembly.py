@@ -29,12 +29,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .assembly_kernels import leg_kernel, platform_kernel
+from .kernels.assembly import leg_kernel, platform_kernel
 from .robot import CprModel
-from .rod import RodKinematics, evaluate_kinematics
+from .rod import RodKinematics, evaluate_kinematics, planar_tables, spatial_tables
 
 __all__ = ["Evaluation", "evaluate", "evaluate_reference", "platform_rotation", "platform_pose", "platform_position",
-           "assembly_state", "stacked_assembly_data"]
+           "assembly_state", "build_assembly_data", "build_stacked_assembly_data",
+           "StackedAssemblyData"]
 
 
 def _hat(w: np.ndarray) -> np.ndarray:
@@ -115,10 +116,6 @@ class Evaluation:
     hessian: np.ndarray | None    # ∂²L/∂z², (n_z, n_z)
     platform_force_jacobian: np.ndarray  # (n_z, 3)
     kinematics: tuple[RodKinematics, ...]
-
-    @property
-    def lagrangian_gradient(self) -> np.ndarray:
-        raise AttributeError("use gradient + constraint_jacobian.T @ lam")
 
 
 def _leg_local_indices(model: CprModel, j: int) -> np.ndarray:
@@ -289,12 +286,11 @@ _DUMMY1 = np.zeros(1)
 _DUMMY4 = np.zeros((1, 3, 2, 1))
 
 
-def _assembly_data(model: CprModel):
-    data = model.__dict__.get("_assembly_data")
-    if data is not None:
-        return data
-    from .rod import _planar_tables, _spatial_tables
+def build_assembly_data(model: CprModel):
+    """The kernels' per-leg inputs of ``model``: (legs, gravity, platform pose indices, platform CoM).
 
+    Built once per model by :attr:`CprModel.assembly_data <cpr_sim.energy.robot.CprModel.assembly_data>`.
+    """
     lay = model.layout
     g = np.asarray(model.gravity_m_per_s2, dtype=float)
     if model.planar:
@@ -303,34 +299,54 @@ def _assembly_data(model: CprModel):
     for j, leg in enumerate(model.legs):
         rod = leg.rod
         if rod.planar:
-            pt = _planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            pt = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
             tables = (*pt, _DUMMY4, _DUMMY1, 0.0)
         else:
-            phi, frac, h = _spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            phi, frac, h = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
             tables = (_DUMMY2, _DUMMY1, _DUMMY1, _DUMMY1, phi, frac, float(h))
         legs.append(_LegData(_leg_local_indices(model, j).astype(np.int64), lay.constraint_slices[j].start,
                              leg.joint == "clamped", np.asarray(leg.clamp_position_m, float),
                              np.asarray(leg.tip_offset_m, float), np.asarray(leg.attachment_m, float),
                              np.ascontiguousarray(rod.elastic_diagonal(), dtype=float),
                              -rod.linear_density_kg_per_m * g, tables, rod.length_m))
-    data = (tuple(legs), g, np.asarray(lay.pose_index, dtype=np.int64),
+    return (tuple(legs), g, np.asarray(lay.pose_index, dtype=np.int64),
             np.asarray(model.platform.com_m, dtype=float))
-    model.__dict__["_assembly_data"] = data
-    return data
 
 
-def stacked_assembly_data(model: CprModel):
-    """The per-leg data of :func:`_assembly_data` stacked along a leading leg axis (cached on the model).
+class StackedAssemblyData(NamedTuple):
+    """Every leg's kernel inputs stacked along a leading leg axis: the model arguments of
+    :func:`~cpr_sim.energy.kernels.newton.newton_kernel`, in its order."""
 
-    Returns a tuple (idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2,
-    pt3, st0, st1, sh, length, pidx, mass, com, g) for
-    :func:`~cpr_sim.energy.newton_kernel.newton_kernel`, or None when the legs'
-    index vectors or tables differ in shape (then only the per-leg Python
-    dispatch of :func:`evaluate` applies).
+    idx: np.ndarray
+    row0: np.ndarray
+    clamped: np.ndarray
+    pc: np.ndarray
+    d: np.ndarray
+    r: np.ndarray
+    kdiag: np.ndarray
+    rho_g: np.ndarray
+    pt0: np.ndarray
+    pt1: np.ndarray
+    pt2: np.ndarray
+    pt3: np.ndarray
+    st0: np.ndarray
+    st1: np.ndarray
+    sh: np.ndarray
+    length: np.ndarray
+    pidx: np.ndarray
+    mass: float
+    com: np.ndarray
+    g: np.ndarray
+
+
+def build_stacked_assembly_data(model: CprModel) -> StackedAssemblyData | None:
+    """The per-leg data of :func:`build_assembly_data` stacked along a leading leg axis.
+
+    None when the legs' index vectors or tables differ in shape (then only the
+    per-leg Python dispatch of :func:`evaluate` applies). Built once per model
+    by :attr:`CprModel.stacked_assembly_data <cpr_sim.energy.robot.CprModel.stacked_assembly_data>`.
     """
-    if "_stacked_assembly_data" in model.__dict__:
-        return model.__dict__["_stacked_assembly_data"]
-    legs, g, pidx, com = _assembly_data(model)
+    legs, g, pidx, com = model.assembly_data
     data = None
     first = legs[0] if legs else None
     homogeneous = first is not None and all(
@@ -342,13 +358,12 @@ def stacked_assembly_data(model: CprModel):
             return np.ascontiguousarray(np.stack([np.asarray(v, dtype=dtype) for v in values]))
 
         tabs = tuple(stack([leg.tables[k] for leg in legs]) for k in range(7))
-        data = (stack([leg.idx for leg in legs], np.int64), stack([leg.row0 for leg in legs], np.int64),
+        data = StackedAssemblyData(stack([leg.idx for leg in legs], np.int64), stack([leg.row0 for leg in legs], np.int64),
                 stack([leg.clamped for leg in legs], np.bool_), stack([leg.pc for leg in legs]),
                 stack([leg.d for leg in legs]), stack([leg.r for leg in legs]),
                 stack([leg.kdiag for leg in legs]), stack([leg.rho_g for leg in legs]),
                 *tabs, stack([leg.length for leg in legs]),
                 pidx, float(model.platform.mass_kg), com, g)
-    model.__dict__["_stacked_assembly_data"] = data
     return data
 
 
@@ -366,7 +381,7 @@ def evaluate(model: CprModel, z: np.ndarray, lam: np.ndarray | None = None, *, o
         raise ValueError(f"z must have {lay.n_z} entries for {model.name}, got {z.shape}")
     n_z, n_c = lay.n_z, lay.n_constraints
     lam = np.zeros(n_c) if lam is None else np.ascontiguousarray(lam, dtype=float)
-    legs, g, pidx, com = _assembly_data(model)
+    legs, g, pidx, com = model.assembly_data
     fp = np.zeros(3) if platform_force_n is None else np.asarray(platform_force_n, dtype=float).copy()
     if model.planar:
         fp[2] = 0.0

@@ -1,10 +1,4 @@
-"""σ/δ joint-space coordinates and the reference model's T2a and TL curves traced along them.
-
-Joint space is described by σ = (q₁ + q₂)/2 (direction of the chains' bisector,
-roughly the EE direction) and δ = (q₁ − q₂)/2 (half the angle between the
-clamps). Every configuration is reached from the hanging assembly pose
-(σ, δ) = (−90°, 0) through (−90°, 40°) and then (σ, 40°): a path that stays in
-the stable region (1) of every model on the default robot.
+"""The reference model's T2a and TL curves traced in σ/δ joint-space coordinates (:mod:`cpr_sim.paths`).
 
 * **T2a** (exterior boundary, in-plane fold → snap): at fixed σ the clamps
   are closed (δ decreasing) until the chains can no longer carry the EE.
@@ -12,42 +6,28 @@ the stable region (1) of every model on the default robot.
   clamps are opened (δ increasing) until the twist mode goes soft.
 
 :func:`trace_curves` follows both curves by continuation in σ and a march
-in δ with bisection (:func:`~cpr_sim.energy.ramp.locate_crossing`) to
+in δ with bisection (:func:`~cpr_sim.energy.ramp.locate_stability_loss`) to
 1e-6 rad. The validation protocol (:mod:`cpr_sim.validation.protocol`) and
 the magnified JS windows of the maps (:mod:`cpr_sim.maps.zoom`) use it.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
 from ..params import RobotParams
-from .ramp import locate_crossing
+from ..paths import APPROACH_DELTA_DEG, approach_waypoints, sd_to_q
+from .ramp import locate_stability_loss
 from .robot import CprModel, build_rfrfr
 from .stability import analyse
 from .statics import Equilibrium, solve_fgsp
 
-__all__ = ["APPROACH_DELTA_DEG", "sd_to_q", "approach_waypoints", "CurvePoint", "reference_state", "trace_curves"]
+__all__ = ["CurvePoint", "reference_state", "trace_curves"]
 
-APPROACH_DELTA_DEG = 40.0
 _MARCH_DEG = 2.0
 _TOL_RAD = 1e-6
-
-
-def sd_to_q(sigma_deg: float, delta_deg: float) -> tuple[float, float]:
-    """(σ, δ) → motor angles (q₁, q₂) in degrees."""
-    return (sigma_deg + delta_deg, sigma_deg - delta_deg)
-
-
-def approach_waypoints(sigma_deg: float) -> list[tuple[float, float]]:
-    """Waypoints (rad) from the assembly pose to (σ, 40°), through (−90°, 40°)."""
-    pts = [sd_to_q(-90.0, APPROACH_DELTA_DEG)]
-    if abs(sigma_deg + 90.0) > 1e-9:
-        pts.append(sd_to_q(sigma_deg, APPROACH_DELTA_DEG))
-    return [(math.radians(a), math.radians(b)) for a, b in pts]
 
 
 @dataclass(frozen=True)
@@ -79,7 +59,7 @@ def _march(model: CprModel, eq: Equilibrium, sigma: float, delta: float, directi
         e = solve_fgsp(model, np.radians(sd_to_q(sigma, d_next)), initial=eq, continuation=False)
         bad = (not e.success) if criterion == "solvable" else (not e.success or not analyse(e).stable)
         if bad:
-            last, _ = locate_crossing(model, eq, np.radians(sd_to_q(sigma, d_next)), tol_rad=_TOL_RAD,
+            last, _ = locate_stability_loss(model, eq, np.radians(sd_to_q(sigma, d_next)), tol_rad=_TOL_RAD,
                                       criterion=criterion)
             a = analyse(last)
             kind = "fold" if criterion == "solvable" else ("TL" if a.t2_null_qp_fraction < 1e-3 else "T2")

@@ -36,26 +36,25 @@ import numpy as np
 from ..params import RobotParams
 from ..ramps import History, Ramp
 from .robot import CprModel, build_rfrfr
-from .bisection import last_good
+from ..settings import choice, positive, setting, validate
+from .assembly import evaluate
+from ..continuation import last_good
 from .stability import analyse, measures
 from .statics import Equilibrium, SolverSettings, solve_fgsp
 
-__all__ = ["ReferenceRampSettings", "run_ramp", "locate_crossing"]
+__all__ = ["ReferenceRampSettings", "run_ramp", "locate_stability_loss"]
 
 
 @dataclass(frozen=True)
 class ReferenceRampSettings:
-    variant: str = "spatial"
+    variant: str = setting("spatial", choice(("planar", "spatial")))
     modes: int | None = None
     outer_legs: str | None = None
-    angle_tol_rad: float = 1e-6
+    angle_tol_rad: float = setting(1e-6, positive())
     solver: SolverSettings = SolverSettings()
 
     def __post_init__(self) -> None:
-        if self.variant not in ("planar", "spatial"):
-            raise ValueError(f"ReferenceRampSettings.variant must be 'planar' or 'spatial', got {self.variant!r}")
-        if not (self.angle_tol_rad > 0):
-            raise ValueError(f"ReferenceRampSettings.angle_tol_rad must be > 0, got {self.angle_tol_rad!r}")
+        validate(self)
 
 
 def _record(h: History, eq: Equilibrium, t: float, frac: float) -> None:
@@ -69,12 +68,10 @@ def _record(h: History, eq: Equilibrium, t: float, frac: float) -> None:
 
 
 def _closure(eq: Equilibrium) -> np.ndarray:
-    from .assembly import evaluate
-
     return evaluate(eq.model, eq.z, eq.lam, order=1).constraints
 
 
-def locate_crossing(model: CprModel, lo: Equilibrium, q_hi: np.ndarray, *, tol_rad: float = 1e-7,
+def locate_stability_loss(model: CprModel, lo: Equilibrium, q_hi: np.ndarray, *, tol_rad: float = 1e-7,
                     settings: SolverSettings = SolverSettings(),
                     criterion: str = "stable") -> tuple[Equilibrium, np.ndarray]:
     """Bisect the segment lo.q_a -> q_hi for the last state that meets ``criterion``.
@@ -137,7 +134,7 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
             e = solve_fgsp(model, path[k], initial=eq, settings=settings.solver)
             if not e.success:
                 # a fold between path[k-1] and path[k]: bracket it
-                last, _ = locate_crossing(model, eq, path[k], tol_rad=settings.angle_tol_rad,
+                last, _ = locate_stability_loss(model, eq, path[k], tol_rad=settings.angle_tol_rad,
                                           settings=settings.solver, criterion="solvable")
                 f_last = _fraction(ramp, last.q_a)
                 _record(h, last, ramp.hold_s + f_last * travel, f_last)
@@ -149,7 +146,7 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
                 return h
             now_stable = analyse(e).stable
             if stable and not now_stable:
-                last, _ = locate_crossing(model, eq, path[k], tol_rad=settings.angle_tol_rad,
+                last, _ = locate_stability_loss(model, eq, path[k], tol_rad=settings.angle_tol_rad,
                                           settings=settings.solver)
                 f_last = _fraction(ramp, last.q_a)
                 _record(h, last, ramp.hold_s + f_last * travel, f_last)

@@ -23,6 +23,7 @@ The platform rotation is R_p = Rz(φ) Ry(β) Rx(γ): φ is the in-plane angle
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -32,7 +33,7 @@ from ..chains import leg_stiffnesses
 from ..params import RobotParams
 from .rod import Rod
 
-__all__ = ["Leg", "Platform", "CprModel", "Layout", "build_rfrfr", "JOINT_TYPES"]
+__all__ = ["Leg", "Platform", "CprModel", "Layout", "Scales", "build_rfrfr", "model_with_stiffness", "JOINT_TYPES"]
 
 JOINT_TYPES = ("clamped", "revolute")
 
@@ -128,6 +129,16 @@ class Layout:
 
 
 @dataclass(frozen=True)
+class Scales:
+    """Scales of the solvers' dimensionless system (:attr:`CprModel.scales`)."""
+
+    z: np.ndarray          # SI value = z̃ * z
+    lam: np.ndarray        # SI multiplier = λ̃ * lam
+    grad_rows: np.ndarray  # F̃_grad = F_grad * grad_rows  (energy / unit(z) -> dimensionless)
+    con_rows: np.ndarray   # F̃_con = Φ * con_rows
+
+
+@dataclass(frozen=True)
 class CprModel:
     """A continuum parallel robot model (planar or spatial), ready for the solvers.
 
@@ -205,6 +216,44 @@ class CprModel:
                    + float(np.linalg.norm(leg.tip_offset_m)) + float(np.linalg.norm(leg.attachment_m))
                    for leg in self.legs)
 
+    @cached_property
+    def scales(self) -> "Scales":
+        """Variable, multiplier and equation scales of the solvers' dimensionless system."""
+        lay = self.layout
+        L = self.length_scale_m
+        energy = self.reference_stiffness_nm2 / L
+        zs = np.ones(lay.n_z)
+        zs[lay.e] = 1.0 / L
+        for i in lay.pose_index[: (2 if self.planar else 3)]:
+            zs[i] = L
+        con = np.ones(lay.n_constraints)
+        n_pos = 2 if self.planar else 3
+        for cs in lay.constraint_slices:
+            con[cs.start: cs.start + n_pos] = 1.0 / L
+        return Scales(zs, energy * con, zs / energy, con)
+
+    @cached_property
+    def out_of_plane_mask(self) -> np.ndarray:
+        """(n_x,) bool: the out-of-plane coordinates of x (rod q_y, q_z modes; platform z, β, γ)."""
+        names = self.variable_names()[self.layout.n_a:]
+        return np.array([(not self.planar) and ((".q_y" in nm) or (".q_z" in nm) or nm in ("z", "beta", "gamma"))
+                         for nm in names], dtype=np.bool_)
+
+    @cached_property
+    def assembly_data(self):
+        """The compiled kernels' per-leg inputs (:func:`cpr_sim.energy.assembly.build_assembly_data`)."""
+        from .assembly import build_assembly_data  # assembly imports this module
+
+        return build_assembly_data(self)
+
+    @cached_property
+    def stacked_assembly_data(self):
+        """The kernel inputs stacked over legs, or None for legs of different shapes
+        (:func:`cpr_sim.energy.assembly.build_stacked_assembly_data`)."""
+        from .assembly import build_stacked_assembly_data  # assembly imports this module
+
+        return build_stacked_assembly_data(self)
+
     def variable_names(self) -> list[str]:
         lay = self.layout
         names = [f"q_a{i + 1}" for i in range(self.n_motors)]
@@ -227,14 +276,10 @@ class CprModel:
 
 
 def _replace_rod(leg: Leg, **kw) -> Leg:
-    import dataclasses
-
     return dataclasses.replace(leg, rod=dataclasses.replace(leg.rod, **kw))
 
 
 def _copy(model: CprModel, **kw) -> CprModel:
-    import dataclasses
-
     return dataclasses.replace(model, **kw)
 
 
@@ -297,3 +342,19 @@ def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | No
         strain_limit=robot.rods.strain_limit,
         params=robot,
     )
+
+
+def model_with_stiffness(robot: RobotParams, variant: str, stiffness: dict[str, tuple[float, float, float]]) -> CprModel:
+    """The reference model with each leg's (K_x, K_y, K_z) replaced, e.g. by identified values.
+
+    ``stiffness`` maps ``"inner"`` and ``"outer"`` (ONE outer chain; the
+    lumped outer leg gets twice it, as in :func:`cpr_sim.chains.leg_stiffnesses`).
+    """
+    m = build_rfrfr(robot, variant=variant)
+    legs = []
+    for leg in m.legs:
+        k = np.asarray(stiffness["inner" if leg.name == "inner" else "outer"], float)
+        if leg.name == "outer":
+            k = 2.0 * k
+        legs.append(dataclasses.replace(leg, rod=dataclasses.replace(leg.rod, stiffness_nm2=tuple(k))))
+    return dataclasses.replace(m, legs=tuple(legs), name=m.name + " [identified stiffness]")

@@ -31,14 +31,14 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass, field
-from typing import NamedTuple, Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from . import basis
-from .kinematics_planar import planar_kernel
-from .kinematics_spatial import GAUSS_C, spatial_frames, spatial_kernel
+from .kernels.planar import planar_kernel
+from .kernels.spatial import GAUSS_C, spatial_frames, spatial_kernel
 
 __all__ = ["Rod", "RodLoads", "RodKinematics", "RodEnergy", "BLOCK_COMPONENT",
            "evaluate_kinematics", "elastic_energy", "gravity_energy", "tip_load_energy",
@@ -219,7 +219,7 @@ class RodKinematics(NamedTuple):
 
 
 @functools.lru_cache(maxsize=256)
-def _planar_tables(length, modes, steps, normalised):
+def planar_tables(length, modes, steps, normalised):
     nodes, weights = [], []
     x, w = basis.gauss_legendre(PLANAR_GAUSS_POINTS)
     h = length / steps
@@ -237,7 +237,7 @@ def _planar_tables(length, modes, steps, normalised):
 
 
 @functools.lru_cache(maxsize=256)
-def _spatial_tables(length, modes, steps, normalised):
+def spatial_tables(length, modes, steps, normalised):
     h = length / steps
     c1, c2 = GAUSS_C
     frac = np.array([1.0, c1, c2])
@@ -266,7 +266,7 @@ def _planar_clamp_angle(Rc):
     return math.atan2(Rc[1, 0], Rc[0, 0])
 
 
-def _check_q(rod, q_e):
+def check_q(rod, q_e):
     q = np.ascontiguousarray(q_e, dtype=float).reshape(-1)
     if q.shape != (rod.n_elastic,):
         raise ValueError(f"q_e must have {rod.n_elastic} entries for this rod "
@@ -282,14 +282,14 @@ def evaluate_kinematics(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=
     p_0 = Rz(clamp_angle) clamp_position; derivatives are with respect to
     v = [q_e, clamp_angle].
     """
-    q = _check_q(rod, q_e)
+    q = check_q(rod, q_e)
     R0, p0, Rc = _clamp(rod, clamp_angle, clamp_position, clamp_rotation)
     if rod.planar:
         theta0 = float(clamp_angle) + _planar_clamp_angle(Rc)
-        psi, wts, lever, psi_tip = _planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+        psi, wts, lever, psi_tip = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
         out = planar_kernel(q, theta0, p0, psi, wts, lever, psi_tip, rod.length_m, int(order))
     else:
-        phi, frac, h = _spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+        phi, frac, h = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
         out = spatial_kernel(q, phi, frac, h, np.ascontiguousarray(R0), p0, rod.length_m, int(order))
     return RodKinematics(*out)
 
@@ -301,7 +301,7 @@ def centerline(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=(0.0, 0.0
     Uses the same scheme as :func:`evaluate_kinematics` with ``num_points − 1``
     steps (planar: closed-form θ and 8-point Gauss per interval), no derivatives.
     """
-    q = _check_q(rod, q_e)
+    q = check_q(rod, q_e)
     R0, p0, Rc = _clamp(rod, clamp_angle, clamp_position, clamp_rotation)
     m = max(int(num_points), 2)
     s = np.linspace(0.0, rod.length_m, m)
@@ -321,7 +321,7 @@ def centerline(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=(0.0, 0.0
         return s, p, R
     sub = Rod(rod.length_m, rod.stiffness_nm2, rod.modes, False, rod.linear_density_kg_per_m,
               m - 1, rod.normalised_modes)
-    phi, frac, h = _spatial_tables(sub.length_m, sub.modes, sub.steps, sub.normalised_modes)
+    phi, frac, h = spatial_tables(sub.length_m, sub.modes, sub.steps, sub.normalised_modes)
     R, p = spatial_frames(q, phi, frac, h, np.ascontiguousarray(R0), p0)
     return s, p, R
 
@@ -336,7 +336,7 @@ def _curvature_table(length, modes, normalised, samples):
 
 def max_bending_curvature(rod: Rod, q_e, samples: int = 201) -> float:
     """max_s |bending curvature| = max √(u_2² + u_3²) (strain check ε = r κ)."""
-    q = _check_q(rod, q_e)
+    q = check_q(rod, q_e)
     phi = _curvature_table(rod.length_m, rod.modes, rod.normalised_modes, int(samples))
     n = rod.modes
     u3 = phi @ q[:n]
@@ -355,7 +355,7 @@ class RodEnergy(NamedTuple):
 
 def elastic_energy(rod: Rod, q_e) -> RodEnergy:
     """½ ∫ uᵀ K u ds = ½ q_eᵀ diag(d) q_e (paper Eq. 3 without its missing ½)."""
-    q = _check_q(rod, q_e)
+    q = check_q(rod, q_e)
     d = rod.elastic_diagonal()
     n = rod.n_variables
     g = np.zeros(n)
@@ -410,7 +410,7 @@ def _in_plane_tip_angle(rod, q, kin, clamp_angle, clamp_rotation):
 def tip_load_energy(rod: Rod, q_e, kin: RodKinematics, tip_force_n, tip_moment_nm=(0.0, 0.0, 0.0),
                     clamp_angle: float = 0.0, clamp_rotation=None) -> RodEnergy:
     """−Fᵀ p_tip − M_z ψ_tip (see :class:`RodLoads` for the moment potential)."""
-    q = _check_q(rod, q_e)
+    q = check_q(rod, q_e)
     f = np.asarray(tip_force_n, dtype=float).reshape(3)
     m = np.asarray(tip_moment_nm, dtype=float).reshape(3)
     if rod.planar:
@@ -433,7 +433,7 @@ def tip_load_energy(rod: Rod, q_e, kin: RodKinematics, tip_force_n, tip_moment_n
 def rod_energy(rod: Rod, loads: RodLoads, q_e, clamp_angle: float = 0.0,
                clamp_position=(0.0, 0.0, 0.0), clamp_rotation=None, kin: RodKinematics | None = None) -> RodEnergy:
     """Total potential energy of one loaded rod, with gradient and Hessian over v = [q_e, q_a]."""
-    q = _check_q(rod, q_e)
+    q = check_q(rod, q_e)
     if kin is None:
         kin = evaluate_kinematics(rod, q, clamp_angle, clamp_position, clamp_rotation, order=2)
     e = elastic_energy(rod, q)

@@ -19,12 +19,12 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
-from typing import Sequence
+import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
-from .rod import Rod, RodLoads, _check_q, evaluate_kinematics, rod_energy
+from .rod import Rod, RodLoads, check_q, evaluate_kinematics, rod_energy
 
 __all__ = ["RodSolveStatus", "RodSolveSettings", "TipConstraint", "RodEquilibrium",
            "RodSolveError", "solve_rod", "rod_residual"]
@@ -154,7 +154,7 @@ def rod_residual(rod, loads, q_e, multipliers=None, constraint=None, clamp_angle
 
     Returns (r, jac, energy, hess_qq_of_L, A) with A = ∂Φ/∂q_e.
     """
-    q = _check_q(rod, q_e)
+    q = check_q(rod, q_e)
     kin = evaluate_kinematics(rod, q, clamp_angle, clamp_position, clamp_rotation, order=2)
     e = rod_energy(rod, loads, q, clamp_angle, clamp_position, clamp_rotation, kin=kin)
     ne = rod.n_elastic
@@ -181,7 +181,7 @@ def _solve(rod, loads, q0, settings, tip_constraint, clamp_angle, clamp_position
     if not isinstance(loads, RodLoads):
         raise TypeError(f"loads must be RodLoads, got {type(loads).__name__}")
     ne = rod.n_elastic
-    q = np.zeros(ne) if q0 is None else _check_q(rod, q0).copy()
+    q = np.zeros(ne) if q0 is None else check_q(rod, q0).copy()
     if tip_constraint is not None and rod.planar and 2 in tip_constraint.components:
         raise ValueError("TipConstraint.components: planar rods cannot constrain z (component 2)")
     m = 0 if tip_constraint is None else len(tip_constraint.components)
@@ -299,8 +299,7 @@ def solve_rod(rod: Rod, loads: RodLoads, *, q0=None, settings: RodSolveSettings 
     """
     res = _solve(rod, loads, q0, settings, tip_constraint, clamp_angle, clamp_position, clamp_rotation)
     kin = evaluate_kinematics(rod, res.q_e, clamp_angle, clamp_position, clamp_rotation, order=0)
-    object.__setattr__(res, "tip_position", kin.tip_position.copy())
-    object.__setattr__(res, "tip_rotation", kin.tip_rotation.copy())
+    res = dataclasses.replace(res, tip_position=kin.tip_position.copy(), tip_rotation=kin.tip_rotation.copy())
     if not res.success and settings.throw:
         raise RodSolveError(res)
     return res

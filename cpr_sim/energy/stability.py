@@ -23,13 +23,14 @@ singular); otherwise a Type-2 singularity (T2a/T2b).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from .assembly import evaluate
 from .rod import max_bending_curvature
-from .statics import Equilibrium, scales
+from .statics import Equilibrium
 
 __all__ = ["Analysis", "analyse", "inverse_condition", "Measures", "measures"]
 
@@ -73,20 +74,18 @@ class Analysis:
     J_si: np.ndarray | None
     C_si: np.ndarray | None
     lowest_mode_out_of_plane: float
+    #: rows of C_si for the uncontrolled platform coordinates q_u (SI), (n_u, 3); None without the maps
+    c_u: np.ndarray | None = field(default=None, repr=False, compare=False)
 
-    @property
+    @cached_property
     def t2_null_qp_fraction(self) -> float:
         """Norm of the q_p part of T2's null vector (unit): ~0 at a T2 singularity means U is singular (TL).
 
         Computed on first use (one SVD of T2): floods need it only at boundary points.
         """
-        v = self.__dict__.get("_t2_qp")
-        if v is None:
-            _, _, V2 = np.linalg.svd(self.T2)
-            n_p = self.P.shape[1]
-            v = float(np.linalg.norm(V2[-1, :n_p]))
-            object.__setattr__(self, "_t2_qp", v)
-        return v
+        _, _, V2 = np.linalg.svd(self.T2)
+        n_p = self.P.shape[1]
+        return float(np.linalg.norm(V2[-1, :n_p]))
 
     @property
     def T1(self) -> np.ndarray:
@@ -119,7 +118,7 @@ class Analysis:
 
     def compliance_uncontrolled(self) -> np.ndarray | None:
         """C_u: rows of C for the uncontrolled platform coordinates q_u (SI), shape (n_u, 3)."""
-        return None if self.C_si is None else self._c_u
+        return self.c_u
 
     def oriented_det_T2_sign(self) -> float:
         """sign(det T2 · det[Z Λ]): independent of the (arbitrary) orientation of the basis Z."""
@@ -140,7 +139,7 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     lay = model.layout
     thr = model.singularity_threshold if threshold is None else threshold
     ev = _evaluation(eq)
-    sc = scales(model)
+    sc = model.scales
     zs = sc.z
     xs, a_, d_, p_ = lay.x, lay.a, lay.d, lay.p
     # scaled Hessian of L and constraint Jacobian
@@ -176,7 +175,7 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     if not model.planar and eig.size:
         w, V = np.linalg.eigh(H_r)
         mode = Z @ V[:, 0]  # in scaled x-space
-        mask = _out_of_plane_mask(model)
+        mask = model.out_of_plane_mask
         oop = float(np.linalg.norm(mode[mask]) / max(np.linalg.norm(mode), 1e-300))
     # maps in SI: Δ[q_p; q_d] = J Δq_a + C Δf_p
     J_si = C_si = None
@@ -191,40 +190,27 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     except np.linalg.LinAlgError:
         pass
     strains = _strains(eq)
-    res = Analysis(eig, bool(eig.size == 0 or eig[0] > 0.0), ic1, ic2, icu, thr,
-                   max(strains.values()) if strains else 0.0, model.strain_limit, strains,
-                   A, U, P, W, Z, Phi_x.T, H_r, J_si, C_si, oop)
+    c_u = None
     if C_si is not None:
         nu = lay.u.stop - lay.u.start
         n_e = lay.e.stop - lay.e.start
-        object.__setattr__(res, "_c_u", C_si[n_p + n_e: n_p + n_e + nu])
-    return res
+        c_u = C_si[n_p + n_e: n_p + n_e + nu]
+    return Analysis(eig, bool(eig.size == 0 or eig[0] > 0.0), ic1, ic2, icu, thr,
+                    max(strains.values()) if strains else 0.0, model.strain_limit, strains,
+                    A, U, P, W, Z, Phi_x.T, H_r, J_si, C_si, oop, c_u)
 
 
 def _evaluation(eq: Equilibrium):
-    """The order-2 evaluation at ``eq``: the solver's last one if it was made at exactly this state."""
-    model = eq.model
-    cached = model.__dict__.get("_last_evaluation")
-    if cached is not None and cached[0] == eq.z.tobytes() and cached[1] == eq.lam.tobytes():
-        return cached[2]
-    return evaluate(model, eq.z, eq.lam, order=2)
+    """The order-2 evaluation at ``eq``: the solver's own (made at exactly this state) if it carries one."""
+    if eq.evaluation is not None:
+        return eq.evaluation
+    return evaluate(eq.model, eq.z, eq.lam, order=2)
 
 
 def _strains(eq: Equilibrium) -> dict[str, float]:
     model, lay = eq.model, eq.model.layout
     return {leg.name: leg.rod_radius_m * max_bending_curvature(leg.rod, eq.z[lay.leg_slices[j]])
             for j, leg in enumerate(model.legs)}
-
-
-def _out_of_plane_mask(model) -> np.ndarray:
-    """(n_x,) bool: the out-of-plane coordinates of x (rod q_y, q_z modes; platform z, β, γ); cached."""
-    mask = model.__dict__.get("_oop_mask")
-    if mask is None:
-        names = model.variable_names()[model.layout.n_a:]
-        mask = np.array([(not model.planar) and ((".q_y" in nm) or (".q_z" in nm) or nm in ("z", "beta", "gamma"))
-                         for nm in names], dtype=np.bool_)
-        model.__dict__["_oop_mask"] = mask
-    return mask
 
 
 @dataclass(frozen=True)
@@ -269,19 +255,19 @@ def measures(eq: Equilibrium) -> Measures:
 
     Equal to the corresponding :func:`analyse` results (eigenvalues and signs
     to round-off, inverse condition numbers to the accuracy stated in
-    :mod:`~cpr_sim.energy.stability_kernel`; tested). Raises
+    :mod:`~cpr_sim.energy.kernels.stability`; tested). Raises
     ``numpy.linalg.LinAlgError`` where the linearisation fails.
     """
-    from .stability_kernel import measures_kernel
+    from .kernels.stability import measures_kernel
 
     model = eq.model
     lay = model.layout
     ev = _evaluation(eq)
-    sc = scales(model)
+    sc = model.scales
     w, ic1, ic2, icu, s1, s2, oop = measures_kernel(
         np.ascontiguousarray(ev.hessian), np.ascontiguousarray(ev.constraint_jacobian), sc.z, sc.con_rows,
         model.reference_stiffness_nm2 / model.length_scale_m, lay.x.start, lay.x.stop, lay.a.start, lay.a.stop,
-        lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, _out_of_plane_mask(model))
+        lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, model.out_of_plane_mask)
     if not (np.all(np.isfinite(w)) and np.isfinite(ic1) and np.isfinite(ic2)):
         raise np.linalg.LinAlgError("non-finite linearisation")
     strains = _strains(eq)

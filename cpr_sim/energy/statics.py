@@ -27,16 +27,19 @@ import enum
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 
-from .assembly import Evaluation, assembly_state, evaluate, platform_pose, platform_position, stacked_assembly_data
-from .robot import CprModel
+from .assembly import Evaluation, assembly_state, evaluate, platform_pose, platform_position
+from ..continuation import march
+from ..paths import ASSEMBLY_ANGLE_RAD
+from ..settings import flag, integer, positive, setting, validate
+from .robot import CprModel, Scales
 
 __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp",
-           "equilibrium_from_state", "newton", "ASSEMBLY_ANGLE_RAD"]
+           "equilibrium_from_state", "newton"]
 
-ASSEMBLY_ANGLE_RAD = -math.pi / 2
 _IGSP_SEED_OPENING = np.radians([20.0, -20.0])
 
 
@@ -77,23 +80,16 @@ class SolverSettings:
     moment balance in units of EI_ref/L², closure in units of L).
     """
 
-    tol: float = 1e-10
-    max_iterations: int = 25
-    line_search: bool = True
-    max_step_rad: float = math.radians(4.0)     # FGSP continuation step (largest motor increment)
-    max_step_m: float = 0.02                    # IGSP continuation step (EE displacement)
-    min_step_fraction: float = 1.0 / 2048
-    throw: bool = False
+    tol: float = setting(1e-10, positive())
+    max_iterations: int = setting(25, integer(minimum=1))
+    line_search: bool = setting(True, flag())
+    max_step_rad: float = setting(math.radians(4.0), positive())   # FGSP continuation step (largest motor increment)
+    max_step_m: float = setting(0.02, positive())                  # IGSP continuation step (EE displacement)
+    min_step_fraction: float = setting(1.0 / 2048, positive())
+    throw: bool = setting(False, flag())
 
     def __post_init__(self) -> None:
-        if not (self.tol > 0 and math.isfinite(self.tol)):
-            raise ValueError(f"SolverSettings.tol must be finite and > 0, got {self.tol!r}")
-        if self.max_iterations < 1:
-            raise ValueError(f"SolverSettings.max_iterations must be >= 1, got {self.max_iterations!r}")
-        for name in ("max_step_rad", "max_step_m", "min_step_fraction"):
-            v = getattr(self, name)
-            if not (v > 0 and math.isfinite(v)):
-                raise ValueError(f"SolverSettings.{name} must be finite and > 0, got {v!r}")
+        validate(self)
 
 
 @dataclass(frozen=True)
@@ -116,6 +112,8 @@ class Equilibrium:
     residual_norm: float
     residual_history: tuple[float, ...] = ()
     problem: str = "fgsp"
+    #: the solver's order-2 evaluation at exactly (z, λ), reused by analyse(); None if not made
+    evaluation: Evaluation | None = field(default=None, repr=False, compare=False)
 
     @property
     def q_a(self) -> np.ndarray:
@@ -148,52 +146,15 @@ class Equilibrium:
         return float(self.z[self.model.layout.pose_index[2 if self.model.planar else 3]])
 
 
-# --------------------------------------------------------------------------- #
-# Scaling
-# --------------------------------------------------------------------------- #
-@dataclass(frozen=True)
-class _Scales:
-    z: np.ndarray       # SI value = z̃ * z_scale
-    lam: np.ndarray     # SI multiplier = λ̃ * lam_scale
-    grad_rows: np.ndarray  # F̃_grad = F_grad * grad_rows  (energy / unit(z) -> dimensionless)
-    con_rows: np.ndarray   # F̃_con = Φ * con_rows
-
-
-def scales(model: CprModel) -> _Scales:
-    """Variable, multiplier and equation scales of ``model`` (cached on the model)."""
-    sc = model.__dict__.get("_scales")
-    if sc is None:
-        sc = _compute_scales(model)
-        model.__dict__["_scales"] = sc
-    return sc
-
-
-def _compute_scales(model: CprModel) -> _Scales:
-    lay = model.layout
-    L = model.length_scale_m
-    energy = model.reference_stiffness_nm2 / L
-    zs = np.ones(lay.n_z)
-    zs[lay.e] = 1.0 / L
-    for i in lay.pose_index[: (2 if model.planar else 3)]:
-        zs[i] = L
-    con = np.ones(lay.n_constraints)
-    n_pos = 2 if model.planar else 3
-    for cs in lay.constraint_slices:
-        con[cs.start: cs.start + n_pos] = 1.0 / L
-    return _Scales(zs, energy * con, zs / energy, con)
 
 
 # --------------------------------------------------------------------------- #
 # Newton on the square system
 # --------------------------------------------------------------------------- #
-def _system(model: CprModel, z: np.ndarray, lam: np.ndarray, unknown_z: np.ndarray, sc: _Scales,
+def _system(model: CprModel, z: np.ndarray, lam: np.ndarray, unknown_z: np.ndarray, sc: Scales,
             order: int = 2, platform_force_n=None):
     """Scaled residual and Jacobian for unknowns [z[unknown_z], λ]."""
     ev = evaluate(model, z, lam, order=order, platform_force_n=platform_force_n)
-    if order >= 2 and platform_force_n is None:
-        # the last full evaluation, keyed by the exact state: analyse() of the
-        # equilibrium Newton returns reuses it instead of evaluating again
-        model.__dict__["_last_evaluation"] = (z.tobytes(), lam.tobytes(), ev)
     lay = model.layout
     xs = lay.x
     gl = ev.gradient + ev.constraint_jacobian.T @ lam
@@ -218,45 +179,56 @@ def _flush_tiny(v: np.ndarray) -> None:
 
     On a symmetric branch the out-of-plane unknowns are exactly zero and
     Newton squares their round-off each iteration (1e-16, 1e-32, ...,
-    1e-256): products of such numbers become subnormal, which made the
-    compiled kernels ~30x slower. 1e-100 is far below any physical value in
+    1e-256): products of such numbers become subnormal, which slows the
+    compiled kernels by more than an order of magnitude (benchmarks/NOTES.md).
+    1e-100 is far below any physical value in
     SI units, so flushing changes no result.
     """
     v[np.abs(v) < _TINY] = 0.0
 
 
+class NewtonResult(NamedTuple):
+    """What :func:`newton` returns. ``evaluation`` is the order-2 evaluation at the returned (z, λ)
+    (None under a platform force), which :func:`~cpr_sim.energy.stability.analyse` reuses."""
+
+    z: np.ndarray
+    lam: np.ndarray
+    status: Status
+    iterations: int
+    history: list[float]
+    evaluation: Evaluation | None
+
+
 def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndarray,
-           settings: SolverSettings, platform_force_n=None, *, compiled: bool = True):
+           settings: SolverSettings, platform_force_n=None, *, compiled: bool = True) -> NewtonResult:
     """Newton's method with a backtracking line search on ½‖F̃‖².
 
-    Returns (z, λ, status, iterations, residual_history).
-
     ``compiled=True`` (default) runs the whole iteration in one numba call
-    (:func:`~cpr_sim.energy.newton_kernel.newton_kernel`) when every leg has
+    (:func:`~cpr_sim.energy.kernels.newton.newton_kernel`) when every leg has
     data of the same shapes; ``compiled=False`` (or heterogeneous legs) runs
     the Python loop below. Both give the same iterates to round-off.
     """
     if compiled:
-        stacked = stacked_assembly_data(model)
+        stacked = model.stacked_assembly_data
         if stacked is not None:
             return _newton_compiled(model, stacked, z0, lam0, unknown_z, settings, platform_force_n)
-    sc = scales(model)
+    sc = model.scales
     z, lam = z0.copy(), lam0.copy()
     history: list[float] = []
-    F, J, _ = _system(model, z, lam, unknown_z, sc, platform_force_n=platform_force_n)
+    F, J, ev = _system(model, z, lam, unknown_z, sc, platform_force_n=platform_force_n)
     r = float(np.max(np.abs(F)))
     history.append(r)
     if not np.isfinite(r):
-        return z, lam, Status.NON_FINITE, 0, history
+        return _result(z, lam, Status.NON_FINITE, 0, history, ev, platform_force_n)
     for it in range(1, settings.max_iterations + 1):
         if r < settings.tol:
-            return z, lam, Status.SUCCESS, it - 1, history
+            return _result(z, lam, Status.SUCCESS, it - 1, history, ev, platform_force_n)
         try:
             step = np.linalg.solve(J, -F)
         except np.linalg.LinAlgError:
-            return z, lam, Status.SINGULAR_JACOBIAN, it, history
+            return _result(z, lam, Status.SINGULAR_JACOBIAN, it, history, ev, platform_force_n)
         if not np.all(np.isfinite(step)):
-            return z, lam, Status.SINGULAR_JACOBIAN, it, history
+            return _result(z, lam, Status.SINGULAR_JACOBIAN, it, history, ev, platform_force_n)
         nu = unknown_z.size
         dz = step[:nu] * sc.z[unknown_z]
         dl = step[nu:] * sc.lam
@@ -269,7 +241,7 @@ def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndar
             _flush_tiny(zt)
             _flush_tiny(lt)
             try:
-                Ft, Jt, _ = _system(model, zt, lt, unknown_z, sc, platform_force_n=platform_force_n)
+                Ft, Jt, evt = _system(model, zt, lt, unknown_z, sc, platform_force_n=platform_force_n)
                 ok = bool(np.all(np.isfinite(Ft)))
             except (ValueError, FloatingPointError):
                 ok = False
@@ -279,9 +251,9 @@ def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndar
             t *= 0.5
             if t < 1.0 / 64:
                 if not ok:
-                    return z, lam, Status.NON_FINITE, it, history
+                    return _result(z, lam, Status.NON_FINITE, it, history, ev, platform_force_n)
                 break  # accept a small step; the iteration limit guards the loop
-        z, lam, F, J = zt, lt, Ft, Jt
+        z, lam, F, J, ev = zt, lt, Ft, Jt, evt
         r = float(np.max(np.abs(F)))
         history.append(r)
         # Newton from a good start contracts every iteration; six iterations
@@ -289,22 +261,24 @@ def newton(model: CprModel, z0: np.ndarray, lam0: np.ndarray, unknown_z: np.ndar
         # or no nearby solution): give up early and let the caller shorten
         # its continuation step.
         if len(history) > 6 and r > 0.5 * history[-7] and r > settings.tol:
-            return z, lam, Status.MAX_ITERATIONS, it, history
+            return _result(z, lam, Status.MAX_ITERATIONS, it, history, ev, platform_force_n)
     if r < settings.tol:
-        return z, lam, Status.SUCCESS, settings.max_iterations, history
-    return z, lam, Status.MAX_ITERATIONS, settings.max_iterations, history
+        return _result(z, lam, Status.SUCCESS, settings.max_iterations, history, ev, platform_force_n)
+    return _result(z, lam, Status.MAX_ITERATIONS, settings.max_iterations, history, ev, platform_force_n)
+
+
+def _result(z, lam, status, iterations, history, ev, platform_force_n) -> NewtonResult:
+    return NewtonResult(z, lam, status, iterations, history, ev if platform_force_n is None else None)
 
 
 def _newton_compiled(model: CprModel, stacked, z0, lam0, unknown_z, settings: SolverSettings, platform_force_n):
-    from .newton_kernel import newton_kernel
+    from .kernels.newton import newton_kernel
 
-    sc = scales(model)
+    sc = model.scales
     lay = model.layout
     fp = np.zeros(3) if platform_force_n is None else np.asarray(platform_force_n, dtype=float).reshape(3).copy()
     if model.planar:
         fp[2] = 0.0
-    (idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0, st1, sh, length,
-     pidx, mass, com, g) = stacked
     z0 = np.ascontiguousarray(z0, dtype=float)
     if z0.shape != (lay.n_z,):
         raise ValueError(f"z must have {lay.n_z} entries for {model.name}, got {z0.shape}")
@@ -312,15 +286,10 @@ def _newton_compiled(model: CprModel, stacked, z0, lam0, unknown_z, settings: So
     unknown_z = np.ascontiguousarray(unknown_z, dtype=np.int64)
     xs = lay.x
     (z, lam, st, it, hist, nh, energy, grad, H, phi, dphi, Wz) = newton_kernel(
-        model.planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0, st1, sh, length,
-        pidx, mass, com, g, fp, z0, lam0, unknown_z, sc.z, sc.lam, sc.grad_rows, sc.con_rows,
+        model.planar, *stacked, fp, z0, lam0, unknown_z, sc.z, sc.lam, sc.grad_rows, sc.con_rows,
         xs.start, xs.stop, float(settings.tol), int(settings.max_iterations), bool(settings.line_search))
-    if platform_force_n is None:
-        # the evaluation at the returned state, keyed by it: analyse() of the
-        # equilibrium Newton returns reuses it instead of evaluating again
-        model.__dict__["_last_evaluation"] = (z.tobytes(), lam.tobytes(),
-                                              Evaluation(float(energy), grad, phi, dphi, H, Wz, ()))
-    return z, lam, Status(int(st)), int(it), hist[:nh].tolist()
+    ev = Evaluation(float(energy), grad, phi, dphi, H, Wz, ())
+    return _result(z, lam, Status(int(st)), int(it), hist[:nh].tolist(), ev, platform_force_n)
 
 
 def _initial_multipliers(model: CprModel, z: np.ndarray) -> np.ndarray:
@@ -335,7 +304,7 @@ def equilibrium_from_state(model: CprModel, z: np.ndarray, lam: np.ndarray | Non
     """Wrap a known state (e.g. the assembly pose) as an :class:`Equilibrium`, checking its residual."""
     z = np.asarray(z, float).copy()
     lam = _initial_multipliers(model, z) if lam is None else np.asarray(lam, float)
-    sc = scales(model)
+    sc = model.scales
     F, _, _ = _system(model, z, lam, np.arange(0), sc, order=1)
     r = float(np.max(np.abs(F)))
     ok = r < 1e-8
@@ -431,9 +400,10 @@ def _warm_start(model: CprModel, initial: Equilibrium, target: np.ndarray, probl
         return None, 1.0
     z0 = initial.z.copy()
     z0[param] = target
-    z, lam, st, it, hist = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
+    z, lam, st, it, hist, ev = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
     if st == Status.SUCCESS:
-        return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), problem), 1.0
+        return Equilibrium(model, z, lam, True, st, "converged (warm start)", it, hist[-1], tuple(hist), problem,
+                           ev), 1.0
     if not continuation or settings.min_step_fraction > 0.5:
         return _fail(model, z, lam, st, f"Newton from the warm start failed: {st.text}", it, hist, problem,
                      settings), 1.0
@@ -458,32 +428,33 @@ def _continue(model: CprModel, start: Equilibrium, target: np.ndarray, *, proble
     delta = np.asarray(target, float) - p0
     dist = _distance(problem, delta)
     n = max(1, math.ceil(dist / max_step))
-    frac, step = 0.0, first_step / n
-    z, lam = start.z.copy(), start.lam.copy()
-    z_prev, last_h = None, 1.0
-    total = 0
-    hist: list[float] = []
-    while frac < 1.0 - 1e-15:
-        h = min(step, 1.0 - frac)
+    # the accepted state (z, λ, its evaluation once a step has converged), the one before it, the last solve
+    cur = {"z": start.z.copy(), "lam": start.lam.copy(), "ev": None, "z_prev": None, "last_h": 1.0,
+           "total": 0, "hist": [], "status": Status.SUCCESS}
+
+    def attempt(frac: float, h: float) -> bool:
+        z = cur["z"]
         z_try = z.copy()
         z_try[param] = p0 + (frac + h) * delta
-        if problem == "fgsp" and z_prev is not None:  # secant predictor
-            z_try[unknown] += (z[unknown] - z_prev[unknown]) * (h / last_h)
-        zn, ln, st, it, hist = newton(model, z_try, lam, unknown, settings, platform_force_n)
-        total += it
-        if st == Status.SUCCESS:
-            z_prev, last_h = z, h
-            z, lam = zn, ln
-            frac += h
-            step = min(1.0 / n, 1.5 * h)
-        else:
-            step = h / 2
-            if step < settings.min_step_fraction / n:
-                return Equilibrium(model, z, lam, False, Status.CONTINUATION_STALLED,
-                                   f"Newton failed ({st.text}) with the smallest step", total,
-                                   hist[-1] if hist else math.nan, tuple(hist), problem), total
+        if problem == "fgsp" and cur["z_prev"] is not None:  # secant predictor
+            z_try[unknown] += (z[unknown] - cur["z_prev"][unknown]) * (h / cur["last_h"])
+        zn, ln, st, it, cur["hist"], evn = newton(model, z_try, cur["lam"], unknown, settings, platform_force_n)
+        cur["total"] += it
+        cur["status"] = st
+        if st != Status.SUCCESS:
+            return False
+        cur.update(z_prev=z, last_h=h, z=zn, lam=ln, ev=evn)
+        return True
+
+    res = march(attempt, first_step=first_step / n, max_step=1.0 / n, min_step=settings.min_step_fraction / n,
+                grow=1.5, end_tol=1e-15)
+    z, lam, ev, total, hist = cur["z"], cur["lam"], cur["ev"], cur["total"], cur["hist"]
+    if not res.reached:
+        return Equilibrium(model, z, lam, False, Status.CONTINUATION_STALLED,
+                           f"Newton failed ({cur['status'].text}) with the smallest step", total,
+                           hist[-1] if hist else math.nan, tuple(hist), problem, ev), total
     return Equilibrium(model, z, lam, True, Status.SUCCESS, "converged", total, hist[-1] if hist else 0.0,
-                       tuple(hist), problem), total
+                       tuple(hist), problem, ev), total
 
 
 # --------------------------------------------------------------------------- #

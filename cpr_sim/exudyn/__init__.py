@@ -8,14 +8,14 @@ Never imports another backend. Exudyn is imported inside the functions, so
 from .builder import ExudynModel, RodModel, beam_section_matrices, build_cantilever, build_robot, build_rod
 from .identify import ChainIdentification, identified_robot_stiffness_table, identify_chain_stiffness
 from .ramp import reach, run_dynamic, run_ramp, settle
-from .settings import ExudynSettings, ExudynSettingsError
+from .settings import ExudynSettings, SettingsError
 from .stability import (SparseTangent, StabilityResult, TangentMatrices, builtin_eigenvalues, constrained_tangent,
                         sparse_tangent,
                         stability_eigenvalues)
 
 __all__ = [
     "run_ramp", "settle", "run_dynamic", "reach",
-    "ExudynSettings", "ExudynSettingsError",
+    "ExudynSettings", "SettingsError",
     "ExudynModel", "RodModel", "build_robot", "build_rod", "build_cantilever", "beam_section_matrices",
     "StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
     "stability_eigenvalues", "builtin_eigenvalues",

@@ -18,7 +18,7 @@ the rod z offsets and spacer arc lengths shared with the MuJoCo model)::
     inner rod tips --clamp--> EE body (mass, inertia, centre of mass on the joint axis)
     outer rod tips --clamp--> outer-tip body --GenericJoint, free about z--> EE body (revolute)
 
-The model is built at the assembly pose :data:`cpr_sim.ramps.ASSEMBLY_ANGLE_RAD`
+The model is built at the assembly pose :data:`cpr_sim.paths.ASSEMBLY_Q_RAD`
 (both clamps at -90 deg, rods straight along -y, unstressed). Motor angles are
 then set with :meth:`ExudynModel.set_motor_angles` (constraint offsets).
 Names are hierarchical (``inner/rod2/node07``, ``outer_pos/spacer3``) and
@@ -34,9 +34,10 @@ from typing import Any
 
 import numpy as np
 
+from .lib import exudyn_module, item_interface
 from ..chains import rod_z_offsets, spacer_arclengths
 from ..params import RobotParams
-from ..ramps import ASSEMBLY_ANGLE_RAD
+from ..paths import ASSEMBLY_Q_RAD
 from .settings import ExudynSettings
 
 __all__ = ["ExudynModel", "RodModel", "build_robot", "build_rod", "build_cantilever", "beam_section_matrices",
@@ -51,11 +52,6 @@ _MOTOR_MASS_KG = 0.05
 _MOTOR_INERTIA_KG_M2 = 1e-5
 
 
-def _exu():
-    import exudyn as exu
-    import exudyn.itemInterface as eii
-    return exu, eii
-
 
 def beam_section_matrices(robot: RobotParams, settings: ExudynSettings) -> dict[str, Any]:
     """Section data of one rod: 6x6 stiffness / damping (strains: axial, shear y, shear z, torsion,
@@ -69,8 +65,8 @@ def beam_section_matrices(robot: RobotParams, settings: ExudynSettings) -> dict[
             "inertia": rho * np.diag([r.polar_moment_m4, r.second_moment_m4, r.second_moment_m4])}
 
 
-def _section(robot: RobotParams, settings: ExudynSettings):
-    exu, _ = _exu()
+def rod_section(robot: RobotParams, settings: ExudynSettings):
+    exu = exudyn_module()
     m = beam_section_matrices(robot, settings)
     sec = exu.BeamSection()
     sec.stiffnessMatrix = m["stiffness"].tolist()
@@ -80,18 +76,13 @@ def _section(robot: RobotParams, settings: ExudynSettings):
     return sec
 
 
-def _rot_z(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _add_rod(mbs, name: str, start: np.ndarray, angle_rad: float, length: float, n_el: int, section,
+def add_rod(mbs, name: str, start: np.ndarray, angle_rad: float, length: float, n_el: int, section,
              radius: float, gravity: np.ndarray) -> tuple[list[int], list[int]]:
     """Straight rod from ``start`` along (cos a, sin a, 0); returns (node indices, element indices).
 
     Self-weight is applied as mass-proportional loads on the elements (consistent with their mass).
     """
-    _, eii = _exu()
+    eii = item_interface()
     d = np.array([math.cos(angle_rad), math.sin(angle_rad), 0.0])
     nodes = [mbs.AddNode(eii.NodeRigidBodyRxyz(name=f"{name}/node{i:02d}",
                                                referenceCoordinates=list(start + d * length * i / n_el)
@@ -126,11 +117,11 @@ class RodModel:
         self.mbs.SetLoadParameter(self.tip_torque_load, "loadVector", [float(v) for v in torque_nm])
 
     def tip_position(self) -> np.ndarray:
-        exu, _ = _exu()
+        exu = exudyn_module()
         return np.asarray(self.mbs.GetNodeOutput(self.nodes[-1], exu.OutputVariableType.Position))
 
     def tip_rotation(self) -> np.ndarray:
-        exu, _ = _exu()
+        exu = exudyn_module()
         return np.asarray(self.mbs.GetNodeOutput(self.nodes[-1], exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
 
 
@@ -158,7 +149,7 @@ def build_cantilever(length_m: float, stiffness, *, n_elements: int, mass_per_le
     bending about local y, bending about local z); used by :func:`build_rod`
     and by tests with non-circular sections (lateral-torsional buckling).
     """
-    exu, eii = _exu()
+    exu, eii = exudyn_module(), item_interface()
     if isinstance(n_elements, bool) or not isinstance(n_elements, int) or n_elements < 1:
         raise ValueError(f"build_cantilever: n_elements must be an integer >= 1, got {n_elements!r}")
     if not (math.isfinite(length_m) and length_m > 0):
@@ -173,7 +164,7 @@ def build_cantilever(length_m: float, stiffness, *, n_elements: int, mass_per_le
     sec.inertia = np.asarray(inertia_per_length, dtype=float).tolist()
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    nodes, elements = _add_rod(mbs, "rod", np.zeros(3), 0.0, length_m, n_elements, sec, 0.0,
+    nodes, elements = add_rod(mbs, "rod", np.zeros(3), 0.0, length_m, n_elements, sec, 0.0,
                                np.asarray(gravity, dtype=float))
     ground = mbs.AddObject(eii.ObjectGround(name="ground"))
     mg = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
@@ -230,16 +221,16 @@ class ExudynModel:
     # ------------------------------------------------------------------ outputs
     def ee_position(self) -> np.ndarray:
         """EE joint-axis point (m), shape (3,)."""
-        exu, _ = _exu()
+        exu = exudyn_module()
         return np.asarray(self.mbs.GetNodeOutput(self.ee_node, exu.OutputVariableType.Position), dtype=float)
 
     def ee_rotation(self) -> np.ndarray:
-        exu, _ = _exu()
+        exu = exudyn_module()
         return np.asarray(self.mbs.GetNodeOutput(self.ee_node, exu.OutputVariableType.RotationMatrix),
                           dtype=float).reshape(3, 3)
 
     def ee_velocity(self) -> np.ndarray:
-        exu, _ = _exu()
+        exu = exudyn_module()
         return np.asarray(self.mbs.GetNodeOutput(self.ee_node, exu.OutputVariableType.Velocity), dtype=float)
 
     @property
@@ -271,18 +262,18 @@ def build_robot(robot: RobotParams, settings: ExudynSettings | None = None) -> E
     ``robot.model.outer_legs`` does not matter here: the detailed model always
     has both outer chains at +-z_o (that is what it checks the lumped leg against).
     """
-    exu, eii = _exu()
+    exu, eii = exudyn_module(), item_interface()
     settings = settings or ExudynSettings()
     if robot.geometry.motor_distance_m != 0.0:
         raise NotImplementedError(f"build_robot: geometry.motor_distance_m = {robot.geometry.motor_distance_m:g}; "
                                   "only coaxial motors (0) are modelled by the Exudyn backend")
     geo, ch, sp, ee = robot.geometry, robot.chains, robot.spacers, robot.end_effector
-    q0 = ASSEMBLY_ANGLE_RAD
+    q0 = ASSEMBLY_Q_RAD
     g = np.asarray(robot.model.gravity_m_per_s2, dtype=float)
     L, rb, rt, h = geo.flexible_length_m, geo.rigid_base_length_m, geo.rigid_tip_length_m, ch.rod_spacing_m
     n_seg = ch.connecting_constraints + 1
     n_el = n_seg * settings.elements_per_segment
-    section = _section(robot, settings)
+    section = rod_section(robot, settings)
 
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
@@ -367,7 +358,7 @@ def build_robot(robot: RobotParams, settings: ExudynSettings | None = None) -> E
             spacer_nodes[cname].append(n)
         for j, z in enumerate(c["z"]):
             rname = f"{cname}/rod{j}"
-            nodes, els = _add_rod(mbs, rname, d * rb + np.array([0.0, 0.0, z]), angle, L, n_el, section,
+            nodes, els = add_rod(mbs, rname, d * rb + np.array([0.0, 0.0, z]), angle, L, n_el, section,
                                   robot.rods.radius_m, g)
             rod_nodes[rname], rod_elements[rname] = nodes, els
             clamps[f"{rname}/base"] = clamp(f"{rname}/base", motor_bodies[c["motor"]], (rb, 0.0, z), nodes[0])

@@ -44,13 +44,14 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .lib import exudyn_module, item_interface
 from ..chains import TORSION_READINGS, ChainStiffness, chain_stiffness, rod_z_offsets, spacer_arclengths
 from ..params import RobotParams
-from .builder import _add_rod, _exu, _section, beam_section_matrices
+from .builder import add_rod, rod_section
 from .settings import ExudynSettings
 
 __all__ = ["ChainIdentification", "ChainModel", "build_chain", "identify_chain_stiffness",
-           "identified_robot_stiffness_table", "torsion_segment_model", "format_stiffness_table"]
+           "identified_robot_stiffness_table", "torsion_segment_model"]
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -74,13 +75,13 @@ class ChainModel:
         self.mbs.SetLoadParameter(self.tip_torque_load, "loadVector", [float(v) for v in torque_nm])
 
     def tip_displacement(self) -> np.ndarray:
-        exu, _ = _exu()
+        exu = exudyn_module()
         p = np.asarray(self.mbs.GetNodeOutput(self.tip_node, exu.OutputVariableType.Position), dtype=float)
         return p - np.array([self.length_m, 0.0, 0.0])
 
     def tip_rotation_vector(self) -> np.ndarray:
         """Rotation vector (rad) of the tip body from its rotation matrix (exact log map)."""
-        exu, _ = _exu()
+        exu = exudyn_module()
         r = np.asarray(self.mbs.GetNodeOutput(self.tip_node, exu.OutputVariableType.RotationMatrix),
                        dtype=float).reshape(3, 3)
         return _log_so3(r)
@@ -99,7 +100,7 @@ def build_chain(robot: RobotParams, chain: str = "inner", *, n_rods: int | None 
 
     ``n_rods`` overrides the chain's rod count (1 gives an isolated rod with its spacers).
     """
-    exu, eii = _exu()
+    exu, eii = exudyn_module(), item_interface()
     settings = settings or ExudynSettings()
     if chain not in ("inner", "outer"):
         raise ValueError(f"build_chain: chain must be 'inner' or 'outer', got {chain!r}")
@@ -109,7 +110,7 @@ def build_chain(robot: RobotParams, chain: str = "inner", *, n_rods: int | None 
         raise ValueError(f"build_chain: n_rods must be an integer >= 1, got {n!r}")
     L, h = geo.flexible_length_m, ch.rod_spacing_m
     n_el = (ch.connecting_constraints + 1) * settings.elements_per_segment
-    section = _section(robot, settings)
+    section = rod_section(robot, settings)
     z = rod_z_offsets(n, h, 0.0)
     s_sp = spacer_arclengths(L, ch.connecting_constraints)
 
@@ -135,7 +136,7 @@ def build_chain(robot: RobotParams, chain: str = "inner", *, n_rods: int | None 
     tip_node, tip_body = body("tip", L, max(sp.mass_kg, 1e-6))
     rods = []
     for j, zj in enumerate(z):
-        nodes, _ = _add_rod(mbs, f"rod{j}", np.array([0.0, 0.0, zj]), 0.0, L, n_el, section, robot.rods.radius_m,
+        nodes, _ = add_rod(mbs, f"rod{j}", np.array([0.0, 0.0, zj]), 0.0, L, n_el, section, robot.rods.radius_m,
                             np.zeros(3))
         rods.append(nodes)
         clamp(f"rod{j}/base", ground, (0.0, 0.0, zj), nodes[0])
@@ -197,7 +198,7 @@ class ChainIdentification:
 
 def _solve(model: ChainModel, force=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0), scale: float = 1.0):
     from .statics import solve_static
-    exu, _ = _exu()
+    exu = exudyn_module()
     model.set_tip_load(force, torque)
     # From the stored (undeformed) initial state. The problem is linear to O(theta^2): Newton's
     # first step already is the answer, and the residual then sits on a round-off floor of
@@ -305,20 +306,3 @@ def identified_robot_stiffness_table(robot: RobotParams, nb_values: Sequence[int
             row["elapsed_s"] = res.elapsed_s
             rows.append(row)
     return rows
-
-
-def format_stiffness_table(rows: Sequence[dict[str, float]]) -> str:
-    """Plain-text table of :func:`identified_robot_stiffness_table` rows (N m^2; ratios dimensionless)."""
-    cols = [("chain", "{:>5}"), ("n_b", "{:>4d}"), ("K_x", "{:9.4f}"), ("K_y", "{:9.3f}"), ("K_y_force", "{:9.3f}"),
-            ("K_y_eq15", "{:9.3f}"), ("K_z", "{:9.4f}"), ("K_z_model", "{:9.4f}"), ("K_z_literal", "{:9.4f}"),
-            ("K_z_consistent", "{:9.4f}"), ("K_z_with_rod_torsion", "{:9.4f}"), ("K_z/K_z_with_rod_torsion", "{:7.3f}"),
-            ("K_z/K_x", "{:7.3f}")]
-    head = " ".join(f"{c:>{max(len(c), 9)}}" for c, _ in cols)
-    lines = [head]
-    for r in rows:
-        cells = []
-        for c, fmt in cols:
-            v = r[c]
-            cells.append(f"{fmt.format(v):>{max(len(c), 9)}}")
-        lines.append(" ".join(cells))
-    return "\n".join(lines)

@@ -43,7 +43,9 @@ from ._quiet import no_solution_file
 from .builder import ExudynModel, build_robot
 from .settings import ExudynSettings
 from .stability import mass_matrix, stability_eigenvalues, static_residual
-from .statics import StaticSolver, motor_path
+from ..paths import motor_path
+from .statics import StaticSolver
+from ..continuation import march
 
 __all__ = ["run_ramp", "settle", "run_dynamic", "reach"]
 
@@ -228,6 +230,81 @@ def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], d
     return ok, msg
 
 
+def _mark_crossings(h: History, found: dict[str, bool]) -> None:
+    """Name the first sign change of the lowest out-of-plane / in-plane eigenvalue as a bifurcation event."""
+    for key, col in (("out", "lowest_out_of_plane_eigenvalue"), ("in", "lowest_in_plane_eigenvalue")):
+        if not found[key]:
+            ev = detect_sign_change(h, col, kind="bifurcation", start_index=len(h) - 1)
+            if ev is not None:
+                found[key] = True
+                h.events[-1] = type(ev)(ev.kind, ev.index, ev.time_s, ev.q_exp_rad, ev.p_exp_m,
+                                        ("out of plane: " if key == "out" else "in plane: ")
+                                        + ev.detail + _crossing_detail(h, col, ev))
+
+
+def _classify_stall(h: History, q_deg: np.ndarray, step: float, ramp: Ramp, nominal: float, message: str) -> bool:
+    """The static ramp lost its solution: a fold (limit point event; True) or a failure (status; False)."""
+    lam = h["lowest_in_plane_eigenvalue"]
+    last, top = float(lam[-1]), float(np.nanmax(lam))
+    if np.isfinite(last) and (last < _FOLD_RATIO * top or _fold_extrapolates(h, nominal)):
+        h.add_event("limit_point", len(h) - 1,
+                    f"Newton fails beyond q = ({q_deg[0]:.3f}, {q_deg[1]:.3f}) deg with the step halved to "
+                    f"{step * ramp.steps:.3g} nominal steps; lowest in-plane omega^2 fell to {last:.4g} "
+                    f"(max {top:.4g} on this ramp): fold (T2a-type)")
+        return True
+    h.status = "failed"
+    h.message = (f"static solution lost at q = ({q_deg[0]:.3f}, {q_deg[1]:.3f}) deg without a fold signature "
+                 f"(lowest in-plane omega^2 {last:.4g}, max {top:.4g}): {message}")
+    return False
+
+
+def _static_ramp(robot: RobotParams, ramp: Ramp, model: ExudynModel, solver: StaticSolver, h: History, eig,
+                 save, settings: ExudynSettings, progress: bool) -> tuple[float, bool]:
+    """The static part of a ramp: steps of ``1/ramp.steps`` of the path, halved on failure or on a jump to
+    another branch, each accepted state recorded with its stability eigenvalues. Returns (the last accepted
+    path fraction, whether the path ended at a limit point)."""
+    start, delta = np.asarray(ramp.start_rad), ramp.delta_rad
+    nominal = 1.0 / ramp.steps
+    found = {"out": False, "in": False}
+    ratios: list[float] = []
+    link = robot.geometry.link_length_m
+    last = {"message": ""}
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=ramp.steps, desc="exudyn ramp", unit="step", leave=False)
+
+    def attempt(f: float, step: float) -> bool:
+        q = start + (f + step) * delta
+        before = solver.snapshot()
+        res = solver.solve(q)
+        if res.success and _is_branch_jump(h, model, step * float(np.max(np.abs(delta))) * link, ratios):
+            # Newton converged, but to another branch: the EE moved far more than the motors
+            # can explain (a silent snap across a fold); undo and halve the step like a failure
+            solver.rollback(before)
+            res = type(res)(False, res.q_a_rad, "Newton converged to another branch (EE jump)", -1)
+        last["message"] = res.message
+        if not res.success:
+            return False
+        _record_static(h, model, ramp.hold_s + (f + step) * ramp.travel_s, q, f + step, eig())
+        save()
+        if bar is not None:
+            bar.n = int(round((f + step) * ramp.steps))
+            bar.refresh()
+        _mark_crossings(h, found)
+        return True
+
+    try:
+        run = march(attempt, first_step=nominal, max_step=nominal, min_step=settings.ramp_min_step_fraction * nominal)
+    finally:
+        if bar is not None:
+            bar.close()
+    if run.reached:
+        return run.fraction, False
+    q_deg = np.degrees(start + run.fraction * delta)
+    return run.fraction, _classify_stall(h, q_deg, run.step, ramp, nominal, last["message"])
+
+
 def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
              settings: ExudynSettings | None = None, progress: bool = True,
              checkpoint: str | Path | None = None) -> History:
@@ -265,68 +342,9 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
                                      out_of_plane_fraction=settings.out_of_plane_fraction)
 
     start, delta = np.asarray(ramp.start_rad), ramp.delta_rad
-    travel = ramp.travel_s
     _record_static(h, model, ramp.hold_s, ramp.start_rad, 0.0, eig())
     save()
-    nominal = 1.0 / ramp.steps
-    f, step = 0.0, nominal
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=ramp.steps, desc="exudyn ramp", unit="step", leave=False)
-    found = {"out": False, "in": False}
-    limit = False
-    ratios: list[float] = []
-    try:
-        link = robot.geometry.link_length_m
-        while f < 1.0 - 1e-12:
-            step = min(step, 1.0 - f)
-            q = start + (f + step) * delta
-            prev_state, prev_q = solver._accepted, solver._accepted_q
-            res = solver.solve(q)
-            if res.success and _is_branch_jump(h, model, step * float(np.max(np.abs(delta))) * link, ratios):
-                # Newton converged, but to another branch: the EE moved far more than the motors
-                # can explain (a silent snap across a fold); undo and halve the step like a failure
-                solver._accepted, solver._accepted_q = prev_state, prev_q
-                solver.restore()
-                res = type(res)(False, res.q_a_rad, "Newton converged to another branch (EE jump)", -1)
-            if res.success:
-                f += step
-                _record_static(h, model, ramp.hold_s + f * travel, q, f, eig())
-                save()
-                if bar is not None:
-                    bar.n = int(round(f * ramp.steps))
-                    bar.refresh()
-                for key, col in (("out", "lowest_out_of_plane_eigenvalue"), ("in", "lowest_in_plane_eigenvalue")):
-                    if not found[key]:
-                        ev = detect_sign_change(h, col, kind="bifurcation", start_index=len(h) - 1)
-                        if ev is not None:
-                            found[key] = True
-                            h.events[-1] = type(ev)(ev.kind, ev.index, ev.time_s, ev.q_exp_rad, ev.p_exp_m,
-                                                    ("out of plane: " if key == "out" else "in plane: ")
-                                                    + ev.detail + _crossing_detail(h, col, ev))
-                step = min(2 * step, nominal)
-                continue
-            step *= 0.5
-            if step >= settings.ramp_min_step_fraction * nominal:
-                continue
-            lam = h["lowest_in_plane_eigenvalue"]
-            last, top = float(lam[-1]), float(np.nanmax(lam))
-            qd = np.degrees(start + f * delta)
-            if np.isfinite(last) and (last < _FOLD_RATIO * top or _fold_extrapolates(h, nominal)):
-                limit = True
-                h.add_event("limit_point", len(h) - 1,
-                            f"Newton fails beyond q = ({qd[0]:.3f}, {qd[1]:.3f}) deg with the step halved to "
-                            f"{step * ramp.steps:.3g} nominal steps; lowest in-plane omega^2 fell to {last:.4g} "
-                            f"(max {top:.4g} on this ramp): fold (T2a-type)")
-            else:
-                h.status = "failed"
-                h.message = (f"static solution lost at q = ({qd[0]:.3f}, {qd[1]:.3f}) deg without a fold signature "
-                             f"(lowest in-plane omega^2 {last:.4g}, max {top:.4g}): {res.message}")
-            break
-    finally:
-        if bar is not None:
-            bar.close()
+    f, limit = _static_ramp(robot, ramp, model, solver, h, eig, save, settings, progress)
     if limit and not settings.dynamics_after_limit_point:
         h.status = "limit_point"
         h.message = (f"limit point at q = {tuple(round(v, 3) for v in h.event('limit_point').q_exp_deg)} deg "

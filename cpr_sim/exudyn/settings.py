@@ -7,15 +7,13 @@ choices. Each field validates itself and names itself in the error.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["ExudynSettings", "ExudynSettingsError"]
+from ..settings import (SettingsError, flag, integer, interval, non_negative, positive, replace_settings, setting,
+                        validate)
 
-
-class ExudynSettingsError(ValueError):
-    """An Exudyn setting is out of range (the message names the field)."""
+__all__ = ["ExudynSettings", "SettingsError"]
 
 
 @dataclass(frozen=True)
@@ -54,58 +52,29 @@ class ExudynSettings:
         point (the validation, which needs only the limit point, turns it off).
     """
 
-    elements_per_segment: int = 4
-    newton_abs_tol: float = 1e-8
-    newton_rel_tol: float = 1e-9
-    newton_max_iterations: int = 30
-    ramp_min_step_fraction: float = 1.0 / 64.0
-    approach_step_deg: float = 5.0
-    fd_step: float = 1e-6
-    out_of_plane_fraction: float = 0.5
-    imperfection_force_n: float = 1e-4
-    rayleigh_beta_s: float = 2e-3
-    time_step_s: float = 1e-3
-    dynamic_duration_s: float = 1.5
-    sample_interval_s: float = 5e-3
-    spectral_radius: float = 0.8
-    motor_increment_dynamic_deg: float = 0.5
-    dynamics_after_limit_point: bool = True
+    elements_per_segment: int = setting(4, integer(minimum=1))
+    newton_abs_tol: float = setting(1e-8, positive())
+    newton_rel_tol: float = setting(1e-9, positive())
+    newton_max_iterations: int = setting(30, integer(minimum=1))
+    ramp_min_step_fraction: float = setting(1.0 / 64.0, interval(0.0, 1.0))
+    approach_step_deg: float = setting(5.0, positive())
+    fd_step: float = setting(1e-6, positive())
+    out_of_plane_fraction: float = setting(0.5, interval(0.0, 1.0))
+    imperfection_force_n: float = setting(1e-4, non_negative())
+    rayleigh_beta_s: float = setting(2e-3, non_negative())
+    time_step_s: float = setting(1e-3, positive())
+    dynamic_duration_s: float = setting(1.5, positive())
+    sample_interval_s: float = setting(5e-3, positive())
+    spectral_radius: float = setting(0.8, interval(0.0, 1.0, closed=True))
+    motor_increment_dynamic_deg: float = setting(0.5, non_negative())
+    dynamics_after_limit_point: bool = setting(True, flag())
 
     def __post_init__(self) -> None:
-        positive = {"newton_abs_tol", "newton_rel_tol", "approach_step_deg", "fd_step", "time_step_s",
-                    "dynamic_duration_s", "sample_interval_s"}
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if f.name == "dynamics_after_limit_point":
-                if not isinstance(v, bool):
-                    raise ExudynSettingsError(f"ExudynSettings.{f.name} must be True or False, got {v!r}")
-                continue
-            if f.name in ("elements_per_segment", "newton_max_iterations"):
-                if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-                    raise ExudynSettingsError(f"ExudynSettings.{f.name} must be an integer >= 1, got {v!r}")
-                continue
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ExudynSettingsError(f"ExudynSettings.{f.name} must be a finite number, got {v!r}")
-            if f.name in positive and v <= 0:
-                raise ExudynSettingsError(f"ExudynSettings.{f.name} must be > 0, got {v!r}")
-            if v < 0:
-                raise ExudynSettingsError(f"ExudynSettings.{f.name} must be >= 0, got {v!r}")
-        if not 0 < self.ramp_min_step_fraction < 1:
-            raise ExudynSettingsError("ExudynSettings.ramp_min_step_fraction must be in (0, 1), "
-                                      f"got {self.ramp_min_step_fraction!r}")
-        if not 0 < self.out_of_plane_fraction < 1:
-            raise ExudynSettingsError("ExudynSettings.out_of_plane_fraction must be in (0, 1), "
-                                      f"got {self.out_of_plane_fraction!r}")
-        if not 0 <= self.spectral_radius <= 1:
-            raise ExudynSettingsError(f"ExudynSettings.spectral_radius must be in [0, 1], got {self.spectral_radius!r}")
+        validate(self)
         if self.sample_interval_s < self.time_step_s:
-            raise ExudynSettingsError("ExudynSettings.sample_interval_s must be >= time_step_s, got "
-                                      f"{self.sample_interval_s!r} < {self.time_step_s!r}")
+            raise SettingsError(f"ExudynSettings.sample_interval_s = {self.sample_interval_s!r}: "
+                                f"must be >= time_step_s = {self.time_step_s!r}")
 
     def replace(self, **changes: Any) -> "ExudynSettings":
         """A validated copy with fields changed."""
-        names = {f.name for f in fields(self)}
-        bad = set(changes) - names
-        if bad:
-            raise ExudynSettingsError(f"unknown ExudynSettings field(s) {sorted(bad)}; known: {sorted(names)}")
-        return replace(self, **changes)
+        return replace_settings(self, **changes)

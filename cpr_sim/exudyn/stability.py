@@ -42,6 +42,7 @@ import scipy.linalg as sla
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 
+from .lib import exudyn_module
 from ._quiet import no_solution_file, quiet
 
 __all__ = ["StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
@@ -107,13 +108,9 @@ class StabilityResult:
         return bool(self.omega2[0] > 0)
 
 
-def _exu():
-    import exudyn as exu
-    return exu
-
 
 def _static_settings():
-    exu = _exu()
+    exu = exudyn_module()
     ss = exu.SimulationSettings()
     ss.staticSolver.useLoadFactor = False
     ss.staticSolver.verboseMode = 0
@@ -124,7 +121,7 @@ def _static_settings():
 
 def _current_state(mbs: Any):
     """(Current configuration type, systemData, q, q_t, λ) of ``mbs`` (copies, to restore it afterwards)."""
-    exu = _exu()
+    exu = exudyn_module()
     cur = exu.ConfigurationType.Current
     sd = mbs.systemData
     return (cur, sd, np.array(sd.GetODE2Coordinates(cur), dtype=float),
@@ -140,7 +137,7 @@ def constrained_tangent(mbs: Any, *, fd_step: float = 1e-6, colored: bool = True
     differences (``colored=False``, 2 n residual evaluations) in ~2 x (number of
     colours) evaluations.
     """
-    exu = _exu()
+    exu = exudyn_module()
     cur, sd, q0, v0, lam = _current_state(mbs)
     ss = _static_settings()
     solver = exu.MainSolverStatic()
@@ -246,7 +243,7 @@ def _structure(mbs: Any, n: int) -> _Structure:
 
 def _constraint_jacobian(mbs: Any, st: _Structure) -> sps.csr_matrix:
     """Sparse C_q from each constraint's analytic Jacobian (``mbs.ComputeItem``); zero rows dropped."""
-    exu = _exu()
+    exu = exudyn_module()
     what = exu.ComputeItemType.ConstraintJacobian
     rows, cols, vals = [], [], []
     for i, ae, ltg in st.constraints:
@@ -274,7 +271,7 @@ def sparse_tangent(mbs: Any, *, fd_step: float = 1e-6) -> SparseTangent:
     Same K_t entries as the dense routine (same residual evaluations); C_q from
     the constraints' analytic Jacobians; the current state is left unchanged.
     """
-    exu = _exu()
+    exu = exudyn_module()
     cur, sd, q0, v0, lam = _current_state(mbs)
     ss = _static_settings()
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
@@ -322,7 +319,7 @@ def _coupling(mbs: Any, n: int) -> list[np.ndarray]:
     groups = [np.asarray(sd.GetObjectLTGODE2(i), dtype=int) for i in range(sd.NumberOfObjects())]
     for i in range(sd.NumberOfNodes()):  # a node couples its own coordinates (loads act on nodes/bodies)
         j = mbs.GetNodeODE2Index(i)
-        nc = len(mbs.GetNodeOutput(i, _exu().OutputVariableType.Coordinates)) if j >= 0 else 0
+        nc = len(mbs.GetNodeOutput(i, exudyn_module().OutputVariableType.Coordinates)) if j >= 0 else 0
         if j >= 0 and nc:
             groups.append(np.arange(j, j + nc))
     adj = np.zeros((n, n), dtype=bool)
@@ -357,7 +354,7 @@ def _colour_groups(adj: list[np.ndarray]) -> list[np.ndarray]:
 
 def static_residual(mbs: Any) -> tuple[float, float]:
     """(|ODE2 residual|, |AE residual|) of the static equations at the current state (N / m-rad mix)."""
-    exu = _exu()
+    exu = exudyn_module()
     cur = exu.ConfigurationType.Current
     sd = mbs.systemData
     q0 = np.array(sd.GetODE2Coordinates(cur), dtype=float)
@@ -381,7 +378,7 @@ def static_residual(mbs: Any) -> tuple[float, float]:
 
 def mass_matrix(mbs: Any) -> np.ndarray:
     """Dense ODE2 mass matrix at the current state."""
-    exu = _exu()
+    exu = exudyn_module()
     ss = _static_settings()
     solver = exu.MainSolverStatic()
     sd = mbs.systemData
@@ -594,8 +591,8 @@ def _shift_invert(ks, mass, c, sigma):
 
 
 def _eigh(a: np.ndarray):
-    # scipy's MRRR driver: numpy's eigh of a 60 x 60 matrix took 60 ms under OpenBLAS threading on a
-    # loaded 2-core machine (evr: 0.6 ms)
+    # scipy's MRRR driver: far faster than numpy's eigh for these small matrices under OpenBLAS
+    # threading (benchmarks/NOTES.md)
     return sla.eigh(0.5 * (a + a.T), driver="evr")
 
 
@@ -663,7 +660,7 @@ def builtin_eigenvalues(mbs: Any) -> np.ndarray:
     Only for comparison: it misses the constraint-force stiffness (module docstring).
     The current state is copied to the initial state, because the routine works there.
     """
-    exu = _exu()
+    exu = exudyn_module()
     sd = mbs.systemData
     init = sd.GetSystemState(exu.ConfigurationType.Initial)
     sd.SetSystemState(sd.GetSystemState(exu.ConfigurationType.Current), exu.ConfigurationType.Initial)

@@ -16,10 +16,11 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..ramps import ASSEMBLY_ANGLE_RAD
+from ..continuation import march
+from .lib import exudyn_module
 from ._quiet import hide_statistics, no_solution_file, quiet
 
-__all__ = ["StaticResult", "StaticSolver", "motor_path", "solve_static"]
+__all__ = ["StaticResult", "StaticSolver", "solve_static"]
 
 
 @dataclass(frozen=True)
@@ -30,17 +31,13 @@ class StaticResult:
     newton_iterations: int = -1
 
 
-def _exu():
-    import exudyn as exu
-    return exu
-
 
 
 class StaticSolver:
     """Warm-started static solves of one :class:`~cpr_sim.exudyn.builder.ExudynModel`."""
 
     def __init__(self, model: Any) -> None:
-        exu = _exu()
+        exu = exudyn_module()
         self.model = model
         s = model.settings
         ss = exu.SimulationSettings()
@@ -61,18 +58,27 @@ class StaticSolver:
         self._accepted_q = model.motor_angles()
 
     def _state(self):
-        exu = _exu()
+        exu = exudyn_module()
         return self.model.mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
+
+    def snapshot(self) -> tuple[Any, Any]:
+        """The last accepted state and motor angles, for :meth:`rollback`."""
+        return self._accepted, self._accepted_q
+
+    def rollback(self, snapshot: tuple[Any, Any]) -> None:
+        """Make ``snapshot`` (from :meth:`snapshot`) the accepted state again and restore it."""
+        self._accepted, self._accepted_q = snapshot
+        self.restore()
 
     def restore(self) -> None:
         """Back to the last accepted state (coordinates, λ, motor offsets)."""
-        exu = _exu()
+        exu = exudyn_module()
         self.model.set_motor_angles(self._accepted_q)
         self.model.mbs.systemData.SetSystemState(self._accepted, exu.ConfigurationType.Current)
 
     def solve(self, q_a_rad: Sequence[float]) -> StaticResult:
         """Solve at motor angles ``q_a_rad`` from the last accepted state; restore it on failure."""
-        exu = _exu()
+        exu = exudyn_module()
         mbs = self.model.mbs
         q = (float(q_a_rad[0]), float(q_a_rad[1]))
         self.model.set_motor_angles(q)
@@ -109,45 +115,28 @@ class StaticSolver:
         dist = float(np.max(np.abs(b - a)))
         if dist == 0:
             return self.solve(tuple(b))
-        f, h = 0.0, min(1.0, max_step_rad / dist)
-        res = StaticResult(True, tuple(a))
-        while f < 1.0 - 1e-12:
-            h = min(h, 1.0 - f)
-            res = self.solve(tuple(a + (f + h) * (b - a)))
-            if res.success:
-                f += h
-                h = min(2 * h, max_step_rad / dist)
-            else:
-                h *= 0.5
-                if h * dist < min_step_rad:
-                    q = a + f * (b - a)
-                    return StaticResult(False, (float(q[0]), float(q[1])),
-                                        f"static solution lost at q = ({math.degrees(q[0]):.3f}, "
-                                        f"{math.degrees(q[1]):.3f}) deg on the way to ({math.degrees(b[0]):.2f}, "
-                                        f"{math.degrees(b[1]):.2f}) deg: {res.message}")
-        return res
+        last = [StaticResult(True, tuple(a))]
 
+        def attempt(f: float, h: float) -> bool:
+            last[0] = self.solve(tuple(a + (f + h) * (b - a)))
+            return last[0].success
 
-def motor_path(q_target_rad: Sequence[float], approach: Sequence[Sequence[float]] | None) -> list[tuple[float, float]]:
-    """Waypoints (rad) from the assembly pose through ``approach`` to ``q_target_rad``."""
-    pts = [tuple(ASSEMBLY_ANGLE_RAD)]
-    for i, w in enumerate(approach or ()):
-        w = tuple(float(v) for v in w)
-        if len(w) != 2 or not all(math.isfinite(v) for v in w):
-            raise ValueError(f"approach[{i}] must be two finite motor angles in rad, got {w!r}")
-        pts.append(w)
-    q = tuple(float(v) for v in q_target_rad)
-    if len(q) != 2 or not all(math.isfinite(v) for v in q):
-        raise ValueError(f"q_a_rad must be two finite motor angles in rad, got {q_target_rad!r}")
-    pts.append(q)
-    return pts
+        run = march(attempt, first_step=min(1.0, max_step_rad / dist), max_step=max_step_rad / dist,
+                    min_step=min_step_rad / dist)
+        if not run.reached:
+            q = a + run.fraction * (b - a)
+            return StaticResult(False, (float(q[0]), float(q[1])),
+                                f"static solution lost at q = ({math.degrees(q[0]):.3f}, "
+                                f"{math.degrees(q[1]):.3f}) deg on the way to ({math.degrees(b[0]):.2f}, "
+                                f"{math.degrees(b[1]):.2f}) deg: {last[0].message}")
+        return last[0]
 
 
 def solve_static(mbs: Any, *, load_steps: int = 1, warm_start: bool = True, abs_tol: float = 1e-8,
                  max_iterations: int = 30) -> bool:
     """Plain static solve of any system (tests, single rods): loads ramped over ``load_steps``
     inside Exudyn when > 1, started from the current state if ``warm_start``. Raises on failure."""
-    exu = _exu()
+    exu = exudyn_module()
     ss = exu.SimulationSettings()
     st = ss.staticSolver
     st.useLoadFactor = load_steps > 1

@@ -5,11 +5,11 @@
 * :mod:`.workspace` — :func:`compute_map` (flood → curves → saved data + summary.json), :func:`load_map`;
 * :mod:`.sweep` — the n_b sweep (paper Fig. 15), local processes or a Dask cluster.
 
-The flood itself is :mod:`cpr_sim.energy.flooding`; file formats :mod:`cpr_sim.energy.workspace_io`.
+The flood itself is :mod:`cpr_sim.maps.flood`; file formats :mod:`cpr_sim.maps.files`.
 """
 
 from .boundaries import BoundarySettings, find_crossings, locate_crossing, region_areas, region_map
-from .workspace import WorkspaceMap, compute_map, load_map
+from .pipeline import WorkspaceMap, compute_map, load_map
 
 __all__ = ["BoundarySettings", "find_crossings", "locate_crossing", "region_areas", "region_map",
            "WorkspaceMap", "compute_map", "load_map"]

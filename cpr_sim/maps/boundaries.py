@@ -52,10 +52,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..energy.bisection import last_good
-from ..energy.flooding import NEIGHBOURS, FloodState, StopReason, same_branch, solve_node
+from ..continuation import last_good
+from .flood import NEIGHBOURS, FloodState, StopReason, same_branch, solve_node
 from ..energy.robot import CprModel
-from ..energy.statics import Equilibrium, SolverSettings, scales
+from ..energy.statics import Equilibrium, SolverSettings
 from ..energy.stability import analyse, measures
 
 __all__ = ["BoundarySettings", "Crossing", "BoundaryPoint", "find_crossings", "locate_crossing", "region_map",
@@ -147,7 +147,7 @@ def find_crossings(state: FloodState) -> list[Crossing]:
     """Every grid edge across which the map changes (module table). ``i, j`` is the solved side.
 
     Seam edges (two solved nodes on different branches, see
-    :func:`~cpr_sim.energy.flooding.mark_seams`) are not stability or
+    :func:`~cpr_sim.maps.flood.mark_seams`) are not stability or
     Type-1 crossings (the two states are not joined along the edge); each
     end gives a ``seam`` crossing instead: a fold searched on that end's
     own branch towards the other node.
@@ -195,7 +195,7 @@ class _Segment:
         # across a seam the other node's state is on another branch: never start from it
         if state.arrays["solved"][c.ii, c.jj] and c.kind != "seam":
             self.known[1.0] = state.equilibrium(model, c.ii, c.jj, problem)
-        self.inv_scale = 1.0 / scales(model).z
+        self.inv_scale = 1.0 / model.scales.z
         self.evaluations = 0
         self.check_sheet = c.kind in ("fold", "seam")
         self.n_neg0 = int(state.arrays["negative_eigenvalues"][c.i, c.j])
@@ -335,7 +335,7 @@ def locate_crossing(model: CprModel, state: FloodState, c: Crossing, *, median_i
 
 def locate_all(model: CprModel, state: FloodState, crossings: list[Crossing],
                settings: BoundarySettings = BoundarySettings(), progress: bool = False) -> list[BoundaryPoint]:
-    """Locate every crossing (sequentially; :mod:`cpr_sim.maps.workspace` spreads this over processes)."""
+    """Locate every crossing (sequentially; :mod:`cpr_sim.maps.pipeline` spreads this over processes)."""
     med = median_inverse_condition_T1(state)
     it = crossings
     if progress:

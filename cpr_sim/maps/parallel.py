@@ -1,6 +1,6 @@
 """Local parallelism for one map: the flood's worker processes and parallel boundary location.
 
-The flood itself is level-synchronous (:func:`~cpr_sim.energy.flooding.flood`
+The flood itself is level-synchronous (:func:`~cpr_sim.maps.flood.flood`
 with ``workers=``): the nodes of one breadth-first level are solved in
 parallel, so the map does not depend on the number of processes. (An earlier
 version flooded strips of the grid in parallel from a coarse seeding pass;
@@ -15,9 +15,9 @@ from __future__ import annotations
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from ..energy.flooding import FloodState
+from .flood import FloodState
 from ..energy.robot import CprModel
-from .boundaries import BoundarySettings, Crossing, locate_list, median_inverse_condition_T1
+from .boundaries import BoundarySettings, Crossing, locate_all, locate_list, median_inverse_condition_T1
 
 __all__ = ["default_workers", "parallel_locate"]
 
@@ -54,8 +54,6 @@ def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing
     workers = default_workers() if workers is None else int(workers)
     med = median_inverse_condition_T1(state)
     if workers <= 1 or len(crossings) < 16:
-        from .boundaries import locate_all
-
         return locate_all(model, state, crossings, settings, progress=progress)
     n_chunks = min(len(crossings), 4 * workers)
     chunks = [crossings[k::n_chunks] for k in range(n_chunks)]

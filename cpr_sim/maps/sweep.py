@@ -1,6 +1,6 @@
 """The n_b sweep (paper Fig. 15): WS maps of the spatial model for several numbers of connecting constraints.
 
-Each member is an independent map (:func:`~cpr_sim.maps.workspace.compute_map`
+Each member is an independent map (:func:`~cpr_sim.maps.pipeline.compute_map`
 with one process) written to ``out/nb_<n_b>/``; members run in parallel
 local processes, or on a Dask cluster when ``scheduler`` is an address
 (``tcp://host:port``) or a ``dask.distributed.Client``. A member whose
@@ -19,8 +19,11 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
 from pathlib import Path
 
-from ..energy.flooding import FloodError, FloodSettings, default_grid
-from ..energy.workspace_io import SUMMARY_FILE, library_versions, read_json, write_json
+from ..energy import build_rfrfr
+from .flood import FloodError, FloodSettings, default_grid
+from .parallel import default_workers
+from .pipeline import compute_map
+from .files import SUMMARY_FILE, library_versions, read_json, write_json
 from ..params import DEFAULT_ROBOT, load_robot
 
 __all__ = ["run_member", "run_sweep", "member_dir", "DEFAULT_NB"]
@@ -35,9 +38,6 @@ def member_dir(out: Path, n_b: int) -> Path:
 def run_member(robot_file: str, n_b: int, out: str, *, variant: str = "spatial", space: str = "ws",
                grid_n: int = 41, seed=None, modes: int | None = None) -> dict:
     """Compute one sweep member (one process) and return its summary (read back if already done)."""
-    from ..energy import build_rfrfr
-    from .workspace import compute_map
-
     d = member_dir(Path(out), n_b)
     if (d / SUMMARY_FILE).exists() and (d / "curves.npz").exists():
         s = read_json(d / SUMMARY_FILE)
@@ -73,8 +73,6 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
     Inputs are checked first (n_b values, robot file, the seed of the
     smallest n_b on a cold start) so bad input fails before any flood.
     """
-    from .parallel import default_workers
-
     nbs = _validate(nbs)
     if grid_n < 2:
         raise FloodError(f"--grid must be >= 2, got {grid_n}")

@@ -13,7 +13,7 @@ JS map, so it is shown on its own fine window:
   reached along the protocol's approach path (so the window's flood is on
   the branch that folds, not on the sagging one that coexists below the
   fold);
-* :func:`compute_t2a_window` floods it (:func:`~cpr_sim.maps.workspace.compute_map`).
+* :func:`compute_t2a_window` floods it (:func:`~cpr_sim.maps.pipeline.compute_map`).
 
 Regions (1) and (2) of the window are the stable nodes on the seed's and on
 the other side of T1a (oriented sign of det T1): :func:`region2_nodes`.
@@ -26,11 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..energy.curves import reference_state, sd_to_q, trace_curves
-from ..energy.flooding import FloodError, FloodSettings, Grid
+from ..energy.curves import reference_state, trace_curves
+from ..paths import sd_to_q
+from .flood import FloodError, FloodSettings, Grid
 from ..energy.robot import CprModel
 from ..energy.statics import Equilibrium
-from .workspace import WorkspaceMap, compute_map
+from .pipeline import WorkspaceMap, compute_map
 
 __all__ = ["t2a_window", "compute_t2a_window", "region2_nodes", "region2_width_deg", "DEFAULT_SIGMA_DEG"]
 

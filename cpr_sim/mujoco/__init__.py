@@ -18,23 +18,33 @@ import os
 # imports mujoco, so every entry point (CLI, validation workers, tests) gets it.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from .generator import CHAINS, ModelHandles, MujocoRobot, build_model, build_spec, export_mjcf
-from .rod import RodSection, build_cantilever, node_layout
-from .settings import MujocoSettings, SettingsError
+# Public names and the submodule that defines each. They are imported on first
+# access (PEP 562), so that ``cpr_sim.mujoco.settings`` (plain dataclasses) can
+# be read, e.g. by the CLI, without importing MuJoCo itself.
+_EXPORTS = {
+    "CHAINS": "generator", "ModelHandles": "generator", "MujocoRobot": "generator", "build_model": "generator",
+    "build_spec": "generator", "export_mjcf": "generator",
+    "RodSection": "rod", "build_cantilever": "rod", "node_layout": "rod",
+    "MujocoSettings": "settings", "SettingsError": "settings",
+    "MujocoRun": "runner", "run_ramp": "runner", "settle": "runner",
+    "RenderResult": "render", "render_ramp": "render",
+}
+__all__ = sorted(_EXPORTS)
 
-__all__ = ["CHAINS", "ModelHandles", "MujocoRobot", "MujocoSettings", "SettingsError", "RodSection",
-           "build_cantilever", "build_model", "build_spec", "export_mjcf", "node_layout"]
 
-try:  # the runner and renderer land after the generator
-    from .runner import MujocoRun, run_ramp, settle  # noqa: F401
-    __all__ += ["MujocoRun", "run_ramp", "settle"]
-except ImportError:  # pragma: no cover
-    pass
-try:
-    from .render import RenderResult, render_ramp  # noqa: F401
-    __all__ += ["RenderResult", "render_ramp"]
-except ImportError:  # pragma: no cover
-    pass
+def __getattr__(name: str):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))
+
 
 # Commands that reproduce the measured events (see the module docs of runner.py):
 #   snap (T2a, in-plane fold, EE sideways, clamps spread apart):

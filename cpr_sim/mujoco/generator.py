@@ -1,7 +1,7 @@
 """MJCF generator: the RFRFR robot with every rod, spacer, clamp and joint (mjSpec).
 
 The model is built with MuJoCo's ``mjSpec`` API (objects, no XML strings) in
-the **assembly pose** of ``cpr_sim.ramps.ASSEMBLY_ANGLE_RAD``: both motors at
+the **assembly pose** of ``cpr_sim.paths.ASSEMBLY_Q_RAD``: both motors at
 -90 deg, every rod straight and hanging along gravity (-y), unstressed. The
 welds that close the loops take their reference pose from that
 configuration (MuJoCo computes a weld's relative pose at ``qpos0`` when none
@@ -45,7 +45,7 @@ import numpy as np
 
 from ..chains import rod_z_offsets, spacer_arclengths
 from ..params import ParameterError, RobotParams
-from ..ramps import ASSEMBLY_ANGLE_RAD
+from ..paths import ASSEMBLY_Q_RAD
 from .rod import RodHandles, RodSection, add_rod
 from .settings import MujocoSettings
 
@@ -224,7 +224,7 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     wb.add_geom(name="motor_axis", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.004, 0.06, 0],
                 rgba=[0.3, 0.3, 0.3, 1], contype=0, conaffinity=0)
 
-    q0 = ASSEMBLY_ANGLE_RAD
+    q0 = ASSEMBLY_Q_RAD
     z_in = rod_z_offsets(c.inner_rods, c.rod_spacing_m, 0.0)
     chain_z = {"inner": 0.0, "outer_pos": c.outer_chain_offset_m, "outer_neg": -c.outer_chain_offset_m}
     chain_n = {"inner": c.inner_rods, "outer_pos": c.outer_rods, "outer_neg": c.outer_rods}

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..params import RobotParams
 from ..ramps import History, Ramp
-from .runner import MujocoRun, _drive, _legs, _metadata, detect_events
+from .runner import MujocoRun, drive, motion_legs, run_metadata, detect_events
 from .settings import MujocoSettings
 
 __all__ = ["RenderResult", "render_ramp"]
@@ -70,8 +70,8 @@ def render_ramp(robot: RobotParams, ramp: Ramp, video_path: str | Path, *,
     run = MujocoRun(robot, settings)
     if camera not in ("front", "oblique"):
         raise ValueError(f"render_ramp: camera must be 'front' or 'oblique', got {camera!r}")
-    history = History("mujoco", ramp, plane_z_m=0.0, metadata=_metadata(robot, run))
-    legs = _legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
+    history = History("mujoco", ramp, plane_z_m=0.0, metadata=run_metadata(robot, run))
+    legs = motion_legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
     frame_dt = playback / fps
     t_wall = time.perf_counter()
     frames_t: list[float] = []
@@ -81,7 +81,7 @@ def render_ramp(robot: RobotParams, ramp: Ramp, video_path: str | Path, *,
         writer = imageio.get_writer(video_path, fps=fps, codec="libx264", quality=7, macro_block_size=8)
         next_t = None
         try:
-            for phase in _drive(run, legs, history, progress=progress, checkpoint=None):
+            for phase in drive(run, legs, history, progress=progress, checkpoint=None):
                 if from_ramp_start and phase in ("approach", "hold"):
                     continue
                 if next_t is None:

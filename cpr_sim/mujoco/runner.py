@@ -34,7 +34,8 @@ import mujoco
 import numpy as np
 
 from ..params import RobotParams
-from ..ramps import ASSEMBLY_ANGLE_RAD, History, Ramp, SettledState, detect_out_of_plane, detect_snap
+from ..paths import ASSEMBLY_Q_RAD
+from ..ramps import History, Ramp, SettledState, detect_out_of_plane, detect_snap
 from .generator import MujocoRobot, build_model
 from .settings import MujocoSettings
 
@@ -58,7 +59,7 @@ class MujocoRun:
         self.model = self.mr.model
         self.data = mujoco.MjData(self.model)
         m, d = self.model, self.data
-        d.ctrl[self.mr.actuators] = ASSEMBLY_ANGLE_RAD
+        d.ctrl[self.mr.actuators] = ASSEMBLY_Q_RAD
         # Out-of-plane imperfection: a constant z force on the EE body (its centre of mass is on the joint axis).
         d.xfrc_applied[self.mr.ee_body_id, 2] = self.settings.imperfection_force_n
         mujoco.mj_forward(m, d)
@@ -125,7 +126,7 @@ class MujocoRun:
 
 
 @dataclass(frozen=True)
-class _Leg:
+class MotionLeg:
     phase: str
     q_from: np.ndarray
     q_to: np.ndarray
@@ -133,26 +134,26 @@ class _Leg:
     settle: bool = False  # hold: extend until at rest (up to settings.settle_max_s)
 
 
-def _legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target: Sequence[float],
-          settings: MujocoSettings, hold_s: float) -> list[_Leg]:
-    legs: list[_Leg] = []
-    pts = [np.asarray(ASSEMBLY_ANGLE_RAD, float)] + [np.asarray(w, float) for w in waypoints]
+def motion_legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target: Sequence[float],
+                settings: MujocoSettings, hold_s: float) -> list[MotionLeg]:
+    legs: list[MotionLeg] = []
+    pts = [np.asarray(ASSEMBLY_Q_RAD, float)] + [np.asarray(w, float) for w in waypoints]
     pts.append(np.asarray(target, float))
     for a, b in zip(pts[:-1], pts[1:]):
         if a.shape != (2,) or b.shape != (2,) or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
             raise ValueError(f"approach waypoints must be pairs of finite motor angles (rad), got {b!r}")
         dur = float(np.max(np.abs(b - a))) / settings.approach_rate_rad_per_s
         if dur > 0:
-            legs.append(_Leg("approach", a, b, dur))
-    legs.append(_Leg("hold", pts[-1], pts[-1], hold_s, settle=True))
+            legs.append(MotionLeg("approach", a, b, dur))
+    legs.append(MotionLeg("hold", pts[-1], pts[-1], hold_s, settle=True))
     if ramp is not None:
-        legs.append(_Leg("ramp", np.asarray(ramp.start_rad), np.asarray(ramp.end_rad), ramp.travel_s))
-        legs.append(_Leg("dwell", np.asarray(ramp.end_rad), np.asarray(ramp.end_rad), ramp.dwell_s))
+        legs.append(MotionLeg("ramp", np.asarray(ramp.start_rad), np.asarray(ramp.end_rad), ramp.travel_s))
+        legs.append(MotionLeg("dwell", np.asarray(ramp.end_rad), np.asarray(ramp.end_rad), ramp.dwell_s))
     return legs
 
 
-def _drive(run: MujocoRun, legs: list[_Leg], history: History, *, progress: bool,
-           checkpoint: Path | None) -> Iterator[str]:
+def drive(run: MujocoRun, legs: list[MotionLeg], history: History, *, progress: bool,
+          checkpoint: Path | None) -> Iterator[str]:
     """Step through ``legs``, appending rows to ``history``; yields the phase name after every row."""
     s = run.settings
     nsub = s.steps_per_record
@@ -204,7 +205,7 @@ def _drive(run: MujocoRun, legs: list[_Leg], history: History, *, progress: bool
             bar.close()
 
 
-def _metadata(robot: RobotParams, run: MujocoRun) -> dict:
+def run_metadata(robot: RobotParams, run: MujocoRun) -> dict:
     m = run.model
     return {"robot": robot.as_dict(), "robot_path": robot.path, "settings": run.settings.to_dict(),
             "mujoco_version": mujoco.__version__, "numpy_version": np.__version__,
@@ -240,13 +241,13 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     """
     settings = settings or MujocoSettings()
     run = MujocoRun(robot, settings)
-    history = History("mujoco", ramp, plane_z_m=0.0, metadata=_metadata(robot, run))
+    history = History("mujoco", ramp, plane_z_m=0.0, metadata=run_metadata(robot, run))
     history.metadata["approach_deg"] = [list(np.degrees(w)) for w in (approach or [])]
     ckpt = None if checkpoint is None else Path(checkpoint)
-    legs = _legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
+    legs = motion_legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
     t_wall = time.perf_counter()
     try:
-        for _ in _drive(run, legs, history, progress=progress, checkpoint=ckpt):
+        for _ in drive(run, legs, history, progress=progress, checkpoint=ckpt):
             pass
     except KeyboardInterrupt:
         history.status, history.message = "interrupted", f"interrupted at t = {run.time_s:.3f} s"
@@ -282,8 +283,8 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     settings = settings or MujocoSettings()
     run = MujocoRun(robot, settings)
     history = History("mujoco", None)
-    legs = _legs(None, approach or [], q_a_rad, settings, settings.settle_min_s)
-    for _ in _drive(run, legs, history, progress=False, checkpoint=None):
+    legs = motion_legs(None, approach or [], q_a_rad, settings, settings.settle_min_s)
+    for _ in drive(run, legs, history, progress=False, checkpoint=None):
         pass
     d = run.data
     ke = run.kinetic_energy()

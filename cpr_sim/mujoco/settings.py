@@ -11,14 +11,13 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from ..settings import (SettingsError, choice, finite, integer, non_negative, positive, replace_settings, setting,
+                        validate)
+
 __all__ = ["MujocoSettings", "SettingsError"]
 
 _INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
 _SOLVERS = ("newton", "cg", "pgs")
-
-
-class SettingsError(ValueError):
-    """A MuJoCo backend setting is out of range."""
 
 
 @dataclass(frozen=True)
@@ -70,65 +69,40 @@ class MujocoSettings:
         passed to the shared detectors of ``cpr_sim.ramps``.
     """
 
-    segments_per_span: int = 2
-    twist_armature_kg_m2: float = 1e-7
-    rod_twist_stiffness_scale: float = 1.0
-    rod_damping_time_s: float = 0.2
-    timestep_s: float = 0.01
-    integrator: str = "discrete"
-    solver: str = "newton"
-    solver_iterations: int = 50
-    solver_tolerance: float = 1e-10
+    segments_per_span: int = setting(2, integer(minimum=1))
+    twist_armature_kg_m2: float = setting(1e-7, positive())
+    rod_twist_stiffness_scale: float = setting(1.0, positive())
+    rod_damping_time_s: float = setting(0.2, non_negative())
+    timestep_s: float = setting(0.01, positive())
+    integrator: str = setting("discrete", choice(_INTEGRATORS))
+    solver: str = setting("newton", choice(_SOLVERS))
+    solver_iterations: int = setting(50, integer(minimum=1))
+    solver_tolerance: float = setting(1e-10, positive())
     weld_solref: tuple[float, float] = (2e-4, 1.0)
     weld_solimp: tuple[float, float, float, float, float] = (0.99, 0.999, 0.001, 0.5, 2.0)
-    motor_kp_nm_per_rad: float = 1e4
-    motor_kv_nms_per_rad: float = 200.0
-    motor_armature_kg_m2: float = 1.0
-    ee_joint_damping_nms_per_rad: float = 1e-3
-    outer_tip_mass_kg: float = 0.004
-    imperfection_force_n: float = 1e-3
-    record_interval_s: float = 0.01
-    approach_rate_rad_per_s: float = math.radians(10.0)
-    settle_min_s: float = 1.0
-    settle_max_s: float = 20.0
-    settle_kinetic_energy_j: float = 1e-9
-    max_weld_violation_m: float = 1e-3
-    max_weld_violation_rad: float = 0.05
-    snap_factor: float = 100.0
-    snap_window_s: float = 5.0
-    out_of_plane_threshold_m: float = 2e-3
-    checkpoint_interval_s: float = 30.0
+    motor_kp_nm_per_rad: float = setting(1e4, positive())
+    motor_kv_nms_per_rad: float = setting(200.0, non_negative())
+    motor_armature_kg_m2: float = setting(1.0, positive())
+    ee_joint_damping_nms_per_rad: float = setting(1e-3, non_negative())
+    outer_tip_mass_kg: float = setting(0.004, positive())
+    imperfection_force_n: float = setting(1e-3, finite())
+    record_interval_s: float = setting(0.01, positive())
+    approach_rate_rad_per_s: float = setting(math.radians(10.0), positive())
+    settle_min_s: float = setting(1.0, non_negative())
+    settle_max_s: float = setting(20.0, positive())
+    settle_kinetic_energy_j: float = setting(1e-9, positive())
+    max_weld_violation_m: float = setting(1e-3, positive())
+    max_weld_violation_rad: float = setting(0.05, positive())
+    snap_factor: float = setting(100.0, positive())
+    snap_window_s: float = setting(5.0, positive())
+    out_of_plane_threshold_m: float = setting(2e-3, positive())
+    checkpoint_interval_s: float = setting(30.0, positive())
 
     def __post_init__(self) -> None:
-        def bad(name: str, why: str) -> SettingsError:
-            return SettingsError(f"MujocoSettings.{name} = {getattr(self, name)!r}: {why}")
-
-        if not isinstance(self.segments_per_span, int) or self.segments_per_span < 1:
-            raise bad("segments_per_span", "must be an integer >= 1")
-        if not isinstance(self.solver_iterations, int) or self.solver_iterations < 1:
-            raise bad("solver_iterations", "must be an integer >= 1")
-        if self.integrator not in _INTEGRATORS:
-            raise bad("integrator", f"expected one of {', '.join(_INTEGRATORS)}")
-        if self.solver not in _SOLVERS:
-            raise bad("solver", f"expected one of {', '.join(_SOLVERS)}")
-        positive = ("twist_armature_kg_m2", "rod_twist_stiffness_scale", "timestep_s", "solver_tolerance", "motor_kp_nm_per_rad",
-                    "motor_armature_kg_m2", "outer_tip_mass_kg", "record_interval_s", "approach_rate_rad_per_s",
-                    "settle_max_s", "settle_kinetic_energy_j", "max_weld_violation_m", "max_weld_violation_rad",
-                    "snap_factor", "snap_window_s", "out_of_plane_threshold_m", "checkpoint_interval_s")
-        non_negative = ("rod_damping_time_s", "motor_kv_nms_per_rad", "ee_joint_damping_nms_per_rad",
-                        "settle_min_s")
-        for name in positive + non_negative:
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise bad(name, "must be a finite number")
-            if name in positive and v <= 0:
-                raise bad(name, "must be > 0")
-            if v < 0:
-                raise bad(name, "must be >= 0")
-        if not math.isfinite(self.imperfection_force_n):
-            raise bad("imperfection_force_n", "must be finite")
+        validate(self)
         if self.record_interval_s < self.timestep_s:
-            raise bad("record_interval_s", f"must be >= timestep_s = {self.timestep_s}")
+            raise SettingsError(f"MujocoSettings.record_interval_s = {self.record_interval_s!r}: "
+                                f"must be >= timestep_s = {self.timestep_s}")
         object.__setattr__(self, "weld_solref", tuple(float(x) for x in self.weld_solref))
         object.__setattr__(self, "weld_solimp", tuple(float(x) for x in self.weld_solimp))
         if len(self.weld_solref) != 2 or len(self.weld_solimp) != 5:
@@ -144,7 +118,7 @@ class MujocoSettings:
 
     def replace(self, **changes: Any) -> "MujocoSettings":
         """A validated copy with some fields changed."""
-        return dataclasses.replace(self, **changes)
+        return replace_settings(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)

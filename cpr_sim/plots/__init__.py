@@ -1,8 +1,13 @@
-"""Figures (matplotlib, Agg backend): chain shapes, workspace maps, validation plots.
+"""Figures: chain shapes, workspace maps, validation plots.
+
+Every figure is a :class:`matplotlib.figure.Figure` made without pyplot, so
+the library never switches the backend or keeps figures alive.
 
 Colours follow the paper: stable blue, unstable yellow, Type-1 red,
 Type-2 black, U-singular (TL) green.
 """
+
+from pathlib import Path
 
 COLORS = {
     "stable": "#1f4e9c",
@@ -16,19 +21,11 @@ COLORS = {
 
 
 def save_figure(fig, path, *, dpi: int = 150, tight: bool = False):
-    """Save ``fig`` at ``path`` (parent folders created), close it, return the path.
+    """Save ``fig`` at ``path`` (parent folders created; format from the suffix), return the path.
 
     ``tight``: crop to the drawn content (``bbox_inches="tight"``).
     """
-    from pathlib import Path
-
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi, **({"bbox_inches": "tight"} if tight else {}))
-    plt.close(fig)
     return path

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..energy.rod import centerline
 from ..energy.statics import Equilibrium
@@ -47,13 +48,9 @@ def draw_chains(ax, eq: Equilibrium, *, label: bool = True, alpha: float = 1.0, 
 
 def plot_equilibrium(eq: Equilibrium, path: str | Path, title: str | None = None) -> Path:
     """Save a figure of ``eq`` (plane view; plus a 3-D view for the spatial model)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     spatial = not eq.model.planar
-    fig = plt.figure(figsize=(11 if spatial else 6, 5.5))
+    fig = Figure(figsize=(11 if spatial else 6, 5.5))
     ax = fig.add_subplot(1, 2 if spatial else 1, 1)
     draw_chains(ax, eq)
     ax.set_aspect("equal")

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..ramps import History
 from . import save_figure
@@ -17,13 +18,10 @@ _EVENT_STYLE = {"snap": ("k", "snap"), "limit_point": ("k", "limit point"), "out
 
 def plot_history(h: History, path: str | Path, title: str | None = None) -> Path:
     """Four panels against time; events marked with vertical lines. Returns the written path."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     t = h["time_s"]
-    fig, axs = plt.subplots(2, 2, figsize=(11, 7))
+    fig = Figure(figsize=(11, 7))
+    axs = fig.subplots(2, 2)
     q = np.degrees(h["q_a_rad"]) if len(h) else np.zeros((0, 2))
     axs[0, 0].plot(t, q[:, 0], label="q_a1 (inner)")
     axs[0, 0].plot(t, q[:, 1], label="q_a2 (outer)")

@@ -5,9 +5,9 @@ U singular (TL) green; strain limit magenta, no solution grey; thin dark
 grey cell borders mark sheet seams (neighbours holding states of different
 branches, where the map is multi-valued). The JS is
 drawn in degrees, the WS in metres. Every function takes a
-:class:`~cpr_sim.maps.workspace.WorkspaceMap` (from
-:func:`~cpr_sim.maps.workspace.load_map`, no recomputation) and returns a
-matplotlib Figure; matplotlib is used headless (Agg).
+:class:`~cpr_sim.maps.pipeline.WorkspaceMap` (from
+:func:`~cpr_sim.maps.pipeline.load_map`, no recomputation) and returns a
+matplotlib Figure (made without pyplot).
 """
 
 from __future__ import annotations
@@ -21,7 +21,10 @@ __all__ = ["REGION_COLOURS", "CURVE_STYLES", "draw_map", "figure_planar_vs_spati
            "figure_from_folders", "figure_t2a_window", "save_figure"]
 
 from matplotlib.colors import to_rgba
+from matplotlib.figure import Figure
 
+from ..maps.pipeline import load_map
+from ..maps.zoom import region2_nodes, region2_width_deg
 from . import COLORS, save_figure  # noqa: F401 (save_figure: re-exported for the CLI)
 
 # cells are drawn lighter than the package colours so that the curves stay visible on them
@@ -34,14 +37,6 @@ CURVE_STYLES = {"T1a": dict(color=COLORS["T1"], label="T1a (Type 1)"),
                 "strain": dict(color=COLORS["strain"], label="strain limit"),
                 "no_solution": dict(color=COLORS["no_solution"], label="no solution")}
 
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _to_display(space: str, xy: np.ndarray) -> np.ndarray:
@@ -100,7 +95,7 @@ def draw_map(ax, m, *, show: str | None = None, other_maps: Sequence = (), legen
 
 def _draw_seams(ax, m) -> None:
     """Thin grey cell borders where two neighbouring nodes hold states of different branches (``seam`` bits,
-    :func:`~cpr_sim.energy.flooding.mark_seams`): a multi-valued region, not a crossing."""
+    :func:`~cpr_sim.maps.flood.mark_seams`): a multi-valued region, not a crossing."""
     from matplotlib.collections import LineCollection
 
     seam = m.state.arrays.get("seam")
@@ -132,9 +127,9 @@ def figure_planar_vs_spatial(maps: dict, *, title: str = "", overlay: bool = Fal
     only joint commands reach (beyond T1a), and WS motor angles are only
     defined up to common 2π turns, so the overlay is busy.
     """
-    plt = _plt()
     variants = [v for v in ("planar", "spatial") if any(k[0] == v for k in maps)]
-    fig, axes = plt.subplots(len(variants), 2, figsize=(12, 5.6 * len(variants)), squeeze=False)
+    fig = Figure(figsize=(12, 5.6 * len(variants)))
+    axes = fig.subplots(len(variants), 2, squeeze=False)
     for r, v in enumerate(variants):
         for c, space in enumerate(("ws", "js")):
             ax = axes[r, c]
@@ -176,8 +171,6 @@ def _window_extent_deg(window) -> tuple[np.ndarray, np.ndarray]:
 
 def _label_regions(ax, window, *, fontsize: float) -> np.ndarray:
     """Write (1) and (2) at the median node of each region of a T2a window; returns the nodes (deg)."""
-    from ..maps.zoom import region2_nodes
-
     g = window.grid
     Q = np.degrees(np.stack(np.meshgrid(g.axis0, g.axis1, indexing="ij"), axis=-1))
     for mask, label in zip(region2_nodes(window), ("(1)", "(2)")):
@@ -193,12 +186,11 @@ def figure_nb_sweep(rows: list[dict], maps: dict | None = None, *, show_nb: Sequ
     ``rows``: dicts with ``n_b`` and ``areas`` (from each member's summary.json);
     ``maps``: n_b -> WorkspaceMap for the panels.
     """
-    plt = _plt()
     rows = sorted(rows, key=lambda r: r["n_b"])
     maps = maps or {}
     show_nb = [nb for nb in (show_nb or sorted(maps)[:4]) if nb in maps]
     ncol = max(1, len(show_nb))
-    fig = plt.figure(figsize=(4.2 * max(ncol, 2), 8.5))
+    fig = Figure(figsize=(4.2 * max(ncol, 2), 8.5))
     gs = fig.add_gridspec(2, max(ncol, 2))
     ax = fig.add_subplot(gs[0, :])
     nb = [r["n_b"] for r in rows]
@@ -222,11 +214,8 @@ def figure_t2a_window(window, main=None):
     whole JS map ``main`` (if given) with the window marked."""
     from matplotlib.patches import Rectangle
 
-    from ..maps.zoom import region2_width_deg
-
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2 if main is not None else 1, figsize=(12 if main is not None else 6.5, 5.8),
-                             squeeze=False)
+    fig = Figure(figsize=(12 if main is not None else 6.5, 5.8))
+    axes = fig.subplots(1, 2 if main is not None else 1, squeeze=False)
     lo, hi = _window_extent_deg(window)
     info = window.meta.get("t2a_window", {})
     variant = window.meta.get("model", {}).get("variant") or getattr(window.model, "variant", "")
@@ -256,8 +245,6 @@ def figure_t2a_window(window, main=None):
 def figure_from_folders(folders: Sequence[Path]):
     """Redraw Figs. 6/7 from saved map folders (no recomputation): each folder's flood.json says its variant
     and space; a JS folder's ``t2a_window/`` (``--zoom-sigma``) is drawn as an inset."""
-    from ..maps.workspace import load_map
-
     maps, windows = {}, {}
     for f in folders:
         m = load_map(f)

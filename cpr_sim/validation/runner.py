@@ -28,7 +28,9 @@ from typing import Any
 import numpy as np
 
 from .cases import ValidationCase, load_case
-from .protocol import APPROACH_DELTA_DEG, approach_waypoints, closest_point, reference_state, sd_to_q, trace_curves
+from ..energy.curves import reference_state, trace_curves
+from ..paths import APPROACH_DELTA_DEG, approach_waypoints, sd_to_q
+from .protocol import closest_point
 
 __all__ = ["Task", "plan_tasks", "run_validation", "write_json", "read_json"]
 
@@ -271,7 +273,7 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: dict, a: dict) -> d
     """Identify K of each chain in the detailed Exudyn model for several n_b; TL with each stiffness."""
     from ..chains import chain_stiffness
     from ..exudyn.identify import identified_robot_stiffness_table
-    from .protocol import model_with_stiffness
+    from ..energy.robot import model_with_stiffness
 
     robot = case.robot()
     rows_raw = identified_robot_stiffness_table(robot, a["nb"])
@@ -360,7 +362,7 @@ def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
     if "exudyn" in case.engines:
         # the same curves with each chain's stiffness identified from the detailed Exudyn chain (section 7)
         from ..exudyn.identify import identify_chain_stiffness
-        from .protocol import model_with_stiffness
+        from ..energy.robot import model_with_stiffness
 
         robot = case.robot()
         ident = {c: identify_chain_stiffness(robot, c).identified.as_tuple() for c in ("inner", "outer")}

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cpr_sim.energy.calibration import CSV_COLUMNS, STANDARD_GRAVITY, BendingTest, predict_tip_positions
+from cpr_sim.calibration import CSV_COLUMNS, STANDARD_GRAVITY, BendingTest, predict_tip_positions
 
 SEED = 20240361
 YOUNGS_MODULUS_PA = 36.1e9

@@ -1,11 +1,13 @@
 """The compiled Newton iteration (newton_kernel) against the Python loop of statics.newton."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from cpr_sim.energy import build_rfrfr, solve_fgsp
 from cpr_sim.energy import statics
-from cpr_sim.energy.assembly import evaluate, stacked_assembly_data
+from cpr_sim.energy.assembly import evaluate
 from cpr_sim.params import load_robot
 
 SETTINGS = statics.SolverSettings()
@@ -21,18 +23,18 @@ def case(request):
     rng = np.random.default_rng({"planar": 1, "spatial": 2}[variant] * 10 + {"lumped": 1, "separate": 2}[outer])
     bases = [solve_fgsp(model, Q0 + np.radians(rng.uniform(-8.0, 8.0, 2))) for _ in range(2)]
     assert all(b.success for b in bases)
-    assert stacked_assembly_data(model) is not None
+    assert model.stacked_assembly_data is not None
     return model, bases, rng
 
 
 def _compare(model, z0, lam0, unknown, settings=SETTINGS, platform_force_n=None):
     slow = statics.newton(model, z0, lam0, unknown, settings, platform_force_n, compiled=False)
-    fast = statics.newton(model, z0, lam0, unknown, settings, platform_force_n)  # last: its cache stays
-    assert fast[2] == slow[2]
-    assert fast[3] == slow[3]
-    assert len(fast[4]) == len(slow[4])
-    np.testing.assert_allclose(fast[4], slow[4], rtol=1e-9, atol=1e-14)
-    for a, b in ((fast[0], slow[0]), (fast[1], slow[1])):
+    fast = statics.newton(model, z0, lam0, unknown, settings, platform_force_n)
+    assert fast.status == slow.status
+    assert fast.iterations == slow.iterations
+    assert len(fast.history) == len(slow.history)
+    np.testing.assert_allclose(fast.history, slow.history, rtol=1e-9, atol=1e-14)
+    for a, b in ((fast.z, slow.z), (fast.lam, slow.lam)):
         scale = max(float(np.max(np.abs(b))), 1e-300)
         assert float(np.max(np.abs(a - b))) <= 1e-12 * scale
     return fast
@@ -46,11 +48,9 @@ def test_fgsp_warm_solves_match_python_path(case):
         base = bases[k % len(bases)]
         z0 = base.z.copy()
         z0[: lay.n_a] = base.q_a + np.radians(rng.uniform(-4.0, 4.0, lay.n_a))
-        z, lam, st, _, _ = _compare(model, z0, base.lam, unknown)
+        z, lam, st, _, _, ev = _compare(model, z0, base.lam, unknown)
         assert st == statics.Status.SUCCESS
-        # the cached evaluation analyse() reuses is that of the returned state
-        key_z, key_l, ev = model.__dict__["_last_evaluation"]
-        assert key_z == z.tobytes() and key_l == lam.tobytes()
+        # the evaluation the result carries (analyse() reuses it) is that of the returned state
         ref = evaluate(model, z, lam)
         for name in ("gradient", "constraints", "constraint_jacobian", "hessian", "platform_force_jacobian"):
             np.testing.assert_array_equal(getattr(ev, name), getattr(ref, name))
@@ -66,7 +66,7 @@ def test_igsp_warm_solves_match_python_path(case):
         base = bases[k % len(bases)]
         z0 = base.z.copy()
         z0[pi] = base.z[pi] + rng.uniform(-0.01, 0.01, 2)
-        _, _, st, _, _ = _compare(model, z0, base.lam, unknown)
+        st = _compare(model, z0, base.lam, unknown).status
         assert st == statics.Status.SUCCESS
 
 
@@ -78,7 +78,7 @@ def test_failures_and_platform_force_match_python_path(case):
     # a long jump with few iterations: the same non-converged status and iterates
     z0 = base.z.copy()
     z0[: lay.n_a] = base.q_a + np.radians([25.0, -25.0])
-    st = _compare(model, z0, base.lam, unknown, statics.SolverSettings(max_iterations=2))[2]
+    st = _compare(model, z0, base.lam, unknown, statics.SolverSettings(max_iterations=2)).status
     assert st != statics.Status.SUCCESS
     # without line search
     z0[: lay.n_a] = base.q_a + np.radians([2.0, -1.0])
@@ -89,17 +89,14 @@ def test_failures_and_platform_force_match_python_path(case):
 
 def test_fallback_when_legs_are_heterogeneous(case):
     model, bases, _ = case
+    model = dataclasses.replace(model)    # a fresh copy: its cached kernel data is set below
     lay = model.layout
     unknown = np.arange(lay.n_a, lay.n_z)
     base = bases[0]
     z0 = base.z.copy()
     z0[: lay.n_a] = base.q_a + np.radians([1.0, -1.0])
-    saved = model.__dict__["_stacked_assembly_data"]
-    try:
-        model.__dict__["_stacked_assembly_data"] = None  # as for legs of different shapes
-        z, lam, st, it, _ = statics.newton(model, z0, base.lam, unknown, SETTINGS)
-    finally:
-        model.__dict__["_stacked_assembly_data"] = saved
-    zf, lf, stf, itf, _ = statics.newton(model, z0, base.lam, unknown, SETTINGS)
+    zf, lf, stf, itf, _, _ = statics.newton(model, z0, base.lam, unknown, SETTINGS)
+    model.__dict__["stacked_assembly_data"] = None     # as for legs of different shapes (cached_property slot)
+    z, lam, st, it, _, _ = statics.newton(model, z0, base.lam, unknown, SETTINGS)
     assert st == stf == statics.Status.SUCCESS and it == itf
     np.testing.assert_allclose(zf, z, rtol=1e-12, atol=1e-15)

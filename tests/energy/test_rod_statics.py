@@ -11,7 +11,7 @@ from scipy.optimize import brentq
 
 from cpr_sim.energy import (Rod, RodLoads, RodSolveError, RodSolveSettings, RodSolveStatus, TipConstraint,
                             solve_rod)
-from tests.reference.elastica import cantilever_tip
+from cpr_sim.oracles.elastica import cantilever_tip
 
 PLANARITY = [True, False]
 IDS = ["planar", "spatial"]

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from cpr_sim.exudyn import ExudynSettings, ExudynSettingsError, build_robot, run_ramp, settle, stability_eigenvalues
+from cpr_sim.exudyn import ExudynSettings, SettingsError, build_robot, run_ramp, settle, stability_eigenvalues
 from cpr_sim.exudyn.ramp import reach
 from cpr_sim.params import load_robot
 from cpr_sim.ramps import Ramp
@@ -75,11 +75,11 @@ def test_settle_symmetric_pair_is_symmetric_and_stable():
 
 
 def test_settings_and_inputs_are_validated_with_names():
-    with pytest.raises(ExudynSettingsError, match="elements_per_segment"):
+    with pytest.raises(SettingsError, match="elements_per_segment"):
         ExudynSettings(elements_per_segment=0)
-    with pytest.raises(ExudynSettingsError, match="time_step_s"):
+    with pytest.raises(SettingsError, match="time_step_s"):
         ExudynSettings(time_step_s=-1.0)
-    with pytest.raises(ExudynSettingsError, match="unknown"):
+    with pytest.raises(SettingsError, match="unknown"):
         ExudynSettings().replace(no_such_field=1)
     with pytest.raises(TypeError, match="RobotParams"):
         settle("robot.toml", (0.0, 0.0))

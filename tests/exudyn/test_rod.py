@@ -17,7 +17,7 @@ import pytest
 from cpr_sim.exudyn import ExudynSettings, build_rod
 from cpr_sim.exudyn.statics import solve_static
 from cpr_sim.params import load_robot
-from tests.reference.elastica import cantilever_tip
+from cpr_sim.oracles.elastica import cantilever_tip
 
 ROBOT = load_robot()
 L = ROBOT.geometry.flexible_length_m

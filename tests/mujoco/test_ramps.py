@@ -13,7 +13,7 @@ import pytest
 from cpr_sim.mujoco import MujocoSettings, run_ramp, settle
 from cpr_sim.params import load_robot
 from cpr_sim.ramps import History, Ramp
-from tests.reference.elastica import cantilever_tip
+from cpr_sim.oracles.elastica import cantilever_tip
 
 ROBOT = load_robot()
 

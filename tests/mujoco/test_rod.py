@@ -22,7 +22,7 @@ import pytest
 
 from cpr_sim.mujoco import MujocoSettings, RodSection, build_cantilever, node_layout
 from cpr_sim.params import load_robot
-from tests.reference.elastica import cantilever_tip
+from cpr_sim.oracles.elastica import cantilever_tip
 
 ROBOT = load_robot()
 RODS = ROBOT.rods

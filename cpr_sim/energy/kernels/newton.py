@@ -5,25 +5,23 @@ Per Newton iteration the Python path spent ~15–40 µs of interpreter overhead
 ``_system``, the line search, ``np.linalg.solve``, norms and the flush of
 tiny values), comparable to the compiled kernels themselves on the planar
 model. :func:`newton_kernel` runs the whole iteration in one compiled call:
-assembly through the same :func:`~cpr_sim.energy.assembly_kernels.leg_kernel`
-and :func:`~cpr_sim.energy.assembly_kernels.platform_kernel` (same order of
+assembly through the same :func:`~cpr_sim.energy.kernels.assembly.leg_kernel`
+and :func:`~cpr_sim.energy.kernels.assembly.platform_kernel` (same order of
 accumulation), the same scaling, dense solve, backtracking line search on
 ½‖F̃‖² with the same constants, the same stall rule, flush of |v| < 1e-100
 and convergence test. It needs homogeneous per-leg data (every leg's index
 vector and tables of the same shapes), stacked along a leading leg axis; see
-:func:`cpr_sim.energy.assembly.stacked_assembly_data`.
+:attr:`cpr_sim.energy.robot.CprModel.stacked_assembly_data`.
 
 Status codes returned are the values of :class:`cpr_sim.energy.statics.Status`.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
-from .assembly_kernels import leg_kernel, platform_kernel
+from .assembly import leg_kernel, platform_kernel
 
 __all__ = ["assemble_kernel", "newton_kernel"]
 

@@ -11,14 +11,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cpr_sim.energy.calibration import (CSV_COLUMNS, BendingTest, CalibrationError, calibrate_youngs_modulus,
+from cpr_sim.calibration import (CSV_COLUMNS, BendingTest, CalibrationError, calibrate_youngs_modulus,
                                         load_bending_tests, predict_tip_positions)
 
 E_TRUE = 36.1e9
 D = 0.002
 RHO = 1900.0
 EI = E_TRUE * math.pi * D ** 4 / 64.0
-SHIPPED = Path(__file__).resolve().parents[2] / "models" / "calibration" / "bending_tests_synthetic.csv"
+SHIPPED = Path(__file__).resolve().parents[1] / "models" / "calibration" / "bending_tests_synthetic.csv"
 MATERIAL = dict(diameter_m=D, density_kg_per_m3=RHO)
 
 
@@ -263,7 +263,7 @@ def test_bad_arguments(exact_cases):
 
 # ----------------------------------------------------------------------------- CLI
 def _cli(argv):
-    from cpr_sim.cli.energy_calibrate import register
+    from cpr_sim.cli.calibrate_cmds import register
 
     parser = argparse.ArgumentParser(prog="cpr-sim")
     register(parser.add_subparsers(dest="command"))
@@ -293,16 +293,10 @@ def test_cli_options(shipped, capsys):
     assert "without self weight" in out and "d = 2.1 mm" in out
 
 
-def test_cli_main_bad_file_is_one_line_error(tmp_path, capsys, monkeypatch):
-    """Through ``cpr_sim.cli.main``: exit 2 and one stderr line naming the file.
-
-    Until the lead's energy_cmds registers ``calibrate``, this module is
-    added to the command modules for the test.
-    """
+def test_cli_main_bad_file_is_one_line_error(tmp_path, capsys):
+    """Through ``cpr_sim.cli.main``: exit 2 and one stderr line naming the file."""
     from cpr_sim import cli
 
-    if "calibrate" not in cli.build_parser()._subparsers._group_actions[0].choices:
-        monkeypatch.setattr(cli, "_COMMAND_MODULES", cli._COMMAND_MODULES + ("cpr_sim.cli.energy_calibrate",))
     p = _write(tmp_path, "rod_length_m,tip_x_m\n0.3,0.2\n")
     assert cli.main(["calibrate", str(p)]) == 2
     err = capsys.readouterr().err.strip()

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from cpr_sim.energy import build_rfrfr, solve_fgsp
-from cpr_sim.energy.shooting import solve_fgsp_shooting
+from cpr_sim.oracles.shooting import solve_fgsp_shooting
 from cpr_sim.params import load_robot
 
 ROBOT = load_robot()

@@ -26,7 +26,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import root
 
-from .robot import CprModel
+from ..energy.robot import CprModel
 
 __all__ = ["ShootingSolution", "solve_fgsp_shooting"]
 

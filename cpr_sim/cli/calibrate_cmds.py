@@ -1,7 +1,7 @@
 """``cpr-sim calibrate DATA.csv``: Young's modulus from cantilever bending tests.
 
 Registered by :mod:`cpr_sim.cli.energy_cmds` (``register(subparsers)``).  The
-numerical work is :func:`cpr_sim.energy.calibration.calibrate_youngs_modulus`
+numerical work is :func:`cpr_sim.calibration.calibrate_youngs_modulus`
 (paper Section 4.1, Eq. 17–23); this module only parses arguments and prints.
 """
 
@@ -61,7 +61,7 @@ def register(subparsers) -> None:
 
 
 def run_calibrate(args: argparse.Namespace) -> int:
-    from ..energy.calibration import calibrate_youngs_modulus, load_bending_tests
+    from ..calibration import calibrate_youngs_modulus, load_bending_tests
     from .common import robot_from_args
 
     if args.sigma_x_mm is None or not (args.sigma_x_mm >= 0.0):

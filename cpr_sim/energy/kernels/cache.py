@@ -1,8 +1,8 @@
 """Keep numba's on-disk cache consistent across kernels that call each other.
 
 numba's ``cache=True`` keys a compiled function on its own source file only.
-``assembly_kernels`` and ``newton_kernel`` compile the rod kernels
-(``kinematics_planar``, ``kinematics_spatial``) into themselves, so after an
+``assembly`` and ``newton`` compile the rod kernels
+(``planar``, ``spatial``) into themselves, so after an
 edit of a rod kernel their cached machine code would silently keep the old
 one. :func:`invalidate_if_changed` stores a hash of all kernel sources beside
 the cache and deletes the dependent cache entries when it changes. It runs
@@ -15,15 +15,15 @@ import hashlib
 from pathlib import Path
 
 _HERE = Path(__file__).resolve().parent
-_SOURCES = ("basis.py", "kinematics_planar.py", "kinematics_spatial.py", "assembly_kernels.py", "newton_kernel.py")
-_DEPENDENT = ("assembly_kernels", "newton_kernel")
+_SOURCES = (_HERE.parent / "basis.py", _HERE / "planar.py", _HERE / "spatial.py", _HERE / "assembly.py",
+            _HERE / "newton.py")
+_DEPENDENT = ("assembly", "newton")
 
 
 def invalidate_if_changed() -> None:
     cache = _HERE / "__pycache__"
     h = hashlib.sha256()
-    for name in _SOURCES:
-        p = _HERE / name
+    for p in _SOURCES:
         if p.is_file():
             h.update(p.read_bytes())
     digest = h.hexdigest()

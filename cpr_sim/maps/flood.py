@@ -51,9 +51,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .robot import CprModel
-from .stability import measures
-from .statics import Equilibrium, SolverSettings, Status, scales, solve_fgsp, solve_igsp
+from ..energy.robot import CprModel
+from ..settings import integer, positive, setting, validate
+from ..energy.stability import measures
+from ..energy.statics import Equilibrium, SolverSettings, Status, solve_fgsp, solve_igsp
 
 __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
            "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",
@@ -175,9 +176,6 @@ class Grid:
                 "pick a seed inside the grid or widen the grid")
         return int(np.argmin(np.abs(self.axis0 - p[0]))), int(np.argmin(np.abs(self.axis1 - p[1])))
 
-    def subgrid(self, stride: int) -> "Grid":
-        return Grid(self.space, self.axis0[::stride], self.axis1[::stride])
-
     def _fmt(self, p) -> str:
         if self.space == "js":
             return "(" + ", ".join(f"{math.degrees(v):.2f}" for v in p) + ") deg"
@@ -232,27 +230,23 @@ class FloodSettings:
     step halving down to ``min_step_fraction``), which keeps failed nodes
     cheap. ``predictor``: start Newton from the secant extrapolation of the
     two previous nodes on the grid line, falling back to the neighbour's own
-    state. It cuts Newton iterations by a third (3.3 -> 2.2 per node) and
-    CPU time by ~10 % on a 2.4 deg spatial JS window. ``None`` (default):
-    on for the JS, where it gave the same map (every node's state within
-    1e-6, same seams) on the default 100 x 100 planar and spatial grids, off
-    for the WS, where near the motor axis it can land on another IGSP
-    solution (22 of 1089 nodes differed on a 33 x 33 planar WS).
+    state (fewer Newton iterations per node; measured in
+    ``benchmarks/NOTES.md``). ``None`` (default): on for the JS, where it
+    gives the same map (every node's state within 1e-6, same seams) on the
+    default 100 x 100 planar and spatial grids, off for the WS, where near
+    the motor axis it can land on another IGSP solution.
     """
 
     solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=20,
                                                                           min_step_fraction=1.0 / 16))
-    max_jump: float = 4.0
-    first_jump: float = 1.0
-    save_every: int = 5000
+    max_jump: float = setting(4.0, positive())
+    first_jump: float = setting(1.0, positive())
+    save_every: int = setting(5000, integer(minimum=1))
     progress: bool = True
     predictor: bool | None = None
 
     def __post_init__(self) -> None:
-        if not (self.max_jump > 0 and self.first_jump > 0):
-            raise ValueError("FloodSettings.max_jump and first_jump must be > 0")
-        if self.save_every < 1:
-            raise ValueError("FloodSettings.save_every must be >= 1")
+        validate(self)
 
 
 @dataclass
@@ -281,8 +275,6 @@ class FloodState:
         return self.arrays[name]
 
     def equilibrium(self, model: CprModel, i: int, j: int, problem: str) -> Equilibrium:
-        from .statics import Status
-
         return Equilibrium(model, self.z[i, j].copy(), self.lam[i, j].copy(), True, Status.SUCCESS,
                            "stored flood node", 0, 0.0, (), problem)
 
@@ -515,7 +507,7 @@ def _solve_target(model: CprModel, point: np.ndarray, cands: list[_Candidate], r
                             rules.problem)
         eq = None
         if rules.use_predictor and c.z_pred is not None:
-            pred = replace(start, z=c.z_pred.copy(), lam=c.lam_pred.copy())
+            pred = replace(start, z=c.z_pred.copy(), lam=c.lam_pred.copy(), evaluation=None)
             eq = solve_node(model, space, point, pred, rules.predictor_solver)
             if not eq.success or _jump(model, eq.z, c.z, inv_scale) > 2.0 * rules.limit:
                 eq = None
@@ -560,7 +552,7 @@ _BLAS_LIMIT = None
 
 def _solve_chunk(rules: _LevelRules, tasks: list) -> list[_Outcome]:
     model = _WORKER_MODEL
-    inv_scale = 1.0 / scales(model).z
+    inv_scale = 1.0 / model.scales.z
     return [_solve_target(model, point, cands, rules, inv_scale) for point, cands in tasks]
 
 
@@ -619,7 +611,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
     predictor_solver = replace(solver, min_step_fraction=1.0)   # Newton only, no continuation
     use_predictor = (grid.space == "js") if settings.predictor is None else bool(settings.predictor)
-    inv_scale = 1.0 / scales(model).z
+    inv_scale = 1.0 / model.scales.z
     recent = _RecentJumps(state.meta.get("recent_jumps", []), 256)
     own_pool = None
     if pool is None and workers > 1:
@@ -754,7 +746,7 @@ def mark_seams(model: CprModel, state: FloodState, settings: FloodSettings = Flo
     grid = state.grid
     n0, n1 = grid.shape
     d = model.layout.d
-    inv_z = 1.0 / scales(model).z
+    inv_z = 1.0 / model.scales.z
     inv = inv_z[d]
     step = float(np.max(grid.step)) * 1.001
     # Newton only (same_branch), full steps from one grid step away: where it converges it does so in a few

@@ -2,7 +2,7 @@
 
 An output folder holds
 
-* ``flood.npz`` — every per-node array of :data:`~cpr_sim.energy.flooding.NODE_FIELDS`
+* ``flood.npz`` — every per-node array of :data:`~cpr_sim.maps.flood.NODE_FIELDS`
   (grid-shaped), ``z`` (n0, n1, n_z) and ``lam`` (n0, n1, n_c) of solved
   nodes (NaN elsewhere), the grid axes ``axis0``, ``axis1``, and ``meta_json``
   (the same metadata as ``flood.json``, so the npz alone is complete);
@@ -12,7 +12,7 @@ An output folder holds
   being written: an interrupted run resumes from it);
 * ``curves.npz`` — one (k, 14) array per boundary curve (columns in
   ``curves.json``), and ``curves.json``;
-* ``summary.json`` — written by :mod:`cpr_sim.maps.workspace`.
+* ``summary.json`` — written by :mod:`cpr_sim.maps.pipeline`.
 
 Writes are atomic (temporary file + rename), so a run killed mid-write
 leaves the previous checkpoint intact. Plain ``numpy.load`` and ``json``
@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from .flooding import NODE_FIELDS, FloodState, Grid, StopReason
+from .flood import NODE_FIELDS, FloodState, Grid, StopReason
 
 __all__ = ["library_versions", "save_flood", "load_flood", "save_curves", "load_curves", "write_json",
            "read_json", "FLOOD_FILE", "CURVES_FILE", "SUMMARY_FILE"]

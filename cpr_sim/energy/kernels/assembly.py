@@ -1,9 +1,9 @@
 """Compiled (numba) kernels of :mod:`cpr_sim.energy.assembly`.
 
-Profiling the numpy assembly showed ~0.75 ms of interpreter overhead per
-evaluation of a 2-leg spatial robot (dozens of small einsum/ix_ calls),
-against ~0.17 ms in the rod kinematics. These kernels do the same algebra
-with loops and scatter straight into the global arrays. The numpy version
+The numpy assembly spends most of its time in interpreter overhead (dozens
+of small einsum/ix_ calls per evaluation; profile in ``benchmarks/NOTES.md``).
+These kernels do the same algebra with loops and scatter straight into the
+global arrays. The numpy version
 stays as :func:`cpr_sim.energy.assembly.evaluate_reference`; a test checks
 that both agree to round-off, and the finite-difference tests check both.
 
@@ -18,9 +18,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ._numba_cache import invalidate_if_changed
-from .kinematics_planar import planar_kernel
-from .kinematics_spatial import spatial_kernel
+from .cache import invalidate_if_changed
+from .planar import planar_kernel
+from .spatial import spatial_kernel
 
 invalidate_if_changed()  # before any cached kernel of this module is loaded
 

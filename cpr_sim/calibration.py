@@ -89,8 +89,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .rod import Rod, RodLoads, evaluate_kinematics, rod_energy
-from .rod_statics import RodSolveSettings, solve_rod
+from .energy.rod import Rod, RodLoads, evaluate_kinematics, rod_energy
+from .energy.rod_statics import RodSolveSettings, solve_rod
 
 __all__ = ["BendingTest", "CalibrationResult", "CalibrationError", "load_bending_tests",
            "calibrate_youngs_modulus", "predict_tip_positions", "CSV_COLUMNS", "STANDARD_GRAVITY"]

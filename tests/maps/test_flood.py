@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp
-from cpr_sim.energy.flooding import FloodError, FloodSettings, Grid, StopReason, default_grid, flood, mark_seams
-from cpr_sim.energy.workspace_io import load_flood, save_flood
+from cpr_sim.maps.flood import FloodError, FloodSettings, Grid, StopReason, default_grid, flood, mark_seams
+from cpr_sim.maps.files import load_flood, save_flood
 from cpr_sim.maps import compute_map, load_map
 from cpr_sim.maps.boundaries import find_crossings, region_areas
 from cpr_sim.params import load_robot
@@ -260,7 +260,7 @@ def test_js_folds_are_found_across_sheet_seams_and_lie_on_the_traced_t2a(planar,
     Tolerance 0.02 deg: the traced delta_f(sigma) is interpolated linearly between sigma = 10 deg samples
     (second differences ~0.03 deg, so <= 0.004 deg interpolation error), the flood's points are bisected to
     1e-3 of a 2.56 deg step (0.003 deg); measured: <= 0.005 deg."""
-    from cpr_sim.validation.protocol import trace_curves
+    from cpr_sim.energy.curves import trace_curves
 
     m = planar_js_cusp
     a = m.state.arrays
@@ -352,7 +352,7 @@ def test_js_fold_points_move_less_than_a_tenth_of_a_step_under_refinement(planar
 def test_interrupted_map_run_resumes_from_its_checkpoint(planar, tmp_path, monkeypatch):
     """compute_map (what `cpr-sim workspace` runs) killed mid-flood: the next run on the same folder continues
     from the saved checkpoint and ends with the map of an uninterrupted run."""
-    import cpr_sim.maps.workspace as W
+    import cpr_sim.maps.pipeline as W
 
     g = default_grid("ws", 21)
     full = compute_map(planar, g, settings=QUIET, workers=1)
@@ -398,7 +398,7 @@ def test_ctrl_c_mid_level_saves_and_resumes_to_the_same_map(planar, tmp_path, mo
     """Ctrl-C while a level is being solved, before the first scheduled checkpoint: the flood saves what the
     finished levels and nodes hold (the unfinished claims stay untried), and the next run completes it to
     the map of an uninterrupted run."""
-    import cpr_sim.energy.flooding as F
+    import cpr_sim.maps.flood as F
 
     g = default_grid("ws", 21)
     full = compute_map(planar, g, settings=QUIET, workers=1)

@@ -6,7 +6,7 @@ import warnings
 import numpy as np
 import pytest
 
-from tests.reference.elastica import (MATTIASSON_TIP_LOAD_TABLE, cantilever, cantilever_tip,
+from cpr_sim.oracles.elastica import (MATTIASSON_TIP_LOAD_TABLE, cantilever, cantilever_tip,
                                       tip_load_elliptic)
 
 

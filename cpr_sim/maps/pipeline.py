@@ -2,7 +2,7 @@
 
 :func:`compute_map` is what ``cpr-sim workspace`` calls. With ``out_dir`` it
 checkpoints the flood (``flood.npz``/``flood.json``, see
-:mod:`cpr_sim.energy.workspace_io`) and, when run again on the same folder,
+:mod:`cpr_sim.maps.files`) and, when run again on the same folder,
 resumes: a complete flood is reused, a partial one is continued, and the
 boundaries are recomputed only if ``curves.npz`` is missing.
 """
@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..energy.flooding import FloodError, FloodSettings, FloodState, Grid, flood, mark_seams
+from .flood import FloodError, FloodSettings, FloodState, Grid, flood, mark_seams, seed_equilibrium
 from ..energy.robot import CprModel
-from ..energy.workspace_io import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
+from .files import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
                                    save_curves, save_flood, write_json)
 from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, region_areas,
                          region_map)
@@ -102,8 +102,6 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
                              "folder or delete it")
         complete = bool(meta.get("complete"))
     else:
-        from ..energy.flooding import seed_equilibrium
-
         seed_equilibrium(model, grid, seed, settings.solver)   # validate the seed before anything else
         complete = False
 
