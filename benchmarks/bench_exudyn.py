@@ -38,12 +38,12 @@ def main(argv=None) -> int:
     import exudyn
     import numpy
     import scipy
-    from cpr_sim.exudyn import ExudynSettings, build_robot, sparse_tangent, stability_eigenvalues
+    from cpr_sim.exudyn import ExudynSettings, build_model, sparse_tangent, stability_eigenvalues
     from cpr_sim.exudyn.ramp import reach
     from cpr_sim.params import load_robot
 
     settings = ExudynSettings()
-    model = build_robot(load_robot(), settings)
+    model = build_model(load_robot(), settings)
     solver, ok, msg = reach(model, (math.radians(-60), math.radians(-120)))
     assert ok, msg
     q = [math.radians(-60), math.radians(-120)]

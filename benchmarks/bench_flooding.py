@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cpr_sim.energy import build_rfrfr
+from cpr_sim.energy import build_model
 from cpr_sim.maps.flood import FloodSettings, Grid, default_grid, flood
 from cpr_sim.maps.files import library_versions
 from cpr_sim.params import load_robot
@@ -57,7 +57,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", type=Path, default=Path(__file__).with_name("flooding.json"))
     args = p.parse_args(argv)
     robot = load_robot()
-    models = {v: build_rfrfr(robot, variant=v) for v in ("planar", "spatial")}
+    models = {v: build_model(robot, variant=v) for v in ("planar", "spatial")}
     # warm up numba caches in this process
     for m in models.values():
         run_case(m, "ws", 3, 1)

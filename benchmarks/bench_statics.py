@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp, solve_igsp
+from cpr_sim.energy import analyse, build_model, solve_fgsp, solve_igsp
 from cpr_sim.energy.stability import measures
 from cpr_sim.oracles.shooting import solve_fgsp_shooting
 from cpr_sim.params import load_robot
@@ -47,7 +47,7 @@ def main(argv=None):
     rows = []
     iters = {}
     for variant in ("planar", "spatial"):
-        m = build_rfrfr(robot, variant=variant)
+        m = build_model(robot, variant=variant)
         base = solve_fgsp(m, q0)
         near = solve_fgsp(m, q0 + dq, initial=base)
         iters[variant] = near.iterations
@@ -60,8 +60,8 @@ def main(argv=None):
         rows.append((variant, t_f, near.iterations, t_i, ig.iterations, t_a, t_m))
 
     # scipy shooting of the planar problem at matched accuracy
-    mp = build_rfrfr(robot, variant="planar")
-    mp10 = build_rfrfr(robot, variant="planar", modes=10)
+    mp = build_model(robot, variant="planar")
+    mp10 = build_model(robot, variant="planar", modes=10)
     exact = solve_fgsp_shooting(mp, q0 + dq, rtol=1e-12, atol=1e-14)
     prev = solve_fgsp_shooting(mp, q0, rtol=1e-12, atol=1e-14)
     e4 = solve_fgsp(mp, q0 + dq, initial=solve_fgsp(mp, q0))

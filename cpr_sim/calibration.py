@@ -422,32 +422,8 @@ def _evaluate(cases, E, predictor_from=None, second=True):
     return ev
 
 
-def calibrate_youngs_modulus(cases: Sequence[BendingTest], *, diameter_m: float, density_kg_per_m3: float,
-                             modes: int = 8, e0: float | None = None, include_self_weight: bool = True,
-                             sigma_x_m: float | None = None, gravity_m_per_s2: float = STANDARD_GRAVITY,
-                             rtol: float = 1e-11, max_iterations: int = 50) -> CalibrationResult:
-    """Calibrate E from cantilever bending tests (paper Eq. 17–23); see the module docstring.
-
-    ``cases`` are :class:`BendingTest` (e.g. from :func:`load_bending_tests`);
-    ``diameter_m`` and ``density_kg_per_m3`` describe the rod (the density is
-    used only with ``include_self_weight``); ``modes`` is N_f of the planar
-    rod model; ``e0`` the starting E [Pa] (default: small-deflection
-    estimate); ``sigma_x_m`` the measurement σ_x per coordinate for
-    σ_E = w σ_x.  Raises :class:`CalibrationError` for unusable input (a load
-    case the model cannot solve at the start, data without information on E);
-    a Newton run that does not converge returns ``success=False`` with a
-    message.
-    """
-    d, rho, modes = _check_material(diameter_m, density_kg_per_m3, modes)
-    if sigma_x_m is not None:
-        sx = float(sigma_x_m)
-        if not (math.isfinite(sx) and sx >= 0.0):
-            raise CalibrationError(f"sigma_x_m must be finite and >= 0 (m), got {sigma_x_m!r}")
-    g = float(gravity_m_per_s2)
-    if not (math.isfinite(g) and g >= 0.0):
-        raise CalibrationError(f"gravity_m_per_s2 must be finite and >= 0, got {gravity_m_per_s2!r}")
-    ks = _make_cases(cases, d, rho, modes, include_self_weight, g)
-
+def _starting_modulus(ks, e0: float | None) -> float:
+    """The Newton start: ``e0`` if given, else the small-deflection estimate."""
     if e0 is None:
         E = _small_deflection_estimate(ks)
         if E is None:
@@ -455,20 +431,18 @@ def calibrate_youngs_modulus(cases: Sequence[BendingTest], *, diameter_m: float,
                 "cannot start: the measured vertical tip deflections do not follow the loads "
                 "(Σ c_j y_j ≤ 0 in the small-deflection estimate); check the sign convention "
                 "(y up, hung weight F_y < 0) or give e0")
-    else:
-        E = float(e0)
-        if not (math.isfinite(E) and E > 0.0):
-            raise CalibrationError(f"e0 must be a positive finite Young's modulus (Pa), got {e0!r}")
+        return E
+    E = float(e0)
+    if not (math.isfinite(E) and E > 0.0):
+        raise CalibrationError(f"e0 must be a positive finite Young's modulus (Pa), got {e0!r}")
+    return E
 
-    ev = _evaluate(ks, E)
-    if not ev.ok:
-        label, why = ev.failed
-        raise CalibrationError(f"{label}: the rod model finds no stable equilibrium for this load case at the "
-                               f"starting E = {E / 1e9:.4g} GPa ({why}); check the load and length, or give e0")
-    if ev.dG_gn <= 0.0:
-        raise CalibrationError("the tip positions do not depend on E (all loads zero and no self weight): "
-                               "the data carry no information on E")
 
+def _newton_on_g(ks, E: float, ev, rtol: float, max_iterations: int):
+    """Newton on G(E) = 0 in θ = ln E with a backtracking line search on S.
+
+    Returns (E, its evaluation, iterations, E history, success, message).
+    """
     history = [E]
     success = False
     message = f"Newton on G(E) = 0 did not converge in {max_iterations} iterations"
@@ -501,6 +475,48 @@ def calibrate_youngs_modulus(cases: Sequence[BendingTest], *, diameter_m: float,
             success = True
             message = f"converged: |ΔE|/E = {rel:.2e} < {rtol:.0e} after {it} Newton iterations"
             break
+
+    return E, ev, it, history, success, message
+
+
+def calibrate_youngs_modulus(cases: Sequence[BendingTest], *, diameter_m: float, density_kg_per_m3: float,
+                             modes: int = 8, e0: float | None = None, include_self_weight: bool = True,
+                             sigma_x_m: float | None = None, gravity_m_per_s2: float = STANDARD_GRAVITY,
+                             rtol: float = 1e-11, max_iterations: int = 50) -> CalibrationResult:
+    """Calibrate E from cantilever bending tests (paper Eq. 17–23); see the module docstring.
+
+    ``cases`` are :class:`BendingTest` (e.g. from :func:`load_bending_tests`);
+    ``diameter_m`` and ``density_kg_per_m3`` describe the rod (the density is
+    used only with ``include_self_weight``); ``modes`` is N_f of the planar
+    rod model; ``e0`` the starting E [Pa] (default: small-deflection
+    estimate); ``sigma_x_m`` the measurement σ_x per coordinate for
+    σ_E = w σ_x.  Raises :class:`CalibrationError` for unusable input (a load
+    case the model cannot solve at the start, data without information on E);
+    a Newton run that does not converge returns ``success=False`` with a
+    message.
+    """
+    d, rho, modes = _check_material(diameter_m, density_kg_per_m3, modes)
+    if sigma_x_m is not None:
+        sx = float(sigma_x_m)
+        if not (math.isfinite(sx) and sx >= 0.0):
+            raise CalibrationError(f"sigma_x_m must be finite and >= 0 (m), got {sigma_x_m!r}")
+    g = float(gravity_m_per_s2)
+    if not (math.isfinite(g) and g >= 0.0):
+        raise CalibrationError(f"gravity_m_per_s2 must be finite and >= 0, got {gravity_m_per_s2!r}")
+    ks = _make_cases(cases, d, rho, modes, include_self_weight, g)
+
+    E = _starting_modulus(ks, e0)
+
+    ev = _evaluate(ks, E)
+    if not ev.ok:
+        label, why = ev.failed
+        raise CalibrationError(f"{label}: the rod model finds no stable equilibrium for this load case at the "
+                               f"starting E = {E / 1e9:.4g} GPa ({why}); check the load and length, or give e0")
+    if ev.dG_gn <= 0.0:
+        raise CalibrationError("the tip positions do not depend on E (all loads zero and no self weight): "
+                               "the data carry no information on E")
+
+    E, ev, it, history, success, message = _newton_on_g(ks, E, ev, rtol, max_iterations)
 
     n = len(ks)
     r = ev.P - np.array([k.measured for k in ks])

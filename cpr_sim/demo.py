@@ -23,21 +23,18 @@ from tqdm import tqdm
 
 from .chains import inner_chain_stiffness
 from .params import RobotParams
-from .energy import Rod, RodLoads, analyse, build_rfrfr, centerline, solve_fgsp, solve_rod
+from .energy import Rod, RodLoads, analyse, build_model, centerline, solve_fgsp, solve_rod
 from .plots import COLORS, save_figure
 from .plots.chains import draw_chains
 
 __all__ = ["run_demo"]
 
 
-def run_demo(robot: RobotParams, out: str | Path) -> dict:
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+def _cantilevers(robot: RobotParams, out: Path) -> list[dict]:
+    """The inner chain as a cantilever under tip loads α = PL²/EI (planar and spatial rods); cantilevers.png."""
     L = robot.geometry.flexible_length_m
     k = inner_chain_stiffness(robot)
-    summary: dict = {"robot": str(robot.path), "python": platform.python_version(), "cantilevers": [], "path": []}
-
-    # 1. cantilevers ------------------------------------------------------------------------
+    rows = []
     fig = Figure(figsize=(6, 5))
     ax = fig.subplots()
     for variant in ("planar", "spatial"):
@@ -47,7 +44,7 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
             P = alpha * k.in_plane_nm2 / L**2
             eq = solve_rod(rod, RodLoads(tip_force_n=(0.0, -P, 0.0)), q0=q0)
             q0 = eq.q_e
-            summary["cantilevers"].append({
+            rows.append({
                 "model": variant, "alpha": alpha, "tip_x_over_L": float(eq.tip_position[0] / L),
                 "tip_deflection_over_L": float(-eq.tip_position[1] / L), "iterations": int(eq.iterations),
                 "stable": bool(eq.stable)})
@@ -62,13 +59,17 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     ax.grid(alpha=0.3)
     fig.tight_layout()
     save_figure(fig, out / "cantilevers.png", dpi=120)
+    return rows
 
-    # 2. symmetric opening path -------------------------------------------------------------
-    models = {v: build_rfrfr(robot, variant=v) for v in ("planar", "spatial")}
+
+def _opening_path(robot: RobotParams) -> tuple[np.ndarray, dict, list[dict], dict]:
+    """Both variants along the symmetric opening q_a = (-90 + d, -90 - d) deg: (d, lowest eigenvalues per
+    variant, summary rows, spatial shapes at d = 30/90/150 deg)."""
+    models = {v: build_model(robot, variant=v) for v in ("planar", "spatial")}
     eqs = {v: None for v in models}
     ds = np.arange(0.0, 171.0, 2.5)
     lam = {v: [] for v in models}
-    shapes = {}
+    shapes, rows = {}, []
     for d in tqdm(ds, desc="opening path", unit="pose"):
         q = np.radians([-90.0 + d, -90.0 - d])
         row = {"d_deg": float(d)}
@@ -86,7 +87,11 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
                       "inverse_condition": a.inverse_conditions(), "max_strain": a.max_strain}
             if v == "spatial" and d in (30.0, 90.0, 150.0):
                 shapes[d] = eq
-        summary["path"].append(row)
+        rows.append(row)
+    return ds, lam, rows, shapes
+
+
+def _opening_figure(ds: np.ndarray, lam: dict, out: Path) -> None:
     fig = Figure(figsize=(7, 4.5))
     ax = fig.subplots()
     for v, style in (("planar", "-"), ("spatial", "--")):
@@ -103,10 +108,9 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     ax.legend(fontsize=8)
     fig.tight_layout()
     save_figure(fig, out / "opening_path.png", dpi=120)
-    crossing = next((float(ds[i]) for i in range(1, len(ds)) if sp[i - 1] > 0 >= sp[i]), None)
-    summary["spatial_stability_lost_at_d_deg"] = crossing
-    summary["planar_stable_everywhere"] = bool(np.all(np.array(lam["planar"])[np.isfinite(lam["planar"])] > 0))
 
+
+def _shapes_figure(shapes: dict, out: Path) -> None:
     fig = Figure(figsize=(6, 6))
     ax = fig.subplots()
     for d, eq in shapes.items():
@@ -118,6 +122,20 @@ def run_demo(robot: RobotParams, out: str | Path) -> dict:
     fig.tight_layout()
     save_figure(fig, out / "shapes.png", dpi=120)
 
+
+def run_demo(robot: RobotParams, out: str | Path) -> dict:
+    """Solve and plot the default robot's rod and robot problems into ``out``; return a short summary."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    summary: dict = {"robot": str(robot.path), "python": platform.python_version(),
+                     "cantilevers": _cantilevers(robot, out), "path": []}
+    ds, lam, summary["path"], shapes = _opening_path(robot)
+    _opening_figure(ds, lam, out)
+    sp = np.array(lam["spatial"])
+    crossing = next((float(ds[i]) for i in range(1, len(ds)) if sp[i - 1] > 0 >= sp[i]), None)
+    summary["spatial_stability_lost_at_d_deg"] = crossing
+    summary["planar_stable_everywhere"] = bool(np.all(np.array(lam["planar"])[np.isfinite(lam["planar"])] > 0))
+    _shapes_figure(shapes, out)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
     return {"out": str(out), "spatial_stability_lost_at_d_deg": crossing,
             "planar_stable_everywhere": summary["planar_stable_everywhere"],

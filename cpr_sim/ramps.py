@@ -179,7 +179,7 @@ _CORE = {
 }
 
 
-@dataclass
+@dataclass(repr=False)
 class History:
     """Recorded samples of one ramp (columnar, growable, savable).
 
@@ -222,6 +222,15 @@ class History:
     def __len__(self) -> int:
         col = self._rows.get("time_s")
         return 0 if col is None else len(col)
+
+    def __repr__(self) -> str:
+        span = ""
+        if len(self):
+            t = self["time_s"]
+            span = f", {t[0]:.3g}-{t[-1]:.3g} s"
+        events = "; ".join(f"{e.kind} at ({e.q_exp_deg[0]:.2f}, {e.q_exp_deg[1]:.2f}) deg" for e in self.events)
+        return (f"History({self.engine}, {self.status}, {len(self)} samples{span}"
+                f"{', events: ' + events if events else ''}: {self.message})")
 
     def __getitem__(self, key: str) -> np.ndarray:
         if key == "delta_pz_m":

@@ -54,11 +54,11 @@ def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=No
     """Solve and assess one configuration; return the JSON-ready report (also used by tests)."""
     import numpy as np
 
-    from ..energy import analyse, build_rfrfr, solve_fgsp, solve_igsp
+    from ..energy import analyse, build_model, solve_fgsp, solve_igsp
 
     if modes is not None and modes < 1:
         raise CliError(f"--modes must be >= 1, got {modes}")
-    m = build_rfrfr(robot, variant=model, modes=modes, outer_legs=outer_legs)
+    m = build_model(robot, variant=model, modes=modes, outer_legs=outer_legs)
     if q_a_deg is not None:
         q = [float(v) for v in q_a_deg]
         if not all(math.isfinite(v) for v in q):

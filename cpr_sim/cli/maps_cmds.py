@@ -69,7 +69,7 @@ def register(subparsers) -> None:
 def _workspace(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..energy import build_rfrfr
+    from ..energy import build_model
     from ..maps.flood import FloodError, FloodSettings, Grid, default_grid
     from ..maps.pipeline import compute_map
     from .common import robot_from_args
@@ -92,7 +92,7 @@ def _workspace(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise FloodError(f"--workers must be >= 1, got {args.workers}")
     robot = robot_from_args(args)
-    model = build_rfrfr(robot, variant=args.model, modes=args.modes)
+    model = build_model(robot, variant=args.model, modes=args.modes)
     if args.space == "js":
         lo, hi = args.range if args.range else (-330.0, 150.0)
         grid = Grid.uniform("js", np.radians([lo, lo]), np.radians([hi, hi]), args.grid) if args.range \

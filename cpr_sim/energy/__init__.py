@@ -13,7 +13,7 @@ Single-rod core (this package's foundation):
 Robot model (continuum parallel robots):
 
 * :mod:`.robot` — :class:`CprModel` (legs, platform, joints, variable layout)
-  and :func:`build_rfrfr` (the prototype from its TOML file);
+  and :func:`build_model` (the prototype from its TOML file);
 * :mod:`.assembly` — total energy, closure constraints, exact derivatives;
 * :mod:`.statics` — :func:`solve_fgsp`, :func:`solve_igsp` (Newton on the
   full square system, continuation cold starts);
@@ -27,13 +27,13 @@ from .rod import (BLOCK_COMPONENT, Rod, RodEnergy, RodKinematics, RodLoads, cent
 from .rod_statics import (RodEquilibrium, RodSolveError, RodSolveSettings, RodSolveStatus, TipConstraint,
                           rod_residual, solve_rod)
 
-from .robot import CprModel, Layout, Leg, Platform, build_rfrfr
+from .robot import CprModel, Layout, Leg, Platform, build_model
 from .assembly import assembly_state, evaluate
 from .statics import Equilibrium, SolveError, SolverSettings, Status, solve_fgsp, solve_igsp
 from .stability import Analysis, analyse
 
 __all__ = [
-    "CprModel", "Layout", "Leg", "Platform", "build_rfrfr", "assembly_state", "evaluate",
+    "CprModel", "Layout", "Leg", "Platform", "build_model", "assembly_state", "evaluate",
     "Equilibrium", "SolveError", "SolverSettings", "Status", "solve_fgsp", "solve_igsp",
     "Analysis", "analyse",
     "BLOCK_COMPONENT", "Rod", "RodEnergy", "RodKinematics", "RodLoads", "centerline", "elastic_energy",

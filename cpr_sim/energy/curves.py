@@ -20,7 +20,7 @@ import numpy as np
 from ..params import RobotParams
 from ..paths import APPROACH_DELTA_DEG, approach_waypoints, sd_to_q
 from .ramp import locate_stability_loss
-from .robot import CprModel, build_rfrfr
+from .robot import CprModel, build_model
 from .stability import analyse
 from .statics import Equilibrium, solve_fgsp
 
@@ -78,7 +78,7 @@ def trace_curves(robot: RobotParams, variant: str, sigmas_deg, *, progress: bool
     for each σ. A σ where a curve is not met within δ ∈ (0.5°, 179.5°) is
     left out of that curve.
     """
-    model = build_rfrfr(robot, variant=variant) if model is None else model
+    model = build_model(robot, variant=variant) if model is None else model
     sig = sorted(float(s) for s in sigmas_deg)
     out = {"T2a": [], "TL": []}
     base = reference_state(model, sd_to_q(sig[0], APPROACH_DELTA_DEG), sig[0])

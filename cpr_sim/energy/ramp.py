@@ -20,8 +20,8 @@ Events (``q_exp``/``p_exp`` at the last state before them, like the engines):
   real robot jumps to another branch, which a quasi-static reference cannot
   follow, so the ramp stops there with status ``"limit_point"``.
 
-Columns: ``lowest_eigenvalue`` (units EI_ref/L), ``inv_cond_T1``,
-``inv_cond_T2``, ``inv_cond_U``, ``max_strain``, ``ramp_fraction``.
+Columns: ``lowest_eigenvalue`` (units EI_ref/L), ``inverse_condition_T1``,
+``inverse_condition_T2``, ``inverse_condition_U``, ``max_strain``, ``ramp_fraction``.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ import numpy as np
 
 from ..params import RobotParams
 from ..ramps import History, Ramp
-from .robot import CprModel, build_rfrfr
+from .robot import CprModel, build_model
 from ..settings import choice, positive, setting, validate
 from .assembly import evaluate
 from ..continuation import last_good
@@ -62,8 +62,8 @@ def _record(h: History, eq: Equilibrium, t: float, frac: float) -> None:
     h.append(time_s=t, q_a_rad=eq.q_a, ee_position_m=eq.ee_position, ee_rotation=eq.ee_rotation,
              kinetic_energy_j=0.0, constraint_violation_m=float(np.max(np.abs(_closure(eq)))),
              constraint_violation_rad=0.0, lowest_eigenvalue=a.lowest_eigenvalue,
-             inv_cond_T1=a.inverse_condition_T1, inv_cond_T2=a.inverse_condition_T2,
-             inv_cond_U=a.inverse_condition_U, max_strain=a.max_strain, ramp_fraction=frac,
+             inverse_condition_T1=a.inverse_condition_T1, inverse_condition_T2=a.inverse_condition_T2,
+             inverse_condition_U=a.inverse_condition_U, max_strain=a.max_strain, ramp_fraction=frac,
              t2_null_qp_fraction=a.t2_null_qp_fraction, lowest_mode_out_of_plane=a.lowest_mode_out_of_plane)
 
 
@@ -103,7 +103,7 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
              checkpoint: str | Path | None = None) -> History:
     """Follow ``ramp`` with the reference model; returns a :class:`History` with its events."""
     settings = settings or ReferenceRampSettings()
-    model = robot if isinstance(robot, CprModel) else build_rfrfr(
+    model = robot if isinstance(robot, CprModel) else build_model(
         robot, variant=settings.variant, modes=settings.modes, outer_legs=settings.outer_legs)
     h = History(f"reference-{model.variant}", ramp, plane_z_m=0.0, metadata={
         "model": model.name, "eigenvalue_units": "EI_ref / L (scaled variables)",

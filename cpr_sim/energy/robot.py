@@ -4,7 +4,7 @@ A :class:`CprModel` is a set of :class:`Leg` (each a :class:`~cpr_sim.energy.rod
 with its clamp, the motor that turns it, the rigid tip part and the joint
 that attaches it to the platform) and a :class:`Platform` (mass, centre of
 mass). It is general (any number of legs and motors, clamped or revolute
-joints, planar or spatial); :func:`build_rfrfr` makes the RFRFR prototype
+joints, planar or spatial); :func:`build_model` makes the RFRFR prototype
 from its parameter file.
 
 Variables (paper Section 3), stacked in one vector ``z = [q_a, x]`` with
@@ -33,7 +33,7 @@ from ..chains import leg_stiffnesses
 from ..params import RobotParams
 from .rod import Rod
 
-__all__ = ["Leg", "Platform", "CprModel", "Layout", "Scales", "build_rfrfr", "model_with_stiffness", "JOINT_TYPES"]
+__all__ = ["Leg", "Platform", "CprModel", "Layout", "Scales", "build_model", "model_with_stiffness", "JOINT_TYPES"]
 
 JOINT_TYPES = ("clamped", "revolute")
 
@@ -142,7 +142,7 @@ class Scales:
 class CprModel:
     """A continuum parallel robot model (planar or spatial), ready for the solvers.
 
-    Create the prototype with :func:`build_rfrfr`; any other robot by
+    Create the prototype with :func:`build_model`; any other robot by
     listing its legs.
     """
 
@@ -283,7 +283,7 @@ def _copy(model: CprModel, **kw) -> CprModel:
     return dataclasses.replace(model, **kw)
 
 
-def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | None = None,
+def build_model(robot: RobotParams, *, variant: str = "spatial", modes: int | None = None,
                 outer_legs: str | None = None, smear_spacer_mass: bool = True,
                 steps: int | None = None) -> CprModel:
     """The RFRFR prototype's reference model from its parameters.
@@ -350,7 +350,7 @@ def model_with_stiffness(robot: RobotParams, variant: str, stiffness: dict[str, 
     ``stiffness`` maps ``"inner"`` and ``"outer"`` (ONE outer chain; the
     lumped outer leg gets twice it, as in :func:`cpr_sim.chains.leg_stiffnesses`).
     """
-    m = build_rfrfr(robot, variant=variant)
+    m = build_model(robot, variant=variant)
     legs = []
     for leg in m.legs:
         k = np.asarray(stiffness["inner" if leg.name == "inner" else "outer"], float)

@@ -46,7 +46,7 @@ def inverse_condition(M: np.ndarray) -> float:
     return float(s[k - 1] / s[0])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Analysis:
     """Singularity, stability and strain assessment of one equilibrium.
 
@@ -76,6 +76,17 @@ class Analysis:
     lowest_mode_out_of_plane: float
     #: rows of C_si for the uncontrolled platform coordinates q_u (SI), (n_u, 3); None without the maps
     c_u: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    def __repr__(self) -> str:
+        flags = [name for name, on in (("Type-1", self.type1_singular), ("Type-2", self.type2_singular),
+                                       ("leg (U)", self.leg_singular)) if on]
+        mode = "" if self.stable else (" (lowest mode out of plane)" if self.lowest_mode_out_of_plane > 0.5
+                                       else " (lowest mode in plane)")
+        return (f"Analysis({'stable' if self.stable else 'UNSTABLE' + mode}, lowest eigenvalue "
+                f"{self.lowest_eigenvalue:.4g} EI_ref/L, 1/cond T1 {self.inverse_condition_T1:.2e} "
+                f"T2 {self.inverse_condition_T2:.2e} U {self.inverse_condition_U:.2e} "
+                f"(threshold {self.threshold:.0e}{'; singular: ' + ', '.join(flags) if flags else ''}), "
+                f"max strain {100 * self.max_strain:.3g} % (limit {100 * self.strain_limit:.3g} %))")
 
     @cached_property
     def t2_null_qp_fraction(self) -> float:

@@ -92,7 +92,7 @@ class SolverSettings:
         validate(self)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Equilibrium:
     """A solved (or failed) geometrico-static configuration.
 
@@ -114,6 +114,14 @@ class Equilibrium:
     problem: str = "fgsp"
     #: the solver's order-2 evaluation at exactly (z, λ), reused by analyse(); None if not made
     evaluation: Evaluation | None = field(default=None, repr=False, compare=False)
+
+    def __repr__(self) -> str:
+        if not self.success:
+            return f"Equilibrium({self.problem}, {self.model.variant}, failed ({self.status.name}): {self.message})"
+        q = ", ".join(f"{v:.3f}" for v in self.q_a_deg)
+        p = ", ".join(f"{v * 1e3:.2f}" for v in self.ee_position)
+        return (f"Equilibrium({self.problem}, {self.model.variant}: q_a = ({q}) deg, EE = ({p}) mm, "
+                f"{self.iterations} Newton iterations, residual {self.residual_norm:.1e}; {self.message})")
 
     @property
     def q_a(self) -> np.ndarray:
@@ -144,8 +152,6 @@ class Equilibrium:
     def ee_angle(self) -> float:
         """In-plane platform angle φ [rad]."""
         return float(self.z[self.model.layout.pose_index[2 if self.model.planar else 3]])
-
-
 
 
 # --------------------------------------------------------------------------- #

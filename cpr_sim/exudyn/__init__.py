@@ -5,7 +5,7 @@ Never imports another backend. Exudyn is imported inside the functions, so
 ``import cpr_sim.exudyn`` is cheap.
 """
 
-from .builder import ExudynModel, RodModel, beam_section_matrices, build_cantilever, build_robot, build_rod
+from .builder import ExudynModel, RodModel, beam_section_matrices, build_cantilever, build_model, build_rod
 from .identify import ChainIdentification, identified_robot_stiffness_table, identify_chain_stiffness
 from .ramp import reach, run_dynamic, run_ramp, settle
 from .settings import ExudynSettings, SettingsError
@@ -16,7 +16,7 @@ from .stability import (SparseTangent, StabilityResult, TangentMatrices, builtin
 __all__ = [
     "run_ramp", "settle", "run_dynamic", "reach",
     "ExudynSettings", "SettingsError",
-    "ExudynModel", "RodModel", "build_robot", "build_rod", "build_cantilever", "beam_section_matrices",
+    "ExudynModel", "RodModel", "build_model", "build_rod", "build_cantilever", "beam_section_matrices",
     "StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
     "stability_eigenvalues", "builtin_eigenvalues",
     "ChainIdentification", "identify_chain_stiffness", "identified_robot_stiffness_table",

@@ -40,7 +40,7 @@ from ..params import RobotParams
 from ..paths import ASSEMBLY_Q_RAD
 from .settings import ExudynSettings
 
-__all__ = ["ExudynModel", "RodModel", "build_robot", "build_rod", "build_cantilever", "beam_section_matrices",
+__all__ = ["ExudynModel", "RodModel", "build_model", "build_rod", "build_cantilever", "beam_section_matrices",
            "SHEAR_COEFFICIENT_CIRCLE"]
 
 #: Timoshenko shear coefficient of a solid circular section, 6 (1 + nu) / (7 + 6 nu) at nu = 0.3.
@@ -255,7 +255,7 @@ class ExudynModel:
                 "ode2_coordinates": self.n_ode2, "algebraic_equations": int(self.mbs.systemData.AEsize())}
 
 
-def build_robot(robot: RobotParams, settings: ExudynSettings | None = None) -> ExudynModel:
+def build_model(robot: RobotParams, settings: ExudynSettings | None = None) -> ExudynModel:
     """Build the Exudyn model of ``robot`` at the assembly pose (both motors at -90 deg).
 
     Returns an :class:`ExudynModel` (assembled; motor angles = assembly pose).
@@ -265,7 +265,7 @@ def build_robot(robot: RobotParams, settings: ExudynSettings | None = None) -> E
     exu, eii = exudyn_module(), item_interface()
     settings = settings or ExudynSettings()
     if robot.geometry.motor_distance_m != 0.0:
-        raise NotImplementedError(f"build_robot: geometry.motor_distance_m = {robot.geometry.motor_distance_m:g}; "
+        raise NotImplementedError(f"build_model: geometry.motor_distance_m = {robot.geometry.motor_distance_m:g}; "
                                   "only coaxial motors (0) are modelled by the Exudyn backend")
     geo, ch, sp, ee = robot.geometry, robot.chains, robot.spacers, robot.end_effector
     q0 = ASSEMBLY_Q_RAD
@@ -314,7 +314,7 @@ def build_robot(robot: RobotParams, settings: ExudynSettings | None = None) -> E
     ee_pos = tip_r * d0
     ee_node, ee_body = rigid_body("ee", ee_pos, q0[0], ee.mass_kg, ee.inertia_kg_m2)
     if any(ee.com_offset_m):
-        raise NotImplementedError("build_robot: end_effector.com_offset_m must be [0, 0, 0] (centre of mass on the "
+        raise NotImplementedError("build_model: end_effector.com_offset_m must be [0, 0, 0] (centre of mass on the "
                                   f"joint axis) for the Exudyn backend, got {ee.com_offset_m}")
     n_outer_spacers = 2  # outer tip body carries both outer chains' clamps: give it two spacers' worth of mass
     w, ls = sp.width_m, sp.length_along_rod_m

@@ -42,7 +42,7 @@ import math
 import sys
 from pathlib import Path
 
-from cpr_sim.exudyn import ExudynSettings, build_robot
+from cpr_sim.exudyn import ExudynSettings, build_model
 from cpr_sim.exudyn.ramp import reach
 from cpr_sim.params import load_robot
 
@@ -52,7 +52,7 @@ SETTINGS = {settings_dict!r}
 def build():
     """The ExudynModel (handles: motor_constraints, ee_body, spacer_bodies, rod_nodes, ...)."""
     robot = load_robot(Path(__file__).with_name({toml_name!r}))
-    return build_robot(robot, ExudynSettings(**SETTINGS))
+    return build_model(robot, ExudynSettings(**SETTINGS))
 
 
 if __name__ == "__main__":
@@ -68,7 +68,7 @@ if __name__ == "__main__":
 def export_model(robot: RobotParams, out_dir: str | Path, *, stem: str = "rfrfr_exudyn",
                  settings: ExudynSettings | None = None) -> tuple[Path, Path]:
     """Write ``<out_dir>/<stem>.toml`` and ``<out_dir>/<stem>.py``; returns both paths."""
-    from .builder import build_robot
+    from .builder import build_model
 
     settings = settings or ExudynSettings()
     if not stem or "/" in stem or not stem.replace("_", "").replace("-", "").isalnum():
@@ -82,7 +82,7 @@ def export_model(robot: RobotParams, out_dir: str | Path, *, stem: str = "rfrfr_
     toml_path, py_path = out / f"{stem}.toml", out / f"{stem}.py"
     if src.resolve() != toml_path.resolve():
         shutil.copyfile(src, toml_path)
-    model = build_robot(robot, settings)
+    model = build_model(robot, settings)
     d = model.describe()
     sdict = dataclasses.asdict(settings)
     py_path.write_text(_TEMPLATE.format(

@@ -4,7 +4,7 @@ The reference model replaces a chain (``n`` rods stacked along z at spacing h,
 tied by ``n_b`` rigid spacers) by one beam with K = diag(K_x, K_y, K_z)
 (in-plane bending, out-of-plane bending, torsion; paper Appendix A,
 :func:`cpr_sim.chains.chain_stiffness`). Here the chain is built exactly as
-:func:`~cpr_sim.exudyn.builder.build_robot` builds it -- the same rod section
+:func:`~cpr_sim.exudyn.builder.build_model` builds it -- the same rod section
 and element count, the rods at ``rod_z_offsets``, the spacers as rigid bodies
 clamped to every rod at ``spacer_arclengths`` -- but alone: along +x from a
 clamp fixed to the ground at the origin, with a rigid tip body clamped to all
@@ -96,7 +96,7 @@ def _log_so3(r: np.ndarray) -> np.ndarray:
 
 def build_chain(robot: RobotParams, chain: str = "inner", *, n_rods: int | None = None,
                 settings: ExudynSettings | None = None) -> ChainModel:
-    """Build one chain of ``robot`` as :func:`build_robot` does, alone (module docstring).
+    """Build one chain of ``robot`` as :func:`build_model` does, alone (module docstring).
 
     ``n_rods`` overrides the chain's rod count (1 gives an isolated rod with its spacers).
     """

@@ -40,7 +40,7 @@ import numpy as np
 from ..params import RobotParams
 from ..ramps import History, Ramp, SettledState, detect_sign_change, detect_snap
 from ._quiet import no_solution_file
-from .builder import ExudynModel, build_robot
+from .builder import ExudynModel, build_model
 from .settings import ExudynSettings
 from .stability import mass_matrix, stability_eigenvalues, static_residual
 from ..paths import motor_path
@@ -134,7 +134,7 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     whether the state is stable (corrected eigenvalues) and its lowest ω².
     """
     settings = _check_inputs(robot, settings)
-    model = build_robot(robot, settings)
+    model = build_model(robot, settings)
     _, ok, msg = reach(model, q_a_rad, approach)
     q = tuple(float(v) for v in q_a_rad)
     if not ok:
@@ -319,7 +319,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     settings = _check_inputs(robot, settings)
     if not isinstance(ramp, Ramp):
         raise TypeError(f"ramp must be a cpr_sim.ramps.Ramp, got {type(ramp).__name__}")
-    model = build_robot(robot, settings)
+    model = build_model(robot, settings)
     h = History("exudyn", ramp, plane_z_m=0.0, metadata={
         "settings": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
         "model": model.describe(), "robot": robot.path,

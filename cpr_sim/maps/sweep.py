@@ -19,7 +19,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
 from pathlib import Path
 
-from ..energy import build_rfrfr
+from ..energy import build_model
 from .flood import FloodError, FloodSettings, default_grid
 from .parallel import default_workers
 from .pipeline import compute_map
@@ -45,7 +45,7 @@ def run_member(robot_file: str, n_b: int, out: str, *, variant: str = "spatial",
         s["reused"] = True
         return s
     robot = load_robot(robot_file).replace({"chains.connecting_constraints": int(n_b)})
-    model = build_rfrfr(robot, variant=variant, modes=modes)
+    model = build_model(robot, variant=variant, modes=modes)
     m = compute_map(model, default_grid(space, grid_n), seed=seed, out_dir=d, workers=1,
                     settings=FloodSettings(progress=False), extra_meta={"n_b": int(n_b)})
     s = read_json(d / SUMMARY_FILE)

@@ -2,7 +2,7 @@
 
 Public API::
 
-    build_model(robot, settings=None) -> MujocoRobot        # compiled model + handles
+    build_model(robot, settings=None) -> MujocoModel        # compiled model + handles
     build_spec(robot, settings=None) -> (MjSpec, ModelHandles)
     export_mjcf(robot, path=None, settings=None) -> Path     # models/generated/<robot>.xml
     run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None) -> History
@@ -22,7 +22,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 # access (PEP 562), so that ``cpr_sim.mujoco.settings`` (plain dataclasses) can
 # be read, e.g. by the CLI, without importing MuJoCo itself.
 _EXPORTS = {
-    "CHAINS": "generator", "ModelHandles": "generator", "MujocoRobot": "generator", "build_model": "generator",
+    "CHAINS": "generator", "ModelHandles": "generator", "MujocoModel": "generator", "build_model": "generator",
     "build_spec": "generator", "export_mjcf": "generator",
     "RodSection": "rod", "build_cantilever": "rod", "node_layout": "rod",
     "MujocoSettings": "settings", "SettingsError": "settings",

@@ -49,7 +49,7 @@ from ..paths import ASSEMBLY_Q_RAD
 from .rod import RodHandles, RodSection, add_rod
 from .settings import MujocoSettings
 
-__all__ = ["ModelHandles", "MujocoRobot", "build_spec", "build_model", "export_mjcf", "CHAINS",
+__all__ = ["ModelHandles", "MujocoModel", "build_spec", "build_model", "export_mjcf", "CHAINS",
            "DEFAULT_EXPORT_DIR"]
 
 #: Chain names: the inner chain (motor 1) and the two outer chains (motor 2).
@@ -97,7 +97,7 @@ class ModelHandles:
     segments_per_rod: int = 0
 
 
-class MujocoRobot:
+class MujocoModel:
     """A compiled model with its spec, handles and resolved indices.
 
     Attributes: ``robot`` (parameters), ``settings``, ``spec`` (MjSpec),
@@ -180,24 +180,41 @@ def _check_buildable(robot: RobotParams, settings: MujocoSettings) -> None:
                              f"({rods.diameter_m:g} m); a spacer must enclose them")
 
 
-def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tuple[mujoco.MjSpec, ModelHandles]:
-    """Build the MjSpec of ``robot`` in its assembly pose; return it with its handles.
+@dataclass
+class _Build:
+    """What the part builders of :func:`build_spec` share: the spec under construction and its handles."""
 
-    Raises :class:`~cpr_sim.params.ParameterError` naming the parameter when
-    the robot cannot be built (see :func:`_check_buildable`).
-    """
-    settings = settings or MujocoSettings()
-    _check_buildable(robot, settings)
-    g, c, rods, sp, ee = robot.geometry, robot.chains, robot.rods, robot.spacers, robot.end_effector
-    if g.motor_distance_m != 0.0:
-        raise ParameterError(f"{robot.path}: [geometry] motor_distance_m = {g.motor_distance_m:g}: the MuJoCo "
-                             "generator builds the coaxial design (l_AB = 0) only")
-    L, nb = g.flexible_length_m, c.connecting_constraints
-    n_seg = settings.segments_per_span * (nb + 1)
-    n_spans = nb + 1
-    section = RodSection(rods.radius_m, rods.bending_stiffness_nm2,
-                         rods.torsional_stiffness_nm2 * settings.rod_twist_stiffness_scale, rods.density_kg_per_m3)
+    spec: mujoco.MjSpec
+    robot: RobotParams
+    settings: MujocoSettings
+    chains: dict = field(default_factory=dict)
+    spacers: dict = field(default_factory=dict)
+    rods: dict = field(default_factory=dict)
+    rod_tips: dict = field(default_factory=dict)
+    welds: list = field(default_factory=list)
 
+    def add_weld(self, name: str, body1: str, body2: str, anchor_in_body2: np.ndarray) -> None:
+        data = np.zeros(12)
+        data[:3] = anchor_in_body2
+        data[10] = 1.0  # torquescale; relpose left zero: MuJoCo computes it at qpos0 (the assembly pose)
+        self.spec.add_equality(name=name, name1=body1, name2=body2, data=list(data),
+                               type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                               solref=list(self.settings.weld_solref), solimp=list(self.settings.weld_solimp))
+        self.welds.append(name)
+
+
+def _chain_z(robot: RobotParams) -> dict[str, float]:
+    zo = robot.chains.outer_chain_offset_m
+    return {"inner": 0.0, "outer_pos": zo, "outer_neg": -zo}
+
+
+def _chain_rods(robot: RobotParams) -> dict[str, int]:
+    c = robot.chains
+    return {"inner": c.inner_rods, "outer_pos": c.outer_rods, "outer_neg": c.outer_rods}
+
+
+def _new_spec(robot: RobotParams, settings: MujocoSettings) -> mujoco.MjSpec:
+    """Options, rendering defaults and the scene (light, cameras, backdrop, motor axis)."""
     spec = mujoco.MjSpec()
     spec.modelname = "rfrfr_" + "".join(ch if ch.isalnum() else "_" for ch in robot.name).strip("_").lower()
     spec.compiler.degree = False
@@ -223,26 +240,15 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     wb.add_camera(name="oblique", pos=[1.4, -0.6, 1.6], xyaxes=[0.75, 0, -0.66, 0.2, 0.96, 0.23], fovy=45)
     wb.add_geom(name="motor_axis", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.004, 0.06, 0],
                 rgba=[0.3, 0.3, 0.3, 1], contype=0, conaffinity=0)
+    return spec
 
-    q0 = ASSEMBLY_Q_RAD
-    z_in = rod_z_offsets(c.inner_rods, c.rod_spacing_m, 0.0)
-    chain_z = {"inner": 0.0, "outer_pos": c.outer_chain_offset_m, "outer_neg": -c.outer_chain_offset_m}
-    chain_n = {"inner": c.inner_rods, "outer_pos": c.outer_rods, "outer_neg": c.outer_rods}
-    s_spacers = spacer_arclengths(L, nb)
-    handles_chains, handles_spacers, handles_rods, rod_tips, welds = {}, {}, {}, {}, []
-    weld_kw = dict(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
-                   solref=list(settings.weld_solref), solimp=list(settings.weld_solimp))
 
-    def add_weld(name: str, body1: str, body2: str, anchor_in_body2: np.ndarray) -> None:
-        data = np.zeros(12)
-        data[:3] = anchor_in_body2
-        data[10] = 1.0  # torquescale; relpose left zero: MuJoCo computes it at qpos0 (the assembly pose)
-        spec.add_equality(name=name, name1=body1, name2=body2, data=list(data), **weld_kw)
-        welds.append(name)
-
+def _add_motors(b: _Build) -> dict:
+    """The two motor bodies (hinge, hub, position servo) at the assembly pose; returns them by name."""
+    c, settings = b.robot.chains, b.settings
     motors = {}
-    for i, (mname, q) in enumerate(zip(("motor1", "motor2"), q0)):
-        mb = wb.add_body(name=mname, pos=[0, 0, 0], quat=_quat_z(q))
+    for i, (mname, q) in enumerate(zip(("motor1", "motor2"), ASSEMBLY_Q_RAD)):
+        mb = b.spec.worldbody.add_body(name=mname, pos=[0, 0, 0], quat=_quat_z(q))
         mb.explicitinertial = True
         mb.ipos = [0.0, 0.0, 0.0]
         mb.mass, mb.inertia = 0.05, [1e-4, 1e-4, 1e-4]
@@ -251,60 +257,74 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
         hub_z = 0.012 if i == 0 else c.outer_chain_offset_m + 0.012
         mb.add_geom(name=f"{mname}/hub", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.006, hub_z],
                     pos=[0.0, 0, 0], rgba=[0.35, 0.35, 0.4, 1], contype=0, conaffinity=0, mass=0)
-        act = spec.add_actuator(name=mname, target=mname, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act = b.spec.add_actuator(name=mname, target=mname, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_position(kp=settings.motor_kp_nm_per_rad, kv=settings.motor_kv_nms_per_rad)
         motors[mname] = mb
+    return motors
 
-    chain_motor = {"inner": "motor1", "outer_pos": "motor2", "outer_neg": "motor2"}
-    x0 = g.rigid_base_length_m
-    inner_rod0 = None
-    for chain in CHAINS:
-        zc, nr = chain_z[chain], chain_n[chain]
-        zs = rod_z_offsets(nr, c.rod_spacing_m, zc)
-        parent = motors[chain_motor[chain]]
-        half_z = 0.5 * (nr - 1) * c.rod_spacing_m + rods.diameter_m
-        parent.add_geom(name=f"{chain}/clamp", type=mujoco.mjtGeom.mjGEOM_BOX,
-                        size=[max(x0, 0.002), 0.004, half_z], pos=[0.0, 0, zc], rgba=[0.2, 0.2, 0.25, 1],
-                        contype=0, conaffinity=0, mass=0)
-        rod_handles = []
-        # Mirror-symmetric carriers for the outer chains (+z_o: its first rod, -z_o: its last one).
-        carrier = (nr - 1 - _CARRIER % nr) if chain == "outer_neg" else _CARRIER % nr
-        for k, z in enumerate(zs):
-            rh = add_rod(parent, name=f"{chain}/rod{k}", origin_m=np.array([x0, 0.0, z]), length_m=L,
-                         n_spans=n_spans, nodes_per_span=settings.segments_per_span, section=section, damping_time_s=settings.rod_damping_time_s,
-                         twist_armature_kg_m2=settings.twist_armature_kg_m2, rgba=_COLOURS[chain])
-            rod_handles.append(rh)
-            handles_rods[rh.name] = rh
-            rod_tips[rh.name] = rh.tip_body
-        handles_chains[chain] = tuple(r.name for r in rod_handles)
-        # Spacers: rigid children of rod 0, welded to every other rod of the chain.
-        names = []
-        sz = 0.5 * (nr - 1) * c.rod_spacing_m + 0.5 * rods.diameter_m + 0.001
-        a, b_ = sp.length_along_rod_m, sp.width_m
-        for kk, s in enumerate(s_spacers, start=1):
-            piece0, x_local = rod_handles[carrier].piece_at(s)
-            sname = f"{chain}/spacer{kk}"
-            body = spec.body(piece0).add_body(name=sname, pos=[x_local, 0, zc - zs[carrier]])
-            body.explicitinertial = True
-            body.ipos = [0.0, 0.0, 0.0]  # MJCF export writes <inertial> only with ipos set
-            body.mass = sp.mass_kg
-            body.inertia = [sp.mass_kg / 12 * (b_**2 + (2 * sz) ** 2), sp.mass_kg / 12 * (a**2 + (2 * sz) ** 2),
-                            sp.mass_kg / 12 * (a**2 + b_**2)]
-            body.add_geom(name=f"{sname}/geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[a / 2, b_ / 2, sz],
-                          rgba=[0.15, 0.15, 0.15, 0.9], contype=0, conaffinity=0, mass=0)
-            for rk in (k for k in range(nr) if k != carrier):
-                add_weld(f"{chain}/rod{rk}/spacer{kk}", rod_handles[rk].piece_at(s)[0], sname,
-                         np.array([0.0, 0.0, zs[rk] - zc]))
-            names.append(sname)
-        handles_spacers[chain] = tuple(names)
-        if chain == "inner":
-            inner_rod0 = (rod_handles[carrier], zs[carrier])
 
-    # End effector (E_A): rigid child of inner rod 0's tip; the joint axis is at the chain centre.
-    rh0, z0 = inner_rod0
+def _add_spacers(b: _Build, chain: str, rod_handles: list, carrier: int, zs: np.ndarray) -> None:
+    """Spacers of ``chain``: rigid children of the carrier rod, welded to every other rod of the chain."""
+    robot = b.robot
+    c, rods, sp = robot.chains, robot.rods, robot.spacers
+    zc, nr = _chain_z(robot)[chain], _chain_rods(robot)[chain]
+    names = []
+    sz = 0.5 * (nr - 1) * c.rod_spacing_m + 0.5 * rods.diameter_m + 0.001
+    a, b_ = sp.length_along_rod_m, sp.width_m
+    for kk, s in enumerate(spacer_arclengths(robot.geometry.flexible_length_m, c.connecting_constraints), start=1):
+        piece0, x_local = rod_handles[carrier].piece_at(s)
+        sname = f"{chain}/spacer{kk}"
+        body = b.spec.body(piece0).add_body(name=sname, pos=[x_local, 0, zc - zs[carrier]])
+        body.explicitinertial = True
+        body.ipos = [0.0, 0.0, 0.0]  # MJCF export writes <inertial> only with ipos set
+        body.mass = sp.mass_kg
+        body.inertia = [sp.mass_kg / 12 * (b_**2 + (2 * sz) ** 2), sp.mass_kg / 12 * (a**2 + (2 * sz) ** 2),
+                        sp.mass_kg / 12 * (a**2 + b_**2)]
+        body.add_geom(name=f"{sname}/geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[a / 2, b_ / 2, sz],
+                      rgba=[0.15, 0.15, 0.15, 0.9], contype=0, conaffinity=0, mass=0)
+        for rk in (k for k in range(nr) if k != carrier):
+            b.add_weld(f"{chain}/rod{rk}/spacer{kk}", rod_handles[rk].piece_at(s)[0], sname,
+                       np.array([0.0, 0.0, zs[rk] - zc]))
+        names.append(sname)
+    b.spacers[chain] = tuple(names)
+
+
+def _add_chain(b: _Build, chain: str, parent, section: RodSection) -> tuple:
+    """One chain: its clamp on the motor body, its rods and its spacers; returns (carrier rod, its z)."""
+    robot, settings = b.robot, b.settings
+    c, rods = robot.chains, robot.rods
+    L, n_spans = robot.geometry.flexible_length_m, c.connecting_constraints + 1
+    x0 = robot.geometry.rigid_base_length_m
+    zc, nr = _chain_z(robot)[chain], _chain_rods(robot)[chain]
+    zs = rod_z_offsets(nr, c.rod_spacing_m, zc)
+    half_z = 0.5 * (nr - 1) * c.rod_spacing_m + rods.diameter_m
+    parent.add_geom(name=f"{chain}/clamp", type=mujoco.mjtGeom.mjGEOM_BOX,
+                    size=[max(x0, 0.002), 0.004, half_z], pos=[0.0, 0, zc], rgba=[0.2, 0.2, 0.25, 1],
+                    contype=0, conaffinity=0, mass=0)
+    rod_handles = []
+    # Mirror-symmetric carriers for the outer chains (+z_o: its first rod, -z_o: its last one).
+    carrier = (nr - 1 - _CARRIER % nr) if chain == "outer_neg" else _CARRIER % nr
+    for k, z in enumerate(zs):
+        rh = add_rod(parent, name=f"{chain}/rod{k}", origin_m=np.array([x0, 0.0, z]), length_m=L,
+                     n_spans=n_spans, nodes_per_span=settings.segments_per_span, section=section,
+                     damping_time_s=settings.rod_damping_time_s,
+                     twist_armature_kg_m2=settings.twist_armature_kg_m2, rgba=_COLOURS[chain])
+        rod_handles.append(rh)
+        b.rods[rh.name] = rh
+        b.rod_tips[rh.name] = rh.tip_body
+    b.chains[chain] = tuple(r.name for r in rod_handles)
+    _add_spacers(b, chain, rod_handles, carrier, zs)
+    return rod_handles[carrier], zs[carrier]
+
+
+def _add_end_effector(b: _Build, carrier, carrier_z: float) -> None:
+    """The EE body (E_A) on the inner carrier rod's tip, welded to the other inner rods, and the outer tip
+    body (E_B + E_C) on the EE revolute joint, welded to every outer rod's tip."""
+    robot, settings = b.robot, b.settings
+    g, c, rods, ee = robot.geometry, robot.chains, robot.rods, robot.end_effector
     tip_len = g.rigid_tip_length_m
-    tip_x = L - rh0.node_s_m[-1]
-    eeb = spec.body(rh0.tip_body).add_body(name="ee", pos=[tip_x + tip_len, 0, -z0])
+    tip_x = g.flexible_length_m - carrier.node_s_m[-1]
+    eeb = b.spec.body(carrier.tip_body).add_body(name="ee", pos=[tip_x + tip_len, 0, -carrier_z])
     eeb.explicitinertial = True
     eeb.mass = ee.mass_kg
     eeb.ipos = list(ee.com_offset_m)
@@ -313,9 +333,9 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     half_in = 0.5 * (c.inner_rods - 1) * c.rod_spacing_m + rods.diameter_m
     eeb.add_geom(name="ee/block", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.015, 0.015, half_in],
                  pos=[0.0, 0, 0], rgba=[0.8, 0.2, 0.2, 1], contype=0, conaffinity=0, mass=0)
+    z_in = rod_z_offsets(c.inner_rods, c.rod_spacing_m, 0.0)
     for rk in (k for k in range(c.inner_rods) if k != _CARRIER % c.inner_rods):
-        add_weld(f"inner/rod{rk}/tip", rod_tips[f"inner/rod{rk}"], "ee", np.array([-tip_len, 0.0, z_in[rk]]))
-    # Outer tip body (E_B + E_C turn together) on the EE revolute joint about z.
+        b.add_weld(f"inner/rod{rk}/tip", b.rod_tips[f"inner/rod{rk}"], "ee", np.array([-tip_len, 0.0, z_in[rk]]))
     ot = eeb.add_body(name="outer_tip", pos=[0, 0, 0])
     ot.explicitinertial = True
     ot.ipos = [0.0, 0.0, 0.0]
@@ -327,22 +347,45 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     ot.add_geom(name="outer_tip/axle", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.004, zo + 0.01, 0],
                 rgba=[0.6, 0.6, 0.65, 1], contype=0, conaffinity=0, mass=0)
     for chain in ("outer_pos", "outer_neg"):
-        zs = rod_z_offsets(c.outer_rods, c.rod_spacing_m, chain_z[chain])
+        zs = rod_z_offsets(c.outer_rods, c.rod_spacing_m, _chain_z(robot)[chain])
         for rk, z in enumerate(zs):
             rname = f"{chain}/rod{rk}"
-            add_weld(f"{rname}/tip", rod_tips[rname], "outer_tip", np.array([-tip_len, 0.0, z]))
-
-    handles = ModelHandles(chains=handles_chains, spacer_bodies=handles_spacers, rods=handles_rods,
-                           rod_tips=rod_tips, welds=tuple(welds), segments_per_rod=n_seg)
-    return spec, handles
+            b.add_weld(f"{rname}/tip", b.rod_tips[rname], "outer_tip", np.array([-tip_len, 0.0, z]))
 
 
-def build_model(robot: RobotParams, settings: MujocoSettings | None = None) -> MujocoRobot:
+def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tuple[mujoco.MjSpec, ModelHandles]:
+    """Build the MjSpec of ``robot`` in its assembly pose; return it with its handles.
+
+    Composed of part builders: the scene, the motors, each chain (clamp, rods,
+    spacers) and the end effector. Raises
+    :class:`~cpr_sim.params.ParameterError` naming the parameter when the
+    robot cannot be built (see :func:`_check_buildable`).
+    """
+    settings = settings or MujocoSettings()
+    _check_buildable(robot, settings)
+    g, rods = robot.geometry, robot.rods
+    if g.motor_distance_m != 0.0:
+        raise ParameterError(f"{robot.path}: [geometry] motor_distance_m = {g.motor_distance_m:g}: the MuJoCo "
+                             "generator builds the coaxial design (l_AB = 0) only")
+    section = RodSection(rods.radius_m, rods.bending_stiffness_nm2,
+                         rods.torsional_stiffness_nm2 * settings.rod_twist_stiffness_scale, rods.density_kg_per_m3)
+    b = _Build(_new_spec(robot, settings), robot, settings)
+    motors = _add_motors(b)
+    chain_motor = {"inner": "motor1", "outer_pos": "motor2", "outer_neg": "motor2"}
+    carriers = {chain: _add_chain(b, chain, motors[chain_motor[chain]], section) for chain in CHAINS}
+    _add_end_effector(b, *carriers["inner"])
+    handles = ModelHandles(chains=b.chains, spacer_bodies=b.spacers, rods=b.rods, rod_tips=b.rod_tips,
+                           welds=tuple(b.welds), segments_per_rod=settings.segments_per_span
+                           * (robot.chains.connecting_constraints + 1))
+    return b.spec, handles
+
+
+def build_model(robot: RobotParams, settings: MujocoSettings | None = None) -> MujocoModel:
     """Build and compile the detailed model of ``robot``."""
     settings = settings or MujocoSettings()
     spec, handles = build_spec(robot, settings)
     model = spec.compile()
-    return MujocoRobot(robot, settings, spec, model, handles)
+    return MujocoModel(robot, settings, spec, model, handles)
 
 
 def export_mjcf(robot: RobotParams, path: str | Path | None = None,

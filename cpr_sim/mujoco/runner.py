@@ -36,7 +36,7 @@ import numpy as np
 from ..params import RobotParams
 from ..paths import ASSEMBLY_Q_RAD
 from ..ramps import History, Ramp, SettledState, detect_out_of_plane, detect_snap
-from .generator import MujocoRobot, build_model
+from .generator import MujocoModel, build_model
 from .settings import MujocoSettings
 
 __all__ = ["MujocoRun", "run_ramp", "settle", "PHASES"]
@@ -53,7 +53,7 @@ class MujocoRun:
     """
 
     def __init__(self, robot: RobotParams, settings: MujocoSettings | None = None,
-                 model: MujocoRobot | None = None) -> None:
+                 model: MujocoModel | None = None) -> None:
         self.settings = settings or MujocoSettings()
         self.mr = model if model is not None else build_model(robot, self.settings)
         self.model = self.mr.model

@@ -46,9 +46,9 @@ def draw_chains(ax, eq: Equilibrium, *, label: bool = True, alpha: float = 1.0, 
         ax.plot([0], [0], "k+", ms=10)
 
 
-def plot_equilibrium(eq: Equilibrium, path: str | Path, title: str | None = None) -> Path:
-    """Save a figure of ``eq`` (plane view; plus a 3-D view for the spatial model)."""
-
+def plot_equilibrium(eq: Equilibrium, path: str | Path | None = None, title: str | None = None) -> Figure:
+    """A figure of ``eq`` (plane view; plus a 3-D view for the spatial model), saved at ``path`` if given
+    (format from the suffix: .png, .svg, .pdf)."""
     spatial = not eq.model.planar
     fig = Figure(figsize=(11 if spatial else 6, 5.5))
     ax = fig.add_subplot(1, 2 if spatial else 1, 1)
@@ -75,4 +75,6 @@ def plot_equilibrium(eq: Equilibrium, path: str | Path, title: str | None = None
         ax3.set_box_aspect((1, 1, 1))
         ax3.set_title(f"3-D view (max |z| = {np.max(np.abs(pts[:, 2])) * 1e3:.2f} mm)")
     fig.tight_layout()
-    return save_figure(fig, path, dpi=120)
+    if path is not None:
+        save_figure(fig, path, dpi=120)
+    return fig

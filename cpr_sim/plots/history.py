@@ -16,9 +16,9 @@ _EVENT_STYLE = {"snap": ("k", "snap"), "limit_point": ("k", "limit point"), "out
                 "bifurcation": ("g", "bifurcation"), "failure": ("r", "failure")}
 
 
-def plot_history(h: History, path: str | Path, title: str | None = None) -> Path:
-    """Four panels against time; events marked with vertical lines. Returns the written path."""
-
+def plot_history(h: History, path: str | Path | None = None, title: str | None = None) -> Figure:
+    """Four panels against time, events marked with vertical lines; saved at ``path`` if given
+    (format from the suffix: .png, .svg, .pdf)."""
     t = h["time_s"]
     fig = Figure(figsize=(11, 7))
     axs = fig.subplots(2, 2)
@@ -58,4 +58,6 @@ def plot_history(h: History, path: str | Path, title: str | None = None) -> Path
         axs[0, 1].plot(ev.p_exp_m[0] * 1e3, ev.p_exp_m[1] * 1e3, "o", color=_EVENT_STYLE.get(ev.kind, ("r",))[0])
     fig.suptitle(title or f"{h.engine} ramp: {h.status} — {h.message}"[:120], fontsize=10)
     fig.tight_layout()
-    return save_figure(fig, path, dpi=110)
+    if path is not None:
+        save_figure(fig, path, dpi=110)
+    return fig

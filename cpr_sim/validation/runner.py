@@ -154,7 +154,7 @@ def _ramp_for(case: ValidationCase, curve: str, sigma: float, delta_c: float, en
 
 
 def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
-    from ..energy import build_rfrfr, solve_fgsp
+    from ..energy import build_model, solve_fgsp
 
     curve, k, s, eng = a["curve"], a["index"], a["sigma"], a["engine"]
     stem = f"{curve}_{k:02d}_{eng}"
@@ -199,7 +199,7 @@ def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
         if cpi is not None:
             res["e_q_identified_deg"] = cpi[2]
     # p_m: the reference FGSP at q_exp, reached along the same path as the engine
-    model = build_rfrfr(robot, variant=case.variant)
+    model = build_model(robot, variant=case.variant)
     start = solve_fgsp(model, np.radians(ramp.to_dict()["start_deg"]), waypoints=approach)
     pm = solve_fgsp(model, np.radians(q_exp), initial=start) if start.success else start
     if pm.success:
@@ -211,11 +211,11 @@ def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
 
 
 def _task_stable(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
-    from ..energy import build_rfrfr
+    from ..energy import build_model
 
     q = sd_to_q(a["sigma"], a["delta"])
     robot = case.robot()
-    ref = reference_state(build_rfrfr(robot, variant=case.variant), q, a["sigma"])
+    ref = reference_state(build_model(robot, variant=case.variant), q, a["sigma"])
     t0 = time.perf_counter()
     st = _engine(a["engine"]).settle(robot, np.radians(q), approach=approach_waypoints(a["sigma"]))
     res = {"index": a["index"], "engine": a["engine"], "q_deg": list(q), "sigma_deg": a["sigma"],
@@ -235,11 +235,11 @@ def _engine_stability(engine: str, robot, q_deg, approach, threshold_m: float) -
         dz = abs(st.ee_position_m[2])
         stable = bool(st.converged and dz < threshold_m)
         return stable, dz, st.message
-    from ..exudyn import build_robot
+    from ..exudyn import build_model
     from ..exudyn.ramp import reach
     from ..exudyn.stability import stability_eigenvalues
 
-    model = build_robot(robot)
+    model = build_model(robot)
     _, ok, msg = reach(model, q, approach)
     if not ok:
         return None, math.nan, f"no static equilibrium reached: {msg}"
@@ -249,14 +249,14 @@ def _engine_stability(engine: str, robot, q_deg, approach, threshold_m: float) -
 
 
 def _task_confusion(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
-    from ..energy import analyse, build_rfrfr
+    from ..energy import analyse, build_model
 
     q = sd_to_q(a["sigma"], a["delta"])
     robot, paper = case.robot(), case.robot_paper()
     labels = {}
     for name, r, variant in (("planar", robot, "planar"), ("spatial", robot, "spatial"),
                              ("spatial_paper", paper, "spatial")):
-        e = reference_state(build_rfrfr(r, variant=variant), q, a["sigma"])
+        e = reference_state(build_model(r, variant=variant), q, a["sigma"])
         labels[name] = bool(analyse(e).stable) if e.success else None
     # approach along the opening at this sigma so the engine crosses TL slowly, as in the ramps
     approach = approach_waypoints(a["sigma"]) + [tuple(np.radians(sd_to_q(a["sigma"], max(APPROACH_DELTA_DEG,

@@ -17,7 +17,7 @@ import math
 import sys
 from pathlib import Path
 
-from cpr_sim.exudyn import ExudynSettings, build_robot
+from cpr_sim.exudyn import ExudynSettings, build_model
 from cpr_sim.exudyn.ramp import reach
 from cpr_sim.params import load_robot
 
@@ -27,7 +27,7 @@ SETTINGS = {'elements_per_segment': 2, 'newton_abs_tol': 1e-08, 'newton_rel_tol'
 def build():
     """The ExudynModel (handles: motor_constraints, ee_body, spacer_bodies, rod_nodes, ...)."""
     robot = load_robot(Path(__file__).with_name('rfrfr_exudyn.toml'))
-    return build_robot(robot, ExudynSettings(**SETTINGS))
+    return build_model(robot, ExudynSettings(**SETTINGS))
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from cpr_sim.energy.assembly import assembly_state, evaluate
-from cpr_sim.energy.robot import CprModel, Leg, Platform, build_rfrfr
+from cpr_sim.energy.robot import CprModel, Leg, Platform, build_model
 from cpr_sim.energy.rod import Rod
 from cpr_sim.energy.stability import analyse
 from cpr_sim.energy.statics import SolveError, SolverSettings, Status, solve_fgsp, solve_igsp
@@ -25,7 +25,7 @@ DEG = math.pi / 180
 
 
 def rfrfr(variant, **kw):
-    return build_rfrfr(ROBOT, variant=variant, **kw)
+    return build_model(ROBOT, variant=variant, **kw)
 
 
 def sym(d_deg):

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp
+from cpr_sim.energy import analyse, build_model, solve_fgsp
 from cpr_sim.energy.stability import measures
 from cpr_sim.params import load_robot
 
@@ -24,7 +24,7 @@ CONFIGS_DEG = [(-60.0, -120.0), (40.0, -220.0), (-10.0, -30.0), (-141.4, -158.6)
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
 @pytest.mark.parametrize("q_deg", CONFIGS_DEG)
 def test_measures_equal_analyse(variant, q_deg):
-    model = build_rfrfr(ROBOT, variant=variant)
+    model = build_model(ROBOT, variant=variant)
     waypoints = [np.radians([-90 + 40.0, -90 - 40.0]), np.radians([-150 + 40.0, -150 - 40.0])] \
         if q_deg == CONFIGS_DEG[-1] else None
     eq = solve_fgsp(model, np.radians(q_deg), waypoints=waypoints)

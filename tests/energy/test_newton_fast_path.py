@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from cpr_sim.energy import build_rfrfr, solve_fgsp
+from cpr_sim.energy import build_model, solve_fgsp
 from cpr_sim.energy import statics
 from cpr_sim.energy.assembly import evaluate
 from cpr_sim.params import load_robot
@@ -19,7 +19,7 @@ Q0 = np.radians([-40.0, -140.0])
                 ids=lambda p: "-".join(p))
 def case(request):
     variant, outer = request.param
-    model = build_rfrfr(load_robot(), variant=variant, outer_legs=outer)
+    model = build_model(load_robot(), variant=variant, outer_legs=outer)
     rng = np.random.default_rng({"planar": 1, "spatial": 2}[variant] * 10 + {"lumped": 1, "separate": 2}[outer])
     bases = [solve_fgsp(model, Q0 + np.radians(rng.uniform(-8.0, 8.0, 2))) for _ in range(2)]
     assert all(b.success for b in bases)

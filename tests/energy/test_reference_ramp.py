@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cpr_sim.cli import main
-from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp
+from cpr_sim.energy import analyse, build_model, solve_fgsp
 from cpr_sim.energy.ramp import ReferenceRampSettings, run_ramp
 from cpr_sim.params import load_robot
 from cpr_sim.ramps import History, Ramp
@@ -23,7 +23,7 @@ def test_tl_bifurcation_on_a_symmetric_opening():
     ev = h.event("bifurcation")
     assert h.status == "completed" and ev is not None and ev.detail.startswith("TL")
     # independent: march in 0.25 deg and bisect the sign change of the lowest eigenvalue
-    m = build_rfrfr(ROBOT, variant="spatial")
+    m = build_model(ROBOT, variant="spatial")
     eq, d, lo, hi = None, 40.0, None, None
     while d < 160:
         eq = solve_fgsp(m, np.radians([-90 + d, -90 - d]), initial=eq)
@@ -51,7 +51,7 @@ def test_fold_is_a_limit_point_with_vanishing_eigenvalue(tmp_path):
     lam = h["lowest_eigenvalue"]
     # H_r singular at the fold: near a fold lambda_min ~ sqrt(distance), so 1e-9 rad gives ~1e-4
     assert lam[-1] < 3e-4 * lam[0]
-    assert h["inv_cond_T2"][-1] < 1e-3 * h["inv_cond_T2"][0]
+    assert h["inverse_condition_T2"][-1] < 1e-3 * h["inverse_condition_T2"][0]
     saved = History.load(tmp_path / "h.npz")
     assert saved.events == h.events and len(saved) == len(h)
 

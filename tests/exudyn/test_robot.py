@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from cpr_sim.exudyn import ExudynSettings, SettingsError, build_robot, run_ramp, settle, stability_eigenvalues
+from cpr_sim.exudyn import ExudynSettings, SettingsError, build_model, run_ramp, settle, stability_eigenvalues
 from cpr_sim.exudyn.ramp import reach
 from cpr_sim.params import load_robot
 from cpr_sim.ramps import Ramp
@@ -24,7 +24,7 @@ COARSE = ExudynSettings(elements_per_segment=1)
 
 
 def test_builder_handles_and_counts():
-    m = build_robot(ROBOT)
+    m = build_model(ROBOT)
     ch = ROBOT.chains
     n_rods = ch.inner_rods + 2 * ch.outer_rods
     assert len(m.rod_nodes) == n_rods
@@ -42,7 +42,7 @@ def test_builder_handles_and_counts():
 
 
 def test_assembly_pose_hangs_straight():
-    m = build_robot(ROBOT, ExudynSettings(imperfection_force_n=0.0))
+    m = build_model(ROBOT, ExudynSettings(imperfection_force_n=0.0))
     _, ok, msg = reach(m, (-math.pi / 2, -math.pi / 2))
     assert ok, msg
     g = 9.81

@@ -176,11 +176,11 @@ def test_lateral_torsional_buckling_of_narrow_cantilever(method):
 
 
 def test_sparse_path_equals_dense_path_on_the_robot():
-    from cpr_sim.exudyn import build_robot, sparse_tangent
+    from cpr_sim.exudyn import build_model, sparse_tangent
     from cpr_sim.exudyn.ramp import reach
     from cpr_sim.params import load_robot
 
-    model = build_robot(load_robot())
+    model = build_model(load_robot())
     _, ok, msg = reach(model, (math.radians(-60), math.radians(-120)))
     assert ok, msg
     mask = model.out_of_plane_mask()

@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp
+from cpr_sim.energy import analyse, build_model, solve_fgsp
 from cpr_sim.maps.flood import FloodError, FloodSettings, Grid, StopReason, default_grid, flood, mark_seams
 from cpr_sim.maps.files import load_flood, save_flood
 from cpr_sim.maps import compute_map, load_map
@@ -29,12 +29,12 @@ REACH_M = ROBOT.geometry.flexible_length_m + ROBOT.geometry.rigid_base_length_m 
 
 @pytest.fixture(scope="module")
 def planar():
-    return build_rfrfr(ROBOT, variant="planar")
+    return build_model(ROBOT, variant="planar")
 
 
 @pytest.fixture(scope="module")
 def spatial():
-    return build_rfrfr(ROBOT, variant="spatial")
+    return build_model(ROBOT, variant="spatial")
 
 
 def bottom_window(n):

@@ -31,7 +31,7 @@ CONFIGS = [((-50.0, -130.0), []), ((0.0, 0.0), []), ((30.0, -30.0), [(0.0, 0.0)]
 
 @pytest.fixture(scope="module")
 def reference():
-    return energy.build_rfrfr(ROBOT, variant="spatial")
+    return energy.build_model(ROBOT, variant="spatial")
 
 
 @pytest.mark.parametrize("q_deg, via_deg", CONFIGS)

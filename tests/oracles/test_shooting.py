@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cpr_sim.energy import build_rfrfr, solve_fgsp
+from cpr_sim.energy import build_model, solve_fgsp
 from cpr_sim.oracles.shooting import solve_fgsp_shooting
 from cpr_sim.params import load_robot
 
@@ -21,7 +21,7 @@ ROBOT = load_robot()
 @pytest.fixture(scope="module")
 def path():
     """Shooting solutions continued along a joint-space path (warm-started wrenches)."""
-    m = build_rfrfr(ROBOT, variant="planar")
+    m = build_model(ROBOT, variant="planar")
     qs = np.radians([[-40, -140], [-30, -145], [-20, -150], [-10, -125], [-10, -100]])
     sols, guess = [], None
     for q in np.vstack([np.linspace(qs[i], qs[i + 1], 4, endpoint=False) for i in range(len(qs) - 1)] + [qs[-1:]]):
@@ -35,7 +35,7 @@ def path():
 def test_energy_model_converges_to_shooting(path):
     errs = {nf: [] for nf in (2, 4, 6, 10)}
     for nf in errs:
-        m = build_rfrfr(ROBOT, variant="planar", modes=nf)
+        m = build_model(ROBOT, variant="planar", modes=nf)
         eq = None
         for q, s in path:
             eq = solve_fgsp(m, q, initial=eq)
@@ -48,7 +48,7 @@ def test_energy_model_converges_to_shooting(path):
 
 
 def test_platform_angle_and_clamp_moments_agree(path):
-    m = build_rfrfr(ROBOT, variant="planar", modes=10)
+    m = build_model(ROBOT, variant="planar", modes=10)
     q, s = path[-1]
     eq = solve_fgsp(m, q)
     assert abs(eq.ee_angle - s.platform_angle) < 1e-7
