@@ -20,6 +20,7 @@ import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
+from enum import Enum
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +33,8 @@ __all__ = [
     "Ramp",
     "History",
     "Event",
+    "EventKind",
+    "Mode",
     "detect_snap",
     "detect_out_of_plane",
     "detect_sign_change",
@@ -147,30 +150,76 @@ class Ramp:
                 "hold_s": self.hold_s, "dwell_s": self.dwell_s}
 
 
+class EventKind(str, Enum):
+    """What happened during a ramp (the value is the string stored in histories and result files)."""
+
+    SNAP = "snap"                  # in-plane dynamic jump (kinetic energy takes off)
+    OUT_OF_PLANE = "out_of_plane"  # |dp_z| departure beyond a threshold
+    LIMIT_POINT = "limit_point"    # the static continuation cannot proceed (fold)
+    BIFURCATION = "bifurcation"    # a stability eigenvalue changed sign
+    FAILURE = "failure"            # the engine failed
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __format__(self, spec: str) -> str:
+        return format(self.value, spec)
+
+
+class Mode(str, Enum):
+    """The plane of the mode that loses stability at a bifurcation."""
+
+    IN_PLANE = "in_plane"
+    OUT_OF_PLANE = "out_of_plane"
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __format__(self, spec: str) -> str:
+        return format(self.value, spec)
+
+
 @dataclass(frozen=True)
 class Event:
     """Something that happened during a ramp.
 
-    ``kind``: ``"snap"`` (in-plane dynamic jump), ``"out_of_plane"`` (|Δp_z|
-    departure), ``"limit_point"`` (static continuation cannot proceed),
-    ``"bifurcation"`` (a stability eigenvalue changed sign), ``"failure"``.
-    ``index`` is the history row of the last state BEFORE the event;
-    ``q_exp_rad`` and ``p_exp_m`` are taken there.
+    ``kind``: an :class:`EventKind` (``"snap"``, ``"out_of_plane"``,
+    ``"limit_point"``, ``"bifurcation"``, ``"failure"``; plain strings are
+    converted). ``index`` is the history row of the last state BEFORE the
+    event; ``q_exp_rad`` and ``p_exp_m`` are taken there. ``mode``: for a
+    bifurcation, the plane of the mode that loses stability (None when the
+    engine does not tell or the kind implies it).
     """
 
-    kind: str
+    kind: EventKind
     index: int
     time_s: float
     q_exp_rad: tuple[float, float]
     p_exp_m: tuple[float, float, float]
     detail: str = ""
+    mode: Mode | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kind", EventKind(self.kind))
+        if self.mode is not None:
+            object.__setattr__(self, "mode", Mode(self.mode))
 
     @property
     def q_exp_deg(self) -> tuple[float, float]:
         return (math.degrees(self.q_exp_rad[0]), math.degrees(self.q_exp_rad[1]))
 
+    @property
+    def out_of_plane(self) -> bool:
+        """An out-of-plane departure, or a bifurcation whose mode is out of plane (TL)."""
+        return self.kind is EventKind.OUT_OF_PLANE or self.mode is Mode.OUT_OF_PLANE
+
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
+        d["kind"] = self.kind.value
+        if self.mode is None:
+            del d["mode"]
+        else:
+            d["mode"] = self.mode.value
         d["q_exp_deg"] = list(self.q_exp_deg)
         return d
 
@@ -246,12 +295,12 @@ class History:
         """The first event of ``kind``, or None."""
         return next((e for e in self.events if e.kind == kind), None)
 
-    def add_event(self, kind: str, index: int, detail: str = "") -> Event:
+    def add_event(self, kind: EventKind | str, index: int, detail: str = "", mode: Mode | None = None) -> Event:
         """Record an event at history row ``index`` (the last state before it)."""
         q = self["q_a_rad"][index]
         p = self["ee_position_m"][index]
         ev = Event(kind, int(index), float(self["time_s"][index]), (float(q[0]), float(q[1])),
-                   (float(p[0]), float(p[1]), float(p[2])), detail)
+                   (float(p[0]), float(p[1]), float(p[2])), detail, mode)
         self.events.append(ev)
         return ev
 
@@ -299,7 +348,7 @@ class History:
         h._rows = rows
         for e in meta["events"]:
             h.events.append(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]),
-                                  tuple(e["p_exp_m"]), e.get("detail", "")))
+                                  tuple(e["p_exp_m"]), e.get("detail", ""), e.get("mode")))
         return h
 
 

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from cpr_sim.ramps import History, Ramp, RampError, detect_out_of_plane, detect_sign_change, detect_snap
+from cpr_sim.ramps import (EventKind, History, Mode, Ramp, RampError, detect_out_of_plane, detect_sign_change,
+                           detect_snap)
 
 
 def synthetic(n=400, jump_at=300):
@@ -74,3 +75,22 @@ def test_history_roundtrip(tmp_path):
     assert len(g) == len(h) and g.events == h.events
     assert np.array_equal(g["lowest_eigenvalue"], h["lowest_eigenvalue"])
     assert (tmp_path / "run.csv").read_text().startswith("time_s,q_a_rad[0]")
+
+
+def test_event_kind_and_mode_survive_a_save(tmp_path):
+    """Kinds are str-Enums with today's strings; a bifurcation's mode tells TL apart without parsing its detail."""
+    h = History("synthetic")
+    for k in range(3):
+        h.append(time_s=float(k), q_a_rad=(0.1 * k, -0.1 * k), ee_position_m=(0.0, -0.3, 0.0))
+    h.add_event("bifurcation", 1, "lowest eigenvalue changed sign", Mode.OUT_OF_PLANE)
+    h.add_event("bifurcation", 2, "in plane: out of plane in the words only")
+    h.add_event("snap", 2)
+    out_of_plane = [e.out_of_plane for e in h.events]
+    assert out_of_plane == [True, False, False]
+    assert h.events[0].kind is EventKind.BIFURCATION and h.events[0].kind == "bifurcation"
+    assert h.events[0].to_dict()["mode"] == "out_of_plane" and "mode" not in h.events[1].to_dict()
+    h.save(tmp_path / "h.npz")
+    back = History.load(tmp_path / "h.npz")
+    assert [e.out_of_plane for e in back.events] == out_of_plane and back.events == h.events
+    with pytest.raises(ValueError):
+        h.add_event("explosion", 1)

@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ..params import RobotParams
-from ..ramps import History, Ramp
+from ..ramps import History, Mode, Ramp
 from .robot import CprModel, build_rfrfr
 from .bisection import last_good
 from .stability import analyse, measures
@@ -157,7 +157,8 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
                 h.add_event("bifurcation", len(h) - 1,
                             f"{kind}: lowest H_r eigenvalue crosses zero "
                             f"({'U singular, out-of-plane mode' if kind == 'TL' else 'Type-2 singularity'}; "
-                            f"out-of-plane share of the mode {h['lowest_mode_out_of_plane'][-1]:.2f})")
+                            f"out-of-plane share of the mode {h['lowest_mode_out_of_plane'][-1]:.2f})",
+                            Mode.OUT_OF_PLANE if kind == "TL" else Mode.IN_PLANE)
             stable = now_stable
             eq = e
             _record(h, eq, ramp.hold_s + frac * travel, frac)

@@ -38,7 +38,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..params import RobotParams
-from ..ramps import History, Ramp, SettledState, detect_sign_change, detect_snap
+from ..ramps import History, Mode, Ramp, SettledState, detect_sign_change, detect_snap
 from ._quiet import no_solution_file
 from .builder import ExudynModel, build_robot
 from .settings import ExudynSettings
@@ -304,7 +304,8 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
                             found[key] = True
                             h.events[-1] = type(ev)(ev.kind, ev.index, ev.time_s, ev.q_exp_rad, ev.p_exp_m,
                                                     ("out of plane: " if key == "out" else "in plane: ")
-                                                    + ev.detail + _crossing_detail(h, col, ev))
+                                                    + ev.detail + _crossing_detail(h, col, ev),
+                                                    Mode.OUT_OF_PLANE if key == "out" else Mode.IN_PLANE)
                 step = min(2 * step, nominal)
                 continue
             step *= 0.5
