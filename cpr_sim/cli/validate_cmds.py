@@ -80,7 +80,7 @@ def _validate(args: argparse.Namespace) -> int:
         raise CliError(str(exc)) from None
     written = _write_report(args.out, command)
     print(f"validation case {case.name!r} -> {args.out}")
-    _print_summary(summary)
+    _print_summary(summary.to_json())
     for p in written:
         print(f"wrote {p}")
     return 0
@@ -96,7 +96,7 @@ def _report(args: argparse.Namespace) -> int:
 
     manifest = read_json(args.out / "manifest.json")
     case = load_case(manifest["case"]["source"]) if manifest["case"].get("source") else None
-    summary = summarize(args.out, case)
+    summary = summarize(args.out, case).to_json()
     old = args.out / "summary.json"
     if old.is_file():
         summary["wall_time_s_this_run"] = read_json(old).get("wall_time_s_this_run")

@@ -16,19 +16,19 @@ COLORS = {
 
 
 def save_figure(fig, path, *, dpi: int = 150, tight: bool = False):
-    """Save ``fig`` at ``path`` (parent folders created), close it, return the path.
+    """Save ``fig`` at ``path`` (parent folders created), release it, return the path.
 
-    ``tight``: crop to the drawn content (``bbox_inches="tight"``).
+    ``tight``: crop to the drawn content (``bbox_inches="tight"``). A figure
+    made with :class:`matplotlib.figure.Figure` needs no backend and holds no
+    pyplot state; one made through pyplot is closed there.
     """
     from pathlib import Path
-
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi, **({"bbox_inches": "tight"} if tight else {}))
-    plt.close(fig)
+    if fig.canvas.manager is not None:  # registered with pyplot: unregister it
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
     return path

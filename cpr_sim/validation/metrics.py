@@ -1,19 +1,32 @@
-"""Statistics of a validation run: the paper's Tables 1–2 layout, stable points, confusion matrices.
+"""Every number computed from a validation run: the paper's errors, statistics, confusion counts, failures.
 
-Reads the task files of an output folder and returns the dict written to
+The errors of one ramp (paper Eq. 25-27): :func:`e_q` (motor angles to the
+closest point q_t of the predicted curve), :func:`e_p` (EE position there)
+and :func:`e_m` (EE position against the reference FGSP at q_exp).
+:func:`stats` is the one definition of mean / median / max / std (sample
+std, ddof = 1); :func:`confusion_counts` the one confusion matrix;
+:func:`failures` the one rule of what did not complete. :func:`summarize`
+turns the records of an output folder into the :class:`Summary` written to
 ``summary.json`` (nothing is recomputed: ``cpr-sim report DIR`` rebuilds it
 from the cached files).
 """
 
 from __future__ import annotations
 
-import json
 import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-__all__ = ["stats", "summarize", "PAPER_TABLES", "GOALS"]
+from ..energy.curves import CurvePoint
+from .records import Curve, PerturbedConfiguration, RampCase, StablePoint, Status, StrEnum, TaskFailure, Variant
+
+__all__ = ["e_q", "e_p", "e_m", "closest_point", "stats", "Stats", "CurveTable", "StableStats", "ConfusionCounts",
+           "confusion_counts", "agrees", "region_counts", "variants_present", "FailureKind", "Failure", "failures", "Summary", "summarize",
+           "summarize_records", "PAPER_TABLES", "PAPER_STABLE_EM_MM", "GOALS"]
 
 #: The paper's experimental numbers (Tables 1 and 2; stable points Section 5.4): context, not targets.
 PAPER_TABLES = {
@@ -25,121 +38,379 @@ PAPER_TABLES = {
            "e_m_mm": {"mean": 20.59, "median": 19.50, "max": 31.52, "std": 5.89}},
     "stable_e_m_mm_mean": 12.81,
 }
+#: Configurations in the paper's experiment (Tables 1 and 2).
+PAPER_COUNTS = {"T2a": 38, "TL": 22}
+#: The paper's mean model error at stable points far from singularities (Section 5.4), mm.
+PAPER_STABLE_EM_MM = PAPER_TABLES["stable_e_m_mm_mean"]
 GOALS = {"e_q_deg": 1.0, "stable_mm": 2.0, "confusion_agreement": 0.95}
 
 
-def stats(values) -> dict:
+# ------------------------------------------------------------------------------ the errors of one ramp
+def closest_point(curve: Sequence[CurvePoint], q_deg) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Closest point q_t of the polyline through ``curve`` to ``q_deg``.
+
+    Returns (q_t (2,), p_t (3,) linearly interpolated along the segment,
+    distance in degrees), or None for an empty curve.
+    """
+    if not curve:
+        return None
+    Q = np.array([c.q_deg for c in curve], float)
+    P = np.array([c.p_m for c in curve], float)
+    q = np.asarray(q_deg, float)
+    if len(Q) == 1:
+        return Q[0], P[0], float(np.linalg.norm(q - Q[0]))
+    best = None
+    for i in range(len(Q) - 1):
+        a, b = Q[i], Q[i + 1]
+        ab = b - a
+        t = float(np.clip(np.dot(q - a, ab) / max(np.dot(ab, ab), 1e-300), 0.0, 1.0))
+        x = a + t * ab
+        dist = float(np.linalg.norm(q - x))
+        if best is None or dist < best[2]:
+            best = (x, P[i] + t * (P[i + 1] - P[i]), dist)
+    return best
+
+
+def e_q(q_exp_deg, curve: Sequence[CurvePoint]) -> float | None:
+    """Paper Eq. 25: ‖q_exp − q_t‖ [deg], q_t the closest point of the predicted ``curve`` (None if empty)."""
+    cp = closest_point(curve, q_exp_deg)
+    return None if cp is None else cp[2]
+
+
+def e_p(p_exp_m, p_t_m) -> float:
+    """Paper Eq. 26: ‖p_exp − p_t‖ [mm], the EE position at the event vs at the closest predicted point."""
+    return 1e3 * float(np.linalg.norm(np.asarray(p_exp_m, float) - np.asarray(p_t_m, float)))
+
+
+def e_m(p_exp_m, p_m_m) -> float:
+    """Paper Eq. 27: ‖p_exp − p_m‖ [mm], p_m the reference FGSP at the engine's q_exp."""
+    return 1e3 * float(np.linalg.norm(np.asarray(p_exp_m, float) - np.asarray(p_m_m, float)))
+
+
+# ---------------------------------------------------------------------------------------- statistics
+@dataclass(frozen=True)
+class Stats:
+    """n / mean / median / max / std (sample, ddof = 1; 0 for one value) of the finite values given."""
+
+    n: int
+    mean: float | None
+    median: float | None
+    max: float | None
+    std: float | None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"n": self.n, "mean": self.mean, "median": self.median, "max": self.max, "std": self.std}
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, Any]) -> "Stats":
+        return cls(d["n"], d["mean"], d["median"], d["max"], d["std"])
+
+
+def stats(values: Iterable[float | None]) -> Stats:
+    """:class:`Stats` of the finite numbers in ``values`` (None and NaN skipped; the paper does not say which std)."""
     v = np.array([x for x in values if x is not None and math.isfinite(x)], float)
     if v.size == 0:
-        return {"n": 0, "mean": None, "median": None, "max": None, "std": None}
-    return {"n": int(v.size), "mean": float(v.mean()), "median": float(np.median(v)), "max": float(v.max()),
-            "std": float(v.std(ddof=1)) if v.size > 1 else 0.0}
+        return Stats(0, None, None, None, None)
+    return Stats(int(v.size), float(v.mean()), float(np.median(v)), float(v.max()),
+                 float(v.std(ddof=1)) if v.size > 1 else 0.0)
 
 
-def _load(folder: Path) -> list[dict]:
-    return [json.loads(p.read_text()) for p in sorted(folder.glob("*.json"))] if folder.is_dir() else []
+@dataclass(frozen=True)
+class CurveTable:
+    """Statistics of one engine's ramps across one curve (a column group of the paper's Tables 1-2)."""
+
+    errors: Mapping[str, Stats]     # RampCase.ERRORS -> Stats
+    cases: int
+    events: int
+    failed: int
+
+    def to_json(self) -> dict[str, Any]:
+        return {**{k: s.to_json() for k, s in self.errors.items()}, "cases": self.cases, "events": self.events,
+                "failed": self.failed}
 
 
-def summarize(out: str | Path, case=None) -> dict:
-    out = Path(out)
-    cases = _load(out / "cases")
-    stable = _load(out / "stable")
-    confusion = _load(out / "confusion")
-    engines = sorted({c["engine"] for c in cases + stable + confusion if "engine" in c})
-    tables: dict = {}
-    for curve in ("T2a", "TL"):
+def curve_table(cases: Sequence[RampCase | TaskFailure]) -> CurveTable:
+    """Statistics of the ramp records ``cases`` (a task that raised counts as a case and as failed)."""
+    ok = [c for c in cases if isinstance(c, RampCase)]
+    return CurveTable({k: stats(getattr(c, k) for c in ok) for k in RampCase.ERRORS}, len(cases),
+                      sum(c.status is Status.EVENT for c in cases), sum(c.status is Status.FAILED for c in cases))
+
+
+@dataclass(frozen=True)
+class StableStats:
+    """EE disagreement of one engine's settled stable points with the reference [mm]."""
+
+    error: Stats
+    not_converged: int
+    tested: int
+
+    @property
+    def converged(self) -> int:
+        return self.tested - self.not_converged
+
+    def to_json(self) -> dict[str, Any]:
+        e = self.error
+        return {"mean_mm": e.mean, "median_mm": e.median, "max_mm": e.max, "std_mm": e.std, "n": e.n,
+                "not_converged": self.not_converged}
+
+
+def stable_stats(points: Sequence[StablePoint | TaskFailure]) -> StableStats:
+    ok = [p for p in points if isinstance(p, StablePoint)]
+    return StableStats(stats(p.error_mm for p in ok), sum(not (isinstance(p, StablePoint) and p.converged)
+                                                          for p in points), len(points))
+
+
+# ------------------------------------------------------------------------------------- confusion counts
+@dataclass(frozen=True)
+class ConfusionCounts:
+    """One engine against one reference variant: reference label (rows) × engine answer (columns).
+
+    ``fp``: the model says stable, the engine's perturbation grows; ``fn`` the reverse. Configurations
+    the engine did not decide are counted apart per reference label; ``no_reference``: the reference
+    FGSP failed (no label).
+    """
+
+    tp: int
+    tn: int
+    fp: int
+    fn: int
+    stable_undetermined: int
+    unstable_undetermined: int
+    no_reference: int
+    by_region: Mapping[str, tuple[int, int]]   # region -> (agree, decided), regions with a decided case
+
+    @property
+    def decided(self) -> int:
+        return self.tp + self.tn + self.fp + self.fn
+
+    @property
+    def agree(self) -> int:
+        return self.tp + self.tn
+
+    @property
+    def agreement(self) -> float | None:
+        return self.agree / self.decided if self.decided else None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"tp": self.tp, "tn": self.tn, "fp": self.fp, "fn": self.fn, "n": self.decided,
+                "agreement": self.agreement,
+                "by_region": {r: {"agree": a, "n": n} for r, (a, n) in self.by_region.items()}}
+
+
+def confusion_counts(records: Sequence[PerturbedConfiguration | TaskFailure], variant: Variant) -> ConfusionCounts:
+    """Confusion counts of ``records`` (one engine) against the reference ``variant``."""
+    k = dict(tp=0, tn=0, fp=0, fn=0, stable_undetermined=0, unstable_undetermined=0, no_reference=0)
+    regions: dict[str, list[int]] = {}
+    for c in records:
+        ref = c.reference_stable.get(variant) if isinstance(c, PerturbedConfiguration) else None
+        if ref is None:
+            k["no_reference"] += 1
+        elif not c.decided:
+            k["stable_undetermined" if ref else "unstable_undetermined"] += 1
+        else:
+            eng = c.engine_stable
+            k[("tp" if eng else "fp") if ref else ("fn" if eng else "tn")] += 1
+            reg = regions.setdefault(c.region, [0, 0])
+            reg[0] += int(ref == eng)
+            reg[1] += 1
+    return ConfusionCounts(**k, by_region={r: (a, n) for r, (a, n) in regions.items()})
+
+
+def agrees(c: PerturbedConfiguration, variant: Variant) -> bool | None:
+    """Does the engine's answer match the reference ``variant``'s label (None: undecided or no label)?"""
+    ref = c.reference_stable.get(variant)
+    return None if ref is None or not c.decided else c.engine_stable == ref
+
+
+def region_counts(records: Sequence[PerturbedConfiguration | TaskFailure], variants: Sequence[Variant]
+                  ) -> dict[str, tuple[int, dict[Variant, tuple[int, int]]]]:
+    """Per region (sorted): (configurations, {variant: (agree, decided)}) of one engine's ``records``."""
+    confs = [c for c in records if c.region is not None]
+    out = {}
+    for reg in sorted({c.region for c in confs}):
+        mine = [c for c in confs if c.region == reg]
+        per = {}
+        for v in variants:
+            a, n = confusion_counts(mine, v).by_region.get(reg, (0, 0))
+            per[v] = (a, n)
+        out[reg] = (len(mine), per)
+    return out
+
+
+def variants_present(records: Iterable[PerturbedConfiguration | TaskFailure]) -> list[Variant]:
+    """The reference variants labelled in ``records``, in the order planar, spatial, spatial_paper."""
+    found = {v for c in records if isinstance(c, PerturbedConfiguration) for v in c.reference_stable}
+    return [v for v in Variant if v in found]
+
+
+# -------------------------------------------------------------------------------------------- failures
+class FailureKind(StrEnum):
+    """Why a result counts as not completed."""
+
+    FAILED = "failed"                 # the task raised, the engine failed, or no ramp could be planned
+    NO_EVENT = "no_event"             # the ramp reached its end without the event
+    NOT_CONVERGED = "not converged"   # a stable point did not settle
+    NO_REFERENCE = "no reference"     # the reference FGSP failed, so there is no error
+    UNREADABLE = "unreadable"         # a result file that does not follow the schema
+
+
+@dataclass(frozen=True)
+class Failure:
+    """One result that did not complete: its file, why, the message and (for a task that raised) the traceback."""
+
+    file: str
+    kind: FailureKind
+    message: str
+    traceback: str = ""
+    label: str = ""   # curve/index/engine, as listed in summary.json
+
+
+def _label(r: Any) -> str:
+    curve = r.curve if isinstance(r, (RampCase, TaskFailure)) else None
+    return f"{curve or ''}/{r.index}/{r.engine}"
+
+
+def _failure_of(r: Any) -> Failure | None:
+    """The failure of one task record, or None if it completed."""
+    if isinstance(r, TaskFailure):
+        return Failure(r.file or "", FailureKind.FAILED, r.message, r.traceback, _label(r))
+    if isinstance(r, RampCase) and r.status is not Status.EVENT:
+        return Failure(r.file or "", FailureKind(r.status.value), r.message, "", _label(r))
+    if isinstance(r, StablePoint) and not r.converged:
+        return Failure(r.file or "", FailureKind.NOT_CONVERGED, r.message, "", _label(r))
+    if isinstance(r, StablePoint) and r.error_mm is None:
+        return Failure(r.file or "", FailureKind.NO_REFERENCE, r.reference_message or r.message, "", _label(r))
+    if isinstance(r, PerturbedConfiguration) and r.status is not Status.OK:
+        return Failure(r.file or "", FailureKind(r.status.value), r.message, "", _label(r))
+    return None
+
+
+def failures(records: Iterable[Any], unreadable: Iterable[tuple[str, str]] = ()) -> list[Failure]:
+    """Every record of ``records`` that did not complete, after the ``unreadable`` (file, message) pairs.
+
+    Ramps: status other than ``event``; stable points: raised, not converged or no reference;
+    perturbed configurations: not decided; stiffness and video tasks: raised.
+    """
+    out = [Failure(f, FailureKind.UNREADABLE, m) for f, m in unreadable]
+    for r in records:
+        f = _failure_of(r)
+        if f is not None:
+            out.append(f)
+    return out
+
+
+# --------------------------------------------------------------------------------------------- summary
+@dataclass(frozen=True)
+class Summary:
+    """What ``summary.json`` holds: Tables 1-2 per engine, stable points, confusion, notes, goals, failures."""
+
+    tables: Mapping[Curve, Mapping[str, CurveTable]]
+    stable_points: Mapping[str, StableStats]
+    confusion: Mapping[str, Mapping[Variant, ConfusionCounts]]
+    notes: tuple[str, ...]
+    engines: tuple[str, ...]
+    failures: tuple[Failure, ...]     # the tasks that failed (FailureKind.FAILED)
+    wall_time_s_this_run: float | None = None
+    paper: Mapping[str, Any] = field(default_factory=lambda: PAPER_TABLES)
+    goals: Mapping[str, float] = field(default_factory=lambda: GOALS)
+
+    def to_json(self) -> dict[str, Any]:
+        d = {"tables": {c.value: {e: t.to_json() for e, t in ts.items()} for c, ts in self.tables.items()},
+             "paper": self.paper, "stable_points": {e: s.to_json() for e, s in self.stable_points.items()},
+             "confusion": {e: {v.value: k.to_json() for v, k in cs.items()} for e, cs in self.confusion.items()},
+             "notes": list(self.notes), "goals": self.goals, "engines": list(self.engines),
+             "failures": [{"file": f.label, "message": f.message} for f in self.failures]}
+        if self.wall_time_s_this_run is not None:
+            d["wall_time_s_this_run"] = self.wall_time_s_this_run
+        return d
+
+
+def summarize_records(cases: Sequence[RampCase | TaskFailure], stable: Sequence[StablePoint | TaskFailure],
+                      confusion: Sequence[PerturbedConfiguration | TaskFailure]) -> Summary:
+    """The :class:`Summary` of the task records of one run (in file order)."""
+    engines = sorted({r.engine for r in [*cases, *stable, *confusion] if r.engine is not None})
+    tables: dict[Curve, dict[str, CurveTable]] = {}
+    for curve in Curve:
         tables[curve] = {}
         for eng in engines:
-            cs = [c for c in cases if c.get("curve") == curve and c.get("engine") == eng]
-            if not cs:
-                continue
-            tables[curve][eng] = {k: stats(c.get(k) for c in cs)
-                                  for k in ("e_q_deg", "e_p_mm", "e_m_mm", "e_q_paper_deg", "e_q_identified_deg")}
-            tables[curve][eng]["cases"] = len(cs)
-            tables[curve][eng]["events"] = sum(c.get("status") == "event" for c in cs)
-            tables[curve][eng]["failed"] = sum(c.get("status") == "failed" for c in cs)
+            cs = [c for c in cases if c.curve is curve and c.engine == eng]
+            if cs:
+                tables[curve][eng] = curve_table(cs)
     sp = {}
     for eng in engines:
-        s = [c for c in stable if c.get("engine") == eng]
+        s = [c for c in stable if c.engine == eng]
         if s:
-            st = stats(c.get("error_mm") for c in s)
-            sp[eng] = {"mean_mm": st["mean"], "median_mm": st["median"], "max_mm": st["max"], "std_mm": st["std"],
-                       "n": st["n"], "not_converged": sum(not c.get("converged", False) for c in s)}
-    conf: dict = {}
+            sp[eng] = stable_stats(s)
+    conf: dict[str, dict[Variant, ConfusionCounts]] = {}
     for eng in engines:
-        cs = [c for c in confusion if c.get("engine") == eng and c.get("engine_stable") is not None]
-        if not cs:
-            continue
-        conf[eng] = {}
-        for variant in ("planar", "spatial", "spatial_paper"):
-            pairs = [(c["reference_stable"].get(variant), c["engine_stable"]) for c in cs
-                     if c["reference_stable"].get(variant) is not None]
-            if not pairs:
-                continue
-            tp = sum(r and e for r, e in pairs)
-            tn = sum((not r) and (not e) for r, e in pairs)
-            fp = sum(r and (not e) for r, e in pairs)   # model says stable, engine's perturbation grows
-            fn = sum((not r) and e for r, e in pairs)
-            by_region: dict = {}
-            for c in cs:
-                r = c["reference_stable"].get(variant)
-                if r is None:
-                    continue
-                reg = by_region.setdefault(c["region"], {"agree": 0, "n": 0})
-                reg["n"] += 1
-                reg["agree"] += int(r == c["engine_stable"])
-            conf[eng][variant] = {"tp": tp, "tn": tn, "fp": fp, "fn": fn, "n": len(pairs),
-                                  "agreement": (tp + tn) / len(pairs), "by_region": by_region}
-    notes = _notes(tables, sp, conf, case)
-    return {"tables": tables, "paper": PAPER_TABLES, "stable_points": sp, "confusion": conf, "notes": notes,
-            "goals": GOALS, "engines": engines,
-            "failures": [{"file": f"{c.get('curve', '')}/{c.get('index')}/{c.get('engine')}",
-                          "message": c.get("message", "")} for c in cases + stable + confusion
-                         if c.get("status") == "failed"]}
+        cs = [c for c in confusion if c.engine == eng and isinstance(c, PerturbedConfiguration) and c.decided]
+        if cs:
+            per = {v: confusion_counts(cs, v) for v in Variant}
+            conf[eng] = {v: k for v, k in per.items() if k.decided}
+    failed = tuple(f for f in failures([*cases, *stable, *confusion]) if f.kind is FailureKind.FAILED)
+    return Summary(tables, sp, conf, tuple(_notes(tables, sp, conf)), tuple(engines), failed)
 
 
-def _notes(tables, sp, conf, case) -> list[str]:
+def summarize(out: str | Path, case=None) -> Summary:
+    """The :class:`Summary` of the output folder ``out`` (its task files; unreadable ones are skipped)."""
+    from .report.results import load_results
+
+    r = load_results(out)
+
+    def by_file(records):
+        return sorted(records, key=lambda x: x.file or "")
+
+    return summarize_records(by_file(r.cases), by_file(r.stable), by_file(r.confusion))
+
+
+def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:
     notes = []
-    for curve in ("T2a", "TL"):
-        for eng, t in tables.get(curve, {}).items():
-            m = t["e_q_deg"]["mean"]
-            if t["events"] < t["cases"]:
-                notes.append(f"{curve}/{eng}: {t['cases'] - t['events']} of {t['cases']} ramps produced no "
-                             f"{curve} event (see the failures section).")
-            if m is not None and m > GOALS["e_q_deg"]:
-                if curve == "T2a" and eng == "mujoco":
-                    notes.append(f"T2a/mujoco: mean e_q {m:.2f} deg > 1 deg. A dynamic ramp passes a fold late "
-                                 "(delayed bifurcation, the lag shrinks roughly as rate^(2/3)); the snap is "
-                                 "recorded where the kinetic energy takes off, after the fold.")
-                elif curve == "TL" and eng == "mujoco":
-                    notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > 1 deg. The out-of-plane threshold is crossed "
-                                 "when the imperfection-driven displacement A/(q_c - q) reaches it, i.e. before "
-                                 "the critical angle (imperfection size / threshold choice).")
-                else:
-                    notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > 1 deg: the equivalent beam of the "
-                                 "reference model (one beam per chain, N_f = 4, smeared spacer mass) versus "
-                                 "the detailed rods and spacers.")
-            mi = t["e_q_identified_deg"]["mean"]
-            if curve == "TL" and mi is not None and m is not None and mi < m:
-                notes.append(f"TL/{eng}: with the chain stiffness identified from the detailed Exudyn chain (section "
-                             f"7) instead of the Eq. 15 formula, the reference model's TL moves to the engines: mean "
-                             f"e_q {mi:.2f} deg instead of {m:.2f} deg. The formula's torsion is too low: Appendix A's "
-                             "spacer term counts n_b clamped-clamped segments where the chain has n_b + 1, and "
-                             "the printed outer-chain coefficient (12) is not what its derivation gives for two "
-                             "rods (6).")
-            mp = t["e_q_paper_deg"]["mean"]
-            if curve == "TL" and mp is not None and m is not None and mp > 3 * max(m, 0.1):
-                notes.append(f"TL/{eng}: against the paper's literal Eq. 15 the mean e_q is {mp:.1f} deg "
-                             f"(vs {m:.2f} deg with the rods' own torsion): Appendix A neglects each rod's "
-                             "Saint-Venant torsion G J, which dominates the chain's torsional stiffness.")
+    m = t.errors["e_q_deg"].mean
+    if t.events < t.cases:
+        notes.append(f"{curve}/{eng}: {t.cases - t.events} of {t.cases} ramps produced no "
+                     f"{curve} event (see the failures section).")
+    if m is not None and m > GOALS["e_q_deg"]:
+        if curve is Curve.T2A and eng == "mujoco":
+            notes.append(f"T2a/mujoco: mean e_q {m:.2f} deg > 1 deg. A dynamic ramp passes a fold late "
+                         "(delayed bifurcation, the lag shrinks roughly as rate^(2/3)); the snap is "
+                         "recorded where the kinetic energy takes off, after the fold.")
+        elif curve is Curve.TL and eng == "mujoco":
+            notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > 1 deg. The out-of-plane threshold is crossed "
+                         "when the imperfection-driven displacement A/(q_c - q) reaches it, i.e. before "
+                         "the critical angle (imperfection size / threshold choice).")
+        else:
+            notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > 1 deg: the equivalent beam of the "
+                         "reference model (one beam per chain, N_f = 4, smeared spacer mass) versus "
+                         "the detailed rods and spacers.")
+    mi = t.errors["e_q_identified_deg"].mean
+    if curve is Curve.TL and mi is not None and m is not None and mi < m:
+        notes.append(f"TL/{eng}: with the chain stiffness identified from the detailed Exudyn chain (section "
+                     f"7) instead of the Eq. 15 formula, the reference model's TL moves to the engines: mean "
+                     f"e_q {mi:.2f} deg instead of {m:.2f} deg. The formula's torsion is too low: Appendix A's "
+                     "spacer term counts n_b clamped-clamped segments where the chain has n_b + 1, and "
+                     "the printed outer-chain coefficient (12) is not what its derivation gives for two "
+                     "rods (6).")
+    mp = t.errors["e_q_paper_deg"].mean
+    if curve is Curve.TL and mp is not None and m is not None and mp > 3 * max(m, 0.1):
+        notes.append(f"TL/{eng}: against the paper's literal Eq. 15 the mean e_q is {mp:.1f} deg "
+                     f"(vs {m:.2f} deg with the rods' own torsion): Appendix A neglects each rod's "
+                     "Saint-Venant torsion G J, which dominates the chain's torsional stiffness.")
+    return notes
+
+
+def _notes(tables, sp, conf) -> list[str]:
+    notes = []
+    for curve, ts in tables.items():
+        for eng, t in ts.items():
+            notes += _curve_notes(curve, eng, t)
     for eng, s in sp.items():
-        if s["mean_mm"] is not None and s["mean_mm"] > GOALS["stable_mm"]:
-            notes.append(f"stable points/{eng}: mean EE error {s['mean_mm']:.2f} mm > 2 mm: discretisation "
+        if s.error.mean is not None and s.error.mean > GOALS["stable_mm"]:
+            notes.append(f"stable points/{eng}: mean EE error {s.error.mean:.2f} mm > 2 mm: discretisation "
                          "(N_f = 4 in the reference, 2 nodes per span in the engine) and the equivalent beam "
                          "(smeared spacers, Eq. 15 out-of-plane terms).")
     for eng, c in conf.items():
-        sp_ = c.get("spatial")
-        if sp_ and sp_["agreement"] < GOALS["confusion_agreement"]:
-            notes.append(f"confusion/{eng}: the spatial reference agrees on {100 * sp_['agreement']:.0f} % "
+        k = c.get(Variant.SPATIAL)
+        if k is not None and k.agreement < GOALS["confusion_agreement"]:
+            notes.append(f"confusion/{eng}: the spatial reference agrees on {100 * k.agreement:.0f} % "
                          "of the configurations (< 95 %).")
     return notes

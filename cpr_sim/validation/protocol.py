@@ -2,9 +2,10 @@
 
 The σ/δ coordinates, the approach path and the traced T2a/TL curves are the
 reference model's (:mod:`cpr_sim.energy.curves`, re-exported here); this
-module adds what only the validation needs: the closest point q_t of a
-traced curve to an engine's q_exp (:func:`closest_point`) and the reference
-model with identified chain stiffnesses (:func:`model_with_stiffness`).
+module adds what only the validation needs: the reference model with
+identified chain stiffnesses (:func:`model_with_stiffness`). The closest
+point q_t of a traced curve to an engine's q_exp is
+:func:`cpr_sim.validation.metrics.closest_point`.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from ..energy.robot import CprModel
 from ..params import RobotParams
 from ..energy import build_rfrfr
 
-__all__ = ["APPROACH_DELTA_DEG", "sd_to_q", "approach_waypoints", "CurvePoint", "trace_curves", "closest_point",
+__all__ = ["APPROACH_DELTA_DEG", "sd_to_q", "approach_waypoints", "CurvePoint", "trace_curves",
            "reference_state", "model_with_stiffness"]
 
 
@@ -36,28 +37,3 @@ def model_with_stiffness(robot: RobotParams, variant: str, stiffness: dict[str, 
             k = 2.0 * k
         legs.append(dataclasses.replace(leg, rod=dataclasses.replace(leg.rod, stiffness_nm2=tuple(k))))
     return dataclasses.replace(m, legs=tuple(legs), name=m.name + " [identified stiffness]")
-
-
-def closest_point(curve: list[dict], q_deg) -> tuple[np.ndarray, np.ndarray, float] | None:
-    """Closest point q_t of the polyline through ``curve`` (dicts with q_deg, p_m) to ``q_deg``.
-
-    Returns (q_t (2,), p_t (3,) linearly interpolated along the segment,
-    distance in degrees), or None for an empty curve.
-    """
-    if not curve:
-        return None
-    Q = np.array([c["q_deg"] for c in curve], float)
-    P = np.array([c["p_m"] for c in curve], float)
-    q = np.asarray(q_deg, float)
-    if len(Q) == 1:
-        return Q[0], P[0], float(np.linalg.norm(q - Q[0]))
-    best = None
-    for i in range(len(Q) - 1):
-        a, b = Q[i], Q[i + 1]
-        ab = b - a
-        t = float(np.clip(np.dot(q - a, ab) / max(np.dot(ab, ab), 1e-300), 0.0, 1.0))
-        x = a + t * ab
-        dist = float(np.linalg.norm(q - x))
-        if best is None or dist < best[2]:
-            best = (x, P[i] + t * (P[i + 1] - P[i]), dist)
-    return best

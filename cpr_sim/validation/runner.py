@@ -21,14 +21,20 @@ import time
 import traceback
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..ramps import Event
 from .cases import ValidationCase, load_case
-from .protocol import APPROACH_DELTA_DEG, approach_waypoints, closest_point, reference_state, sd_to_q, trace_curves
+from .engines import engine
+from .metrics import Summary, closest_point, e_m, e_p
+from .protocol import APPROACH_DELTA_DEG, approach_waypoints, reference_state, sd_to_q, trace_curves
+from .records import (Curve, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase, RampEvent,
+                      ReferenceCurves, StablePoint, Status, StiffnessRow, StiffnessStudy, TaskFailure, TaskRecord,
+                      Variant, VideoRender)
 
 __all__ = ["Task", "plan_tasks", "run_validation", "write_json", "read_json"]
 
@@ -80,14 +86,7 @@ class Task:
         return (out / self.key).is_file()
 
 
-def _curve_delta(curves: dict, reading: str, curve: str, sigma: float) -> float | None:
-    for c in curves[reading][curve]:
-        if abs(c["sigma_deg"] - sigma) < 1e-9:
-            return c["delta_deg"]
-    return None
-
-
-def plan_tasks(case: ValidationCase, curves: dict) -> list[Task]:
+def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
     """All tasks of ``case`` given the traced reference curves."""
     tasks: list[Task] = []
     for curve, spec in (("T2a", case.t2a), ("TL", case.tl)):
@@ -104,8 +103,8 @@ def plan_tasks(case: ValidationCase, curves: dict) -> list[Task]:
             k += 1
     k = 0
     for s in case.confusion_sigma_deg:
-        tl = _curve_delta(curves, case.torsion_reading, "TL", s)
-        tlp = _curve_delta(curves, case.paper_reading, "TL", s)
+        tl = curves.delta_at(case.torsion_reading, Curve.TL, s)
+        tlp = curves.delta_at(case.paper_reading, Curve.TL, s)
         if tl is None:
             continue
         m = case.confusion_margin_deg
@@ -124,17 +123,12 @@ def plan_tasks(case: ValidationCase, curves: dict) -> list[Task]:
     return tasks
 
 
-def _engine(name: str):
-    import importlib
-
-    return importlib.import_module(f"cpr_sim.{name}")
-
-
-def _event_for(curve: str, engine: str, history) -> Any:
-    kinds = ("snap", "limit_point") if curve == "T2a" else ("out_of_plane", "bifurcation")
-    evs = [e for e in history.events if e.kind in kinds]
-    if curve == "TL":
-        evs = [e for e in evs if e.kind == "out_of_plane" or "out of plane" in e.detail.lower()]
+def _event_for(curve: Curve, events: list[Event]) -> Event | None:
+    """The first event that marks ``curve``: a snap or limit point (T2a), an out-of-plane loss (TL)."""
+    if curve is Curve.T2A:
+        evs = [e for e in events if e.kind in ("snap", "limit_point")]
+    else:
+        evs = [e for e in events if e.kind in ("out_of_plane", "bifurcation") and e.out_of_plane]
     return min(evs, key=lambda e: e.time_s) if evs else None
 
 
@@ -151,123 +145,96 @@ def _ramp_for(case: ValidationCase, curve: str, sigma: float, delta_c: float, en
                              hold_s=1.0, dwell_s=2.0 if engine == "mujoco" else 0.0)
 
 
-def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
-    from ..energy import build_rfrfr, solve_fgsp
-
-    curve, k, s, eng = a["curve"], a["index"], a["sigma"], a["engine"]
+def _task_curve(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> RampCase:
+    curve, k, s, eng = Curve(a["curve"]), a["index"], a["sigma"], a["engine"]
     stem = f"{curve}_{k:02d}_{eng}"
-    delta_c = _curve_delta(curves, case.torsion_reading, curve, s)
-    base = {"curve": curve, "index": k, "engine": eng, "sigma_deg": s, "event": None, "q_t_deg": None,
-            "p_t_m": None, "p_m_m": None, "e_q_deg": None, "e_p_mm": None, "e_m_mm": None, "e_q_paper_deg": None,
-            "history": None}
+    delta_c = curves.delta_at(case.torsion_reading, curve, s)
     if delta_c is None:
-        return {**base, "status": "failed", "message": f"the reference model predicts no {curve} at sigma = {s} deg",
-                "ramp": None, "predicted_q_deg": None, "wall_s": 0.0}
+        return RampCase(curve, k, eng, s, Status.FAILED, f"the reference model predicts no {curve} at sigma = {s} deg")
     ramp = _ramp_for(case, curve, s, delta_c, eng)
     approach = approach_waypoints(s)
     robot = case.robot()
     t0 = time.perf_counter()
-    settings = None
-    if eng == "exudyn":  # the validation needs the limit point, not the dynamic jump after it
-        from ..exudyn import ExudynSettings
-
-        settings = ExudynSettings(dynamics_after_limit_point=False)
-    hist = _engine(eng).run_ramp(robot, ramp, approach=approach, settings=settings, progress=False,
-                                 checkpoint=out / "cases" / f"{stem}.npz")
+    hist = engine(eng).run_ramp(robot, ramp, approach=approach, checkpoint=out / "cases" / f"{stem}.npz")
     wall = time.perf_counter() - t0
     hist.save(out / "cases" / f"{stem}.npz")
-    ev = _event_for(curve, eng, hist)
-    res = {**base, "ramp": ramp.to_dict(), "predicted_q_deg": list(sd_to_q(s, delta_c)), "wall_s": wall,
-           "history": f"cases/{stem}.npz", "engine_status": hist.status}
+    ev = _event_for(curve, hist.events)
+    res = RampCase(curve, k, eng, s, Status.NO_EVENT, "", ramp=ramp.to_dict(),
+                   predicted_q_deg=tuple(sd_to_q(s, delta_c)), wall_s=wall, history=f"cases/{stem}.npz",
+                   engine_status=hist.status)
     if ev is None:
-        return {**res, "status": "failed" if hist.status == "failed" else "no_event",
-                "message": hist.message or f"no {curve} event on this ramp ({hist.status})"}
-    q_exp, p_exp = np.array(ev.q_exp_deg), np.array(ev.p_exp_m)
-    res.update(status="event", message=hist.message, event={"kind": ev.kind, "q_exp_deg": list(q_exp),
-                                                            "p_exp_m": list(p_exp), "detail": ev.detail})
-    cp = closest_point(curves[case.torsion_reading][curve], q_exp)
+        return replace(res, status=Status.FAILED if hist.status == "failed" else Status.NO_EVENT,
+                       message=hist.message or f"no {curve} event on this ramp ({hist.status})")
+    return _curve_errors(case, curves, replace(res, status=Status.EVENT, message=hist.message,
+                                               event=RampEvent.from_event(ev)), robot, ramp, approach)
+
+
+def _curve_errors(case: ValidationCase, curves: ReferenceCurves, res: RampCase, robot, ramp, approach) -> RampCase:
+    """``res`` with q_t, p_t, e_q, e_p (against each reading's curve) and p_m, e_m (paper Eq. 25-27)."""
+    from ..energy import build_rfrfr, solve_fgsp
+
+    q_exp, p_exp = res.event.q_exp_deg, res.event.p_exp_m
+    upd: dict[str, Any] = {}
+    cp = closest_point(curves.points(case.torsion_reading, res.curve), q_exp)
     if cp is not None:
         q_t, p_t, dist = cp
-        res.update(q_t_deg=list(q_t), p_t_m=list(p_t), e_q_deg=dist, e_p_mm=1e3 * float(np.linalg.norm(p_exp - p_t)))
-    cpp = closest_point(curves[case.paper_reading][curve], q_exp)
+        upd.update(q_t_deg=tuple(q_t), p_t_m=tuple(p_t), e_q_deg=dist, e_p_mm=e_p(p_exp, p_t))
+    cpp = closest_point(curves.points(case.paper_reading, res.curve), q_exp)
     if cpp is not None:
-        res["e_q_paper_deg"] = cpp[2]
+        upd["e_q_paper_deg"] = cpp[2]
     if "identified" in curves:
-        cpi = closest_point(curves["identified"][curve], q_exp)
+        cpi = closest_point(curves.points("identified", res.curve), q_exp)
         if cpi is not None:
-            res["e_q_identified_deg"] = cpi[2]
+            upd["e_q_identified_deg"] = cpi[2]
     # p_m: the reference FGSP at q_exp, reached along the same path as the engine
     model = build_rfrfr(robot, variant=case.variant)
     start = solve_fgsp(model, np.radians(ramp.to_dict()["start_deg"]), waypoints=approach)
     pm = solve_fgsp(model, np.radians(q_exp), initial=start) if start.success else start
     if pm.success:
-        res["p_m_m"] = list(pm.ee_position)
-        res["e_m_mm"] = 1e3 * float(np.linalg.norm(p_exp - pm.ee_position))
+        upd.update(p_m_m=tuple(float(x) for x in pm.ee_position), e_m_mm=e_m(p_exp, pm.ee_position))
     else:
-        res["p_m_message"] = f"reference FGSP at q_exp failed (q_exp beyond the reference fold?): {pm.message}"
-    return res
+        upd["p_m_message"] = f"reference FGSP at q_exp failed (q_exp beyond the reference fold?): {pm.message}"
+    return replace(res, **upd)
 
 
-def _task_stable(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+def _task_stable(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> StablePoint:
     from ..energy import build_rfrfr
 
     q = sd_to_q(a["sigma"], a["delta"])
     robot = case.robot()
     ref = reference_state(build_rfrfr(robot, variant=case.variant), q, a["sigma"])
     t0 = time.perf_counter()
-    st = _engine(a["engine"]).settle(robot, np.radians(q), approach=approach_waypoints(a["sigma"]))
-    res = {"index": a["index"], "engine": a["engine"], "q_deg": list(q), "sigma_deg": a["sigma"],
-           "delta_deg": a["delta"], "converged": bool(st.converged), "message": st.message,
-           "ee_engine_m": list(st.ee_position_m), "ee_reference_m": list(ref.ee_position) if ref.success else None,
-           "reference_message": ref.message, "wall_s": time.perf_counter() - t0, "error_mm": None}
-    if ref.success and st.converged:
-        res["error_mm"] = 1e3 * float(np.linalg.norm(np.array(st.ee_position_m) - ref.ee_position))
-    return res
+    st = engine(a["engine"]).settle(robot, np.radians(q), approach=approach_waypoints(a["sigma"]))
+    error = e_m(st.ee_position_m, ref.ee_position) if ref.success and st.converged else None
+    return StablePoint(a["index"], a["engine"], tuple(q), a["sigma"], a["delta"], bool(st.converged), st.message,
+                       tuple(st.ee_position_m), tuple(ref.ee_position) if ref.success else None, ref.message,
+                       time.perf_counter() - t0, error)
 
 
-def _engine_stability(engine: str, robot, q_deg, approach, threshold_m: float) -> tuple[bool | None, float, str]:
-    """Perturbed (imperfect) engine at rest at q: does it stay at the in-plane equilibrium?"""
-    q = np.radians(q_deg)
-    if engine == "mujoco":
-        st = _engine("mujoco").settle(robot, q, approach=approach)
-        dz = abs(st.ee_position_m[2])
-        stable = bool(st.converged and dz < threshold_m)
-        return stable, dz, st.message
-    from ..exudyn import build_robot
-    from ..exudyn.ramp import reach
-    from ..exudyn.stability import stability_eigenvalues
-
-    model = build_robot(robot)
-    _, ok, msg = reach(model, q, approach)
-    if not ok:
-        return None, math.nan, f"no static equilibrium reached: {msg}"
-    dz = abs(float(model.ee_position()[2]))
-    ev = stability_eigenvalues(model.mbs, out_of_plane_mask=model.out_of_plane_mask())
-    return bool(ev.stable and dz < threshold_m), dz, f"lowest omega^2 {ev.lowest:.4g}, |dp_z| {dz * 1e3:.3f} mm"
-
-
-def _task_confusion(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+def _task_confusion(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> PerturbedConfiguration:
     from ..energy import analyse, build_rfrfr
 
     q = sd_to_q(a["sigma"], a["delta"])
     robot, paper = case.robot(), case.robot_paper()
     labels = {}
-    for name, r, variant in (("planar", robot, "planar"), ("spatial", robot, "spatial"),
-                             ("spatial_paper", paper, "spatial")):
+    for name, r, variant in ((Variant.PLANAR, robot, "planar"), (Variant.SPATIAL, robot, "spatial"),
+                             (Variant.SPATIAL_PAPER, paper, "spatial")):
         e = reference_state(build_rfrfr(r, variant=variant), q, a["sigma"])
         labels[name] = bool(analyse(e).stable) if e.success else None
     # approach along the opening at this sigma so the engine crosses TL slowly, as in the ramps
     approach = approach_waypoints(a["sigma"]) + [tuple(np.radians(sd_to_q(a["sigma"], max(APPROACH_DELTA_DEG,
                                                                                         a["delta"] - 20.0))))]
     t0 = time.perf_counter()
-    stable, dz, msg = _engine_stability(a["engine"], robot, q, approach, case.out_of_plane_threshold_m)
-    return {"index": a["index"], "engine": a["engine"], "q_deg": list(q), "sigma_deg": a["sigma"],
-            "delta_deg": a["delta"], "region": a["region"], "reference_stable": labels, "engine_stable": stable,
-            "delta_pz_mm": 1e3 * dz if math.isfinite(dz) else None, "status": "ok" if stable is not None else "failed",
-            "message": msg, "wall_s": time.perf_counter() - t0}
+    v = engine(a["engine"]).stability(robot, np.radians(q), approach=approach,
+                                      threshold_m=case.out_of_plane_threshold_m)
+    dz = v.delta_pz_m
+    return PerturbedConfiguration(a["index"], a["engine"], tuple(q), a["sigma"], a["delta"], a["region"], labels,
+                                  v.stable, 1e3 * dz if math.isfinite(dz) else None,
+                                  Status.OK if v.stable is not None else Status.FAILED, v.message,
+                                  time.perf_counter() - t0)
 
 
-def _task_stiffness(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+def _task_stiffness(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> StiffnessStudy:
     """Identify K of each chain in the detailed Exudyn model for several n_b; TL with each stiffness."""
     from ..chains import chain_stiffness
     from ..exudyn.identify import identified_robot_stiffness_table
@@ -283,9 +250,8 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: dict, a: dict) -> d
             k = chain_stiffness(robot.rods.youngs_modulus_pa, robot.rods.diameter_m, n_rods, int(r["n_b"]),
                                 robot.chains.rod_spacing_m, robot.geometry.flexible_length_m, reading,
                                 robot.rods.poisson_ratio)
-            eq15[reading] = list(k.as_tuple())
-        rows.append({"chain": r["chain"], "n_b": int(r["n_b"]), "identified": [r["K_x"], r["K_y"], r["K_z"]],
-                     "eq15": eq15, "raw": r})
+            eq15[reading] = tuple(k.as_tuple())
+        rows.append(StiffnessRow(r["chain"], int(r["n_b"]), (r["K_x"], r["K_y"], r["K_z"]), eq15, r))
     # where the reference model puts TL on the symmetric opening (sigma = -90) with each stiffness
     nb0 = robot.chains.connecting_constraints
     tl = {}
@@ -293,31 +259,30 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: dict, a: dict) -> d
         rb = robot.replace({"chains.torsion_reading": reading})
         pts = trace_curves(rb, case.variant, [-90.0])["TL"]
         tl[reading] = pts[0].delta_deg if pts else None
-    ident = {r["chain"]: tuple(r["identified"]) for r in rows if r["n_b"] == nb0}
+    ident = {r.chain: r.identified for r in rows if r.n_b == nb0}
     if {"inner", "outer"} <= set(ident):
         pts = trace_curves(robot, case.variant, [-90.0],
                            model=model_with_stiffness(robot, case.variant, ident))["TL"]
         tl["identified"] = pts[0].delta_deg if pts else None
-    eng = [read_json(p) for p in sorted((out / "cases").glob("TL_*.json"))] if (out / "cases").is_dir() else []
     notes = [f"TL on the symmetric opening (sigma = -90 deg, n_b = {nb0}): the reference model puts it at "
              + ", ".join(f"delta = {v:.2f} deg ({k})" for k, v in tl.items() if v is not None)
              + "; the engines' measured TL events at sigma = -90 are listed in the TL table."]
-    return {"rows": rows, "tl_delta_deg": tl, "notes": notes}
+    return StiffnessStudy(tuple(rows), tl, tuple(notes))
 
 
-def _task_video(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
+def _task_video(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> VideoRender:
     from ..mujoco import render_ramp
 
     s = a["sigma"]
-    d = _curve_delta(curves, case.torsion_reading, "T2a", s)
+    d = curves.delta_at(case.torsion_reading, Curve.T2A, s)
     ramp = _ramp_for(case, "T2a", s, d, "mujoco")
     res = render_ramp(case.robot(), ramp, out / "videos" / "snap_t2a.mp4", approach=approach_waypoints(s),
                       progress=False)
-    return {"video": "videos/snap_t2a.mp4", "stills": [str(Path(p).relative_to(out)) for p in res.stills],
-            "frames": res.n_frames, "events": [e.to_dict() for e in res.history.events]}
+    return VideoRender("videos/snap_t2a.mp4", tuple(str(Path(p).relative_to(out)) for p in res.stills),
+                       res.n_frames, tuple(res.history.events))
 
 
-_TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
+_TASKS: dict[str, Callable[..., TaskRecord]] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
                                "stiffness": _task_stiffness, "video": _task_video}
 
 
@@ -325,7 +290,7 @@ def execute(case_source: str, out_dir: str, task: Task) -> str:
     """Run one task in this process and write its JSON (also on failure, with the message). Returns the key."""
     out = Path(out_dir)
     case = load_case(case_source)
-    curves = read_json(out / "reference" / "curves.json")
+    curves = ReferenceCurves.from_json(read_json(out / "reference" / "curves.json"))
     t0 = time.perf_counter()
     try:
         # one BLAS thread per task: tasks already run one per core, and OpenBLAS threading made the
@@ -337,17 +302,17 @@ def execute(case_source: str, out_dir: str, task: Task) -> str:
     except KeyboardInterrupt:
         raise
     except Exception as exc:  # noqa: BLE001 - an engine failing on one configuration is recorded, not dropped
-        res = {**task.args, "status": "failed", "message": f"{type(exc).__name__}: {exc}",
-               "traceback": traceback.format_exc(limit=6), "wall_s": time.perf_counter() - t0}
-    write_json(out / task.key, res)
+        res = TaskFailure(task.args, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=6),
+                          time.perf_counter() - t0)
+    write_json(out / task.key, res.to_json())
     return task.key
 
 
 # --------------------------------------------------------------------------- the run
-def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
+def _curves(case: ValidationCase, out: Path, progress: bool) -> ReferenceCurves:
     path = out / "reference" / "curves.json"
     if path.is_file():
-        return read_json(path)
+        return ReferenceCurves.from_json(read_json(path))
     sig = set(np.round(np.arange(-90.0, 90.0 + 1e-9, case.curve_step_deg), 9).tolist())
     sig |= set(case.t2a.sigmas_deg()) | set(case.tl.sigmas_deg()) | set(case.confusion_sigma_deg)
     sig = sorted(s for s in sig if -90.0 <= s <= 90.0)
@@ -355,8 +320,7 @@ def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
     for reading, robot in ((case.torsion_reading, case.robot()), (case.paper_reading, case.robot_paper())):
         if reading in curves:
             continue
-        tr = trace_curves(robot, case.variant, sig, progress=progress)
-        curves[reading] = {k: [p.to_dict() for p in v] for k, v in tr.items()}
+        curves[reading] = trace_curves(robot, case.variant, sig, progress=progress)
     if "exudyn" in case.engines:
         # the same curves with each chain's stiffness identified from the detailed Exudyn chain (section 7)
         from ..exudyn.identify import identify_chain_stiffness
@@ -364,19 +328,16 @@ def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
 
         robot = case.robot()
         ident = {c: identify_chain_stiffness(robot, c).identified.as_tuple() for c in ("inner", "outer")}
-        tr = trace_curves(robot, case.variant, sig, progress=progress,
-                          model=model_with_stiffness(robot, case.variant, ident))
-        curves["identified"] = {k: [p.to_dict() for p in v] for k, v in tr.items()}
-        write_json(out / "reference" / "identified_stiffness.json",
-                   {"chains_nm2": {k: list(v) for k, v in ident.items()},
-                    "note": "(K_x, K_y, K_z) of one chain of the detailed Exudyn model (cpr_sim.exudyn.identify), "
-                            "used for the 'identified' curves"})
-    write_json(path, curves)
-    return curves
+        curves["identified"] = trace_curves(robot, case.variant, sig, progress=progress,
+                                            model=model_with_stiffness(robot, case.variant, ident))
+        write_json(out / "reference" / "identified_stiffness.json", IdentifiedStiffness(ident).to_json())
+    ref = ReferenceCurves.from_traced(curves)
+    write_json(path, ref.to_json())
+    return ref
 
 
 def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int | None = None,
-                   scheduler: str | None = None, progress: bool = True, command: str | None = None) -> dict:
+                   scheduler: str | None = None, progress: bool = True, command: str | None = None) -> Summary:
     """Run (or resume) ``case`` into ``out_dir``; returns the summary (also written as summary.json)."""
     from tqdm import tqdm
 
@@ -393,14 +354,12 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     robot = case.robot()
-    manifest = {"command": command or " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
-                "case": case.to_dict(), "engines": list(case.engines),
-                "robot": {"name": robot.name, "path": str(case.robot_path),
-                          "parameters": [list(r) for r in robot.parameter_table()]},
-                "versions": versions(),
-                "reference": {"variant": case.variant, "torsion_reading": case.torsion_reading,
-                              "paper_reading": case.paper_reading}}
-    write_json(out / "manifest.json", manifest)
+    manifest = Manifest(command or " ".join(sys.argv), time.strftime("%Y-%m-%d %H:%M:%S %Z"), case.to_dict(),
+                        tuple(case.engines), {"name": robot.name, "path": str(case.robot_path),
+                                              "parameters": [list(r) for r in robot.parameter_table()]},
+                        versions(), {"variant": case.variant, "torsion_reading": case.torsion_reading,
+                                     "paper_reading": case.paper_reading})
+    write_json(out / "manifest.json", manifest.to_json())
     curves = _curves(case, out, progress)
     tasks = plan_tasks(case, curves)
     todo = [t for t in tasks if not t.done(out)]
@@ -434,7 +393,6 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
             execute(src, str(out), t)
             bar.update(1)
     bar.close()
-    summary = summarize(out, case)
-    summary["wall_time_s_this_run"] = time.perf_counter() - t0
-    write_json(out / "summary.json", summary)
+    summary = replace(summarize(out, case), wall_time_s_this_run=time.perf_counter() - t0)
+    write_json(out / "summary.json", summary.to_json())
     return summary

@@ -11,7 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cpr_sim.validation.report import PAPER_TABLES, Results, load_results, write_report
+from cpr_sim.validation.metrics import PAPER_TABLES
+from cpr_sim.validation.records import StiffnessStudy, TaskFailure
+from cpr_sim.validation.report import Results, load_results, write_report
 
 from .conftest import FAILED_MESSAGE, NO_EVENT_MESSAGE, STABLE_FAILED_MESSAGE, make_results_dir
 
@@ -39,8 +41,9 @@ def test_load_results(results_dir):
     assert len(r.cases) == 11 and len(r.cases_for("T2a")) == 7 and len(r.cases_for("TL", "mujoco")) == 2
     assert len(r.stable) == 7 and len(r.confusion) == 2 and r.stiffness is not None
     assert r.confusion_variants() == ["planar", "spatial", "spatial_paper"]
-    assert r.videos == ["videos/T2a_00_mujoco.mp4"] and r.stills == ["videos/T2a_00_mujoco.png"]
-    assert r.load_errors == []
+    assert isinstance(r.stiffness, StiffnessStudy) and sum(isinstance(s, TaskFailure) for s in r.stable) == 1
+    assert r.videos == ("videos/T2a_00_mujoco.mp4",) and r.stills == ("videos/T2a_00_mujoco.png",)
+    assert r.load_errors == ()
 
 
 def test_write_report_files_and_html(results_dir):
@@ -70,10 +73,10 @@ def test_write_report_files_and_html(results_dir):
     # both tables with the paper's numbers beside ours
     s4 = _section(page, 4)
     assert "Table 1" in s4 and "Table 2" in s4 and "context, not targets" in s4
-    for curve, paper in PAPER_TABLES.items():
-        for key in ("mean", "median", "max", "std"):
-            for v in paper[key]:
-                assert f'<td class="paper">{v:.2f}</td>' in s4, (curve, key, v)
+    for curve in ("T2a", "TL"):
+        for metric in ("e_q_deg", "e_p_mm", "e_m_mm"):
+            for key, v in PAPER_TABLES[curve][metric].items():
+                assert f'<td class="paper">{v:.2f}</td>' in s4, (curve, metric, key, v)
     summary = json.loads((results_dir / "summary.json").read_text())
     for curve in ("T2a", "TL"):
         for e in ("mujoco", "exudyn"):
@@ -93,7 +96,9 @@ def test_write_report_files_and_html(results_dir):
     assert FAILED_MESSAGE in s8 and NO_EVENT_MESSAGE in s8 and "cases/T2a_03_mujoco.json" in s8
     assert STABLE_FAILED_MESSAGE in s8 and "stable/03_mujoco.json" in s8 and "<summary>traceback</summary>" in s8
     assert 'href="videos/T2a_00_mujoco.mp4"' in _section(page, 9) and "240 frames" in _section(page, 9)
-    assert "imperfection is small" in _section(page, 10)
+    # the notes are the summary's (metrics): a TL ramp without event, a failed T2a ramp
+    s10 = _section(page, 10)
+    assert "TL/exudyn: 1 of 2 ramps produced no TL event" in s10 and "T2a/mujoco: 1 of 4 ramps" in s10
 
 
 def test_markdown_report(results_dir):
@@ -132,7 +137,8 @@ def test_csvs_one_row_per_case_file(results_dir):
 
 def test_missing_parts_say_not_run(tmp_path):
     d = make_results_dir(tmp_path / "run", engines=("mujoco",), stiffness=False, confusion=False, stable=False,
-                         videos=False, summary_tables=False)
+                         videos=False)
+    (d / "summary.json").unlink()  # the report needs only the task files
     # the manifest asked for exudyn too, but it left no results
     man = json.loads((d / "manifest.json").read_text())
     man["engines"] = ["mujoco", "exudyn"]
@@ -143,8 +149,7 @@ def test_missing_parts_say_not_run(tmp_path):
         assert "not run in this case" in _section(page, k), k
     s4 = _section(page, 4)
     assert "exudyn on T2a: not run in this case" in s4 and "exudyn on TL: not run in this case" in s4
-    assert "computed here from the case files" in s4
-    # statistics recomputed from the case files match a direct computation
+    # the statistics (computed from the case files by metrics) match a direct computation
     eq = [json.loads(p.read_text())["e_q_deg"] for p in sorted((d / "cases").glob("T2a_*_mujoco.json"))]
     eq = np.array([v for v in eq if v is not None])
     assert f"<td>{eq.mean():.2f}</td>" in s4 and f"<td>{eq.std(ddof=1):.2f}</td>" in s4
@@ -165,8 +170,8 @@ def test_empty_and_broken_results(tmp_path):
     s8 = _section(page, 8)
     assert "cases/TL_00_mujoco.json" in s8 and "unreadable result file" in s8
     # a stiffness task that raised (the runner's failure record) and a confusion case without reference label
-    (d / "stiffness.json").write_text(json.dumps({"nb": [8], "status": "failed",
-                                                  "message": "TEST DATA: ImportError: no identify module"}))
+    (d / "stiffness.json").write_text(json.dumps(TaskFailure(
+        {"nb": [8]}, "TEST DATA: ImportError: no identify module", "Traceback ...", 0.1).to_json()))
     c = json.loads((d / "confusion" / "00_exudyn.json").read_text())
     c["reference_stable"]["planar"] = None
     (d / "confusion" / "00_exudyn.json").write_text(json.dumps(c))

@@ -16,6 +16,7 @@ import pytest
 from cpr_sim.cli import main
 from cpr_sim.validation import runner
 from cpr_sim.validation.cases import CaseError, load_case
+from cpr_sim.validation.records import Curve, PerturbedConfiguration, RampCase, StablePoint, Status, Variant
 
 TINY = """
 name = "tiny"
@@ -61,6 +62,11 @@ def tiny_case(tmp_path):
     return p
 
 
+def _stable_point(a: dict, error_mm: float) -> StablePoint:
+    return StablePoint(a["index"], a["engine"], (0.0, 0.0), a["sigma"], a["delta"], True, "fake", (0.0, 0.0, 0.0),
+                       (0.0, 0.0, 0.0), "fake", 0.0, error_mm)
+
+
 @pytest.fixture()
 def fake_tasks(monkeypatch):
     calls = []
@@ -69,13 +75,13 @@ def fake_tasks(monkeypatch):
         def f(case, out, curves, a):
             calls.append((kind, dict(a)))
             if kind == "curve":
-                return {"curve": a["curve"], "index": a["index"], "engine": a["engine"], "status": "event",
-                        "e_q_deg": 0.5, "e_p_mm": 1.0, "e_m_mm": 2.0, "e_q_paper_deg": 30.0, "message": "fake"}
+                return RampCase(Curve(a["curve"]), a["index"], a["engine"], a["sigma"], Status.EVENT, "fake",
+                                e_q_deg=0.5, e_p_mm=1.0, e_m_mm=2.0, e_q_paper_deg=30.0)
             if kind == "stable":
-                return {"index": a["index"], "engine": a["engine"], "converged": True, "error_mm": 1.5}
-            return {"index": a["index"], "engine": a["engine"], "region": a["region"], "status": "ok",
-                    "reference_stable": {"planar": True, "spatial": a["region"] == "1"},
-                    "engine_stable": a["region"] == "1"}
+                return _stable_point(a, 1.5)
+            return PerturbedConfiguration(a["index"], a["engine"], (0.0, 0.0), a["sigma"], a["delta"], a["region"],
+                                          {Variant.PLANAR: True, Variant.SPATIAL: a["region"] == "1"},
+                                          a["region"] == "1", 0.0, Status.OK, "fake", 0.0)
         return f
 
     for kind in ("curve", "stable", "confusion"):
@@ -122,9 +128,8 @@ def test_interrupted_run_resumes_without_recomputing(tmp_path, tiny_case, fake_t
     assert "cases/T2a_00_mujoco.json" in done_first and not any(k.startswith("stable/") for k in done_first)
     mtimes = {k: (out / k).stat().st_mtime_ns for k in done_first}
     n_before = len(fake_tasks)
-    monkeypatch.setitem(runner._TASKS, "stable", lambda c, o, cv, a: {"index": a["index"], "engine": a["engine"],
-                                                                     "converged": True, "error_mm": 1.0})
-    summary = runner.run_validation(case, out, jobs=1, progress=False)
+    monkeypatch.setitem(runner._TASKS, "stable", lambda c, o, cv, a: _stable_point(a, 1.0))
+    summary = runner.run_validation(case, out, jobs=1, progress=False).to_json()
     rerun = [a for _, a in fake_tasks[n_before:]]
     # nothing finished was recomputed: the finished files (and the traced curves) are untouched,
     # and only the unfinished tasks ran
@@ -155,7 +160,7 @@ def test_tasks_run_on_a_dask_cluster(tmp_path, tiny_case, fake_tasks):
 
     with LocalCluster(n_workers=1, processes=False, threads_per_worker=2, dashboard_address=None) as cluster:
         summary = runner.run_validation(load_case(tiny_case), tmp_path / "d", scheduler=cluster.scheduler_address,
-                                        progress=False)
+                                        progress=False).to_json()
     assert summary["tables"]["T2a"]["exudyn"]["cases"] == 2
     assert len({(k, json.dumps(a, sort_keys=True)) for k, a in fake_tasks}) == len(fake_tasks)
 

@@ -1,9 +1,9 @@
-"""Figures of the validation report, drawn from cached results only (never recomputes physics).
+"""Figures of the validation report, drawn from its records only (never recomputes physics).
 
-Every function takes a :class:`~cpr_sim.validation.report.Results` and
-returns a matplotlib Figure, or ``None`` when the results hold nothing to
-draw (the report then says "not run in this case"). matplotlib runs
-headless (Agg).
+Every function takes a :class:`~cpr_sim.validation.report.results.Results`
+and returns a :class:`matplotlib.figure.Figure` (no pyplot state, no
+backend switch), or ``None`` when the results hold nothing to draw (the
+report then says "not run in this case").
 
 Colours follow the paper (Fig. 9): predicted T2a black, TL green; the
 "paper reading" curves (the literal Eq. 15 torsion) are dashed. Engines get
@@ -12,18 +12,19 @@ their own marker and colour, used in every figure.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from ..plots import save_figure
+from ..validation.metrics import GOALS, agrees
+from ..validation.records import Curve, PerturbedConfiguration, RampCase, StablePoint
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .report import Results
+    from ..validation.report.results import Results
 
-__all__ = ["ENGINE_STYLES", "CURVE_COLOURS", "figure_js_map", "figure_ws_map", "figure_curve_errors",
-           "figure_stable_points", "figure_confusion", "save_png"]
+__all__ = ["ENGINE_STYLES", "CURVE_COLOURS", "engine_style", "figure_js_map", "figure_ws_map",
+           "figure_curve_errors", "figure_stable_points", "figure_confusion"]
 
 CURVE_COLOURS = {"T2a": "black", "TL": "green"}
 ENGINE_STYLES = {
@@ -35,26 +36,12 @@ _FALLBACK_STYLES = [dict(color="#e7298a", marker="D"), dict(color="#66a61e", mar
                     dict(color="#a6761d", marker="P")]
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def engine_style(engine: str, engines: list[str] | None = None) -> dict:
     if engine in ENGINE_STYLES:
         return ENGINE_STYLES[engine]
     others = [e for e in (engines or []) if e not in ENGINE_STYLES]
     k = others.index(engine) if engine in others else 0
     return _FALLBACK_STYLES[k % len(_FALLBACK_STYLES)]
-
-
-def save_png(fig, path: Path, *, dpi: int = 110) -> Path:
-    """Save ``fig`` as PNG at ``path``, cropped to its content (:func:`cpr_sim.plots.save_figure`)."""
-    return save_figure(fig, path, dpi=dpi, tight=True)
 
 
 def _vec(v, n: int) -> np.ndarray | None:
@@ -70,14 +57,13 @@ def _vec(v, n: int) -> np.ndarray | None:
     return a
 
 
-def _curve_xy(points: list, key: str, scale: float = 1.0) -> np.ndarray:
-    """The curve's points in order of sigma; NaN rows break the line where sigma samples are missing."""
+def _curve_xy(points, key: str, scale: float = 1.0) -> np.ndarray:
+    """The curve's points (CurvePoints) in order of sigma; NaN rows break the line where sigma samples are missing."""
     rows = []
-    for pt in points or []:
-        v = _vec(pt.get(key) if isinstance(pt, dict) else None, 2)
+    for pt in points:
+        v = _vec(getattr(pt, key), 2)
         if v is not None:
-            s = pt.get("sigma_deg")
-            rows.append((float(s) if isinstance(s, (int, float)) else float(len(rows)), v[0] * scale, v[1] * scale))
+            rows.append((float(pt.sigma_deg), v[0] * scale, v[1] * scale))
     if not rows:
         return np.zeros((0, 2))
     a = np.array(sorted(rows))
@@ -97,15 +83,14 @@ def _draw_predicted(ax, res: "Results", key: str, scale: float = 1.0, *, label: 
     readings = [(res.primary_reading, "-", 1.6, "")]
     if res.paper_reading and res.paper_reading != res.primary_reading:
         readings.append((res.paper_reading, "--", 1.2, f" ({res.paper_reading}, paper reading)"))
-    if "identified" in (res.curves or {}):
+    if "identified" in res.curves:
         readings.append(("identified", ":", 1.4, " (identified stiffness)"))
     for reading, ls, lw, suffix in readings:
-        curves = res.curves.get(reading) or {}
-        for name in ("T2a", "TL"):
-            xy = _curve_xy(curves.get(name, []), key, scale)
+        for name in Curve:
+            xy = _curve_xy(res.curves.points(reading, name), key, scale)
             if len(xy) == 0:
                 continue
-            ax.plot(xy[:, 0], xy[:, 1], ls, marker=".", ms=2.5, lw=lw, color=CURVE_COLOURS[name],
+            ax.plot(xy[:, 0], xy[:, 1], ls, marker=".", ms=2.5, lw=lw, color=CURVE_COLOURS[name.value],
                     label=(f"predicted {name}{suffix}" if label else None), zorder=2)
             drawn = True
     return drawn
@@ -123,34 +108,40 @@ def _finish(ax, space: str):
     ax.grid(True, lw=0.3, alpha=0.5)
 
 
+def _ramp_cases(res: "Results") -> list[RampCase]:
+    return [c for c in res.cases if isinstance(c, RampCase)]
+
+
 def _event_points(res: "Results", space: str):
     """Per (curve, engine): arrays of detected points and their predicted partners (q_t / p_t)."""
     key_exp, key_t, scale = ("q_exp_deg", "q_t_deg", 1.0) if space == "js" else ("p_exp_m", "p_t_m", 1e3)
     out = {}
-    for c in res.cases:
-        ev = c.get("event") or {}
-        e = _vec(ev.get(key_exp), 2) if isinstance(ev, dict) else None
+    for c in _ramp_cases(res):
+        e = _vec(getattr(c.event, key_exp), 2) if c.event is not None else None
         if e is None:
             continue
-        t = _vec(c.get(key_t), 2)
-        k = (c.get("curve", "?"), c.get("engine", "?"))
-        out.setdefault(k, []).append((e[:2] * scale, None if t is None else t[:2] * scale))
+        t = _vec(getattr(c, key_t), 2)
+        out.setdefault((c.curve.value, c.engine), []).append((e[:2] * scale, None if t is None else t[:2] * scale))
     return out
 
 
-def _map_figure(res: "Results", space: str):
+def _draw_ramps(ax, res: "Results") -> None:
+    """The ramps (faint) so that a missing event still shows where it was looked for."""
+    for c in _ramp_cases(res):
+        r = c.ramp or {}
+        a, b = _vec(r.get("start_deg"), 2), _vec(r.get("end_deg"), 2)
+        if a is not None and b is not None:
+            ax.plot([a[0], b[0]], [a[1], b[1]], "-", lw=0.5, color="0.75", zorder=1)
+
+
+def _map_figure(res: "Results", space: str) -> Figure | None:
     pts = _event_points(res, space)
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.0, 6.2))
+    fig = Figure(figsize=(7.0, 6.2))
+    ax = fig.subplots()
     drawn = _draw_predicted(ax, res, "q_deg" if space == "js" else "p_m", 1.0 if space == "js" else 1e3)
-    if space == "js":  # the ramps (faint) so that a missing event still shows where it was looked for
-        for c in res.cases:
-            r = c.get("ramp") or {}
-            a, b = _vec(r.get("start_deg"), 2), _vec(r.get("end_deg"), 2)
-            if a is not None and b is not None:
-                ax.plot([a[0], b[0]], [a[1], b[1]], "-", lw=0.5, color="0.75", zorder=1)
+    if space == "js":
+        _draw_ramps(ax, res)
     if not drawn and not pts:
-        plt.close(fig)
         return None
     for (curve, engine), items in sorted(pts.items()):
         st = engine_style(engine, res.engines)
@@ -169,38 +160,37 @@ def _map_figure(res: "Results", space: str):
     return fig
 
 
-def figure_js_map(res: "Results"):
+def figure_js_map(res: "Results") -> Figure | None:
     """Paper Fig. 9 (JS): predicted T2a/TL with each engine's q_exp (filled: T2a, open: TL), lines to q_t."""
     return _map_figure(res, "js")
 
 
-def figure_ws_map(res: "Results"):
+def figure_ws_map(res: "Results") -> Figure | None:
     """Paper Fig. 9 (WS): the predicted curves' EE positions with each engine's p_exp, lines to p_t."""
     return _map_figure(res, "ws")
 
 
-def figure_curve_errors(res: "Results"):
+def figure_curve_errors(res: "Results") -> Figure | None:
     """e_q, e_p and e_m along each curve (against the curve parameter sigma), per engine."""
     metrics = (("e_q_deg", "$e_q$ [deg]"), ("e_p_mm", "$e_p$ [mm]"), ("e_m_mm", "$e_m$ [mm]"))
-    have = [c for c in res.cases if any(isinstance(c.get(m), (int, float)) for m, _ in metrics)]
+    have = [c for c in _ramp_cases(res) if any(getattr(c, m) is not None for m, _ in metrics)]
     if not have:
         return None
-    plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(11.5, 3.4))
-    goal = (res.summary.get("goals") or {}).get("e_q_deg")
+    fig = Figure(figsize=(11.5, 3.4))
+    axes = fig.subplots(1, 3)
+    goal = GOALS["e_q_deg"]
     for ax, (m, lab) in zip(axes, metrics):
-        for curve, fill in (("T2a", True), ("TL", False)):
+        for curve, fill in ((Curve.T2A, True), (Curve.TL, False)):
             for engine in res.engines_in_cases():
-                rows = [(c.get("sigma_deg"), c.get(m)) for c in have
-                        if c.get("curve") == curve and c.get("engine") == engine
-                        and isinstance(c.get(m), (int, float)) and isinstance(c.get("sigma_deg"), (int, float))]
+                rows = [(c.sigma_deg, getattr(c, m)) for c in have
+                        if c.curve is curve and c.engine == engine and getattr(c, m) is not None]
                 if not rows:
                     continue
                 a = np.array(rows, dtype=float)
                 st = engine_style(engine, res.engines)
                 ax.scatter(a[:, 0], a[:, 1], marker=st["marker"], s=22, edgecolors=st["color"],
                            facecolors=st["color"] if fill else "white", label=f"{engine} {curve}")
-        if m == "e_q_deg" and isinstance(goal, (int, float)):
+        if m == "e_q_deg":
             ax.axhline(goal, color="red", lw=0.8, ls=":", label=f"goal {goal:g}°")
         ax.set_xlabel("curve parameter σ [deg]")
         ax.set_ylabel(lab)
@@ -212,70 +202,76 @@ def figure_curve_errors(res: "Results"):
     return fig
 
 
-def figure_stable_points(res: "Results"):
+def _stable_panel(ax, res: "Results", engine: str, vmax: float):
+    """One engine's stable points on ``ax``; returns the colour-mapped scatter (or None)."""
+    _draw_predicted(ax, res, "q_deg", label=False)
+    good, bad = [], []
+    for s in res.stable:
+        if s.engine != engine or not isinstance(s, StablePoint):
+            continue
+        q = _vec(s.q_deg, 2)
+        if q is None:
+            continue
+        (good if s.error_mm is not None and s.converged else bad).append((q[0], q[1], s.error_mm))
+    sc = None
+    if good:
+        a = np.array([g[:2] for g in good])
+        sc = ax.scatter(a[:, 0], a[:, 1], c=[g[2] for g in good], cmap="viridis", vmin=0, vmax=vmax, s=40,
+                        edgecolors="k", linewidths=0.4, zorder=4)
+    if bad:
+        a = np.array([b[:2] for b in bad])
+        ax.scatter(a[:, 0], a[:, 1], marker="x", color="red", s=40, zorder=5, label="not converged")
+        ax.legend(fontsize=7)
+    _finish(ax, "js")
+    ax.set_title(f"{engine}: stable-point EE error", fontsize=10)
+    return sc
+
+
+def figure_stable_points(res: "Results") -> Figure | None:
     """JS map of the stable points, coloured by the EE disagreement |p_engine - p_reference| [mm], per engine."""
-    found = {s.get("engine", "?") for s in res.stable}
+    found = {s.engine or "?" for s in res.stable}
     engines = [e for e in res.engines if e in found] + sorted(found - set(res.engines))
     if not engines:
         return None
-    plt = _plt()
-    fig, axes = plt.subplots(1, len(engines), figsize=(5.6 * len(engines), 4.8), squeeze=False)
-    errs = [s.get("error_mm") for s in res.stable if isinstance(s.get("error_mm"), (int, float))]
+    fig = Figure(figsize=(5.6 * len(engines), 4.8))
+    axes = fig.subplots(1, len(engines), squeeze=False)
+    errs = [s.error_mm for s in res.stable if isinstance(s, StablePoint) and s.error_mm is not None]
     vmax = max(errs) if errs else 1.0
     vmax = vmax if vmax > 0 else 1.0
     sc = None
     for ax, engine in zip(axes[0], engines):
-        _draw_predicted(ax, res, "q_deg", label=False)
-        good, bad = [], []
-        for s in res.stable:
-            if s.get("engine") != engine:
-                continue
-            q = _vec(s.get("q_deg"), 2)
-            if q is None:
-                continue
-            e = s.get("error_mm")
-            (good if isinstance(e, (int, float)) and s.get("converged", True) else bad).append((q[0], q[1], e))
-        if good:
-            a = np.array([g[:2] for g in good])
-            sc = ax.scatter(a[:, 0], a[:, 1], c=[g[2] for g in good], cmap="viridis", vmin=0, vmax=vmax, s=40,
-                            edgecolors="k", linewidths=0.4, zorder=4)
-        if bad:
-            a = np.array([b[:2] for b in bad])
-            ax.scatter(a[:, 0], a[:, 1], marker="x", color="red", s=40, zorder=5, label="not converged")
-            ax.legend(fontsize=7)
-        _finish(ax, "js")
-        ax.set_title(f"{engine}: stable-point EE error", fontsize=10)
+        panel = _stable_panel(ax, res, engine, vmax)
+        sc = panel if panel is not None else sc
     if sc is not None:
         fig.colorbar(sc, ax=list(axes[0]), label="|p_engine − p_reference| [mm]", shrink=0.85)
     return fig
 
 
-def figure_confusion(res: "Results"):
+def _agreement(c: PerturbedConfiguration, variant) -> tuple[str, str]:
+    ok = agrees(c, variant)
+    if ok is None:
+        return "0.6", "undetermined / failed"
+    return ("#1f77b4", "agree") if ok else ("#d62728", "disagree")
+
+
+def figure_confusion(res: "Results") -> Figure | None:
     """JS scatter of the perturbed configurations, one panel per reference variant, coloured by agreement."""
     variants = res.confusion_variants()
     if not variants:
         return None
-    plt = _plt()
-    fig, axes = plt.subplots(1, len(variants), figsize=(5.4 * len(variants), 4.9), squeeze=False)
+    fig = Figure(figsize=(5.4 * len(variants), 4.9))
+    axes = fig.subplots(1, len(variants), squeeze=False)
     for ax, var in zip(axes[0], variants):
         _draw_predicted(ax, res, "q_deg", label=False)
         seen = set()
         for c in res.confusion:
-            q = _vec(c.get("q_deg"), 2)
-            if q is None:
+            if not isinstance(c, PerturbedConfiguration) or _vec(c.q_deg, 2) is None:
                 continue
-            st = engine_style(c.get("engine", "?"), res.engines)
-            ref = (c.get("reference_stable") or {}).get(var)
-            eng = c.get("engine_stable")
-            if c.get("status") != "ok" or not isinstance(eng, bool) or not isinstance(ref, bool):
-                col, lab = "0.6", "undetermined / failed"
-            elif eng == ref:
-                col, lab = "#1f77b4", "agree"
-            else:
-                col, lab = "#d62728", "disagree"
-            key = (lab, c.get("engine"))
-            ax.scatter([q[0]], [q[1]], marker=st["marker"], s=44, color=col, edgecolors="k", linewidths=0.4,
-                       zorder=4, label=None if key in seen else f"{c.get('engine')}: {lab}")
+            st = engine_style(c.engine, res.engines)
+            col, lab = _agreement(c, var)
+            key = (lab, c.engine)
+            ax.scatter([c.q_deg[0]], [c.q_deg[1]], marker=st["marker"], s=44, color=col, edgecolors="k",
+                       linewidths=0.4, zorder=4, label=None if key in seen else f"{c.engine}: {lab}")
             seen.add(key)
         _finish(ax, "js")
         ax.set_title(f"reference variant: {var}", fontsize=10)

@@ -1,0 +1,185 @@
+"""The :class:`Engine` protocol the validation drives, and its three implementations.
+
+An engine runs a motor ramp (:meth:`Engine.run_ramp` → :class:`~cpr_sim.ramps.History`
+with events), brings the robot to rest at fixed motor angles
+(:meth:`Engine.settle` → :class:`~cpr_sim.ramps.SettledState`) and says
+whether a perturbed in-plane equilibrium stays there
+(:meth:`Engine.stability` → :class:`StabilityVerdict`). The adapters are
+thin: each forwards to its backend's own functions, imported when first
+used so that a validation without Exudyn never imports it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from ..params import RobotParams
+from ..ramps import History, Ramp, SettledState
+
+__all__ = ["Engine", "StabilityVerdict", "ReferenceEngine", "MujocoEngine", "ExudynEngine", "engine", "ENGINE_NAMES"]
+
+Waypoints = Sequence[Sequence[float]]
+
+
+@dataclass(frozen=True)
+class StabilityVerdict:
+    """Does the engine's imperfect robot at rest stay at the in-plane equilibrium?
+
+    ``stable`` is None when the engine reached no equilibrium; ``delta_pz_m`` is |p_z| of the EE
+    (NaN then).
+    """
+
+    stable: bool | None
+    delta_pz_m: float
+    message: str
+
+
+@runtime_checkable
+class Engine(Protocol):
+    """What the validation asks of a simulator (angles in radians)."""
+
+    name: str
+
+    def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
+                 checkpoint: str | Path | None = None) -> History:
+        """Run ``ramp`` from the assembly pose via ``approach``; the history carries the detected events."""
+        ...
+
+    def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
+               approach: Waypoints | None = None) -> SettledState:
+        """The robot at rest at ``q_a_rad``, reached from the assembly pose via ``approach``."""
+        ...
+
+    def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
+                  threshold_m: float = 2e-3) -> StabilityVerdict:
+        """Stable when the equilibrium at ``q_a_rad`` holds and the EE stays within ``threshold_m`` of the plane."""
+        ...
+
+
+@dataclass(frozen=True)
+class ReferenceEngine:
+    """The energy-based reference model as an engine (static continuation; stability from the reduced Hessian)."""
+
+    variant: str = "spatial"
+    name: str = "reference"
+
+    def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
+                 checkpoint: str | Path | None = None) -> History:
+        from ..energy.ramp import ReferenceRampSettings, run_ramp
+
+        return run_ramp(robot, ramp, approach=approach, settings=ReferenceRampSettings(variant=self.variant),
+                        progress=False, checkpoint=checkpoint)
+
+    def _equilibrium(self, robot: RobotParams, q_a_rad: Sequence[float], approach: Waypoints | None):
+        from ..energy import build_rfrfr, solve_fgsp
+
+        return solve_fgsp(build_rfrfr(robot, variant=self.variant), np.asarray(q_a_rad, float), waypoints=approach)
+
+    def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
+               approach: Waypoints | None = None) -> SettledState:
+        eq = self._equilibrium(robot, q_a_rad, approach)
+        p = eq.ee_position
+        return SettledState(self.name, (float(q_a_rad[0]), float(q_a_rad[1])), (float(p[0]), float(p[1]), float(p[2])),
+                            tuple(tuple(float(x) for x in row) for row in eq.ee_rotation), bool(eq.success),
+                            eq.message, float(eq.residual_norm))
+
+    def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
+                  threshold_m: float = 2e-3) -> StabilityVerdict:
+        from ..energy import analyse
+
+        eq = self._equilibrium(robot, q_a_rad, approach)
+        if not eq.success:
+            return StabilityVerdict(None, math.nan, f"no reference equilibrium: {eq.message}")
+        dz = abs(float(eq.ee_position[2]))
+        a = analyse(eq)
+        return StabilityVerdict(bool(a.stable and dz < threshold_m), dz, f"reference stable: {a.stable}")
+
+
+@dataclass(frozen=True)
+class MujocoEngine:
+    """The detailed MuJoCo model: dynamic ramps; stability by settling the imperfect model."""
+
+    settings: Any = None   # MujocoSettings (None: the defaults)
+    name: str = "mujoco"
+
+    def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
+                 checkpoint: str | Path | None = None) -> History:
+        from ..mujoco import run_ramp
+
+        return run_ramp(robot, ramp, approach=approach, settings=self.settings, progress=False,
+                        checkpoint=checkpoint)
+
+    def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
+               approach: Waypoints | None = None) -> SettledState:
+        from ..mujoco import settle
+
+        return settle(robot, q_a_rad, approach=approach, settings=self.settings)
+
+    def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
+                  threshold_m: float = 2e-3) -> StabilityVerdict:
+        st = self.settle(robot, q_a_rad, approach=approach)
+        dz = abs(st.ee_position_m[2])
+        return StabilityVerdict(bool(st.converged and dz < threshold_m), dz, st.message)
+
+
+@dataclass(frozen=True)
+class ExudynEngine:
+    """The detailed Exudyn model: static ramps; stability from the constrained eigenvalue problem."""
+
+    settings: Any = None   # ExudynSettings (None: the defaults)
+    name: str = "exudyn"
+
+    def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
+                 checkpoint: str | Path | None = None) -> History:
+        from ..exudyn import run_ramp
+
+        return run_ramp(robot, ramp, approach=approach, settings=self.settings, progress=False,
+                        checkpoint=checkpoint)
+
+    def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
+               approach: Waypoints | None = None) -> SettledState:
+        from ..exudyn import settle
+
+        return settle(robot, q_a_rad, approach=approach, settings=self.settings)
+
+    def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
+                  threshold_m: float = 2e-3) -> StabilityVerdict:
+        from ..exudyn import build_robot, reach
+        from ..exudyn.stability import stability_eigenvalues
+
+        model = build_robot(robot, self.settings)
+        _, ok, msg = reach(model, q_a_rad, approach)
+        if not ok:
+            return StabilityVerdict(None, math.nan, f"no static equilibrium reached: {msg}")
+        dz = abs(float(model.ee_position()[2]))
+        ev = stability_eigenvalues(model.mbs, out_of_plane_mask=model.out_of_plane_mask())
+        return StabilityVerdict(bool(ev.stable and dz < threshold_m), dz,
+                                f"lowest omega^2 {ev.lowest:.4g}, |dp_z| {dz * 1e3:.3f} mm")
+
+
+ENGINE_NAMES = ("reference", "mujoco", "exudyn")
+
+
+def engine(name: str, *, for_validation: bool = True) -> Engine:
+    """The engine called ``name`` (one of :data:`ENGINE_NAMES`).
+
+    ``for_validation``: Exudyn's static ramps stop at the limit point instead of running the dynamic
+    jump after it (the validation needs the limit point).
+    """
+    if name == "reference":
+        return ReferenceEngine()
+    if name == "mujoco":
+        return MujocoEngine()
+    if name == "exudyn":
+        if not for_validation:
+            return ExudynEngine()
+        from ..exudyn import ExudynSettings
+
+        return ExudynEngine(ExudynSettings(dynamics_after_limit_point=False))
+    raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINE_NAMES)}")

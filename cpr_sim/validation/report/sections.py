@@ -1,0 +1,413 @@
+"""The ten sections of the validation report, each written into a :class:`~.document.Doc` from the records.
+
+Every number shown comes from :mod:`cpr_sim.validation.metrics` (through
+:attr:`Results.summary <cpr_sim.validation.report.results.Results.summary>`)
+or is a stored value of a record; nothing is recomputed here. Missing
+parts are reported as "not run in this case".
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from ..metrics import GOALS, PAPER_COUNTS, PAPER_STABLE_EM_MM, PAPER_TABLES, Failure, confusion_counts, failures, \
+    region_counts
+from ..records import Curve, RampCase, StablePoint, Status, StiffnessStudy, TaskFailure, VideoRender
+from .document import Cell, Doc, Table, fmt, fmt_vec, num, sci
+from .results import Results
+
+__all__ = ["SECTIONS", "TOC", "NOT_RUN", "report_failures", "write_sections"]
+
+NOT_RUN = "not run in this case"
+METRICS = (("e_q_deg", "e_q [deg]"), ("e_p_mm", "e_p [mm]"), ("e_m_mm", "e_m [mm]"))
+STATS = (("mean", "Mean"), ("median", "Median"), ("max", "Max"), ("std", "Std"))
+#: (anchor, text) of the table of contents, in section order.
+TOC = (("provenance", "provenance"), ("parameters", "parameters"), ("maps", "maps"), ("tables", "tables"),
+       ("stable", "stable points"), ("confusion", "stability"), ("stiffness", "stiffness"),
+       ("failures", "failures"), ("videos", "videos"), ("notes", "notes"))
+
+
+def _flatten(d, prefix="") -> list[tuple[str, Any]]:
+    out = []
+    if isinstance(d, Mapping):
+        for k, v in d.items():
+            key = f"{prefix}.{k}" if prefix else str(k)
+            if isinstance(v, Mapping) and v:
+                out.extend(_flatten(v, key))
+            else:
+                out.append((key, v))
+    return out
+
+
+def _val(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_val(x) for x in v) + "]"
+    if v is None:
+        return "—"
+    return str(v)
+
+
+def _kv(label: str, value) -> list[Cell]:
+    return [Cell(label, "l", header=True), Cell(value, "l")]
+
+
+# ------------------------------------------------------------------------------------------ 1. provenance
+def section_provenance(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "1. How this report was made", "provenance")
+    m = r.manifest
+    rows = [_kv("run command", [("code", m.command if m else "unknown")])]
+    if ctx.command:
+        rows.append(_kv("report command", [("code", ctx.command)]))
+    rows.append(_kv("run date", m.date if m else "unknown"))
+    rows.append(_kv("report written", dt.datetime.now().astimezone().isoformat(timespec="seconds")))
+    rows.append(_kv("robot", f"{r.robot_name} ({m.robot['path'] if m else '?'})"))
+    rows.append(_kv("engines", ", ".join(m.engines if m else ()) or "none"))
+    if m:
+        ref = m.reference
+        rows.append(_kv("reference model", f"variant {ref['variant']}; torsion reading {ref['torsion_reading']} "
+                                           f"(primary); paper reading {ref['paper_reading']}"))
+    if num(r.wall_time_s) is not None:
+        rows.append(_kv("wall time", f"{r.wall_time_s:.1f} s"))
+    rows.append(_kv("results directory", [("code", str(r.out_dir))]))
+    doc.table(Table([], rows, cls="kv"))
+    if m and m.versions:
+        doc.h(3, "Library versions")
+        doc.table(Table([Cell("library", "l"), Cell("version", "l")],
+                        [[Cell(k, "l"), Cell(_val(v), "l")] for k, v in m.versions.items()]))
+    case = m.case if m else {}
+    doc.h(3, f"Case settings{': ' + str(case['name']) if case.get('name') else ''}")
+    if case:
+        doc.table(Table([Cell("setting", "l"), Cell("value", "l")],
+                        [[Cell([("code", k)], "l"), Cell(_val(v), "l")] for k, v in _flatten(case)]))
+    else:
+        doc.p("No case settings recorded in manifest.json.", cls="notrun")
+
+
+# ------------------------------------------------------------------------------------------ 2. parameters
+def section_parameters(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "2. Robot parameters", "parameters")
+    params = r.manifest.robot["parameters"] if r.manifest else []
+    if not params:
+        doc.p("No parameters recorded in manifest.json.", cls="notrun")
+        return
+    rows, n_ass = [], 0
+    for key, value, src in params:
+        src = str(src or "")
+        assumed = src.strip().lower().startswith("assumed")
+        n_ass += assumed
+        status = [("flag", "ASSUMED")] if assumed else ("given" if src.strip().lower().startswith("given")
+                                                        else "unspecified")
+        cls = "assumed l" if assumed else "l"
+        rows.append([Cell([("code", str(key))], cls), Cell(_val(value), cls), Cell(status, cls), Cell(src, cls)])
+    doc.p(f"{len(params)} parameters, {n_ass} of them assumed (not given by the paper); assumed rows are "
+          "highlighted and flagged ASSUMED.")
+    doc.table(Table([Cell("parameter", "l"), Cell("value", "l"), Cell("status", "l"), Cell("source", "l")], rows))
+
+
+# ------------------------------------------------------------------------------------------------ 3. maps
+def section_maps(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "3. Detected events on the predicted curves (paper Fig. 9)", "maps")
+    if not r.curves:
+        doc.p("Predicted curves (reference/curves.json): " + NOT_RUN + ".", cls="notrun")
+    if not any(isinstance(c, RampCase) and c.event for c in r.cases):
+        doc.p("No engine detected an event (no case files with events): " + NOT_RUN + ".", cls="notrun")
+    doc.p("Solid lines: curves predicted by the reference model with the primary torsion reading "
+          f"({r.primary_reading}); dashed: the paper reading ({r.paper_reading}). T2a black, TL green. "
+          "Markers: each engine's detected event (filled: T2a snap, open: TL out-of-plane departure); the thin "
+          "line joins it to the closest predicted point (q_t, p_t; paper Fig. 12). Grey: the ramps.")
+    for name in ("js_map", "ws_map"):
+        if name in ctx.figures:
+            doc.img(name, ctx.figures[name])
+
+
+# ---------------------------------------------------------------------------------------------- 4. tables
+def section_tables(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "4. Errors at the stability limits (paper Tables 1 and 2)", "tables")
+    gq = GOALS["e_q_deg"]
+    doc.p("e_q = ‖q_exp − q_t‖ (motor angles, deg), e_p = ‖p_exp − p_t‖ (EE position, mm), "
+          "e_m = ‖p_exp − p_m‖ (model error, mm; p_m the reference FGSP at q_exp). Std is the sample "
+          "standard deviation (ddof = 1). The grey columns are the paper's experiment on the prototype: ",
+          ("b", "context, not targets"), " — the simulators have no friction, belt elasticity or backlash."
+          + f" Goal of this validation: mean e_q ≤ {gq:g}°.")
+    for number, curve in ((1, Curve.T2A), (2, Curve.TL)):
+        _curve_section(doc, r, number, curve)
+    if "curve_errors" in ctx.figures:
+        doc.img("curve_errors", ctx.figures["curve_errors"])
+
+
+def _curve_section(doc: Doc, r: Results, number: int, curve: Curve) -> None:
+    doc.h(3, f"Table {number} — {curve} ({'in-plane snap' if curve is Curve.T2A else 'out-of-plane departure'})")
+    cases = r.cases_for(curve)
+    if not cases:
+        doc.p(f"{curve} ramps: {NOT_RUN}.", cls="notrun")
+    per = dict(r.summary.tables[curve])
+    ran = [e for e in r.engines if e in per]
+    doc.table(_stats_table(r, curve, per, ran))
+    for e in r.engines:
+        if e not in ran:
+            doc.p(f"{e} on {curve}: {NOT_RUN}.", cls="notrun")
+    # e_q against the paper-reading curve, and against the curve the reference model predicts with the
+    # chain stiffness identified from the detailed Exudyn chain
+    for key, caption, missing in (
+            ("e_q_paper_deg", f"{curve}: e_q against the paper-reading curve ({r.paper_reading})",
+             f"e_q against the paper-reading {curve} curve: not available in this case."),
+            ("e_q_identified_deg", f"{curve}: e_q against the curve the reference model predicts with the "
+                                   "chain stiffness identified from the detailed Exudyn chain (section 7)", None)):
+        have = [e for e in ran if per[e].errors[key].n]
+        if have:
+            doc.table(Table([Cell("", "l")] + [f"{e} e_q [deg]" for e in have],
+                            [[Cell(lab, "l", header=True)] + [fmt(getattr(per[e].errors[key], k)) for e in have]
+                             for k, lab in STATS]
+                            + [[Cell("n", "l", header=True)] + [str(per[e].errors[key].n) for e in have]],
+                            caption=caption))
+        elif ran and missing:
+            doc.p(missing, cls="notrun")
+    if cases:
+        sub = Doc()
+        sub.table(_case_rows_table(cases))
+        doc.details(f"{curve}: all {len(cases)} cases", sub)
+
+
+def _stats_table(r: Results, curve: Curve, per: dict, ran: list[str]) -> Table:
+    """Mean / median / max / std of e_q, e_p, e_m per engine beside the paper's experiment."""
+    gq = GOALS["e_q_deg"]
+    groups, cols = [("", 1)], [Cell("", "l")]
+    for e in ran:
+        n = max(per[e].errors[m].n for m, _ in METRICS)
+        groups.append((f"{e} (n = {n} of {per[e].cases})", 3))
+        cols += [lab for _, lab in METRICS]
+    pp = PAPER_TABLES[curve.value]
+    groups.append((f"paper, experiment (n = {PAPER_COUNTS[curve.value]}) — context", 3))
+    cols += [Cell(lab, "paper") for _, lab in METRICS]
+    rows = []
+    for key, lab in STATS:
+        row = [Cell(lab, "l", header=True)]
+        for e in ran:
+            for m, _ in METRICS:
+                v = getattr(per[e].errors[m], key)
+                cls = None if m != "e_q_deg" or key != "mean" or v is None else ("ok" if v <= gq else "miss")
+                row.append(Cell(fmt(v), cls))
+        row += [Cell(fmt(pp[m][key]), "paper") for m, _ in METRICS]
+        rows.append(row)
+    return Table(cols, rows, groups=groups, caption=f"{curve}: motor-angle, EE-position and model errors per engine")
+
+
+def _case_cells(c: RampCase | TaskFailure) -> list:
+    if isinstance(c, TaskFailure):
+        return [Cell(str(c.index), "l"), Cell(str(c.engine), "l"), "—", Cell(str(c.status), "fail l"),
+                Cell("—", "l")] + ["—"] * 7 + [fmt(c.wall_s, 1)]
+    ev = c.event
+    return [Cell(str(c.index), "l"), Cell(c.engine, "l"), fmt(c.sigma_deg, 1),
+            Cell(str(c.status), "l" if c.status is Status.EVENT else "fail l"), Cell(ev.kind if ev else "—", "l"),
+            fmt_vec(ev.q_exp_deg if ev else None), fmt_vec(c.q_t_deg), fmt_vec(c.predicted_q_deg),
+            fmt(c.e_q_deg), fmt(c.e_p_mm), fmt(c.e_m_mm), fmt(c.e_q_paper_deg), fmt(c.wall_s, 1)]
+
+
+def _case_rows_table(cases: list[RampCase | TaskFailure]) -> Table:
+    cols = [Cell("#", "l"), Cell("engine", "l"), "σ [deg]", Cell("status", "l"), Cell("event", "l"),
+            "q_exp [deg]", "q_t [deg]", "predicted on ramp [deg]", "e_q [deg]", "e_p [mm]", "e_m [mm]",
+            "e_q paper [deg]", "wall [s]"]
+    return Table(cols, [_case_cells(c) for c in cases])
+
+
+# --------------------------------------------------------------------------------------- 5. stable points
+def section_stable(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "5. Stable-point agreement", "stable")
+    gs = GOALS["stable_mm"]
+    doc.p("EE position of each engine's settled state vs the reference FGSP at the same motor angles, "
+          "|p_engine − p_reference| in mm, over configurations in the stable region. "
+          f"For context, the paper's mean model error at stable points far from singularities was "
+          f"{PAPER_STABLE_EM_MM} mm (prototype vs model)." + f" Goal of this validation: mean ≤ {gs:g} mm.")
+    summ = r.summary.stable_points
+    engines = [e for e in r.engines if e in summ]
+    if not engines:
+        doc.p("Stable-point comparison: " + NOT_RUN + ".", cls="notrun")
+        return
+    rows = []
+    for e in engines:
+        s = summ[e]
+        mean = s.error.mean
+        cls = None if mean is None else ("ok" if mean <= gs else "miss")
+        rows.append([Cell(e, "l"), Cell(fmt(mean), cls), fmt(s.error.median), fmt(s.error.max), fmt(s.error.std),
+                     str(s.error.n), f"{s.converged} / {s.tested}"])
+    rows.append([Cell("paper (experiment) — context", "paper"), Cell(fmt(PAPER_STABLE_EM_MM), "paper")]
+                + [Cell("—", "paper")] * 5)
+    doc.table(Table([Cell("engine", "l"), "Mean [mm]", "Median [mm]", "Max [mm]", "Std [mm]", "n",
+                     "converged / tested"], rows, caption="Stable points: EE position disagreement"))
+    for e in r.engines:
+        if e not in engines:
+            doc.p(f"{e} stable points: {NOT_RUN}.", cls="notrun")
+    if "stable_points" in ctx.figures:
+        doc.img("stable_points", ctx.figures["stable_points"])
+    sub = Doc()
+    sub.table(Table([Cell("#", "l"), Cell("engine", "l"), "q [deg]", Cell("converged", "l"), "EE engine [mm]",
+                     "EE reference [mm]", "error [mm]", Cell("message", "l")],
+                    [_stable_cells(x) for x in r.stable]))
+    doc.details(f"All {len(r.stable)} stable-point comparisons", sub)
+
+
+def _stable_cells(x: StablePoint | TaskFailure) -> list:
+    if isinstance(x, TaskFailure):
+        return [Cell(str(x.index), "l"), Cell(str(x.engine), "l"), "—", Cell("None", "fail"), "—", "—", "—",
+                Cell(x.message, "l")]
+    return [Cell(str(x.index), "l"), Cell(x.engine, "l"), fmt_vec(x.q_deg),
+            Cell(str(x.converged), None if x.converged else "fail"), fmt_vec(x.ee_engine_m, 1, 1e3),
+            fmt_vec(x.ee_reference_m, 1, 1e3), fmt(x.error_mm), Cell(x.message, "l")]
+
+
+# ------------------------------------------------------------------------------------------- 6. confusion
+def section_confusion(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "6. Stability: reference prediction vs engine perturbation", "confusion")
+    doc.p("Each configuration is perturbed in the engine; the perturbation decays (stable) or grows "
+          "(unstable). Rows: what the reference model says, for each reference variant present (planar, "
+          "spatial with the primary torsion reading, spatial with the paper reading). Agreement = fraction of "
+          "the decided cases on the diagonal; undetermined/failed cases are counted apart.")
+    variants = r.confusion_variants()
+    engines = [e for e in r.engines if any(c.engine == e for c in r.confusion)]
+    if not variants or not engines:
+        doc.p("Stability confusion matrices: " + NOT_RUN + ".", cls="notrun")
+        return
+    for e in engines:
+        doc.h(3, f"{e}")
+        mine = [c for c in r.confusion if c.engine == e]
+        for v in variants:
+            doc.table(_confusion_table(e, v, confusion_counts(mine, v)))
+    rows = []
+    for e in engines:
+        for reg, (n, per) in region_counts([c for c in r.confusion if c.engine == e], variants).items():
+            rows.append([Cell(e, "l"), Cell(reg, "l"), str(n)] + [f"{a} / {d}" for a, d in per.values()])
+    if rows:
+        doc.table(Table([Cell("engine", "l"), Cell("region", "l"), "n"] + [f"agree with {v}" for v in variants],
+                        rows, caption="Agreement by region of the map"))
+    if "confusion" in ctx.figures:
+        doc.img("confusion", ctx.figures["confusion"])
+
+
+def _confusion_table(engine: str, variant, k) -> Table:
+    ag = k.agreement
+    cap = (f"{engine} vs reference {variant}: agreement "
+           + (f"{100 * ag:.1f} % ({k.agree} of {k.decided})" if ag is not None else "— (none decided)"))
+    if k.no_reference:
+        cap += f"; {k.no_reference} without a reference label (reference FGSP failed)"
+    rows = [[Cell("reference: stable", "l", header=True), Cell(str(k.tp), "ok"),
+             Cell(str(k.fp), "miss" if k.fp else None), str(k.stable_undetermined)],
+            [Cell("reference: unstable", "l", header=True), Cell(str(k.fn), "miss" if k.fn else None),
+             Cell(str(k.tn), "ok"), str(k.unstable_undetermined)]]
+    return Table([Cell("", "l"), "engine: perturbation decays", "engine: perturbation grows",
+                  "undetermined / failed"], rows, caption=cap)
+
+
+# ------------------------------------------------------------------------------------------- 7. stiffness
+def section_stiffness(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "7. Equivalent stiffness: identified vs Eq. 15", "stiffness")
+    st = r.stiffness
+    if isinstance(st, TaskFailure):
+        doc.p("Equivalent-stiffness identification failed (see Failures): " + st.message, cls="notrun")
+        return
+    if not isinstance(st, StiffnessStudy) or not st.rows:
+        doc.p("Equivalent-stiffness identification: " + NOT_RUN + ".", cls="notrun")
+        return
+    doc.p("K = diag(K_x, K_y, K_z): in-plane bending, out-of-plane bending, torsion, identified on the detailed "
+          "rod-by-rod model vs the readings of the paper's Eq. 15 (values as stored, SI). Ratio = identified / Eq. 15.")
+    readings = list(dict.fromkeys(k for row in st.rows for k in row.eq15))
+    comps = ("K_x", "K_y", "K_z")
+    groups = [("", 2), ("identified", 3)] + [(f"Eq. 15 {rd}", 3) for rd in readings] + \
+             [(f"ratio to {rd}", 3) for rd in readings]
+    cols = [Cell("chain", "l"), "n_b"] + list(comps) * (1 + 2 * len(readings))
+    rows = []
+    for row in st.rows:
+        cells = [Cell(row.chain, "l"), str(row.n_b)] + [sci(x) for x in row.identified]
+        for rd in readings:
+            cells += [sci(x) for x in row.eq15.get(rd, (None,) * 3)]
+        for rd in readings:
+            for a, b in zip(row.identified, row.eq15.get(rd, (None,) * 3)):
+                a, b = num(a), num(b)
+                cells.append(f"{a / b:.3g}" if a is not None and b not in (None, 0.0) else "—")
+        rows.append(cells)
+    doc.table(Table(cols, rows, groups=groups, caption="Equivalent-beam stiffness of the chains"))
+    if st.notes:
+        doc.ul(list(st.notes))
+
+
+# -------------------------------------------------------------------------------------------- 8. failures
+def report_failures(r: Results, extra_errors=()) -> list[Failure]:
+    """Every result of ``r`` that did not complete (:func:`cpr_sim.validation.metrics.failures`)."""
+    stiffness = [r.stiffness] if r.stiffness is not None else []
+    return failures([*r.cases, *r.stable, *r.confusion, *stiffness, *r.video_tasks],
+                    [*r.load_errors, *extra_errors])
+
+
+def section_failures(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "8. Failures", "failures")
+    f = report_failures(r, ctx.errors)
+    if not f:
+        doc.p("None: every case completed (status “completed” or “event”), every stable point converged and every "
+              "perturbation was decided.")
+        return
+    doc.p(f"{len(f)} case(s) did not complete; they are recorded here, never dropped. (A ramp with status "
+          "“no_event” reached its end without a detected event.)")
+    doc.table(Table([Cell("file", "l"), Cell("status", "l"), Cell("message", "l")],
+                    [[Cell([("code", x.file)], "l"), Cell(str(x.kind), "fail l"),
+                      Cell([x.message] + ([("tb", x.traceback)] if x.traceback else []), "l")] for x in f]))
+    pm = [(c.file, c.p_m_message) for c in r.cases if isinstance(c, RampCase) and c.p_m_message]
+    if pm:
+        doc.p("Events without a model error e_m (the reference FGSP at q_exp failed):")
+        doc.ul([[("code", a), ": " + b] for a, b in pm])
+
+
+# ---------------------------------------------------------------------------------------------- 9. videos
+def section_videos(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "9. Videos", "videos")
+    for v in r.video_tasks:
+        if isinstance(v, TaskFailure):
+            doc.p(f"Rendering {v.file} failed (see Failures): {v.message}", cls="notrun")
+        elif isinstance(v, VideoRender):
+            kinds = ", ".join(str(e.kind) for e in v.events) or "none"
+            doc.p(f"{v.video}: {v.frames} frames; events in the rendered ramp: {kinds}.")
+    if not r.videos and not r.stills:
+        doc.p("Videos: " + NOT_RUN + ".", cls="notrun")
+        return
+    if r.videos:
+        doc.p("Videos (relative links; open them next to this report):")
+        doc.ul([[("a", v, v)] for v in r.videos])
+    for s in r.stills:
+        doc.img(s, f"still: {s}")
+
+
+# ----------------------------------------------------------------------------------------------- 10. notes
+def section_notes(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "10. Why we miss the goal where we do", "notes")
+    notes = r.summary.notes
+    if not notes:
+        doc.p("No notes: every goal of this validation is met.", cls="notrun")
+    else:
+        doc.ul(list(notes))
+    doc.p("Paper context: the text of Section 5.2 gives a mean T2a model error of 18.56 mm while Table 1 lists "
+          "19.37 mm; the tables above quote Table 1.", cls="context")
+
+
+# ------------------------------------------------------------------------------------------------- all
+class ReportContext:
+    """What the sections need besides the records: the report command, figure captions, figure errors."""
+
+    def __init__(self, command: str | None, figures: Mapping[str, str], errors=()):
+        self.command = command
+        self.figures = dict(figures)
+        self.errors = list(errors)
+
+
+SECTIONS: tuple[Callable[[Doc, Results, ReportContext], None], ...] = (
+    section_provenance, section_parameters, section_maps, section_tables, section_stable, section_confusion,
+    section_stiffness, section_failures, section_videos, section_notes)
+
+
+def write_sections(r: Results, ctx: ReportContext) -> Doc:
+    """The report body: every section of :data:`SECTIONS` in order."""
+    doc = Doc()
+    for section in SECTIONS:
+        section(doc, r, ctx)
+    return doc
