@@ -1,7 +1,9 @@
-"""Figures (matplotlib, Agg backend): chain shapes, workspace maps, validation plots.
+"""Figures (matplotlib): chain shapes, histories, workspace maps, validation plots; one palette.
 
 Colours follow the paper: stable blue, unstable yellow, Type-1 red,
-Type-2 black, U-singular (TL) green.
+Type-2 black, U-singular (TL) green. The validation figures use the same
+palette (agreement blue, disagreement red, undetermined grey) and one
+colour per engine (:data:`ENGINE_COLORS`).
 """
 
 COLORS = {
@@ -12,7 +14,18 @@ COLORS = {
     "TL": "#2ca02c",
     "strain": "#9467bd",
     "no_solution": "#bbbbbb",
+    # validation figures: engine answers against the reference, goals, the ramps behind the events
+    "agree": "#1f4e9c",
+    "disagree": "#d62728",
+    "undetermined": "#bbbbbb",
+    "goal": "#d62728",
+    "ramp": "#bfbfbf",
+    "text": "#666666",
 }
+
+#: One colour per engine, used in every figure that compares them (fallbacks for others, in order).
+ENGINE_COLORS = {"mujoco": "#d95f02", "exudyn": "#7570b3", "reference": "#1b9e77"}
+EXTRA_ENGINE_COLORS = ("#e7298a", "#66a61e", "#a6761d")
 
 
 def save_figure(fig, path, *, dpi: int = 150, tight: bool = False):

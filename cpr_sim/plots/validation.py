@@ -5,9 +5,11 @@ and returns a :class:`matplotlib.figure.Figure` (no pyplot state, no
 backend switch), or ``None`` when the results hold nothing to draw (the
 report then says "not run in this case").
 
-Colours follow the paper (Fig. 9): predicted T2a black, TL green; the
-"paper reading" curves (the literal Eq. 15 torsion) are dashed. Engines get
-their own marker and colour, used in every figure.
+Colours are the package palette (:data:`cpr_sim.plots.COLORS`, the
+paper's Fig. 9): predicted T2a black (Type 2), TL green; the "paper
+reading" curves (the literal Eq. 15 torsion) are dashed. Engines get their
+own marker and colour (:data:`cpr_sim.plots.ENGINE_COLORS`), used in every
+figure; agreement with the reference is blue, disagreement red.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.figure import Figure
 
+from . import COLORS, ENGINE_COLORS, EXTRA_ENGINE_COLORS
 from ..validation.metrics import GOALS, agrees
 from ..validation.records import Curve, PerturbedConfiguration, RampCase, StablePoint
 
@@ -26,14 +29,10 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["ENGINE_STYLES", "CURVE_COLOURS", "engine_style", "figure_js_map", "figure_ws_map",
            "figure_curve_errors", "figure_stable_points", "figure_confusion"]
 
-CURVE_COLOURS = {"T2a": "black", "TL": "green"}
-ENGINE_STYLES = {
-    "mujoco": dict(color="#d95f02", marker="o"),
-    "exudyn": dict(color="#7570b3", marker="s"),
-    "reference": dict(color="#1b9e77", marker="^"),
-}
-_FALLBACK_STYLES = [dict(color="#e7298a", marker="D"), dict(color="#66a61e", marker="v"),
-                    dict(color="#a6761d", marker="P")]
+CURVE_COLOURS = {"T2a": COLORS["T2"], "TL": COLORS["TL"]}
+ENGINE_STYLES = {name: dict(color=ENGINE_COLORS[name], marker=m)
+                 for name, m in (("mujoco", "o"), ("exudyn", "s"), ("reference", "^"))}
+_FALLBACK_STYLES = [dict(color=c, marker=m) for c, m in zip(EXTRA_ENGINE_COLORS, "DvP")]
 
 
 def engine_style(engine: str, engines: list[str] | None = None) -> dict:
@@ -131,7 +130,7 @@ def _draw_ramps(ax, res: "Results") -> None:
         r = c.ramp or {}
         a, b = _vec(r.get("start_deg"), 2), _vec(r.get("end_deg"), 2)
         if a is not None and b is not None:
-            ax.plot([a[0], b[0]], [a[1], b[1]], "-", lw=0.5, color="0.75", zorder=1)
+            ax.plot([a[0], b[0]], [a[1], b[1]], "-", lw=0.5, color=COLORS["ramp"], zorder=1)
 
 
 def _map_figure(res: "Results", space: str) -> Figure | None:
@@ -191,7 +190,7 @@ def figure_curve_errors(res: "Results") -> Figure | None:
                 ax.scatter(a[:, 0], a[:, 1], marker=st["marker"], s=22, edgecolors=st["color"],
                            facecolors=st["color"] if fill else "white", label=f"{engine} {curve}")
         if m == "e_q_deg":
-            ax.axhline(goal, color="red", lw=0.8, ls=":", label=f"goal {goal:g}°")
+            ax.axhline(goal, color=COLORS["goal"], lw=0.8, ls=":", label=f"goal {goal:g}°")
         ax.set_xlabel("curve parameter σ [deg]")
         ax.set_ylabel(lab)
         ax.set_ylim(bottom=0)
@@ -220,7 +219,7 @@ def _stable_panel(ax, res: "Results", engine: str, vmax: float):
                         edgecolors="k", linewidths=0.4, zorder=4)
     if bad:
         a = np.array([b[:2] for b in bad])
-        ax.scatter(a[:, 0], a[:, 1], marker="x", color="red", s=40, zorder=5, label="not converged")
+        ax.scatter(a[:, 0], a[:, 1], marker="x", color=COLORS["disagree"], s=40, zorder=5, label="not converged")
         ax.legend(fontsize=7)
     _finish(ax, "js")
     ax.set_title(f"{engine}: stable-point EE error", fontsize=10)
@@ -250,8 +249,8 @@ def figure_stable_points(res: "Results") -> Figure | None:
 def _agreement(c: PerturbedConfiguration, variant) -> tuple[str, str]:
     ok = agrees(c, variant)
     if ok is None:
-        return "0.6", "undetermined / failed"
-    return ("#1f77b4", "agree") if ok else ("#d62728", "disagree")
+        return COLORS["undetermined"], "undetermined / failed"
+    return (COLORS["agree"], "agree") if ok else (COLORS["disagree"], "disagree")
 
 
 def figure_confusion(res: "Results") -> Figure | None:
@@ -278,6 +277,6 @@ def figure_confusion(res: "Results") -> Figure | None:
         if seen:
             ax.legend(fontsize=7)
         else:
-            ax.text(0.5, 0.5, "no confusion cases in this run", transform=ax.transAxes, ha="center", color="0.4")
+            ax.text(0.5, 0.5, "no confusion cases in this run", transform=ax.transAxes, ha="center", color=COLORS["text"])
     fig.suptitle("Stability: engine perturbation response vs the reference model", fontsize=10)
     return fig
