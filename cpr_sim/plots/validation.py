@@ -127,8 +127,9 @@ def _event_points(res: "Results", space: str):
 def _draw_ramps(ax, res: "Results") -> None:
     """The ramps (faint) so that a missing event still shows where it was looked for."""
     for c in _ramp_cases(res):
-        r = c.ramp or {}
-        a, b = _vec(r.get("start_deg"), 2), _vec(r.get("end_deg"), 2)
+        if c.ramp is None:  # no ramp planned (the reference predicts no curve point there)
+            continue
+        a, b = _vec(c.ramp["start_deg"], 2), _vec(c.ramp["end_deg"], 2)
         if a is not None and b is not None:
             ax.plot([a[0], b[0]], [a[1], b[1]], "-", lw=0.5, color=COLORS["ramp"], zorder=1)
 
@@ -277,6 +278,7 @@ def figure_confusion(res: "Results") -> Figure | None:
         if seen:
             ax.legend(fontsize=7)
         else:
-            ax.text(0.5, 0.5, "no confusion cases in this run", transform=ax.transAxes, ha="center", color=COLORS["text"])
+            ax.text(0.5, 0.5, "no confusion cases in this run", transform=ax.transAxes, ha="center",
+                    color=COLORS["text"])
     fig.suptitle("Stability: engine perturbation response vs the reference model", fontsize=10)
     return fig

@@ -25,8 +25,9 @@ from ..energy.curves import CurvePoint
 from .records import Curve, PerturbedConfiguration, RampCase, StablePoint, Status, StrEnum, TaskFailure, Variant
 
 __all__ = ["e_q", "e_p", "e_m", "closest_point", "stats", "Stats", "CurveTable", "StableStats", "ConfusionCounts",
-           "confusion_counts", "agrees", "region_counts", "variants_present", "FailureKind", "Failure", "failures", "Summary", "summarize",
-           "summarize_records", "PAPER_TABLES", "PAPER_STABLE_EM_MM", "GOALS"]
+           "confusion_counts", "agrees", "region_counts", "variants_present", "FailureKind", "Failure", "failures",
+           "Summary", "summarize", "summarize_records", "PAPER_TABLES", "PAPER_COUNTS", "PAPER_STABLE_EM_MM",
+           "GOALS"]
 
 #: The paper's experimental numbers (Tables 1 and 2; stable points Section 5.4): context, not targets.
 PAPER_TABLES = {

@@ -7,7 +7,10 @@ computed. Tasks run in local processes (all cores by default), in this
 process (``jobs=1``) or on a Dask cluster (``scheduler="tcp://..."``). The
 reference curves are computed first (the engine tasks need them).
 
-Layout of the output folder: see :mod:`cpr_sim.validation.report`.
+Each task returns a record (:mod:`cpr_sim.validation.records`: the files
+of the output folder and their format); a task that raises is written as a
+:class:`~cpr_sim.validation.records.TaskFailure`. Engines are driven
+through the :class:`~cpr_sim.validation.engines.Engine` protocol.
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ from .engines import engine
 from .metrics import Summary, closest_point, e_m, e_p
 from .protocol import APPROACH_DELTA_DEG, approach_waypoints, reference_state, sd_to_q, trace_curves
 from .records import (Curve, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase, RampEvent,
-                      ReferenceCurves, StablePoint, Status, StiffnessRow, StiffnessStudy, TaskFailure, TaskRecord,
+                      ReferenceCurves, StablePoint, Status, StiffnessRow, StiffnessStudy, TaskFailure,
                       Variant, VideoRender)
 
 __all__ = ["Task", "plan_tasks", "run_validation", "write_json", "read_json"]
@@ -282,7 +285,7 @@ def _task_video(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dic
                        res.n_frames, tuple(res.history.events))
 
 
-_TASKS: dict[str, Callable[..., TaskRecord]] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
+_TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
                                "stiffness": _task_stiffness, "video": _task_video}
 
 

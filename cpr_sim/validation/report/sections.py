@@ -79,7 +79,7 @@ def section_provenance(doc: Doc, r: Results, ctx: "ReportContext") -> None:
         doc.table(Table([Cell("library", "l"), Cell("version", "l")],
                         [[Cell(k, "l"), Cell(_val(v), "l")] for k, v in m.versions.items()]))
     case = m.case if m else {}
-    doc.h(3, f"Case settings{': ' + str(case['name']) if case.get('name') else ''}")
+    doc.h(3, f"Case settings{': ' + str(case['name']) if case else ''}")
     if case:
         doc.table(Table([Cell("setting", "l"), Cell("value", "l")],
                         [[Cell([("code", k)], "l"), Cell(_val(v), "l")] for k, v in _flatten(case)]))
@@ -345,8 +345,8 @@ def section_failures(doc: Doc, r: Results, ctx: "ReportContext") -> None:
     doc.h(2, "8. Failures", "failures")
     f = report_failures(r, ctx.errors)
     if not f:
-        doc.p("None: every case completed (status “completed” or “event”), every stable point converged and every "
-              "perturbation was decided.")
+        doc.p("None: every case completed (status “completed” or “event”), every stable point converged and "
+              "every perturbation was decided.")
         return
     doc.p(f"{len(f)} case(s) did not complete; they are recorded here, never dropped. (A ramp with status "
           "“no_event” reached its end without a detected event.)")
