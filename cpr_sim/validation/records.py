@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any, ClassVar, Union
 
 from ..energy.curves import CurvePoint
-from ..ramps import Event
+from ..ramps import Event, EventKind
 
 __all__ = ["Status", "Curve", "Variant", "RampEvent", "RampCase", "StablePoint", "PerturbedConfiguration",
            "StiffnessRow", "StiffnessStudy", "VideoRender", "TaskFailure", "ReferenceCurves", "IdentifiedStiffness",
@@ -96,22 +96,22 @@ def _opt_float(v: Any) -> float | None:
 class RampEvent:
     """The engine's event that marks the stability limit on one ramp: where it happened (q_exp, p_exp)."""
 
-    kind: str
+    kind: EventKind
     q_exp_deg: tuple[float, float]
     p_exp_m: tuple[float, float, float]
     detail: str
 
     @classmethod
     def from_event(cls, ev: Event) -> "RampEvent":
-        return cls(str(ev.kind), _vec(ev.q_exp_deg), _vec(ev.p_exp_m), ev.detail)
+        return cls(ev.kind, _vec(ev.q_exp_deg), _vec(ev.p_exp_m), ev.detail)
 
     def to_json(self) -> dict[str, Any]:
-        return {"kind": self.kind, "q_exp_deg": list(self.q_exp_deg), "p_exp_m": list(self.p_exp_m),
+        return {"kind": EventKind(self.kind).value, "q_exp_deg": list(self.q_exp_deg), "p_exp_m": list(self.p_exp_m),
                 "detail": self.detail}
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "RampEvent":
-        return cls(d["kind"], _vec(d["q_exp_deg"]), _vec(d["p_exp_m"]), d["detail"])
+        return cls(EventKind(d["kind"]), _vec(d["q_exp_deg"]), _vec(d["p_exp_m"]), d["detail"])
 
 
 @dataclass(frozen=True)
