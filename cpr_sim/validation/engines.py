@@ -11,6 +11,7 @@ used so that a validation without Exudyn never imports it.
 
 from __future__ import annotations
 
+import importlib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -22,7 +23,8 @@ import numpy as np
 from ..params import RobotParams
 from ..ramps import History, Ramp, SettledState
 
-__all__ = ["Engine", "StabilityVerdict", "ReferenceEngine", "MujocoEngine", "ExudynEngine", "engine", "ENGINE_NAMES"]
+__all__ = ["Engine", "StabilityVerdict", "ReferenceEngine", "DetailedEngine", "MujocoEngine", "ExudynEngine", "engine",
+           "ENGINE_NAMES"]
 
 Waypoints = Sequence[Sequence[float]]
 
@@ -102,24 +104,31 @@ class ReferenceEngine:
 
 
 @dataclass(frozen=True)
-class MujocoEngine:
-    """The detailed MuJoCo model: dynamic ramps; stability by settling the imperfect model."""
+class DetailedEngine:
+    """A generated detailed model (``cpr_sim.<name>``): its own ``run_ramp`` and ``settle`` with ``settings``."""
 
-    settings: Any = None   # MujocoSettings (None: the defaults)
-    name: str = "mujoco"
+    settings: Any = None   # the backend's settings dataclass (None: its defaults)
+    name: str = ""
+
+    @property
+    def backend(self):
+        return importlib.import_module(f"cpr_sim.{self.name}")
 
     def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
                  checkpoint: str | Path | None = None) -> History:
-        from ..mujoco import run_ramp
-
-        return run_ramp(robot, ramp, approach=approach, settings=self.settings, progress=False,
-                        checkpoint=checkpoint)
+        return self.backend.run_ramp(robot, ramp, approach=approach, settings=self.settings, progress=False,
+                                     checkpoint=checkpoint)
 
     def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
                approach: Waypoints | None = None) -> SettledState:
-        from ..mujoco import settle
+        return self.backend.settle(robot, q_a_rad, approach=approach, settings=self.settings)
 
-        return settle(robot, q_a_rad, approach=approach, settings=self.settings)
+
+@dataclass(frozen=True)
+class MujocoEngine(DetailedEngine):
+    """The detailed MuJoCo model: dynamic ramps; stability by settling the imperfect model."""
+
+    name: str = "mujoco"
 
     def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
                   threshold_m: float = 2e-3) -> StabilityVerdict:
@@ -129,24 +138,10 @@ class MujocoEngine:
 
 
 @dataclass(frozen=True)
-class ExudynEngine:
+class ExudynEngine(DetailedEngine):
     """The detailed Exudyn model: static ramps; stability from the constrained eigenvalue problem."""
 
-    settings: Any = None   # ExudynSettings (None: the defaults)
     name: str = "exudyn"
-
-    def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
-                 checkpoint: str | Path | None = None) -> History:
-        from ..exudyn import run_ramp
-
-        return run_ramp(robot, ramp, approach=approach, settings=self.settings, progress=False,
-                        checkpoint=checkpoint)
-
-    def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
-               approach: Waypoints | None = None) -> SettledState:
-        from ..exudyn import settle
-
-        return settle(robot, q_a_rad, approach=approach, settings=self.settings)
 
     def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
                   threshold_m: float = 2e-3) -> StabilityVerdict:

@@ -339,23 +339,13 @@ class TaskFailure:
 
     status: ClassVar[Status] = Status.FAILED
 
-    @property
-    def engine(self) -> str | None:
-        return self.args.get("engine")
-
-    @property
-    def curve(self) -> Curve | None:
-        c = self.args.get("curve")
-        return None if c is None else Curve(c)
-
-    @property
-    def index(self) -> int | None:
-        return self.args.get("index")
-
-    @property
-    def region(self) -> str | None:
-        r = self.args.get("region")
-        return None if r is None else str(r)
+    # the planned arguments that identify the task (None where a task kind has no such argument)
+    engine = property(lambda self: self.args.get("engine"), doc="engine of the task, or None")
+    index = property(lambda self: self.args.get("index"), doc="index of the task, or None")
+    curve = property(lambda self: None if self.args.get("curve") is None else Curve(self.args["curve"]),
+                     doc="the curve a ramp task crosses, or None")
+    region = property(lambda self: None if self.args.get("region") is None else str(self.args["region"]),
+                      doc="the map region of a perturbed configuration, or None")
 
     def to_json(self) -> dict[str, Any]:
         return {**self.args, "status": Status.FAILED.value, "message": self.message, "traceback": self.traceback,
