@@ -38,7 +38,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..params import RobotParams
-from ..ramps import History, Ramp, SettledState, detect_sign_change, detect_snap
+from ..ramps import History, Mode, Ramp, SettledState, detect_sign_change, detect_snap
 from ._quiet import no_solution_file
 from .builder import ExudynModel, build_model
 from .settings import ExudynSettings
@@ -239,7 +239,8 @@ def _mark_crossings(h: History, found: dict[str, bool]) -> None:
                 found[key] = True
                 h.events[-1] = type(ev)(ev.kind, ev.index, ev.time_s, ev.q_exp_rad, ev.p_exp_m,
                                         ("out of plane: " if key == "out" else "in plane: ")
-                                        + ev.detail + _crossing_detail(h, col, ev))
+                                        + ev.detail + _crossing_detail(h, col, ev),
+                                        Mode.OUT_OF_PLANE if key == "out" else Mode.IN_PLANE)
 
 
 def _classify_stall(h: History, q_deg: np.ndarray, step: float, ramp: Ramp, nominal: float, message: str) -> bool:
