@@ -8,13 +8,15 @@ cross-model validation reports.
 """
 
 from .chains import ChainStiffness, chain_stiffness, leg_stiffnesses
-from .params import DEFAULT_ROBOT, ParameterError, RobotParams, load_robot
+from .params import DEFAULT_ROBOT_NAME, ParameterError, RobotParams, load_robot, robot_names, robot_to_toml
 
 __all__ = [
-    "DEFAULT_ROBOT",
+    "DEFAULT_ROBOT_NAME",
     "ParameterError",
     "RobotParams",
     "load_robot",
+    "robot_names",
+    "robot_to_toml",
     "ChainStiffness",
     "chain_stiffness",
     "leg_stiffnesses",

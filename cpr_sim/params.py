@@ -1,7 +1,8 @@
 """Robot parameters: frozen, self-validating dataclasses loaded from TOML.
 
-One TOML file is the single source of truth for a robot
-(``models/rfrfr_prototype.toml``); the reference model, the MuJoCo generator
+One TOML file is the single source of truth for a robot (the packaged
+default ``cpr_sim/data/robots/rfrfr_prototype.toml``, or any file of the same
+form); the reference model, the MuJoCo generator
 and the Exudyn builder all read it through :func:`load_robot`.
 
 Every key carries its unit in its name (``length_m``, ``mass_kg``). Every
@@ -11,7 +12,7 @@ state which numbers are ours.
 
 Errors are :class:`ParameterError` and name the file, the key and the fix::
 
-    >>> robot = load_robot(DEFAULT_ROBOT)
+    >>> robot = load_robot()            # the packaged RFRFR prototype
     >>> robot.rods.bending_stiffness_nm2  # E I of one rod
     0.0283...
 """
@@ -32,7 +33,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 __all__ = [
-    "DEFAULT_ROBOT",
+    "DEFAULT_ROBOT_NAME",
     "ParameterError",
     "Geometry",
     "RodMaterial",
@@ -42,10 +43,12 @@ __all__ = [
     "ModelSettings",
     "RobotParams",
     "load_robot",
+    "robot_names",
+    "robot_to_toml",
 ]
 
-#: The default robot file (the RFRFR prototype of the paper).
-DEFAULT_ROBOT = Path(__file__).resolve().parent.parent / "models" / "rfrfr_prototype.toml"
+#: The packaged default robot (the RFRFR prototype of the paper): ``cpr_sim/data/robots/<name>.toml``.
+DEFAULT_ROBOT_NAME = "rfrfr_prototype"
 
 
 class ParameterError(ValueError):
@@ -260,7 +263,10 @@ class RobotParams:
 
     Build it with :func:`load_robot`; derive variants with :meth:`replace`
     (``robot.replace({"chains.connecting_constraints": 16})``), which
-    validates again.
+    validates again. ``path`` names the file the parameters came from;
+    ``changes`` holds the dotted keys a :meth:`replace` changed since
+    (empty for a robot read from a file), so a derived robot is never taken
+    for the file: write it with :func:`robot_to_toml`.
     """
 
     name: str
@@ -272,6 +278,7 @@ class RobotParams:
     model: ModelSettings
     sources: Mapping[str, str] = field(default_factory=dict)
     path: str = "<memory>"
+    changes: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         h, d = self.chains.rod_spacing_m, self.rods.diameter_m
@@ -288,6 +295,19 @@ class RobotParams:
                 f"{inner_half + outer_half:g} m")
 
     # -- derived quantities ------------------------------------------------
+    @property
+    def is_derived(self) -> bool:
+        """True if :meth:`replace` changed a parameter since the robot was read from ``path``."""
+        return bool(self.changes)
+
+    @property
+    def origin(self) -> str:
+        """Where the parameters come from: the file, plus the changes of a derived robot."""
+        if not self.changes:
+            return self.path
+        changed = ", ".join(f"{k} = {v!r}" for k, v in self.changes.items())
+        return f"{self.path} with {changed}"
+
     def is_assumed(self, key: str) -> bool:
         """True if the [sources] entry of dotted ``key`` marks it as assumed."""
         return self.sources.get(key, "").strip().lower().startswith("assumed")
@@ -314,14 +334,19 @@ class RobotParams:
     def replace(self, changes: Mapping[str, Any]) -> "RobotParams":
         """A validated copy with dotted keys changed, e.g. ``{"chains.rod_spacing_m": 0.012}``."""
         data = self.as_dict()
+        changed = dict(self.changes)
         for key, value in changes.items():
             sec, _, name = key.partition(".")
             if sec not in data or name not in data[sec]:
                 raise ParameterError(f"{self.path}: cannot replace unknown parameter {key!r}; "
                                      f"known: {', '.join(k for k, _, _ in self.parameter_table())}")
+            old = data[sec][name]
+            if value != old:
+                changed[key] = list(value) if isinstance(value, tuple) else value
             data[sec][name] = value
         data["sources"] = dict(self.sources)
-        return _from_dict(data, self.path)
+        new = _from_dict(data, self.path)
+        return dataclasses.replace(new, changes=changed) if changed else new
 
 
 def _from_dict(data: Mapping[str, Any], path: str) -> RobotParams:
@@ -379,18 +404,53 @@ def _from_dict(data: Mapping[str, Any], path: str) -> RobotParams:
         raise (exc if msg.startswith(path) else fail(msg)) from None
 
 
-def load_robot(path: str | Path = DEFAULT_ROBOT) -> RobotParams:
-    """Load and validate a robot TOML file.
+def robot_names() -> list[str]:
+    """Names of the packaged robots (``load_robot(NAME)`` / ``--robot NAME``)."""
+    from .data import packaged_names
 
-    Raises :class:`ParameterError` naming the file and the key for a missing
-    file, a TOML syntax error, missing/unknown keys, wrong types, non-finite or
-    non-physical values, or a missing ``[sources]`` entry.
+    return packaged_names("robots")
+
+
+def load_robot(path: str | Path | None = None) -> RobotParams:
+    """Load and validate a robot: a TOML file, a packaged robot's name, or (None) the packaged default.
+
+    A path that is an existing file is read; otherwise a bare name (no
+    suffix, no directory) is looked up among the packaged robots
+    (:func:`robot_names`). Raises :class:`ParameterError` naming the file and
+    the key for a missing file, a TOML syntax error, missing/unknown keys,
+    wrong types, non-finite or non-physical values, or a missing
+    ``[sources]`` entry.
     """
+    from .data import packaged
+
+    if path is None:
+        path = DEFAULT_ROBOT_NAME
     p = Path(path)
-    if not p.is_file():
-        raise ParameterError(f"{p}: robot file not found; the default is {DEFAULT_ROBOT}")
+    if p.is_file():
+        text, label = p.read_text(), str(p)
+    else:
+        res = packaged("robots", str(path)) if p.suffix == "" and p.name == str(path) else None
+        if res is None:
+            raise ParameterError(f"{p}: robot file not found; give a robot TOML file or a packaged robot "
+                                 f"({', '.join(robot_names())}; the default is {DEFAULT_ROBOT_NAME})")
+        text, label = res.read_text(), str(res)
     try:
-        data = tomllib.loads(p.read_text())
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{p}: not valid TOML: {exc}") from None
-    return _from_dict(data, str(p))
+        raise ParameterError(f"{label}: not valid TOML: {exc}") from None
+    return _from_dict(data, label)
+
+
+def robot_to_toml(robot: RobotParams) -> str:
+    """The robot's parameters and sources as a TOML document that :func:`load_robot` reads back equal.
+
+    Written from the object (a derived robot's changed values included), never
+    copied from its file; a header comment names where it came from.
+    """
+    import tomli_w
+
+    data: dict[str, Any] = robot.as_dict()
+    data["sources"] = dict(robot.sources)
+    head = (f"# Robot parameters of {robot.name!r}, written by cpr_sim from {robot.origin}.\n"
+            "# SI units in the key names; [sources] says which values are given (paper) or assumed.\n\n")
+    return head + tomli_w.dumps(data)

@@ -2,7 +2,8 @@
 # Set up cpr_sim on a fresh machine: system libraries for off-screen
 # rendering (if missing), a virtual environment in .venv/ at the repository
 # root, and the package installed there in editable mode with its test
-# extras. Idempotent: a second run only checks.
+# extras (setuptools >= 77 first: pyproject.toml's SPDX licence string needs it, and the wheel test
+# builds without isolation). Idempotent: a second run only checks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -37,7 +38,8 @@ stamp=.venv/.cpr_sim_installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
   echo "setup: installing cpr_sim and its dependencies into .venv" >&2
   log=.venv/pip-install.log
-  if ! { .venv/bin/python -m pip install --upgrade pip && .venv/bin/python -m pip install -e '.[test]'; } >"$log" 2>&1; then
+  if ! { .venv/bin/python -m pip install --upgrade pip 'setuptools>=77' wheel build &&
+         .venv/bin/python -m pip install -e '.[test]'; } >"$log" 2>&1; then
     tail -n 40 "$log" >&2
     echo "setup: pip install failed; full log in $log" >&2
     exit 1

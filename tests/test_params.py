@@ -8,9 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from cpr_sim.params import DEFAULT_ROBOT, ParameterError, load_robot
+from cpr_sim.data import packaged
+from cpr_sim.params import ParameterError, load_robot
 
-TEXT = DEFAULT_ROBOT.read_text()
+TEXT = packaged("robots", "rfrfr_prototype").read_text()
 
 
 def write(tmp_path: Path, text: str) -> Path:

@@ -40,7 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
             "Continuum parallel robots: energy-based reference model (statics, stability, singularities), "
             "generated MuJoCo and Exudyn models, quasi-static motor ramps, and cross-model validation. "
             "Motor angles are given and shown in degrees, lengths in metres unless a flag says otherwise. "
-            "The default robot is models/rfrfr_prototype.toml."
+            "The default robot is the packaged rfrfr_prototype (--robot FILE for your own); outputs go to the "
+            "current directory unless -o/--out says otherwise."
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

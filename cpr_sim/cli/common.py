@@ -8,12 +8,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ..params import DEFAULT_ROBOT, RobotParams, load_robot
+from ..params import DEFAULT_ROBOT_NAME, RobotParams, load_robot
 
 
 def add_robot_argument(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", type=Path, default=DEFAULT_ROBOT, metavar="FILE",
-                   help=f"robot parameter file (TOML); default {DEFAULT_ROBOT.name}")
+    p.add_argument("--robot", default=None, metavar="FILE",
+                   help=f"robot parameter file (TOML) or the name of a packaged robot; default the packaged "
+                        f"{DEFAULT_ROBOT_NAME}")
 
 
 def robot_from_args(args: argparse.Namespace) -> RobotParams:

@@ -32,7 +32,8 @@ gravity along -y (y up): a hung weight of mass m gives tip_force_y_n = -m g.
 rod_length_m is the free length, forces in N, the measured tip position in m.
 Rod diameter and density come from the robot file ([rods] of --robot),
 --diameter-m overrides the diameter; --no-self-weight ignores the rod's weight.
-Example: models/calibration/bending_tests_synthetic.csv.
+Without DATA.csv the packaged synthetic data set is used
+(cpr_sim/data/calibration/bending_tests_synthetic.csv, E = 36.1 GPa plus noise).
 """
 
 
@@ -41,7 +42,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "calibrate", help="Young's modulus from cantilever bending tests (CSV of tip loads and positions)",
         description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("data", metavar="DATA.csv", help="bending-test CSV (format above)")
+    p.add_argument("data", metavar="DATA.csv", nargs="?", default=None,
+                   help="bending-test CSV (format above); default the packaged synthetic data set")
     add_robot_argument(p)
     p.add_argument("--diameter-m", type=float, default=None, metavar="D",
                    help="rod diameter [m] (default: rods.diameter_m of the robot file)")
@@ -66,7 +68,15 @@ def run_calibrate(args: argparse.Namespace) -> int:
 
     if args.sigma_x_mm is None or not (args.sigma_x_mm >= 0.0):
         raise ValueError(f"--sigma-x-mm must be >= 0, got {args.sigma_x_mm!r}")
-    cases = load_bending_tests(args.data)
+    if args.data is None:
+        from importlib.resources import as_file
+
+        from ..data import packaged
+
+        with as_file(packaged("calibration", "bending_tests_synthetic")) as f:
+            cases = load_bending_tests(f)
+    else:
+        cases = load_bending_tests(args.data)
     robot = None
     if args.diameter_m is None or args.density_kg_per_m3 is None:
         robot = robot_from_args(args)

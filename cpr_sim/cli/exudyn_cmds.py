@@ -14,9 +14,6 @@ from pathlib import Path
 from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
                      settings_from_args, waypoints_from_degrees)
 
-_DEFAULT_OUT = Path(__file__).resolve().parents[2] / "models" / "generated"
-
-
 _SETTINGS: list[SettingSpec] = [
     ("--elements-per-segment", "elements_per_segment", int, "N", "beam elements between consecutive spacers/clamps",
      4),
@@ -54,7 +51,8 @@ def register(subparsers) -> None:
                               description="Write <out>/<stem>.toml (the robot parameters) and <out>/<stem>.py, a "
                                           "readable script that rebuilds the Exudyn model from it.")
     add_robot_argument(p)
-    p.add_argument("--out", type=Path, default=_DEFAULT_OUT, metavar="DIR", help="output directory (models/generated)")
+    p.add_argument("--out", type=Path, default=Path("."), metavar="DIR",
+                   help="output directory (default: the current directory)")
     p.add_argument("--stem", default="rfrfr_exudyn", help="file name stem (default rfrfr_exudyn)")
     _add_settings_arguments(p)
     p.set_defaults(func=_export)

@@ -84,7 +84,7 @@ def register(subparsers) -> None:
                                           "joint) from the robot file and write it as MJCF.")
     add_robot_argument(p)
     p.add_argument("-o", "--output", type=Path, default=None,
-                   help="output file (default models/generated/<robot>.xml)")
+                   help="output file (default ./<robot>.xml in the current directory)")
     _settings_args(p)
     p.set_defaults(func=_export)
 

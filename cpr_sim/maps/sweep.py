@@ -21,7 +21,7 @@ from pathlib import Path
 
 from ..energy.flooding import FloodError, FloodSettings, default_grid
 from ..energy.workspace_io import SUMMARY_FILE, library_versions, read_json, write_json
-from ..params import DEFAULT_ROBOT, load_robot
+from ..params import load_robot
 
 __all__ = ["run_member", "run_sweep", "member_dir", "DEFAULT_NB"]
 
@@ -32,7 +32,7 @@ def member_dir(out: Path, n_b: int) -> Path:
     return Path(out) / f"nb_{int(n_b):03d}"
 
 
-def run_member(robot_file: str, n_b: int, out: str, *, variant: str = "spatial", space: str = "ws",
+def run_member(robot_file: str | None, n_b: int, out: str, *, variant: str = "spatial", space: str = "ws",
                grid_n: int = 41, seed=None, modes: int | None = None) -> dict:
     """Compute one sweep member (one process) and return its summary (read back if already done)."""
     from ..energy import build_rfrfr
@@ -65,7 +65,7 @@ def _validate(nbs: Sequence[int]) -> list[int]:
     return sorted(set(nbs))
 
 
-def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *, robot_file: Path = DEFAULT_ROBOT,
+def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *, robot_file: str | Path | None = None,
               variant: str = "spatial", space: str = "ws", grid_n: int = 41, workers: int | None = None,
               scheduler=None, progress: bool = True, modes: int | None = None) -> list[dict]:
     """Run every member; returns the member summaries sorted by n_b and writes ``out/sweep.json``.
@@ -79,6 +79,7 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
     if grid_n < 2:
         raise FloodError(f"--grid must be >= 2, got {grid_n}")
     robot = load_robot(robot_file)
+    robot_ref = None if robot_file is None else str(robot_file)   # None: the packaged default (picklable)
     for n in nbs:
         robot.replace({"chains.connecting_constraints": n})   # validates each member's parameters
     out = Path(out)
@@ -96,7 +97,7 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
 
         client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
         try:
-            futs = [client.submit(run_member, str(robot_file), n, str(out), pure=False, **args) for n in nbs]
+            futs = [client.submit(run_member, robot_ref, n, str(out), pure=False, **args) for n in nbs]
             for fut in dask_completed(futs):
                 rows.append(fut.result())
                 if bar is not None:
@@ -114,7 +115,7 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
                     bar.update(1)
         else:
             with ProcessPoolExecutor(max_workers=min(workers, len(nbs))) as pool:
-                futs = [pool.submit(run_member, str(robot_file), n, str(out), **args) for n in nbs]
+                futs = [pool.submit(run_member, robot_ref, n, str(out), **args) for n in nbs]
                 for fut in as_completed(futs):
                     rows.append(fut.result())
                     if bar is not None:
@@ -124,7 +125,7 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
         bar.close()
     rows.sort(key=lambda r: r["n_b"])
     write_json(out / "sweep.json", {
-        "variant": variant, "space": space, "grid_n": grid_n, "robot_file": str(robot_file), "ran_on": where,
+        "variant": variant, "space": space, "grid_n": grid_n, "robot_file": robot.path, "ran_on": where,
         "seconds": time.perf_counter() - t0, "versions": library_versions(),
         "members": [{"n_b": r["n_b"], "areas": r["areas"], "curves": r["curves"], "folder": member_dir(out, r["n_b"]).name}
                     for r in rows]})

@@ -4,7 +4,7 @@ Public API::
 
     build_model(robot, settings=None) -> MujocoRobot        # compiled model + handles
     build_spec(robot, settings=None) -> (MjSpec, ModelHandles)
-    export_mjcf(robot, path=None, settings=None) -> Path     # models/generated/<robot>.xml
+    export_mjcf(robot, path=None, settings=None) -> Path     # default ./<robot>.xml
     run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None) -> History
     settle(robot, q_a_rad, *, approach=None, settings=None) -> SettledState
     render_ramp(robot, ramp, path, ...) -> RenderResult      # MP4 + PNG stills (MUJOCO_GL=egl)

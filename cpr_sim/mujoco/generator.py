@@ -49,13 +49,10 @@ from ..ramps import ASSEMBLY_ANGLE_RAD
 from .rod import RodHandles, RodSection, add_rod
 from .settings import MujocoSettings
 
-__all__ = ["ModelHandles", "MujocoRobot", "build_spec", "build_model", "export_mjcf", "CHAINS",
-           "DEFAULT_EXPORT_DIR"]
+__all__ = ["ModelHandles", "MujocoRobot", "build_spec", "build_model", "export_mjcf", "CHAINS"]
 
 #: Chain names: the inner chain (motor 1) and the two outer chains (motor 2).
 CHAINS = ("inner", "outer_pos", "outer_neg")
-
-DEFAULT_EXPORT_DIR = Path(__file__).resolve().parents[2] / "models" / "generated"
 
 _INTEGRATOR = {"discrete": mujoco.mjtIntegrator.mjINT_DISCRETE,
                "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -347,11 +344,14 @@ def build_model(robot: RobotParams, settings: MujocoSettings | None = None) -> M
 
 def export_mjcf(robot: RobotParams, path: str | Path | None = None,
                 settings: MujocoSettings | None = None) -> Path:
-    """Write the generated MJCF (opens in MuJoCo's viewer: ``python -m mujoco.viewer --mjcf PATH``)."""
+    """Write the generated MJCF (opens in MuJoCo's viewer: ``python -m mujoco.viewer --mjcf PATH``).
+
+    ``path`` defaults to ``<robot file stem>.xml`` in the current directory.
+    """
     mr = build_model(robot, settings)
     if path is None:
         stem = Path(robot.path).stem if robot.path != "<memory>" else "robot"
-        path = DEFAULT_EXPORT_DIR / f"{stem}.xml"
+        path = Path(f"{stem}.xml")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(mr.to_xml())

@@ -1,8 +1,11 @@
 """Validation cases: which robot, which engines, how many configurations, rates and thresholds (TOML).
 
-Cases live in ``validation/<name>.toml`` (``quick``: the README's main job;
-``full``: the paper's 38 + 22 configurations). :func:`load_case` accepts a
-case name or a path and validates every field before any work starts.
+The packaged cases live in ``cpr_sim/data/validation/<name>.toml``
+(``quick``: the README's main job; ``full``: the paper's 38 + 22
+configurations), read with :mod:`importlib.resources`. :func:`load_case`
+accepts a case name or a path to a user's case file and validates every
+field before any work starts. A case names its robot as a packaged robot
+(``robot = "rfrfr_prototype"``) or a TOML path, relative to the case file.
 """
 
 from __future__ import annotations
@@ -18,12 +21,11 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-from ..params import DEFAULT_ROBOT, RobotParams, load_robot
+from ..data import packaged, packaged_names
+from ..params import ParameterError, RobotParams, load_robot, robot_names
 
-__all__ = ["CaseError", "CurveSpec", "ValidationCase", "load_case", "case_names", "CASE_DIR", "ENGINES"]
+__all__ = ["CaseError", "CurveSpec", "ValidationCase", "load_case", "case_names", "ENGINES"]
 
-REPO_ROOT = DEFAULT_ROBOT.parent.parent
-CASE_DIR = REPO_ROOT / "validation"
 ENGINES = ("mujoco", "exudyn")
 
 
@@ -52,7 +54,7 @@ class CurveSpec:
 @dataclass(frozen=True)
 class ValidationCase:
     name: str
-    robot_path: Path
+    robot_path: str   # a robot TOML path or a packaged robot's name (load_robot reads both)
     engines: tuple[str, ...]
     variant: str
     torsion_reading: str
@@ -84,7 +86,8 @@ class ValidationCase:
 
 
 def case_names() -> list[str]:
-    return sorted(p.stem for p in CASE_DIR.glob("*.toml"))
+    """Names of the packaged validation cases (``load_case(NAME)``, ``--case NAME``)."""
+    return packaged_names("validation")
 
 
 def _need(d: dict, key: str, where: str, kind, path: str):
@@ -123,14 +126,20 @@ def _curve(d: dict, name: str, path: str) -> CurveSpec:
 def load_case(name_or_path: str | Path) -> ValidationCase:
     """Load a case by name (``quick``, ``full``) or path; raise :class:`CaseError` with the fix."""
     p = Path(name_or_path)
-    if p.suffix != ".toml":
-        p = CASE_DIR / f"{name_or_path}.toml"
-    if not p.is_file():
-        raise CaseError(f"unknown validation case {str(name_or_path)!r}; available: {', '.join(case_names())} "
-                        f"(in {CASE_DIR}), or give a path to a case .toml")
-    path = str(p)
+    base: Path | None = None          # where a relative robot path in the case is resolved
+    if p.suffix == ".toml":
+        if not p.is_file():
+            raise CaseError(f"{p}: validation case file not found; give an existing .toml or a packaged case "
+                            f"({', '.join(case_names())})")
+        text, path, base = p.read_text(), str(p), p.resolve().parent
+    else:
+        res = packaged("validation", str(name_or_path))
+        if res is None:
+            raise CaseError(f"unknown validation case {str(name_or_path)!r}; available: {', '.join(case_names())}, "
+                            "or give a path to a case .toml")
+        text, path = res.read_text(), f"{name_or_path} (packaged case)"
     try:
-        d = tomllib.loads(p.read_text())
+        d = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{path}: not valid TOML: {exc}") from None
     known = {"name", "robot", "engines", "reference", "t2a", "tl", "stable_points", "confusion", "stiffness",
@@ -139,10 +148,23 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
     if unknown:
         raise CaseError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}; expected {', '.join(sorted(known))}")
     name = _need(d, "name", "", str, path)
-    robot = Path(_need(d, "robot", "", str, path))
-    if not robot.is_absolute():
-        robot = REPO_ROOT / robot
-    load_robot(robot)  # a robot file that fails validation fails here, before any work
+    robot_ref = _need(d, "robot", "", str, path)
+    if Path(robot_ref).suffix == "" and Path(robot_ref).name == robot_ref:
+        if robot_ref not in robot_names():
+            raise CaseError(f"{path}: robot {robot_ref!r} is not a packaged robot ({', '.join(robot_names())}); "
+                            "give its name or a path to a robot .toml")
+        robot = robot_ref
+    else:
+        rp = Path(robot_ref)
+        if not rp.is_absolute():
+            if base is None:
+                raise CaseError(f"{path}: a packaged case must name a packaged robot, got {robot_ref!r}")
+            rp = base / rp
+        robot = str(rp)
+    try:
+        load_robot(robot)  # a robot file that fails validation fails here, before any work
+    except ParameterError as exc:
+        raise CaseError(f"{path}: robot: {exc}") from None
     engines = tuple(_need(d, "engines", "", list, path))
     bad = [e for e in engines if e not in ENGINES]
     if bad or not engines:

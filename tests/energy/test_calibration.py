@@ -6,6 +6,7 @@ Finite differences appear here only as checks of exact derivatives
 
 import argparse
 import math
+from importlib.resources import files
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,8 @@ E_TRUE = 36.1e9
 D = 0.002
 RHO = 1900.0
 EI = E_TRUE * math.pi * D ** 4 / 64.0
-SHIPPED = Path(__file__).resolve().parents[2] / "models" / "calibration" / "bending_tests_synthetic.csv"
+SHIPPED = Path(str(files("cpr_sim.data") / "calibration" / "bending_tests_synthetic.csv"))
+GENERATOR = Path(__file__).resolve().parents[2] / "scripts" / "make_synthetic_bending_tests.py"
 MATERIAL = dict(diameter_m=D, density_kg_per_m3=RHO)
 
 
@@ -98,7 +100,7 @@ def test_shipped_file_matches_its_generator():
     """make_synthetic.py regenerates the shipped CSV byte for byte (fixed seed)."""
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("make_synthetic", SHIPPED.with_name("make_synthetic.py"))
+    spec = importlib.util.spec_from_file_location("make_synthetic", GENERATOR)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     cases = mod.load_cases()

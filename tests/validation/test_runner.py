@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from cpr_sim.cli import main
+from cpr_sim.data import packaged
 from cpr_sim.validation import runner
 from cpr_sim.validation.cases import CaseError, load_case
 
@@ -54,10 +55,8 @@ out_of_plane_m = 2e-3
 
 @pytest.fixture()
 def tiny_case(tmp_path):
-    from cpr_sim.params import DEFAULT_ROBOT
-
     p = tmp_path / "tiny.toml"
-    p.write_text(TINY.format(robot=DEFAULT_ROBOT))
+    p.write_text(TINY.format(robot="rfrfr_prototype"))
     return p
 
 
@@ -96,9 +95,10 @@ def test_bad_input_fails_before_any_work(tmp_path, tiny_case, capsys):
     assert main(["validate", "--case", "nope", "--out", str(out)]) == 2
     assert "unknown validation case" in capsys.readouterr().err and not out.exists()
     bad_robot = tmp_path / "bad.toml"
-    bad_robot.write_text(Path(load_case("quick").robot_path).read_text().replace("diameter_m = 0.002", "diameter_m = -1"))
+    bad_robot.write_text(packaged("robots", "rfrfr_prototype").read_text().replace("diameter_m = 0.002",
+                                                                                   "diameter_m = -1"))
     case = tmp_path / "c.toml"
-    case.write_text(tiny_case.read_text().replace(str(load_case("quick").robot_path), str(bad_robot)))
+    case.write_text(tiny_case.read_text().replace('robot = "rfrfr_prototype"', 'robot = "bad.toml"'))  # beside it
     assert main(["validate", "--case", str(case), "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert "diameter_m: must be > 0" in err and err.count("\n") == 1 and not out.exists()

@@ -1,4 +1,4 @@
-"""Regenerate ``bending_tests_synthetic.csv``: synthetic cantilever bending tests.
+"""Regenerate ``cpr_sim/data/calibration/bending_tests_synthetic.csv`` (packaged): synthetic cantilever bending tests.
 
 The data stand in for the paper's bending tests (Section 4.1): a 2 mm
 fibreglass rod (ρ = 1900 kg/m³, E = 36.1 GPa) clamped horizontally along +x,
@@ -13,7 +13,7 @@ coordinate, then rounded to 1 µm.  Deterministic: fixed seed.
 
 Run from the repository root::
 
-    .venv/bin/python models/calibration/make_synthetic.py
+    .venv/bin/python scripts/make_synthetic_bending_tests.py
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ ALPHAS = (0.5, 1.0, 2.0, 3.5, 5.0)
 #: (length index, load index) of the cases loaded by an inclined string
 INCLINED = {(1, 2), (3, 3)}
 INCLINED_DIRECTION = (math.cos(math.radians(-60.0)), math.sin(math.radians(-60.0)))
-OUT = Path(__file__).with_name("bending_tests_synthetic.csv")
+OUT = Path(__file__).resolve().parents[1] / "cpr_sim" / "data" / "calibration" / "bending_tests_synthetic.csv"
 
 
 def load_cases() -> list[BendingTest]:
