@@ -24,8 +24,9 @@ _SETTINGS: list[SettingSpec] = [
 ]
 
 
-def _settings_args(p: argparse.ArgumentParser) -> None:
-    add_settings_arguments(p, _SETTINGS)
+def _settings_args(p: argparse.ArgumentParser, *, export: bool = False) -> None:
+    # the imperfection is a run-time force (xfrc_applied), not part of the model: export-mjcf has no flag for it
+    add_settings_arguments(p, [s for s in _SETTINGS if not (export and s[1] == "imperfection_force_n")])
 
 
 def _settings(args: argparse.Namespace):
@@ -81,11 +82,14 @@ def _settle(args: argparse.Namespace) -> int:
 def register(subparsers) -> None:
     p = subparsers.add_parser("export-mjcf", help="write the generated MuJoCo model (MJCF) of the robot",
                               description="Generate the detailed MuJoCo model (every rod, spacer, clamp, the EE "
-                                          "joint) from the robot file and write it as MJCF.")
+                                          "joint) from the robot file and write it as MJCF. Reset to its keyframe "
+                                          "'assembly' to start at rest (motors at -90 deg). The out-of-plane "
+                                          "imperfection force of the ramps is applied at run time "
+                                          "(xfrc_applied) and is not in the file.")
     add_robot_argument(p)
     p.add_argument("-o", "--output", type=Path, default=None,
                    help="output file (default ./<robot>.xml in the current directory)")
-    _settings_args(p)
+    _settings_args(p, export=True)
     p.set_defaults(func=_export)
 
     p = subparsers.add_parser("render", help="MP4 video (off-screen, MUJOCO_GL=egl) of a MuJoCo ramp",

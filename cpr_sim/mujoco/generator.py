@@ -10,13 +10,14 @@ is given), so the assembly pose is exactly stress free.
 Kinematic tree (names are deterministic and hierarchical)::
 
     world
-    ├─ motor1            hinge "motor1" about z, position actuator "motor1"
+    ├─ motor1            hinge "motor1" about z, position servo "motor1/inner_chain_angle_rad"
     │   └─ inner/rod0/seg01 … seg{n}     (3 hinges per node, see rod.py)
     │       ├─ inner/spacer{k}           rigid child of rod 0 at s_k
     │       └─ ee                         inner chain clamped to the EE body E_A
     │           └─ outer_tip              hinge "ee/joint" about z: E_B + E_C
     │   └─ inner/rod{1,2,3}/…            tips welded to ee, pieces welded to spacers
-    └─ motor2            hinge "motor2": ONE motor drives both outer chains
+    └─ motor2            hinge "motor2": ONE motor drives both outer chains,
+    │                    position servo "motor2/outer_chains_angle_rad"
         ├─ outer_pos/rod{0,1}/…          chain centred at z = +z_o
         └─ outer_neg/rod{0,1}/…          chain centred at z = -z_o
                                           (all outer tips welded to outer_tip)
@@ -24,7 +25,16 @@ Kinematic tree (names are deterministic and hierarchical)::
 Closed loops are weld equalities (rod piece -> spacer, rod tip -> EE or
 outer tip body), anchored at the rod's own point. The motor angle is the
 hinge position itself (the hinge ``ref`` is the assembly angle), so
-``qpos[motor] = q_a`` and ``ctrl = q_a`` command.
+``qpos[motor] = q_a`` and ``ctrl = q_a`` command (radians, limited to
+``MOTOR_CTRL_RANGE_RAD``).
+
+**Standalone use.** The model carries a keyframe ``assembly`` (every
+``qpos`` at the assembly pose, ``ctrl`` at the assembly motor angles): reset
+to it (``mj_resetDataKeyframe(model, data, model.key("assembly").id)``, or
+the viewer's *Load key*) and the robot starts at rest. A plain reset
+(``ctrl = 0``) would drive both motors from -90 deg to 0 deg on the first
+step. The out-of-plane imperfection force of :class:`MujocoSettings` is a
+run-time load (``xfrc_applied``, set by the runner) and is not in the file.
 
 Layout comes from :func:`cpr_sim.chains.rod_z_offsets` and
 :func:`cpr_sim.chains.spacer_arclengths`, the same functions the Exudyn
@@ -49,7 +59,8 @@ from ..ramps import ASSEMBLY_ANGLE_RAD
 from .rod import RodHandles, RodSection, add_rod
 from .settings import MujocoSettings
 
-__all__ = ["ModelHandles", "MujocoRobot", "build_spec", "build_model", "export_mjcf", "CHAINS"]
+__all__ = ["ModelHandles", "MujocoRobot", "build_spec", "build_model", "export_mjcf", "CHAINS",
+           "MOTOR_CTRL_RANGE_RAD"]
 
 #: Chain names: the inner chain (motor 1) and the two outer chains (motor 2).
 CHAINS = ("inner", "outer_pos", "outer_neg")
@@ -67,6 +78,10 @@ _SOLVER = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL
 #: default robot this acts like an out-of-plane EE force of ~ -9e-3 N (measured by flipping it).
 _CARRIER = 0
 
+#: Control range of both motor servos [rad]: one turn either way covers every ramp and map of the package
+#: (joint-space maps span -330..150 deg); a command outside it is refused by the runner, not clamped.
+MOTOR_CTRL_RANGE_RAD = (-2 * math.pi, 2 * math.pi)
+
 _COLOURS = {"inner": (0.75, 0.35, 0.05, 1.0), "outer_pos": (0.1, 0.25, 0.7, 1.0),
             "outer_neg": (0.05, 0.45, 0.3, 1.0)}
 
@@ -80,7 +95,8 @@ class ModelHandles:
     """Names of everything callers need; resolve them with ``model.body(name)`` etc."""
 
     motor_joints: tuple[str, str] = ("motor1", "motor2")
-    motor_actuators: tuple[str, str] = ("motor1", "motor2")
+    motor_actuators: tuple[str, str] = ("motor1/inner_chain_angle_rad", "motor2/outer_chains_angle_rad")
+    assembly_key: str = "assembly"
     motor_bodies: tuple[str, str] = ("motor1", "motor2")
     ee_body: str = "ee"
     ee_site: str = "ee/site"
@@ -238,7 +254,7 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
         welds.append(name)
 
     motors = {}
-    for i, (mname, q) in enumerate(zip(("motor1", "motor2"), q0)):
+    for i, (mname, aname, q) in enumerate(zip(("motor1", "motor2"), ModelHandles.motor_actuators, q0)):
         mb = wb.add_body(name=mname, pos=[0, 0, 0], quat=_quat_z(q))
         mb.explicitinertial = True
         mb.ipos = [0.0, 0.0, 0.0]
@@ -248,7 +264,8 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
         hub_z = 0.012 if i == 0 else c.outer_chain_offset_m + 0.012
         mb.add_geom(name=f"{mname}/hub", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.006, hub_z],
                     pos=[0.0, 0, 0], rgba=[0.35, 0.35, 0.4, 1], contype=0, conaffinity=0, mass=0)
-        act = spec.add_actuator(name=mname, target=mname, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act = spec.add_actuator(name=aname, target=mname, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                                ctrlrange=list(MOTOR_CTRL_RANGE_RAD))
         act.set_to_position(kp=settings.motor_kp_nm_per_rad, kv=settings.motor_kv_nms_per_rad)
         motors[mname] = mb
 
@@ -338,6 +355,9 @@ def build_model(robot: RobotParams, settings: MujocoSettings | None = None) -> M
     """Build and compile the detailed model of ``robot``."""
     settings = settings or MujocoSettings()
     spec, handles = build_spec(robot, settings)
+    model = spec.compile()
+    # the keyframe needs nq, known once compiled; the second compile costs ~0.1 s at the default size
+    spec.add_key(name=handles.assembly_key, qpos=model.qpos0.tolist(), ctrl=list(ASSEMBLY_ANGLE_RAD))
     model = spec.compile()
     return MujocoRobot(robot, settings, spec, model, handles)
 

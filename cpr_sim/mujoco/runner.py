@@ -34,8 +34,8 @@ import mujoco
 import numpy as np
 
 from ..params import RobotParams
-from ..ramps import ASSEMBLY_ANGLE_RAD, History, Ramp, SettledState, detect_out_of_plane, detect_snap
-from .generator import MujocoRobot, build_model
+from ..ramps import ASSEMBLY_ANGLE_RAD, History, Ramp, RampError, SettledState, detect_out_of_plane, detect_snap
+from .generator import MOTOR_CTRL_RANGE_RAD, MujocoRobot, build_model
 from .settings import MujocoSettings
 
 __all__ = ["MujocoRun", "run_ramp", "settle", "PHASES"]
@@ -78,6 +78,11 @@ class MujocoRun:
         return float(self.data.time)
 
     def advance(self, q_cmd: Sequence[float], nstep: int) -> None:
+        lo, hi = MOTOR_CTRL_RANGE_RAD
+        if not all(lo <= q <= hi for q in q_cmd):
+            raise RampError(f"motor command ({math.degrees(q_cmd[0]):.1f}, {math.degrees(q_cmd[1]):.1f}) deg is "
+                            f"outside the servos' range [{math.degrees(lo):.0f}, {math.degrees(hi):.0f}] deg; "
+                            "keep ramps within one turn of zero")
         self.data.ctrl[self.mr.actuators] = q_cmd
         mujoco.mj_step(self.model, self.data, nstep=int(nstep))
 
