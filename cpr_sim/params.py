@@ -451,6 +451,7 @@ def robot_to_toml(robot: RobotParams) -> str:
 
     data: dict[str, Any] = robot.as_dict()
     data["sources"] = dict(robot.sources)
-    head = (f"# Robot parameters of {robot.name!r}, written by cpr_sim from {robot.origin}.\n"
+    origin = robot.origin.replace(robot.path, Path(robot.path).name)
+    head = (f"# Robot parameters of {robot.name!r}, written by cpr_sim from {origin}.\n"
             "# SI units in the key names; [sources] says which values are given (paper) or assumed.\n\n")
     return head + tomli_w.dumps(data)

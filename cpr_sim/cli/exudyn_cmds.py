@@ -34,7 +34,8 @@ def _settings(args: argparse.Namespace):
 def _export(args: argparse.Namespace) -> int:
     from ..exudyn.export import export_model
     toml_path, py_path = export_model(robot_from_args(args), args.out, stem=args.stem, settings=_settings(args))
-    print(f"wrote {py_path} (loader) and {toml_path} (parameters)")
+    print(f"wrote {py_path} (standalone: needs only exudyn and numpy; --view opens the renderer) and "
+          f"{toml_path} (parameters)")
     return 0
 
 
@@ -47,9 +48,11 @@ def _settle(args: argparse.Namespace) -> int:
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("export-exudyn", help="write the Exudyn model as a parameter file plus loader script",
-                              description="Write <out>/<stem>.toml (the robot parameters) and <out>/<stem>.py, a "
-                                          "readable script that rebuilds the Exudyn model from it.")
+    p = subparsers.add_parser("export-exudyn", help="write the Exudyn model as a standalone script (+ parameters)",
+                              description="Write <out>/<stem>.py, a script that needs only exudyn and numpy: it "
+                                          "rebuilds the Exudyn model from the numbers written into it, solves "
+                                          "statically at Q1 Q2 (deg) and with --view opens Exudyn's renderer; and "
+                                          "<out>/<stem>.toml, the robot's parameters.")
     add_robot_argument(p)
     p.add_argument("--out", type=Path, default=Path("."), metavar="DIR",
                    help="output directory (default: the current directory)")

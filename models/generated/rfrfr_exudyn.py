@@ -1,39 +1,316 @@
 #!/usr/bin/env python
-"""Exudyn model of RFRFR prototype (Design 3), exported by `cpr-sim export-exudyn`.
+"""Exudyn model of RFRFR prototype (Design 3): standalone (needs only exudyn and numpy), exported by cpr_sim.
 
-Parameters: rfrfr_exudyn.toml (beside this file; copy of rfrfr_prototype.toml).
-Numerical settings (cpr_sim.exudyn.ExudynSettings): ExudynSettings(elements_per_segment=2, newton_abs_tol=1e-08, newton_rel_tol=1e-09, newton_max_iterations=30, ramp_min_step_fraction=0.015625, approach_step_deg=5.0, fd_step=1e-06, out_of_plane_fraction=0.5, imperfection_force_n=0.0001, rayleigh_beta_s=0.002, time_step_s=0.001, dynamic_duration_s=1.5, sample_interval_s=0.005, spectral_radius=0.8, motor_increment_dynamic_deg=0.5)
+Model: 8 rods x 36 ObjectBeamGeometricallyExact elements on NodeRigidBodyRxyz nodes,
+24 spacer rigid bodies (GenericJoint clamp to each rod), 2 motor bodies whose rz coordinates are
+the motor angles (CoordinateConstraints; motor 2 drives both outer chains), an EE body (inner chain) and an
+outer-tip body (outer chains) joined by a revolute GenericJoint about z; gravity along -y; a constant
+0.0001 N force along z on the EE (the out-of-plane imperfection).
+1944 ODE2 coordinates, 498 algebraic equations.
+Built at the assembly pose (both motors at -90 deg, rods straight along -y, unstressed).
 
-Model: 8 rods x 18 ObjectBeamGeometricallyExact elements on NodeRigidBodyRxyz nodes,
-24 spacer rigid bodies (GenericJoint to each rod), 2 motor bodies driven by
-CoordinateConstraints (motor 2 drives both outer chains), EE body + outer-tip body
-joined by a revolute GenericJoint; 1080 ODE2 coordinates, 498 algebraic equations.
+Parameters: rfrfr_prototype.toml (also written beside this file as
+rfrfr_exudyn.toml);
+numerical settings: ExudynSettings(elements_per_segment=4, newton_abs_tol=1e-08, newton_rel_tol=1e-09, newton_max_iterations=30, ramp_min_step_fraction=0.015625, approach_step_deg=5.0, fd_step=1e-06, out_of_plane_fraction=0.5, imperfection_force_n=0.0001, rayleigh_beta_s=0.002, time_step_s=0.001, dynamic_duration_s=1.5, sample_interval_s=0.005, spectral_radius=0.8, motor_increment_dynamic_deg=0.5, dynamics_after_limit_point=True).
 
-Run `python rfrfr_exudyn.py` to rebuild the model, solve the assembly pose (both motors
-at -90 deg) and print the EE position; `python rfrfr_exudyn.py Q1_DEG Q2_DEG` solves there.
+    python rfrfr_exudyn.py Q1 Q2 [--json] [--view]   # static EE position at motor angles Q1 Q2 (deg)
+
+Imported: build() -> (SystemContainer, mbs, handles), reach(mbs, handles, q_rad), ee_position(mbs, handles).
 """
 
 import math
 import sys
-from pathlib import Path
 
-from cpr_sim.exudyn import ExudynSettings, build_robot
-from cpr_sim.exudyn.ramp import reach
-from cpr_sim.params import load_robot
+import exudyn as exu
+import exudyn.itemInterface as eii
+import numpy as np
 
-SETTINGS = {'elements_per_segment': 2, 'newton_abs_tol': 1e-08, 'newton_rel_tol': 1e-09, 'newton_max_iterations': 30, 'ramp_min_step_fraction': 0.015625, 'approach_step_deg': 5.0, 'fd_step': 1e-06, 'out_of_plane_fraction': 0.5, 'imperfection_force_n': 0.0001, 'rayleigh_beta_s': 0.002, 'time_step_s': 0.001, 'dynamic_duration_s': 1.5, 'sample_interval_s': 0.005, 'spectral_radius': 0.8, 'motor_increment_dynamic_deg': 0.5}
+# Every number of the model (SI units; angles in rad).
+MODEL = {'robot': 'RFRFR prototype (Design 3)',
+ 'assembly_angle_rad': [-1.5707963267948966, -1.5707963267948966],
+ 'gravity_m_per_s2': [0.0, -9.81, 0.0],
+ 'flexible_length_m': 0.56,
+ 'rigid_base_length_m': 0.002,
+ 'rigid_tip_length_m': 0.002,
+ 'elements_per_segment': 4,
+ 'segments': 9,
+ 'spacer_s_m': [0.06222222222222223,
+                0.12444444444444445,
+                0.18666666666666668,
+                0.2488888888888889,
+                0.3111111111111111,
+                0.37333333333333335,
+                0.4355555555555556,
+                0.4977777777777778],
+ 'spacer_mass_kg': 0.002,
+ 'section': {'stiffness': [[113411.49479459152, 0.0, 0.0, 0.0, 0.0, 0.0],
+                           [0.0, 38663.009589065296, 0.0, 0.0, 0.0, 0.0],
+                           [0.0, 0.0, 38663.009589065296, 0.0, 0.0, 0.0],
+                           [0.0, 0.0, 0.0, 0.021809902845113763, 0.0, 0.0],
+                           [0.0, 0.0, 0.0, 0.0, 0.02835287369864789, 0.0],
+                           [0.0, 0.0, 0.0, 0.0, 0.0, 0.02835287369864789]],
+             'damping': [[226.82298958918304, 0.0, 0.0, 0.0, 0.0, 0.0],
+                         [0.0, 77.3260191781306, 0.0, 0.0, 0.0, 0.0],
+                         [0.0, 0.0, 77.3260191781306, 0.0, 0.0, 0.0],
+                         [0.0, 0.0, 0.0, 4.3619805690227524e-05, 0.0, 0.0],
+                         [0.0, 0.0, 0.0, 0.0, 5.670574739729578e-05, 0.0],
+                         [0.0, 0.0, 0.0, 0.0, 0.0, 5.670574739729578e-05]],
+             'mass_per_length_kg_per_m': 0.0059690260418206065,
+             'inertia': [[2.9845130209103043e-09, 0.0, 0.0],
+                         [0.0, 1.4922565104551521e-09, 0.0],
+                         [0.0, 0.0, 1.4922565104551521e-09]]},
+ 'motor_mass_kg': 0.05,
+ 'motor_inertia_kg_m2': [1e-05, 1e-05, 1e-05],
+ 'ee_mass_kg': 0.218,
+ 'ee_inertia_kg_m2': [0.00013, 0.00013, 0.00013],
+ 'outer_tip_mass_kg': 0.004,
+ 'outer_tip_inertia_kg_m2': [1.2933333333333336e-06, 1.289666666666667e-06, 2.0333333333333333e-08],
+ 'imperfection_force_n': 0.0001,
+ 'chains': {'inner': {'motor': 'motor1',
+                      'z_m': [-0.015, -0.005, 0.005, 0.015],
+                      'centre_m': 0.0,
+                      'tip_body': 'ee',
+                      'spacer_inertia_kg_m2': [1.7666666666666666e-07,
+                                               1.7483333333333333e-07,
+                                               1.0166666666666667e-08]},
+            'outer_pos': {'motor': 'motor2',
+                          'z_m': [0.02, 0.030000000000000002],
+                          'centre_m': 0.025,
+                          'tip_body': 'outer_tip',
+                          'spacer_inertia_kg_m2': [3.0000000000000004e-08,
+                                                   2.816666666666667e-08,
+                                                   1.0166666666666667e-08]},
+            'outer_neg': {'motor': 'motor2',
+                          'z_m': [-0.030000000000000002, -0.02],
+                          'centre_m': -0.025,
+                          'tip_body': 'outer_tip',
+                          'spacer_inertia_kg_m2': [3.0000000000000004e-08,
+                                                   2.816666666666667e-08,
+                                                   1.0166666666666667e-08]}},
+ 'static_solver': {'newton_abs_tol': 1e-08,
+                   'newton_rel_tol': 1e-09,
+                   'newton_max_iterations': 30,
+                   'approach_step_deg': 5.0,
+                   'min_step_fraction': 0.015625}}
 
 
-def build():
-    """The ExudynModel (handles: motor_constraints, ee_body, spacer_bodies, rod_nodes, ...)."""
-    robot = load_robot(Path(__file__).with_name('rfrfr_exudyn.toml'))
-    return build_robot(robot, ExudynSettings(**SETTINGS))
+# --------------------------------------------------------------------------------------------------
+# The model: built from MODEL in the order of cpr_sim.exudyn.build_robot (see the module docstring).
+# --------------------------------------------------------------------------------------------------
+def build(model=MODEL):
+    """Build the robot at the assembly pose; returns (SystemContainer, mbs, handles).
+
+    handles: "motor_constraints" (rz CoordinateConstraint of each motor; offset = q - q_assembly),
+    "ee_node", "rod_nodes" ("inner/rod0" -> node indices base..tip), "spacer_bodies", "clamps".
+    """
+    q0 = model["assembly_angle_rad"]
+    g = np.asarray(model["gravity_m_per_s2"], dtype=float)
+    L, rb, rt = model["flexible_length_m"], model["rigid_base_length_m"], model["rigid_tip_length_m"]
+    eps = model["elements_per_segment"]
+    n_el = model["segments"] * eps
+    sec = exu.BeamSection()
+    sec.stiffnessMatrix = model["section"]["stiffness"]
+    sec.dampingMatrix = model["section"]["damping"]
+    sec.massPerLength = model["section"]["mass_per_length_kg_per_m"]
+    sec.inertia = model["section"]["inertia"]
+
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    mbs.AddObject(eii.ObjectGround(name="ground"))
+    ground_node = mbs.AddNode(eii.NodePointGround(name="ground/node"))
+    ground_coord = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+
+    def rigid_body(name, pos, angle, mass, inertia_diag, gravity=True):
+        n = mbs.AddNode(eii.NodeRigidBodyRxyz(name=f"{name}/node", referenceCoordinates=list(pos) + [0.0, 0.0, angle]))
+        b = mbs.AddObject(eii.ObjectRigidBody(name=name, nodeNumber=n, mass=mass,
+                                              inertia=list(inertia_diag) + [0.0, 0.0, 0.0]))
+        if gravity and np.any(g):
+            mk = mbs.AddMarker(eii.MarkerBodyMass(name=f"{name}/mass", bodyNumber=b))
+            mbs.AddLoad(eii.LoadMassProportional(name=f"{name}/gravity", markerNumber=mk, loadVector=list(g)))
+        return n, b
+
+    def clamp(name, body, local_pos, node, axes=(1, 1, 1, 1, 1, 1)):
+        m0 = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=body, localPosition=[float(v) for v in local_pos]))
+        m1 = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=node))
+        return mbs.AddObject(eii.ObjectJointGeneric(name=name, markerNumbers=[m0, m1], constrainedAxes=list(axes)))
+
+    # motors: a body per motor, all six coordinates tied to ground; rz (coordinate 5) is the motor angle
+    motor_constraints, motor_bodies = {}, {}
+    for i, m in enumerate(("motor1", "motor2")):
+        n, b = rigid_body(m, (0.0, 0.0, 0.0), q0[i], model["motor_mass_kg"], model["motor_inertia_kg_m2"],
+                          gravity=False)
+        for c in range(6):
+            mc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n, coordinate=c))
+            obj = mbs.AddObject(eii.ObjectConnectorCoordinate(name=f"{m}/coord{c}", markerNumbers=[ground_coord, mc],
+                                                              offset=0.0))
+            if c == 5:
+                motor_constraints[m] = obj
+        motor_bodies[m] = b
+
+    # EE body (inner chain) and outer-tip body (outer chains), joined by a revolute joint about z
+    tip_r = rb + L + rt
+    d0 = np.array([math.cos(q0[0]), math.sin(q0[0]), 0.0])
+    ee_pos = tip_r * d0
+    ee_node, ee_body = rigid_body("ee", ee_pos, q0[0], model["ee_mass_kg"], model["ee_inertia_kg_m2"])
+    _, outer_tip_body = rigid_body("outer_tip", ee_pos, q0[1], model["outer_tip_mass_kg"],
+                                   model["outer_tip_inertia_kg_m2"])
+    me = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ee_body, localPosition=[0.0, 0.0, 0.0]))
+    mo = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=outer_tip_body, localPosition=[0.0, 0.0, 0.0]))
+    mbs.AddObject(eii.ObjectJointGeneric(name="ee_joint", markerNumbers=[me, mo], constrainedAxes=[1, 1, 1, 1, 1, 0]))
+    mi = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=ee_node))
+    mbs.AddLoad(eii.LoadForceVector(name="ee/imperfection", markerNumber=mi,
+                                    loadVector=[0.0, 0.0, model["imperfection_force_n"]]))
+
+    # chains: spacer bodies, then each rod (beam elements on Rxyz nodes) clamped to motor, spacers and tip body
+    tip_bodies = {"ee": ee_body, "outer_tip": outer_tip_body}
+    rod_nodes, spacer_bodies, clamps = {}, {}, {}
+    for cname, c in model["chains"].items():
+        angle = q0[0] if c["motor"] == "motor1" else q0[1]
+        d = np.array([math.cos(angle), math.sin(angle), 0.0])
+        spacer_bodies[cname] = []
+        for k, s in enumerate(model["spacer_s_m"]):
+            _, b = rigid_body(f"{cname}/spacer{k}", d * (rb + s) + np.array([0, 0, c["centre_m"]]), angle,
+                              model["spacer_mass_kg"], c["spacer_inertia_kg_m2"])
+            spacer_bodies[cname].append(b)
+        for j, z in enumerate(c["z_m"]):
+            rname = f"{cname}/rod{j}"
+            start = d * rb + np.array([0.0, 0.0, z])
+            nodes = [mbs.AddNode(eii.NodeRigidBodyRxyz(name=f"{rname}/node{i:02d}",
+                                                       referenceCoordinates=list(start + d * L * i / n_el)
+                                                       + [0.0, 0.0, angle]))
+                     for i in range(n_el + 1)]
+            for i in range(n_el):
+                e = mbs.AddObject(eii.ObjectBeamGeometricallyExact(name=f"{rname}/el{i:02d}",
+                                                                   nodeNumbers=[nodes[i], nodes[i + 1]],
+                                                                   length=L / n_el, sectionData=sec))
+                if np.any(g):
+                    mk = mbs.AddMarker(eii.MarkerBodyMass(name=f"{rname}/el{i:02d}/mass", bodyNumber=e))
+                    mbs.AddLoad(eii.LoadMassProportional(name=f"{rname}/el{i:02d}/gravity", markerNumber=mk,
+                                                         loadVector=list(g)))
+            rod_nodes[rname] = nodes
+            clamps[f"{rname}/base"] = clamp(f"{rname}/base", motor_bodies[c["motor"]], (rb, 0.0, z), nodes[0])
+            for k in range(len(model["spacer_s_m"])):
+                clamps[f"{rname}/spacer{k}"] = clamp(f"{rname}/spacer{k}", spacer_bodies[cname][k],
+                                                     (0.0, 0.0, z - c["centre_m"]), nodes[(k + 1) * eps])
+            clamps[f"{rname}/tip"] = clamp(f"{rname}/tip", tip_bodies[c["tip_body"]], (-rt, 0.0, z), nodes[-1])
+    mbs.Assemble()
+    return sc, mbs, {"motor_constraints": motor_constraints, "ee_node": ee_node, "rod_nodes": rod_nodes,
+                     "spacer_bodies": spacer_bodies, "clamps": clamps}
+
+
+# --------------------------------------------------------------------------------------------------
+# Statics: warm-started solves with the full loads, marched from the assembly pose in small motor steps.
+# --------------------------------------------------------------------------------------------------
+def _settings(model=MODEL):
+    s = model["static_solver"]
+    ss = exu.SimulationSettings()
+    st = ss.staticSolver
+    st.useLoadFactor = False       # full loads in every solve (the march, not Exudyn, owns the steps)
+    st.numberOfLoadSteps = 1
+    st.adaptiveStep = False
+    st.verboseMode = 0
+    st.newton.absoluteTolerance = s["newton_abs_tol"]
+    st.newton.relativeTolerance = s["newton_rel_tol"]
+    st.newton.maxIterations = s["newton_max_iterations"]
+    st.newton.useModifiedNewton = False
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    ss.solution.file.write = False
+    ss.solution.file.writeInitialValues = False
+    ss.show.statistics = False
+    ss.show.computationTime = False
+    return ss
+
+
+def reach(mbs, handles, q_target_rad, model=MODEL):
+    """Solve statically at motor angles q_target_rad (rad), reached from the assembly pose in straight
+    steps of at most approach_step_deg (halved on failure). Returns (success, message)."""
+    ss = _settings(model)
+    q0 = model["assembly_angle_rad"]
+    sd = mbs.systemData
+
+    def set_angles(q):
+        for i, m in enumerate(("motor1", "motor2")):
+            mbs.SetObjectParameter(handles["motor_constraints"][m], "offset", float(q[i] - q0[i]))
+
+    accepted = [sd.GetSystemState(exu.ConfigurationType.Current), tuple(q0)]
+
+    def solve(q):
+        set_angles(q)
+        sd.SetSystemState(accepted[0], exu.ConfigurationType.Current)
+        sd.SetSystemState(accepted[0], exu.ConfigurationType.Initial)
+        exu.config.printToConsole, exu.config.suppressWarnings = False, True
+        try:
+            ok = bool(mbs.SolveStatic(ss))
+        except Exception:   # Exudyn raises on a singular or diverging Newton step: that step failed, halve it
+            ok = False
+        finally:
+            exu.config.printToConsole, exu.config.suppressWarnings = True, False
+        ok = ok and bool(np.all(np.isfinite(sd.GetODE2Coordinates())))
+        if ok:
+            accepted[0], accepted[1] = sd.GetSystemState(exu.ConfigurationType.Current), tuple(q)
+        else:
+            set_angles(accepted[1])
+            sd.SetSystemState(accepted[0], exu.ConfigurationType.Current)
+        return ok
+
+    if not solve(tuple(q0)):
+        return False, "the assembly pose did not solve"
+    a, b = np.asarray(q0, float), np.asarray(q_target_rad, float)
+    dist = float(np.max(np.abs(b - a)))
+    if dist == 0:
+        return True, "converged"
+    step = math.radians(model["static_solver"]["approach_step_deg"])
+    f, h = 0.0, min(1.0, step / dist)
+    while f < 1.0 - 1e-12:
+        h = min(h, 1.0 - f)
+        if solve(tuple(a + (f + h) * (b - a))):
+            f += h
+            h = min(2 * h, step / dist)
+        else:
+            h *= 0.5
+            if h * dist < step * model["static_solver"]["min_step_fraction"]:
+                q = np.degrees(a + f * (b - a))
+                return False, f"static solution lost at q = ({q[0]:.3f}, {q[1]:.3f}) deg"
+    return True, "converged"
+
+
+def ee_position(mbs, handles):
+    """EE joint-axis point [m]."""
+    return [float(v) for v in mbs.GetNodeOutput(handles["ee_node"], exu.OutputVariableType.Position)]
+
+
+def main(argv=None):
+    import argparse
+    import json
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("q_deg", type=float, nargs="*", metavar="Q",
+                   help="motor angles Q1 Q2 in degrees (default: the assembly pose -90 -90)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--view", action="store_true", help="open Exudyn's renderer on the solved configuration")
+    args = p.parse_args(argv)
+    if len(args.q_deg) not in (0, 2):
+        p.error("give two motor angles Q1 Q2 (degrees) or none")
+    q = [math.radians(v) for v in args.q_deg] if args.q_deg else list(MODEL["assembly_angle_rad"])
+    sc, mbs, handles = build()
+    ok, msg = reach(mbs, handles, q)
+    out = {"q_a_deg": [math.degrees(v) for v in q], "converged": ok, "message": msg,
+           "ee_position_m": ee_position(mbs, handles), "ode2_coordinates": int(mbs.systemData.ODE2Size()),
+           "algebraic_equations": int(mbs.systemData.AEsize())}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(f"{MODEL['robot']}: {out['ode2_coordinates']} ODE2 coordinates, {out['algebraic_equations']} "
+              f"algebraic equations")
+        print(f"q_a = ({args.q_deg[0] if args.q_deg else -90.0:.2f}, {args.q_deg[1] if args.q_deg else -90.0:.2f}) "
+              f"deg: {msg}; EE position [m] = {out['ee_position_m']}")
+    if args.view:
+        sc.renderer.Start()
+        sc.renderer.ZoomAll()
+        sc.renderer.DoIdleTasks()   # until the window is closed (or Q is pressed)
+        sc.renderer.Stop()
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
-    model = build()
-    q = [math.radians(float(v)) for v in sys.argv[1:3]] if len(sys.argv) >= 3 else [-math.pi / 2, -math.pi / 2]
-    _, ok, msg = reach(model, q)
-    print(model.describe())
-    print("q_a = (%.2f, %.2f) deg: %s; EE position [m] = %s" % (math.degrees(q[0]), math.degrees(q[1]), msg,
-                                                                model.ee_position()))
+    sys.exit(main())

@@ -5,6 +5,8 @@
     <flag contact="disable"/>
   </option>
 
+  <size nkey="1"/>
+
   <statistic extent="1.2" center="0 -0.1 0"/>
 
   <visual>
@@ -1061,7 +1063,11 @@
   </equality>
 
   <actuator>
-    <general name="motor1" joint="motor1" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200"/>
-    <general name="motor2" joint="motor2" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200"/>
+    <general name="motor1/inner_chain_angle_rad" joint="motor1" ctrlrange="-6.28319 6.28319" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200"/>
+    <general name="motor2/outer_chains_angle_rad" joint="motor2" ctrlrange="-6.28319 6.28319" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200"/>
   </actuator>
+
+  <keyframe>
+    <key name="assembly" ctrl="-1.5708 -1.5708"/>
+  </keyframe>
 </mujoco>
