@@ -38,7 +38,7 @@ stamp=.venv/.cpr_sim_installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
   echo "setup: installing cpr_sim and its dependencies into .venv" >&2
   log=.venv/pip-install.log
-  if ! { .venv/bin/python -m pip install --upgrade pip 'setuptools>=77' wheel build &&
+  if ! { .venv/bin/python -m pip install --upgrade pip 'setuptools>=77' wheel &&
          .venv/bin/python -m pip install -e '.[test]'; } >"$log" 2>&1; then
     tail -n 40 "$log" >&2
     echo "setup: pip install failed; full log in $log" >&2
@@ -47,3 +47,8 @@ if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
   .venv/bin/python -c "import cpr_sim, mujoco, exudyn, numba" # fail loudly if the install did not work
   touch "$stamp"
 fi
+
+# numba compiles the numerical kernels on first use (about a minute on two cores) and caches them in the
+# user cache directory (~/.cache/cpr_sim/numba; CPR_SIM_CACHE_DIR or NUMBA_CACHE_DIR override it): do it
+# now, once, so that the first command is fast. A second run only checks the cache.
+.venv/bin/python -c "from cpr_sim.energy._numba_cache import main; main()"

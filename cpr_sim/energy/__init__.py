@@ -20,17 +20,24 @@ Robot model (continuum parallel robots):
 * :mod:`.stability` — :func:`analyse`: T1, T2, U, H_r, J, C, strains.
 """
 
-from .basis import gauss_legendre, legendre_values, mode_gram_diagonal, mode_integrals, mode_values
-from .rod import (BLOCK_COMPONENT, Rod, RodEnergy, RodKinematics, RodLoads, centerline, elastic_energy,
-                  evaluate_kinematics, gravity_energy, max_bending_curvature, rod_energy, rot_z,
-                  tip_load_energy)
-from .rod_statics import (RodEquilibrium, RodSolveError, RodSolveSettings, RodSolveStatus, TipConstraint,
-                          rod_residual, solve_rod)
+from ._numba_cache import kernel_cache_dir as _kernel_cache_dir, notice_if_cold as _notice_if_cold
 
-from .robot import CprModel, Layout, Leg, Platform, build_rfrfr
-from .assembly import assembly_state, evaluate
-from .statics import Equilibrium, SolveError, SolverSettings, Status, solve_fgsp, solve_igsp
-from .stability import Analysis, analyse
+# The compiled kernels cache outside the package tree (see _numba_cache): the directory is set while the
+# modules that define them are imported, and only then.
+with _kernel_cache_dir():
+    from .basis import gauss_legendre, legendre_values, mode_gram_diagonal, mode_integrals, mode_values
+    from .rod import (BLOCK_COMPONENT, Rod, RodEnergy, RodKinematics, RodLoads, centerline, elastic_energy,
+                      evaluate_kinematics, gravity_energy, max_bending_curvature, rod_energy, rot_z,
+                      tip_load_energy)
+    from .rod_statics import (RodEquilibrium, RodSolveError, RodSolveSettings, RodSolveStatus, TipConstraint,
+                              rod_residual, solve_rod)
+
+    from .robot import CprModel, Layout, Leg, Platform, build_rfrfr
+    from .assembly import assembly_state, evaluate
+    from .statics import Equilibrium, SolveError, SolverSettings, Status, solve_fgsp, solve_igsp
+    from .stability import Analysis, analyse
+    from . import assembly_kernels, kinematics_planar, kinematics_spatial, newton_kernel, stability_kernel  # noqa: F401
+_notice_if_cold()
 
 __all__ = [
     "CprModel", "Layout", "Leg", "Platform", "build_rfrfr", "assembly_state", "evaluate",

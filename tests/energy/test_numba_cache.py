@@ -1,0 +1,62 @@
+"""Where the compiled kernels are cached, and the one-line notice when they must be compiled."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numba
+import pytest
+
+from cpr_sim.energy import _numba_cache as nc
+from cpr_sim.energy import newton_kernel
+
+PACKAGE_DIR = Path(nc.__file__).resolve().parent
+
+
+def test_cache_root_follows_the_environment(monkeypatch, tmp_path):
+    for var in ("NUMBA_CACHE_DIR", "CPR_SIM_CACHE_DIR", "XDG_CACHE_HOME"):
+        monkeypatch.delenv(var, raising=False)
+    if sys.platform.startswith("linux"):
+        assert nc.cache_root() == Path.home() / ".cache" / "cpr_sim" / "numba"
+        monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+        assert nc.cache_root() == tmp_path / "xdg" / "cpr_sim" / "numba"
+    monkeypatch.setenv("CPR_SIM_CACHE_DIR", str(tmp_path / "mine"))
+    assert nc.cache_root() == tmp_path / "mine"
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))   # the user's numba setting wins
+    assert nc.cache_root() == tmp_path / "numba"
+
+
+def test_kernels_cache_outside_the_package_and_only_they_do():
+    nc.compile_kernels()   # loads from the cache, or compiles it (once per checkout)
+    path = Path(newton_kernel.newton_kernel.stats.cache_path)
+    assert path == nc.module_cache_dir() and PACKAGE_DIR not in path.parents
+    assert any(path.glob("newton_kernel.newton_kernel-*.nbi"))
+    assert nc.is_warm()
+    assert numba.config.CACHE_DIR == os.environ.get("NUMBA_CACHE_DIR", "")  # other numba code: numba's default
+
+
+def _import_energy(env: dict) -> str:
+    env = {**os.environ, **env}
+    env.pop("NUMBA_CACHE_DIR", None)
+    out = subprocess.run([sys.executable, "-c", "import cpr_sim.energy"], env=env, capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    return out.stderr
+
+
+def test_cold_cache_says_so_in_one_line_warm_cache_says_nothing(tmp_path):
+    nc.compile_kernels()
+    assert _import_energy({}) == ""
+    err = _import_energy({"CPR_SIM_CACHE_DIR": str(tmp_path / "empty")})
+    assert err.count("\n") == 1 and "compiling numerical kernels (once, about a minute" in err
+    assert str(tmp_path / "empty") in err
+
+
+@pytest.mark.skipif(os.environ.get("CPR_SIM_CACHE_DIR") is not None, reason="the environment sets the cache")
+def test_setup_entry_point_reports_a_warm_cache(capsys):
+    nc.compile_kernels()
+    nc.main()
+    assert "already compiled" in capsys.readouterr().err
