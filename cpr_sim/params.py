@@ -45,6 +45,7 @@ __all__ = [
     "load_robot",
     "robot_names",
     "robot_to_toml",
+    "robot_from_dict",
 ]
 
 #: The packaged default robot (the RFRFR prototype of the paper): ``cpr_sim/data/robots/<name>.toml``.
@@ -402,6 +403,11 @@ def _from_dict(data: Mapping[str, Any], path: str) -> RobotParams:
     except ParameterError as exc:
         msg = str(exc)
         raise (exc if msg.startswith(path) else fail(msg)) from None
+
+
+def robot_from_dict(data: Mapping[str, Any], *, label: str = "<memory>") -> RobotParams:
+    """A validated robot from nested dicts of the TOML's shape (``as_dict()`` plus a ``sources`` table)."""
+    return _from_dict(data, label)
 
 
 def robot_names() -> list[str]:

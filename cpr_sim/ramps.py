@@ -11,7 +11,12 @@ angles ``q_exp`` and EE position ``p_exp`` at the last state before the
 event, as in the paper's Section 5.
 
 Angles are radians internally; ``Ramp.from_degrees`` and the CLI take
-degrees. Histories save to ``.npz`` (arrays + JSON metadata) and ``.csv``.
+degrees. Histories save to ``.npz`` (arrays + JSON metadata) and ``.csv``
+(every ``*_rad`` column followed by its ``*_deg`` twin, phases by name).
+The engine state of each sample (``engine_state``: MuJoCo ``qpos``, Exudyn
+ODE2 coordinates) and the rods' centre-lines (``rod_centrelines_m``, shape
+``(rods, points, 3)``, rod names in ``metadata["rods"]``) are kept in the
+``.npz`` only, so that a saved history can be re-rendered or re-plotted.
 """
 
 from __future__ import annotations
@@ -35,7 +40,11 @@ __all__ = [
     "detect_snap",
     "detect_out_of_plane",
     "detect_sign_change",
+    "NPZ_ONLY_COLUMNS",
 ]
+
+#: History columns too wide for the CSV: written to the ``.npz`` only.
+NPZ_ONLY_COLUMNS = ("engine_state", "rod_centrelines_m")
 
 
 #: Motor angles at which every engine assembles the robot: both clamps at
@@ -192,7 +201,9 @@ class History:
     """Recorded samples of one ramp (columnar, growable, savable).
 
     ``delta_pz_m`` (out-of-plane EE displacement) is derived from the EE
-    position and the reference plane ``z = plane_z_m``.
+    position and the reference plane ``z = plane_z_m``. ``phase_names``
+    names the codes of an integer ``phase`` column (index = code), for the
+    CSV and for readers of the saved file.
     """
 
     engine: str
@@ -202,6 +213,7 @@ class History:
     status: str = "running"
     message: str = ""
     events: list[Event] = field(default_factory=list)
+    phase_names: tuple[str, ...] = ()
     _rows: dict[str, list[np.ndarray]] = field(default_factory=dict, repr=False)
 
     def append(self, *, time_s: float, q_a_rad: Sequence[float], ee_position_m: Sequence[float],
@@ -259,7 +271,8 @@ class History:
     def _meta(self) -> dict[str, Any]:
         return {"engine": self.engine, "ramp": None if self.ramp is None else self.ramp.to_dict(),
                 "plane_z_m": self.plane_z_m, "status": self.status, "message": self.message,
-                "events": [e.to_dict() for e in self.events], "metadata": self.metadata}
+                "events": [e.to_dict() for e in self.events], "metadata": self.metadata,
+                "phase_names": list(self.phase_names)}
 
     def save(self, path: str | Path) -> Path:
         """Write ``.npz`` (arrays + JSON metadata); also a ``.csv`` beside it. Safe to call repeatedly."""
@@ -273,17 +286,32 @@ class History:
         return path
 
     def to_csv(self, path: str | Path) -> None:
+        """One row per sample: every scalar and small-array column (``q_a_rad[0]``, ...), each ``*_rad``
+        column followed by its ``*_deg`` twin, ``phase`` by name when ``phase_names`` is set; the
+        :data:`NPZ_ONLY_COLUMNS` are left to the ``.npz``."""
         cols: list[tuple[str, np.ndarray]] = []
         for k in self._rows:
+            if k in NPZ_ONLY_COLUMNS:
+                continue
             a = self[k].reshape(len(self), -1)
-            if a.shape[1] == 1:
-                cols.append((k, a[:, 0]))
-            else:
-                cols += [(f"{k}[{j}]", a[:, j]) for j in range(a.shape[1])]
+            names = [k] if a.shape[1] == 1 else [f"{k}[{j}]" for j in range(a.shape[1])]
+            cols += [(n, a[:, j]) for j, n in enumerate(names)]
+            if k.endswith("_rad"):
+                dk = k[:-4] + "_deg"
+                cols += [(n.replace(k, dk, 1), np.degrees(a[:, j])) for j, n in enumerate(names)]
         cols.append(("delta_pz_m", self["delta_pz_m"] if len(self) else np.zeros(0)))
-        header = ",".join(c for c, _ in cols)
-        data = np.column_stack([c for _, c in cols]) if len(self) else np.zeros((0, len(cols)))
-        np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
+        lines = [",".join(c for c, _ in cols)]
+        named = bool(self.phase_names)
+        for i in range(len(self)):
+            cells = []
+            for name, col in cols:
+                v = col[i]
+                if named and name == "phase" and np.isfinite(v) and 0 <= int(v) < len(self.phase_names):
+                    cells.append(self.phase_names[int(v)])
+                else:
+                    cells.append(f"{v:.10g}")
+            lines.append(",".join(cells))
+        Path(path).write_text("\n".join(lines) + "\n")
 
     @classmethod
     def load(cls, path: str | Path) -> "History":
@@ -295,7 +323,8 @@ class History:
             r = meta["ramp"]
             ramp = Ramp.from_degrees(r["start_deg"], r["end_deg"], r["rate_deg_per_s"], steps=r["steps"],
                                      hold_s=r["hold_s"], dwell_s=r["dwell_s"])
-        h = cls(meta["engine"], ramp, meta["plane_z_m"], meta["metadata"], meta["status"], meta["message"])
+        h = cls(meta["engine"], ramp, meta["plane_z_m"], meta["metadata"], meta["status"], meta["message"],
+                phase_names=tuple(meta.get("phase_names", ())))
         h._rows = rows
         for e in meta["events"]:
             h.events.append(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]),

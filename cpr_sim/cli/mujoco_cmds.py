@@ -45,9 +45,21 @@ def _export(args: argparse.Namespace) -> int:
 
 
 def _render(args: argparse.Namespace) -> int:
-    from ..mujoco import render_ramp
-    from ..ramps import Ramp
+    from ..mujoco import render_history, render_ramp
+    from ..ramps import History, Ramp
 
+    if args.history is not None:
+        if args.from_deg is not None or args.to_deg is not None:
+            raise ValueError("render: give either --history FILE (a saved run) or --from/--to (a new run), not both")
+        if not Path(args.history).with_suffix(".npz").is_file():
+            raise ValueError(f"render: {args.history}: no such history (.npz); save one with "
+                             "`cpr-sim ramp --engine mujoco --out DIR` or `render ... --save-history FILE`")
+        res = render_history(History.load(args.history), args.output, width=args.width, height=args.height,
+                             fps=args.fps, playback=args.playback, camera=args.camera)
+        print(f"wrote {res.video_path} ({res.n_frames} frames from {args.history}, {res.wall_time_s:.1f} s wall)")
+        return 0
+    if args.from_deg is None or args.to_deg is None:
+        raise ValueError("render: give --from Q1 Q2 and --to Q1 Q2 (a new run) or --history FILE (a saved run)")
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, hold_s=args.hold, dwell_s=args.dwell)
     res = render_ramp(robot_from_args(args), ramp, args.output, approach=waypoints_from_degrees(args.via),
                       settings=_settings(args), width=args.width, height=args.height, fps=args.fps,
@@ -62,8 +74,8 @@ def _render(args: argparse.Namespace) -> int:
               f"[{ev.detail}]")
     if not h.events:
         print("no event detected on this ramp")
-    if args.history:
-        print(f"wrote {h.save(args.history)}")
+    if args.save_history:
+        print(f"wrote {h.save(args.save_history)}")
     if h.status == "failed":
         print(h.message)
         return 1
@@ -94,11 +106,16 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser("render", help="MP4 video (off-screen, MUJOCO_GL=egl) of a MuJoCo ramp",
                               description="Simulate a motor ramp in MuJoCo and write an MP4 with the time and "
-                                          "motor angles overlaid, plus PNG stills before/after a detected event.")
+                                          "motor angles overlaid, plus PNG stills before/after a detected event; "
+                                          "or, with --history FILE, render a saved MuJoCo history without "
+                                          "simulating again.")
     add_robot_argument(p)
-    p.add_argument("--from", dest="from_deg", type=float, nargs=2, required=True, metavar=("Q1", "Q2"),
+    p.add_argument("--history", type=Path, default=None, metavar="FILE",
+                   help="render this saved MuJoCo history (.npz from `ramp --engine mujoco` or --save-history) "
+                        "instead of simulating")
+    p.add_argument("--from", dest="from_deg", type=float, nargs=2, default=None, metavar=("Q1", "Q2"),
                    help="ramp start motor angles (deg)")
-    p.add_argument("--to", dest="to_deg", type=float, nargs=2, required=True, metavar=("Q1", "Q2"),
+    p.add_argument("--to", dest="to_deg", type=float, nargs=2, default=None, metavar=("Q1", "Q2"),
                    help="ramp end motor angles (deg)")
     p.add_argument("--rate", type=float, default=2.0, metavar="DEG_PER_S", help="ramp rate (default 2 deg/s)")
     p.add_argument("--via", type=float, nargs="+", default=None, metavar="DEG",
@@ -111,7 +128,8 @@ def register(subparsers) -> None:
     p.add_argument("--fps", type=int, default=30)
     p.add_argument("--playback", type=float, default=4.0, help="video speed / real time (default 4x)")
     p.add_argument("--camera", choices=("front", "oblique"), default="front")
-    p.add_argument("--history", type=Path, default=None, help="also save the ramp history (.npz + .csv)")
+    p.add_argument("--save-history", type=Path, default=None, metavar="FILE",
+                   help="also save the simulated ramp's history (.npz + .csv)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     _settings_args(p)
     p.set_defaults(func=_render)

@@ -147,9 +147,26 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
                         tuple(tuple(float(v) for v in row) for row in model.ee_rotation()), True, msg, r2)
 
 
-def _record_static(h: History, model: ExudynModel, t: float, q, step: float, st) -> None:
+#: Values of the ``phase`` column of an Exudyn history.
+PHASE_NAMES = ("static", "dynamic")
+
+
+def _state(model: ExudynModel, record: bool) -> dict:
+    """``engine_state`` (ODE2 coordinates) and ``rod_centrelines_m`` (rods, nodes, 3) if ``record``."""
+    if not record:
+        return {}
+    import exudyn as exu
+
+    mbs = model.mbs
+    lines = np.array([[mbs.GetNodeOutput(n, exu.OutputVariableType.Position) for n in nodes]
+                      for nodes in model.rod_nodes.values()], dtype=float)
+    return {"engine_state": np.asarray(mbs.systemData.GetODE2Coordinates(), dtype=float),
+            "rod_centrelines_m": lines}
+
+
+def _record_static(h: History, model: ExudynModel, t: float, q, step: float, st, record_state: bool = False) -> None:
     dv, dr = _joint_violation(model)
-    h.append(time_s=t, q_a_rad=q, ee_position_m=model.ee_position(), ee_rotation=model.ee_rotation(),
+    h.append(**_state(model, record_state), time_s=t, q_a_rad=q, ee_position_m=model.ee_position(), ee_rotation=model.ee_rotation(),
              kinetic_energy_j=0.0, constraint_violation_m=dv, constraint_violation_rad=dr,
              lowest_eigenvalue=st.lowest, lowest_in_plane_eigenvalue=st.lowest_in_plane,
              lowest_out_of_plane_eigenvalue=st.lowest_out_of_plane, load_step=step, phase=0.0,
@@ -166,7 +183,7 @@ def _crossing_detail(h: History, column: str, ev) -> str:
 
 
 def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], direction: Sequence[float],
-                *, rate_rad_per_s: float, t0: float) -> tuple[bool, str]:
+                *, rate_rad_per_s: float, t0: float, record_state: bool = False) -> tuple[bool, str]:
     """Dynamics from the current static state: the motors move from ``q_from`` along the unit
     ``direction`` (rad) by ``motor_increment_dynamic_deg`` at ``rate_rad_per_s`` and then hold,
     for ``dynamic_duration_s``; rows (``phase`` = 1) appended to ``history`` every ``sample_interval_s``."""
@@ -191,7 +208,7 @@ def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], d
         v = np.asarray(sd.GetODE2Coordinates_t(cur), dtype=float)
         dv, dr = _joint_violation(model)
         q = q_from + d * inc * min(max(t / t_move, 0.0), 1.0)
-        history.append(time_s=t0 + t, q_a_rad=q, ee_position_m=model.ee_position(), ee_rotation=model.ee_rotation(),
+        history.append(**_state(model, record_state), time_s=t0 + t, q_a_rad=q, ee_position_m=model.ee_position(), ee_rotation=model.ee_rotation(),
                        kinetic_energy_j=0.5 * float(v @ (m @ v)), constraint_violation_m=dv,
                        constraint_violation_rad=dr, phase=1.0)
 
@@ -230,8 +247,11 @@ def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], d
 
 def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
              settings: ExudynSettings | None = None, progress: bool = True,
-             checkpoint: str | Path | None = None) -> History:
+             checkpoint: str | Path | None = None, record_state: bool = True) -> History:
     """Run ``ramp`` on the Exudyn model of ``robot`` (module docstring); returns its :class:`History`.
+
+    ``record_state``: keep every row's ODE2 coordinates (``engine_state``) and rod centre-lines
+    (``rod_centrelines_m``; rods in ``metadata["rods"]``) for re-plotting.
 
     ``approach``: intermediate motor-angle waypoints (rad) between the
     assembly pose and ``ramp.start``; ``checkpoint``: the history is saved
@@ -245,9 +265,10 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     model = build_robot(robot, settings)
     h = History("exudyn", ramp, plane_z_m=0.0, metadata={
         "settings": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
-        "model": model.describe(), "robot": robot.path,
+        "model": model.describe(), "robot": robot.path, "robot_origin": robot.origin,
+        "rods": list(model.rod_nodes),
         "eigenvalue_units": "rad^2/s^2 (omega^2 of the constrained tangent, constraint-force stiffness included)",
-        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])]})
+        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])]}, phase_names=PHASE_NAMES)
 
     def save() -> None:
         if checkpoint is not None:
@@ -266,7 +287,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
 
     start, delta = np.asarray(ramp.start_rad), ramp.delta_rad
     travel = ramp.travel_s
-    _record_static(h, model, ramp.hold_s, ramp.start_rad, 0.0, eig())
+    _record_static(h, model, ramp.hold_s, ramp.start_rad, 0.0, eig(), record_state)
     save()
     nominal = 1.0 / ramp.steps
     f, step = 0.0, nominal
@@ -292,7 +313,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
                 res = type(res)(False, res.q_a_rad, "Newton converged to another branch (EE jump)", -1)
             if res.success:
                 f += step
-                _record_static(h, model, ramp.hold_s + f * travel, q, f, eig())
+                _record_static(h, model, ramp.hold_s + f * travel, q, f, eig(), record_state)
                 save()
                 if bar is not None:
                     bar.n = int(round(f * ramp.steps))
@@ -334,7 +355,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     elif limit:
         n0 = len(h)
         ok, msg = run_dynamic(model, h, start + f * delta, delta, rate_rad_per_s=ramp.rate_rad_per_s,
-                              t0=float(h["time_s"][-1]))
+                              t0=float(h["time_s"][-1]), record_state=record_state)
         snap = detect_snap(h, start_index=n0 + 2, window=20) if len(h) > n0 + 2 else None
         h.status = "limit_point"
         h.message = (f"limit point at q = {tuple(round(v, 3) for v in h.event('limit_point').q_exp_deg)} deg; "

@@ -5,9 +5,11 @@ Public API::
     build_model(robot, settings=None) -> MujocoRobot        # compiled model + handles
     build_spec(robot, settings=None) -> (MjSpec, ModelHandles)
     export_mjcf(robot, path=None, settings=None) -> Path     # default ./<robot>.xml
-    run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None) -> History
+    run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None,
+             record_state=True) -> History                  # qpos + rod centre-lines per row
     settle(robot, q_a_rad, *, approach=None, settings=None) -> SettledState
     render_ramp(robot, ramp, path, ...) -> RenderResult      # MP4 + PNG stills (MUJOCO_GL=egl)
+    render_history(history_or_npz, path, ...) -> RenderResult  # MP4 of a saved run, no simulation
     MujocoSettings                                           # frozen settings
 """
 
@@ -25,16 +27,10 @@ from .settings import MujocoSettings, SettingsError
 __all__ = ["CHAINS", "ModelHandles", "MujocoRobot", "MujocoSettings", "SettingsError", "RodSection",
            "build_cantilever", "build_model", "build_spec", "export_mjcf", "node_layout"]
 
-try:  # the runner and renderer land after the generator
-    from .runner import MujocoRun, run_ramp, settle  # noqa: F401
-    __all__ += ["MujocoRun", "run_ramp", "settle"]
-except ImportError:  # pragma: no cover
-    pass
-try:
-    from .render import RenderResult, render_ramp  # noqa: F401
-    __all__ += ["RenderResult", "render_ramp"]
-except ImportError:  # pragma: no cover
-    pass
+from .runner import MujocoRun, run_ramp, settle  # noqa: E402
+from .render import RenderResult, history_frames, render_history, render_ramp  # noqa: E402
+
+__all__ += ["MujocoRun", "run_ramp", "settle", "RenderResult", "render_ramp", "render_history", "history_frames"]
 
 # Commands that reproduce the measured events (see the module docs of runner.py):
 #   snap (T2a, in-plane fold, EE sideways, clamps spread apart):

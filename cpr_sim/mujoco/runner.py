@@ -8,8 +8,12 @@ at its rate, dwells ``ramp.dwell_s`` at the end, and records one
 :class:`~cpr_sim.ramps.History` row every ``settings.record_interval_s``:
 the measured motor angles, the EE pose, kinetic energy and the weld
 violation, plus the extra columns ``phase`` (0 approach, 1 hold, 2 ramp,
-3 dwell), ``q_cmd_rad``, ``ee_joint_rad`` (E_B/E_C relative to E_A) and
-``max_bending_strain``. Events are detected on the ramp and dwell phases with
+3 dwell; named in ``history.phase_names``), ``q_cmd_rad``, ``ee_joint_rad``
+(E_B/E_C relative to E_A) and ``max_bending_strain``; with ``record_state``
+(the default) also ``engine_state`` (the full ``qpos``) and
+``rod_centrelines_m`` (every rod's node points, base to tip, rods in
+``metadata["rods"]``), so that :func:`cpr_sim.mujoco.render_history`
+re-renders a saved run without simulating it again. Events are detected on the ramp and dwell phases with
 the shared detectors (:func:`~cpr_sim.ramps.detect_snap`,
 :func:`~cpr_sim.ramps.detect_out_of_plane`).
 
@@ -38,10 +42,11 @@ from ..ramps import ASSEMBLY_ANGLE_RAD, History, Ramp, RampError, SettledState, 
 from .generator import MOTOR_CTRL_RANGE_RAD, MujocoRobot, build_model
 from .settings import MujocoSettings
 
-__all__ = ["MujocoRun", "run_ramp", "settle", "PHASES"]
+__all__ = ["MujocoRun", "run_ramp", "settle", "PHASES", "PHASE_NAMES"]
 
 #: Values of the ``phase`` column.
 PHASES = {"approach": 0, "hold": 1, "ramp": 2, "dwell": 3}
+PHASE_NAMES = tuple(sorted(PHASES, key=PHASES.get))
 
 
 class MujocoRun:
@@ -72,6 +77,11 @@ class MujocoRun:
         self._w = ei / m.jnt_stiffness[by]
         self._radius = robot.rods.radius_m
         self._weld_cache: tuple[float, tuple[float, float]] = (float("nan"), (0.0, 0.0))
+        # Rod centre-lines: the origin of every piece body (a node of the rod) and the tip end point.
+        self.rod_names = tuple(self.mr.handles.rods)
+        self._pieces = np.array([[m.body(b).id for b in rh.pieces] for rh in self.mr.handles.rods.values()])
+        L = robot.geometry.flexible_length_m
+        self._tip_len = np.array([L - rh.node_s_m[-1] for rh in self.mr.handles.rods.values()])
 
     @property
     def time_s(self) -> float:
@@ -118,10 +128,27 @@ class MujocoRun:
             self._weld_cache = (self.data.time, self.mr.weld_error(self.data))
         return self._weld_cache[1]
 
-    def measure(self) -> dict:
+    def rod_centrelines(self) -> np.ndarray:
+        """Points of every rod's centre-line, shape (rods, nodes + 1, 3): each node, then the tip end."""
         d = self.data
+        nodes = d.xpos[self._pieces]                                         # (rods, nodes, 3)
+        tips = nodes[:, -1] + d.xmat[self._pieces[:, -1]].reshape(-1, 3, 3)[:, :, 0] * self._tip_len[:, None]
+        return np.concatenate([nodes, tips[:, None]], axis=1)
+
+    def measure(self, *, state: bool = False) -> dict:
+        """The quantities of one History row; ``state`` adds ``engine_state`` (qpos) and ``rod_centrelines_m``.
+
+        After ``mj_step`` the positions in ``data`` are those of the step's start while ``qpos`` is already
+        the next state; with ``state`` the kinematics are first brought up to ``qpos`` (``mj_kinematics``:
+        0.1 ms against 11 ms for a step of the default model, measured on the loaded 2-core machine), so that the stored state reproduces the row's EE pose and centre-lines exactly.
+        """
+        d = self.data
+        if state:
+            mujoco.mj_kinematics(self.model, d)
+            self._weld_cache = (float("nan"), (0.0, 0.0))
         e_m, e_r = self._weld()
-        return dict(time_s=float(d.time), q_a_rad=d.qpos[self.mr.motor_qpos].copy(),
+        extra = dict(engine_state=d.qpos.copy(), rod_centrelines_m=self.rod_centrelines()) if state else {}
+        return dict(**extra, time_s=float(d.time), q_a_rad=d.qpos[self.mr.motor_qpos].copy(),
                     ee_position_m=d.site_xpos[self.mr.ee_site_id].copy(),
                     ee_rotation=d.xmat[self.mr.ee_body_id].reshape(3, 3).copy(),
                     kinetic_energy_j=self.kinetic_energy(), constraint_violation_m=e_m,
@@ -157,7 +184,7 @@ def _legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target: Seque
 
 
 def _drive(run: MujocoRun, legs: list[_Leg], history: History, *, progress: bool,
-           checkpoint: Path | None) -> Iterator[str]:
+           checkpoint: Path | None, record_state: bool = False) -> Iterator[str]:
     """Step through ``legs``, appending rows to ``history``; yields the phase name after every row."""
     s = run.settings
     nsub = s.steps_per_record
@@ -192,7 +219,7 @@ def _drive(run: MujocoRun, legs: list[_Leg], history: History, *, progress: bool
                     if len(history):
                         history.add_event("failure", len(history) - 1, why)
                     return
-                history.append(**run.measure(), phase=PHASES[leg.phase])
+                history.append(**run.measure(state=record_state), phase=PHASES[leg.phase])
                 if bar is not None:
                     bar.update(round(dt_row, 6) if k <= n_rows else 0)
                 if checkpoint is not None and time.monotonic() - last_ckpt > s.checkpoint_interval_s:
@@ -214,7 +241,9 @@ def _metadata(robot: RobotParams, run: MujocoRun) -> dict:
     return {"robot": robot.as_dict(), "robot_path": robot.path, "settings": run.settings.to_dict(),
             "mujoco_version": mujoco.__version__, "numpy_version": np.__version__,
             "python_version": platform.python_version(), "nv": int(m.nv), "nbody": int(m.nbody),
-            "n_welds": len(run.mr.handles.welds), "segments_per_rod": run.mr.handles.segments_per_rod}
+            "n_welds": len(run.mr.handles.welds), "segments_per_rod": run.mr.handles.segments_per_rod,
+            "robot_sources": dict(robot.sources), "robot_origin": robot.origin, "rods": list(run.rod_names),
+            "nq": int(m.nq)}
 
 
 def detect_events(history: History, settings: MujocoSettings) -> None:
@@ -234,8 +263,11 @@ def detect_events(history: History, settings: MujocoSettings) -> None:
 
 def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
              settings: MujocoSettings | None = None, progress: bool = True,
-             checkpoint: str | Path | None = None) -> History:
+             checkpoint: str | Path | None = None, record_state: bool = True) -> History:
     """Run ``ramp`` in the detailed MuJoCo model of ``robot`` and return its history with events.
+
+    ``record_state``: keep the full ``qpos`` and the rod centre-lines of every row (replayable with
+    :func:`cpr_sim.mujoco.render_history`; ~7 kB per row at the default discretisation).
 
     ``approach``: intermediate motor-angle waypoints (rad) between the
     assembly pose and ``ramp.start``. ``checkpoint``: the history is saved
@@ -245,13 +277,13 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     """
     settings = settings or MujocoSettings()
     run = MujocoRun(robot, settings)
-    history = History("mujoco", ramp, plane_z_m=0.0, metadata=_metadata(robot, run))
+    history = History("mujoco", ramp, plane_z_m=0.0, metadata=_metadata(robot, run), phase_names=PHASE_NAMES)
     history.metadata["approach_deg"] = [list(np.degrees(w)) for w in (approach or [])]
     ckpt = None if checkpoint is None else Path(checkpoint)
     legs = _legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
     t_wall = time.perf_counter()
     try:
-        for _ in _drive(run, legs, history, progress=progress, checkpoint=ckpt):
+        for _ in _drive(run, legs, history, progress=progress, checkpoint=ckpt, record_state=record_state):
             pass
     except KeyboardInterrupt:
         history.status, history.message = "interrupted", f"interrupted at t = {run.time_s:.3f} s"

@@ -172,8 +172,9 @@ def _task_curve(case: ValidationCase, out: Path, curves: dict, a: dict) -> dict:
         from ..exudyn import ExudynSettings
 
         settings = ExudynSettings(dynamics_after_limit_point=False)
+    # no per-row engine states: the report never replays a case, and they would grow a full run by gigabytes
     hist = _engine(eng).run_ramp(robot, ramp, approach=approach, settings=settings, progress=False,
-                                 checkpoint=out / "cases" / f"{stem}.npz")
+                                 checkpoint=out / "cases" / f"{stem}.npz", record_state=False)
     wall = time.perf_counter() - t0
     hist.save(out / "cases" / f"{stem}.npz")
     ev = _event_for(curve, eng, hist)
