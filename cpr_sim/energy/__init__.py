@@ -20,7 +20,7 @@ Robot model (continuum parallel robots):
 * :mod:`.stability` — :func:`analyse`: T1, T2, U, H_r, J, C, strains.
 """
 
-from ._numba_cache import kernel_cache_dir as _kernel_cache_dir, notice_if_cold as _notice_if_cold
+from ._numba_cache import install_compile_notice as _install_compile_notice, kernel_cache_dir as _kernel_cache_dir
 
 # The compiled kernels cache outside the package tree (see _numba_cache): the directory is set while the
 # modules that define them are imported, and only then.
@@ -37,7 +37,7 @@ with _kernel_cache_dir():
     from .statics import Equilibrium, SolveError, SolverSettings, Status, solve_fgsp, solve_igsp
     from .stability import Analysis, analyse
     from . import assembly_kernels, kinematics_planar, kinematics_spatial, newton_kernel, stability_kernel  # noqa: F401
-_notice_if_cold()
+_install_compile_notice()   # one line on stderr if a kernel must be compiled (a cache miss)
 
 __all__ = [
     "CprModel", "Layout", "Leg", "Platform", "build_rfrfr", "assembly_state", "evaluate",

@@ -19,9 +19,11 @@ the old one. :func:`invalidate_if_changed` stores a hash of all kernel
 sources beside the cache and deletes the dependent cache entries when it
 changes. It runs at import, before any cached function is loaded.
 
-**Notice.** When the cache is missing or stale, :func:`notice_if_cold` prints
-one line to stderr before the kernels compile (about a minute on two cores);
-``./scripts/setup.sh`` compiles them up front (:func:`main`).
+**Notice.** The first time a kernel of this package misses the cache and
+numba starts compiling it (numba's ``numba:compile`` event, which a cache
+hit never raises), one line goes to stderr: the kernels compile for about a
+minute on two cores. ``./scripts/setup.sh`` compiles them up front
+(:func:`main`).
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 __all__ = ["cache_root", "module_cache_dir", "kernel_cache_dir", "invalidate_if_changed", "is_warm",
-           "notice_if_cold", "compile_kernels", "main"]
+           "notice_if_cold", "install_compile_notice", "compile_kernels", "main"]
 
 _HERE = Path(__file__).resolve().parent
 _SOURCES = ("basis.py", "kinematics_planar.py", "kinematics_spatial.py", "assembly_kernels.py", "newton_kernel.py",
@@ -108,7 +110,6 @@ def invalidate_if_changed() -> None:
     try:
         if stamp.is_file() and stamp.read_text().strip() == digest:
             return
-        notice_if_cold(force=True)
         if cache.is_dir():
             for mod in _DEPENDENT:
                 for f in list(cache.glob(f"{mod}.*.nbi")) + list(cache.glob(f"{mod}.*.nbc")):
@@ -136,6 +137,28 @@ def notice_if_cold(*, force: bool = False) -> None:
     _NOTICED = True
     print(f"cpr_sim: compiling numerical kernels (once, about a minute; cached in {cache_root()})",
           file=sys.stderr, flush=True)
+
+
+def install_compile_notice() -> None:
+    """Print the notice (once) when numba starts compiling a kernel of this package (a cache miss)."""
+    from numba.core import event
+
+    class _Notice(event.Listener):
+        def on_start(self, ev: event.Event) -> None:
+            disp = (ev.data or {}).get("dispatcher")
+            if getattr(getattr(disp, "py_func", None), "__module__", "").startswith("cpr_sim."):
+                notice_if_cold(force=True)
+
+        def on_end(self, ev: event.Event) -> None:
+            pass
+
+    global _LISTENER
+    if _LISTENER is None:
+        _LISTENER = _Notice()
+        event.register("numba:compile", _LISTENER)
+
+
+_LISTENER = None
 
 
 def compile_kernels() -> None:

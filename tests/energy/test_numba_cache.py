@@ -38,21 +38,25 @@ def test_kernels_cache_outside_the_package_and_only_they_do():
     assert numba.config.CACHE_DIR == os.environ.get("NUMBA_CACHE_DIR", "")  # other numba code: numba's default
 
 
-def _import_energy(env: dict) -> str:
+_SMALL_KERNEL = "import numpy as np; from cpr_sim.energy import newton_kernel; newton_kernel._max_abs(np.ones(3))"
+
+
+def _run_small_kernel(env: dict) -> str:
     env = {**os.environ, **env}
     env.pop("NUMBA_CACHE_DIR", None)
-    out = subprocess.run([sys.executable, "-c", "import cpr_sim.energy"], env=env, capture_output=True, text=True,
-                         timeout=120)
+    out = subprocess.run([sys.executable, "-c", _SMALL_KERNEL], env=env, capture_output=True, text=True,
+                         timeout=300)
     assert out.returncode == 0, out.stderr
     return out.stderr
 
 
-def test_cold_cache_says_so_in_one_line_warm_cache_says_nothing(tmp_path):
-    nc.compile_kernels()
-    assert _import_energy({}) == ""
-    err = _import_energy({"CPR_SIM_CACHE_DIR": str(tmp_path / "empty")})
+def test_a_compile_says_so_in_one_line_a_cache_hit_says_nothing(tmp_path):
+    """A fresh cache: the first (small) kernel that compiles prints the notice; the same call again loads it."""
+    cache = {"CPR_SIM_CACHE_DIR": str(tmp_path / "fresh")}
+    err = _run_small_kernel(cache)
     assert err.count("\n") == 1 and "compiling numerical kernels (once, about a minute" in err
-    assert str(tmp_path / "empty") in err
+    assert str(tmp_path / "fresh") in err
+    assert _run_small_kernel(cache) == ""
 
 
 @pytest.mark.skipif(os.environ.get("CPR_SIM_CACHE_DIR") is not None, reason="the environment sets the cache")
