@@ -90,3 +90,30 @@ def test_replace_revalidates():
         r.replace({"chains.connecting_constraints": 0})
     with pytest.raises(ParameterError, match=re.escape("unknown parameter 'chains.spacing'")):
         r.replace({"chains.spacing": 1.0})
+
+
+def test_packaged_robot_by_name_and_a_helpful_error_for_a_missing_one(tmp_path):
+    from cpr_sim.params import robot_names
+
+    assert robot_names() == ["rfrfr_prototype"]
+    assert load_robot("rfrfr_prototype").as_dict() == load_robot().as_dict()
+    with pytest.raises(ParameterError, match=r"robot file not found; give a robot TOML file or a packaged robot "
+                                             r"\(rfrfr_prototype; the default is rfrfr_prototype\)"):
+        load_robot(tmp_path / "nope.toml")
+
+
+def test_replace_marks_the_robot_derived_and_toml_writes_the_object(tmp_path):
+    from cpr_sim.params import robot_to_toml
+
+    r = load_robot()
+    assert not r.is_derived and r.origin == r.path
+    same = r.replace({"chains.connecting_constraints": 8})      # no actual change: not derived
+    assert not same.is_derived
+    d = r.replace({"chains.connecting_constraints": 16}).replace({"rods.diameter_m": 0.0021})
+    assert d.changes == {"chains.connecting_constraints": 16, "rods.diameter_m": 0.0021}
+    assert d.origin.endswith("with chains.connecting_constraints = 16, rods.diameter_m = 0.0021")
+    p = tmp_path / "derived.toml"
+    p.write_text(robot_to_toml(d))
+    back = load_robot(p)
+    assert back.as_dict() == d.as_dict() and dict(back.sources) == dict(d.sources)
+    assert (back.chains.connecting_constraints, back.rods.diameter_m) == (16, 0.0021)
