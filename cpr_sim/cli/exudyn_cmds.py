@@ -15,9 +15,6 @@ from ..exudyn.settings import ExudynSettings
 from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
                      settings_from_args, waypoints_from_degrees)
 
-_DEFAULT_OUT = Path(__file__).resolve().parents[2] / "models" / "generated"
-
-
 _SETTINGS: list[SettingSpec] = [
     ("--elements-per-segment", "elements_per_segment", int, "N", "beam elements between consecutive spacers/clamps"),
     ("--imperfection", "imperfection_force_n", float, "F", "out-of-plane (z) force on the EE in N"),
@@ -35,7 +32,8 @@ def _settings(args: argparse.Namespace):
 def _export(args: argparse.Namespace) -> int:
     from ..exudyn.export import export_model
     toml_path, py_path = export_model(robot_from_args(args), args.out, stem=args.stem, settings=_settings(args))
-    print(f"wrote {py_path} (loader) and {toml_path} (parameters)")
+    print(f"wrote {py_path} (standalone: needs only exudyn and numpy; --view opens the renderer) and "
+          f"{toml_path} (parameters)")
     return 0
 
 
@@ -48,11 +46,14 @@ def _settle(args: argparse.Namespace) -> int:
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("export-exudyn", help="write the Exudyn model as a parameter file plus loader script",
-                              description="Write <out>/<stem>.toml (the robot parameters) and <out>/<stem>.py, a "
-                                          "readable script that rebuilds the Exudyn model from it.")
+    p = subparsers.add_parser("export-exudyn", help="write the Exudyn model as a standalone script (+ parameters)",
+                              description="Write <out>/<stem>.py, a script that needs only exudyn and numpy: it "
+                                          "rebuilds the Exudyn model from the numbers written into it, solves "
+                                          "statically at Q1 Q2 (deg) and with --view opens Exudyn's renderer; and "
+                                          "<out>/<stem>.toml, the robot's parameters.")
     add_robot_argument(p)
-    p.add_argument("--out", type=Path, default=_DEFAULT_OUT, metavar="DIR", help="output directory (models/generated)")
+    p.add_argument("--out", type=Path, default=Path("."), metavar="DIR",
+                   help="output directory (default: the current directory)")
     p.add_argument("--stem", default="rfrfr_exudyn", help="file name stem (default rfrfr_exudyn)")
     _add_settings_arguments(p)
     p.set_defaults(func=_export)

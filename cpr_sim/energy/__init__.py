@@ -20,6 +20,7 @@ Robot model (continuum parallel robots):
 * :mod:`.stability` — :func:`analyse`: T1, T2, U, H_r, J, C, strains.
 """
 
+from . import kernels  # noqa: F401  (first: sets the kernels' on-disk cache while they are imported)
 from .basis import gauss_legendre, legendre_values, mode_gram_diagonal, mode_integrals, mode_values
 from .rod import (BLOCK_COMPONENT, Rod, RodEnergy, RodKinematics, RodLoads, centerline, elastic_energy,
                   evaluate_kinematics, gravity_energy, max_bending_curvature, rod_energy, rot_z,

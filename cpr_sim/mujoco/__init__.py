@@ -4,10 +4,12 @@ Public API::
 
     build_model(robot, settings=None) -> MujocoModel        # compiled model + handles
     build_spec(robot, settings=None) -> (MjSpec, ModelHandles)
-    export_mjcf(robot, path=None, settings=None) -> Path     # models/generated/<robot>.xml
-    run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None) -> History
+    export_mjcf(robot, path=None, settings=None) -> Path     # default ./<robot>.xml
+    run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None,
+             record_state=True) -> History                  # qpos + rod centre-lines per row
     settle(robot, q_a_rad, *, approach=None, settings=None) -> SettledState
     render_ramp(robot, ramp, path, ...) -> RenderResult      # MP4 + PNG stills (MUJOCO_GL=egl)
+    render_history(history_or_npz, path, ...) -> RenderResult  # MP4 of a saved run, no simulation
     MujocoSettings                                           # frozen settings
 """
 
@@ -27,7 +29,7 @@ _EXPORTS = {
     "RodSection": "rod", "build_cantilever": "rod", "node_layout": "rod",
     "MujocoSettings": "settings", "SettingsError": "settings",
     "MujocoRun": "runner", "run_ramp": "runner", "settle": "runner",
-    "RenderResult": "render", "render_ramp": "render",
+    "RenderResult": "render", "render_ramp": "render", "render_history": "render", "history_frames": "render",
 }
 __all__ = sorted(_EXPORTS)
 

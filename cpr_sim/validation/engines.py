@@ -116,8 +116,9 @@ class DetailedEngine:
 
     def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
                  checkpoint: str | Path | None = None) -> History:
+        # no per-row engine states: the report never replays a case, and they would grow a full run by gigabytes
         return self.backend.run_ramp(robot, ramp, approach=approach, settings=self.settings, progress=False,
-                                     checkpoint=checkpoint)
+                                     checkpoint=checkpoint, record_state=False)
 
     def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
                approach: Waypoints | None = None) -> SettledState:
