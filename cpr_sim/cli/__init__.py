@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import logging
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 __all__ = ["main", "build_parser", "CliError"]
@@ -56,25 +59,102 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, delivered as an interrupt so that every long command stops the same way."""
+
+
+def _on_sigterm(signum, frame) -> None:  # noqa: ARG001 - signal handler signature
+    raise _Terminated()
+
+
+class _OneLine(logging.Handler):
+    """Library notes (``cpr_sim`` logger, warnings and above) as one line each on stderr."""
+
+    def __init__(self, command: str) -> None:
+        super().__init__(logging.WARNING)
+        self.command = command
+
+    def emit(self, record: logging.LogRecord) -> None:
+        print(f"cpr-sim {self.command}: note: {record.getMessage()}", file=sys.stderr)
+
+
+def _os_message(exc: OSError) -> str:
+    """One line for an OS error: our own messages as they are, the system's with the file named."""
+    if exc.strerror and exc.filename:
+        what = f"{exc.filename}: {exc.strerror}"
+        if exc.filename2:
+            what += f" ({exc.filename2})"
+        return what + "; check the path and its permissions"
+    return str(exc) or type(exc).__name__
+
+
+def _parse_negative(argv: list[str]) -> list[str]:
+    """Protect negative numbers in exponent form (``-1e6``): argparse takes only ``-1``/``-1.5`` for numbers."""
+    out = []
+    for a in argv:
+        if a.startswith("-") and len(a) > 1 and a[1] != "-" and _looks_numeric(a):
+            out.append(" " + a)    # a leading space: argparse sees a value; float() strips it
+        else:
+            out.append(a)
+    return out
+
+
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``cpr-sim`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code."""
+    """Run ``cpr-sim`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code.
+
+    Errors the user can fix (bad parameters or arguments, unreadable or
+    foreign result files, OS errors such as an unwritable ``--out``, an
+    unreachable Dask scheduler) print one line to stderr and return 2.
+    Ctrl-C (SIGINT) and SIGTERM stop the command, keep the results saved so
+    far and return 130 / 143.
+    """
     parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(_parse_negative(argv))
     if not getattr(args, "func", None):
         parser.print_help()
         return 0
     from ..params import ParameterError
+    from ..parallel import WorkerDied
 
+    old_term = None
+    if threading.current_thread() is threading.main_thread():
+        old_term = signal.signal(signal.SIGTERM, _on_sigterm)
+    logger = logging.getLogger("cpr_sim")
+    handler = _OneLine(args.command)
+    logger.addHandler(handler)
     try:
         return int(args.func(args) or 0)
-    except (CliError, ParameterError, ValueError, FileNotFoundError) as exc:
-        # ValueError covers the library's validation errors (RampError, ...):
+    except (CliError, ParameterError, ValueError, FileNotFoundError, WorkerDied) as exc:
+        # ValueError covers the library's validation errors (RampError, ResultFileError, ...):
         # they carry a message that says what is wrong and what to do.
-        print(f"cpr-sim {args.command}: error: {exc}", file=sys.stderr)
+        print(f"cpr-sim {args.command}: error: {_first_line(exc)}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"cpr-sim {args.command}: interrupted; results saved so far are kept", file=sys.stderr)
-        return 130
+    except OSError as exc:
+        print(f"cpr-sim {args.command}: error: {_first_line(_os_message(exc))}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        what = "terminated" if isinstance(exc, _Terminated) else "interrupted"
+        print(f"cpr-sim {args.command}: {what}; results saved so far are kept (rerun the same command to resume)",
+              file=sys.stderr)
+        return 143 if isinstance(exc, _Terminated) else 130
+    finally:
+        logger.removeHandler(handler)
+        if old_term is not None:
+            signal.signal(signal.SIGTERM, old_term)
+
+
+def _first_line(exc: object) -> str:
+    text = str(exc).strip() or type(exc).__name__
+    return " ".join(text.split())
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -27,8 +27,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--case", default="quick", help="case name in validation/ (quick, full) or a path to a case .toml")
     p.add_argument("--out", type=Path, default=Path("out/validation"), help="output folder (also the cache)")
-    p.add_argument("--jobs", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--jobs", type=int, default=None, help="local worker processes, >= 1 (default: all cores)")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="run the tasks on this Dask cluster")
+    p.add_argument("--scheduler-timeout", type=float, default=10.0, metavar="S",
+                   help="give up connecting to --scheduler after S seconds (checked before any work)")
+    p.add_argument("--force", action="store_true",
+                   help="if --out holds results of other inputs (robot, case, version), remove them and recompute "
+                        "instead of refusing")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_validate)
     r = sub.add_parser("report", help="rebuild summary.json and the report of a validation folder from its cache",
@@ -71,11 +76,14 @@ def _validate(args: argparse.Namespace) -> int:
     from ..validation.cases import load_case
     from ..validation.runner import run_validation
 
+    from ..io import check_writable_dir
+
     case = load_case(args.case)  # unknown case / bad robot file: one-line error before any work
+    check_writable_dir(args.out)
     command = "cpr-sim " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("cpr-sim") else None
     try:
         summary = run_validation(case, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet,
-                                 command=command)
+                                 command=command, force=args.force, scheduler_timeout_s=args.scheduler_timeout)
     except RuntimeError as exc:
         raise CliError(str(exc)) from None
     written = _write_report(args.out, command)
@@ -94,7 +102,7 @@ def _report(args: argparse.Namespace) -> int:
         raise CliError(f"{args.out} is not a validation folder (no manifest.json); run cpr-sim validate first")
     from ..validation.cases import load_case
 
-    manifest = read_json(args.out / "manifest.json")
+    manifest = read_json(args.out / "manifest.json", expect=dict)
     case = load_case(manifest["case"]["source"]) if manifest["case"].get("source") else None
     summary = summarize(args.out, case)
     old = args.out / "summary.json"

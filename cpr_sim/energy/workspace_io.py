@@ -22,14 +22,12 @@ read everything; no cpr_sim needed.
 from __future__ import annotations
 
 import json
-import os
-import platform
 import sys
-import tempfile
 from pathlib import Path
-from typing import Any
 
 import numpy as np
+
+from ..io import ResultFileError, atomic_write, dumps, load_npz, read_json, versions, write_json
 
 from .flooding import NODE_FIELDS, FloodState, Grid, StopReason
 
@@ -43,48 +41,8 @@ FORMAT_VERSION = 2   # 2: per-node edge bits 'failed' and 'seam' (missing in ver
 
 
 def library_versions() -> dict[str, str]:
-    import numba
-    import scipy
-
-    from .. import __version__
-
-    return {"cpr_sim": __version__, "python": sys.version.split()[0], "numpy": np.__version__,
-            "scipy": scipy.__version__, "numba": numba.__version__, "platform": platform.platform()}
-
-
-def _atomic(path: Path, write) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
-def write_json(path: Path, data: Any) -> None:
-    def w(tmp):
-        with open(tmp, "w") as f:
-            json.dump(data, f, indent=2, default=_json_default)
-            f.write("\n")
-    _atomic(Path(path), w)
-
-
-def read_json(path: Path) -> Any:
-    with open(path) as f:
-        return json.load(f)
-
-
-def _json_default(o):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o)}")
+    """Library versions recorded with a map (:func:`cpr_sim.io.versions`)."""
+    return versions()
 
 
 def flood_metadata(state: FloodState, model, *, complete: bool, extra: dict | None = None) -> dict:
@@ -124,27 +82,38 @@ def save_flood(out_dir: Path, state: FloodState, model, *, complete: bool, extra
     def w(tmp):
         with open(tmp, "wb") as f:
             np.savez_compressed(f, **state.arrays, z=state.z, lam=state.lam, axis0=state.grid.axis0,
-                                axis1=state.grid.axis1, meta_json=np.array(json.dumps(meta, default=_json_default)))
-    _atomic(path, w)
+                                axis1=state.grid.axis1, meta_json=np.array(dumps(meta, indent=None)))
+    atomic_write(path, w)
     write_json(out_dir / "flood.json", meta)
     return path
 
 
 def load_flood(path: Path) -> tuple[FloodState, dict]:
-    """Read a saved flood (the folder or its ``flood.npz``): (state, metadata)."""
+    """Read a saved flood (the folder or its ``flood.npz``): (state, metadata).
+
+    An empty, truncated, corrupt or foreign file raises
+    :class:`~cpr_sim.io.ResultFileError` naming it.
+    """
     path = Path(path)
     if path.is_dir():
         path = path / FLOOD_FILE
-    with np.load(path, allow_pickle=False) as d:
+    d = load_npz(path, required=("meta_json", "axis0", "axis1", "z", "lam"))
+    try:
         meta = json.loads(str(d["meta_json"]))
+        if not isinstance(meta, dict) or meta.get("format") != "cpr_sim flood map":
+            raise ValueError("not a flood map")
         grid = Grid(meta["space"], d["axis0"], d["axis1"])
         shape = tuple(meta["grid"]["shape"])
-        arrays = {k: d[k].copy() if k in d.files else np.full(shape, fill, dtype=dt)
+        arrays = {k: d[k].copy() if k in d else np.full(shape, fill, dtype=dt)
                   for k, (dt, fill, _) in NODE_FIELDS.items()}
+        if any(a.shape != shape for a in arrays.values()) or d["z"].shape[:2] != shape:
+            raise ValueError("array shapes do not match the grid")
         state = FloodState(grid, arrays, d["z"].copy(), d["lam"].copy(), tuple(meta["seed_index"]),
                            {"recent_jumps": meta.get("recent_jumps", []),
                             "flood_seconds": meta.get("flood_seconds", 0.0),
                             "seams_checked": bool(meta.get("seams_checked", False))})
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ResultFileError(f"{path}: not a cpr_sim flood map ({exc}); delete it or use another --out") from None
     return state, meta
 
 
@@ -154,11 +123,16 @@ def save_curves(out_dir: Path, curves: dict[str, np.ndarray], columns: tuple[str
     def w(tmp):
         with open(tmp, "wb") as f:
             np.savez(f, **{k: v for k, v in curves.items()})
-    _atomic(out_dir / CURVES_FILE, w)
+    atomic_write(out_dir / CURVES_FILE, w)
     write_json(out_dir / "curves.json", {"columns": list(columns), "counts": {k: int(len(v)) for k, v in curves.items()},
                                          **(extra or {})})
 
 
 def load_curves(out_dir: Path) -> dict[str, np.ndarray]:
-    with np.load(Path(out_dir) / CURVES_FILE) as d:
-        return {k: d[k].copy() for k in d.files}
+    """The boundary curves of a map folder (name -> (k, 14) array); a corrupt file raises ResultFileError."""
+    path = Path(out_dir) / CURVES_FILE
+    curves = load_npz(path)
+    bad = [k for k, v in curves.items() if v.ndim != 2]
+    if bad:
+        raise ResultFileError(f"{path}: not a cpr_sim curves file (array {bad[0]!r} is not a table)")
+    return curves

@@ -7,7 +7,6 @@ from the cached files).
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -37,7 +36,17 @@ def stats(values) -> dict:
 
 
 def _load(folder: Path) -> list[dict]:
-    return [json.loads(p.read_text()) for p in sorted(folder.glob("*.json"))] if folder.is_dir() else []
+    """The task results in ``folder``; an unreadable or incomplete one raises ResultFileError naming it."""
+    from ..io import ResultFileError, read_json
+
+    out = []
+    for p in sorted(folder.glob("*.json")) if folder.is_dir() else []:
+        d = read_json(p, expect=dict)
+        if "engine" not in d:
+            raise ResultFileError(f"{p}: incomplete task result (no 'engine'); rerun cpr-sim validate on this "
+                                  "folder to recompute it")
+        out.append(d)
+    return out
 
 
 def summarize(out: str | Path, case=None) -> dict:

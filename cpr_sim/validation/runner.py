@@ -12,61 +12,46 @@ Layout of the output folder: see :mod:`cpr_sim.validation.report`.
 
 from __future__ import annotations
 
-import json
+import logging
 import math
-import os
-import platform
+import shutil
 import sys
 import time
 import traceback
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..io import ResultFileError, StaleResultError, check_fingerprint, fingerprint, read_json, versions, write_json
+from ..parallel import connect_scheduler, map_tasks, worker_count
 from .cases import ValidationCase, load_case
 from .protocol import APPROACH_DELTA_DEG, approach_waypoints, closest_point, reference_state, sd_to_q, trace_curves
 
 __all__ = ["Task", "plan_tasks", "run_validation", "write_json", "read_json"]
 
+log = logging.getLogger("cpr_sim")
+
 
 # --------------------------------------------------------------------------- files
-def write_json(path: Path, data: Any) -> None:
-    """Atomic JSON write (a crash never leaves a half-written result)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2, default=_json_default))
-    tmp.replace(path)
+# one writer and reader for the whole package (cpr_sim.io); re-exported here for the report and the CLI
+__all__ += ["versions", "validation_fingerprint", "RESULT_PATHS"]
+
+#: What a validation run writes into its folder (``--force`` removes exactly these before recomputing).
+RESULT_PATHS = ("cases", "stable", "confusion", "videos", "reference", "stiffness.json", "summary.json",
+                "manifest.json", "report.html", "report.md")
 
 
-def read_json(path: Path) -> Any:
-    return json.loads(Path(path).read_text())
-
-
-def _json_default(o):
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(type(o).__name__)
-
-
-def versions() -> dict[str, str]:
-    out = {"python": platform.python_version(), "platform": platform.platform()}
-    for mod in ("numpy", "scipy", "numba", "mujoco", "exudyn", "matplotlib"):
-        try:
-            out[mod] = __import__(mod).__version__
-        except Exception as exc:  # noqa: BLE001 - recorded, not fatal
-            out[mod] = f"unavailable ({type(exc).__name__})"
-    from .. import __version__
-
-    out["cpr_sim"] = __version__
-    return out
+def validation_fingerprint(case: ValidationCase) -> dict:
+    """Fingerprint of what a validation folder's results depend on: the case and the robot's content."""
+    d = case.to_dict()
+    for k in ("source", "robot_path", "name"):
+        d.pop(k, None)
+    fp = fingerprint(robot=case.robot(), case={"name": case.name, **d})
+    fp["labels"]["case"] = f"case {case.name!r} ({case.source})"
+    return fp
 
 
 # --------------------------------------------------------------------------- tasks
@@ -76,8 +61,30 @@ class Task:
     key: str            # output file, relative to the output folder
     args: dict
 
-    def done(self, out: Path) -> bool:
-        return (out / self.key).is_file()
+    def done(self, out: Path, digest: str, *, force: bool = False) -> bool:
+        """True if the task's file holds a finished result of these inputs (fingerprint ``digest``).
+
+        An empty, truncated or incomplete file (no fingerprint, e.g. ``{}``)
+        is noted and recomputed; a finished result of other inputs raises
+        :class:`~cpr_sim.io.StaleResultError` (unless ``force``: recomputed).
+        """
+        path = out / self.key
+        if not path.is_file():
+            return False
+        try:
+            data = read_json(path, expect=dict)
+        except ResultFileError as exc:
+            log.warning("%s; recomputing it", exc)
+            return False
+        if "fingerprint" not in data:
+            log.warning("%s: incomplete task result (no fingerprint); recomputing it", path)
+            return False
+        if data["fingerprint"] != digest:
+            if force:
+                return False
+            raise StaleResultError(f"{out} holds results of other inputs ({self.key} has fingerprint "
+                                   f"{data['fingerprint']}, this run {digest}); use another --out or --force")
+        return True
 
 
 def _curve_delta(curves: dict, reading: str, curve: str, sigma: float) -> float | None:
@@ -321,11 +328,15 @@ _TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "co
                                "stiffness": _task_stiffness, "video": _task_video}
 
 
-def execute(case_source: str, out_dir: str, task: Task) -> str:
-    """Run one task in this process and write its JSON (also on failure, with the message). Returns the key."""
+def execute(case_source: str, out_dir: str, task: Task, digest: str) -> str:
+    """Run one task in this process and write its JSON (also on failure, with the message). Returns the key.
+
+    ``digest``: the run's fingerprint, recorded in the task file. The
+    result is written atomically, so an interrupted task leaves no file.
+    """
     out = Path(out_dir)
     case = load_case(case_source)
-    curves = read_json(out / "reference" / "curves.json")
+    curves = read_json(out / "reference" / "curves.json", expect=dict)
     t0 = time.perf_counter()
     try:
         # one BLAS thread per task: tasks already run one per core, and OpenBLAS threading made the
@@ -339,15 +350,23 @@ def execute(case_source: str, out_dir: str, task: Task) -> str:
     except Exception as exc:  # noqa: BLE001 - an engine failing on one configuration is recorded, not dropped
         res = {**task.args, "status": "failed", "message": f"{type(exc).__name__}: {exc}",
                "traceback": traceback.format_exc(limit=6), "wall_s": time.perf_counter() - t0}
-    write_json(out / task.key, res)
+    write_json(out / task.key, {**res, "fingerprint": digest})
     return task.key
 
 
+
 # --------------------------------------------------------------------------- the run
-def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
+def _curves(case: ValidationCase, out: Path, progress: bool, digest: str) -> dict:
     path = out / "reference" / "curves.json"
     if path.is_file():
-        return read_json(path)
+        try:
+            data = read_json(path, expect=dict)
+        except ResultFileError as exc:
+            log.warning("%s; recomputing the reference curves", exc)
+        else:
+            if data.get("fingerprint") == digest:
+                return data
+            log.warning("%s: reference curves of other inputs or incomplete; recomputing them", path)
     sig = set(np.round(np.arange(-90.0, 90.0 + 1e-9, case.curve_step_deg), 9).tolist())
     sig |= set(case.t2a.sigmas_deg()) | set(case.tl.sigmas_deg()) | set(case.confusion_sigma_deg)
     sig = sorted(s for s in sig if -90.0 <= s <= 90.0)
@@ -371,13 +390,48 @@ def _curves(case: ValidationCase, out: Path, progress: bool) -> dict:
                    {"chains_nm2": {k: list(v) for k, v in ident.items()},
                     "note": "(K_x, K_y, K_z) of one chain of the detailed Exudyn model (cpr_sim.exudyn.identify), "
                             "used for the 'identified' curves"})
+    curves["fingerprint"] = digest       # last key: the report takes the first key as the primary reading
     write_json(path, curves)
     return curves
 
 
+def _prepare_folder(case: ValidationCase, out: Path, fp: dict, force: bool) -> None:
+    """Refuse a folder of other inputs (or, with ``force``, remove its results); see :mod:`cpr_sim.io`."""
+    man = out / "manifest.json"
+    if not man.is_file():
+        return
+    try:
+        stored = read_json(man, expect=dict).get("fingerprint")
+    except ResultFileError as exc:
+        log.warning("%s; the task files are checked one by one", exc)
+        return
+    try:
+        check_fingerprint(stored, fp, out)
+    except StaleResultError:
+        if not force:
+            raise
+        for name in RESULT_PATHS:
+            p = out / name
+            if p.is_dir():
+                shutil.rmtree(p)
+            elif p.is_file():
+                p.unlink()
+        log.warning("%s: removed the results of other inputs (--force)", out)
+
+
 def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int | None = None,
-                   scheduler: str | None = None, progress: bool = True, command: str | None = None) -> dict:
-    """Run (or resume) ``case`` into ``out_dir``; returns the summary (also written as summary.json)."""
+                   scheduler=None, progress: bool = True, command: str | None = None, force: bool = False,
+                   scheduler_timeout_s: float = 10.0) -> dict:
+    """Run (or resume) ``case`` into ``out_dir``; returns the summary (also written as summary.json).
+
+    Results in ``out_dir`` are reused only if they were made from the same
+    inputs (:func:`validation_fingerprint`); a folder of other inputs is
+    refused with :class:`~cpr_sim.io.StaleResultError` unless ``force``
+    (then its results are removed and recomputed). ``scheduler``: a Dask
+    address (connected within ``scheduler_timeout_s``, before any work) or
+    a ``dask.distributed.Client``. Interrupts (KeyboardInterrupt) stop the
+    worker processes at once; finished tasks are kept.
+    """
     from tqdm import tqdm
 
     from .metrics import summarize
@@ -389,51 +443,49 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
 
         if importlib.util.find_spec(eng) is None:
             raise RuntimeError(f"engine {eng!r} of case {case.name!r} is not installed (pip install {eng})")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    robot = case.robot()
-    manifest = {"command": command or " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
-                "case": case.to_dict(), "engines": list(case.engines),
-                "robot": {"name": robot.name, "path": str(case.robot_path),
-                          "parameters": [list(r) for r in robot.parameter_table()]},
-                "versions": versions(),
-                "reference": {"variant": case.variant, "torsion_reading": case.torsion_reading,
-                              "paper_reading": case.paper_reading}}
-    write_json(out / "manifest.json", manifest)
-    curves = _curves(case, out, progress)
-    tasks = plan_tasks(case, curves)
-    todo = [t for t in tasks if not t.done(out)]
-    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=f"validation ({case.name})", unit="task",
-               disable=not progress)
-    src = case.source
-    if scheduler:
+    n_jobs = worker_count(jobs)
+    out = Path(out_dir).absolute()      # absolute: Dask workers run in other working directories
+    client = own_client = None
+    if scheduler is not None:
         from dask.distributed import Client
 
-        with Client(scheduler) as client:
-            futs = [client.submit(execute, src, str(out), t, pure=False) for t in todo]
-            from dask.distributed import as_completed as dask_completed
-
-            for f in dask_completed(futs):
-                f.result()
-                bar.update(1)
-    elif (jobs or os.cpu_count() or 1) > 1 and len(todo) > 1:
-        # "spawn", not fork: a worker forked from a process whose threads (numba,
-        # OpenBLAS, Exudyn, a test runner) hold locks can deadlock -- the video task
-        # hung in EGL set-up that way when the run was started from pytest
-        import multiprocessing
-
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=jobs or os.cpu_count(), mp_context=ctx) as pool:
-            futs = [pool.submit(execute, src, str(out), t) for t in todo]
-            for f in as_completed(futs):
-                f.result()
-                bar.update(1)
-    else:
-        for t in todo:
-            execute(src, str(out), t)
-            bar.update(1)
-    bar.close()
+        client = scheduler if isinstance(scheduler, Client) else None
+        if client is None:
+            client = own_client = connect_scheduler(scheduler, scheduler_timeout_s)
+    try:
+        fp = validation_fingerprint(case)
+        out.mkdir(parents=True, exist_ok=True)
+        _prepare_folder(case, out, fp, force)
+        t0 = time.perf_counter()
+        robot = case.robot()
+        manifest = {"command": command or " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+                    "case": case.to_dict(), "engines": list(case.engines),
+                    "robot": {"name": robot.name, "path": str(case.robot_path),
+                              "parameters": [list(r) for r in robot.parameter_table()]},
+                    "versions": versions(),
+                    "reference": {"variant": case.variant, "torsion_reading": case.torsion_reading,
+                                  "paper_reading": case.paper_reading},
+                    "fingerprint": fp}
+        write_json(out / "manifest.json", manifest)
+        digest = fp["digest"]
+        curves = _curves(case, out, progress, digest)
+        tasks = plan_tasks(case, curves)
+        todo = [t for t in tasks if not t.done(out, digest, force=force)]
+        bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=f"validation ({case.name})",
+                   unit="task", disable=not progress)
+        src = str(Path(case.source).absolute())
+        items = [(src, str(out), t, digest) for t in todo]
+        if client is not None:
+            executor = client.get_executor(pure=False)
+        elif n_jobs > 1 and len(todo) > 1:
+            executor = min(n_jobs, len(todo))
+        else:
+            executor = "serial"
+        map_tasks(execute, items, executor, star=True, on_result=lambda i, r: bar.update(1))
+        bar.close()
+    finally:
+        if own_client is not None:
+            own_client.close()
     summary = summarize(out, case)
     summary["wall_time_s_this_run"] = time.perf_counter() - t0
     write_json(out / "summary.json", summary)

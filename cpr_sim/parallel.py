@@ -1,0 +1,181 @@
+"""Parallel work, once: the worker count rule, one start method, one worker initialiser, one ``map_tasks``.
+
+* :func:`worker_count`: ``None`` -> the cores this process may use; an
+  integer >= 1 as given; anything else is an error (``--jobs 0`` does not
+  mean "all cores" and ``-2`` does not mean "serial").
+* :data:`START_METHOD` = ``"spawn"``: a worker forked from a process whose
+  threads (numba, OpenBLAS, Exudyn, a test runner) hold locks can deadlock
+  (the validation's video task hung in EGL set-up that way).
+* :func:`worker_init`: every worker process uses one BLAS thread (the
+  matrices are small and every core already runs a worker; OpenBLAS
+  threading made the Exudyn eigenvalue solves ~100x slower on 2 cores) and
+  ignores SIGINT: Ctrl-C reaches the whole process group, and the parent,
+  not each worker, decides what an interrupt means.
+* :func:`map_tasks` runs ``fn`` over items in this process, in a process
+  pool, or on anything with the ``concurrent.futures.Executor`` interface
+  (a Dask cluster through ``Client.get_executor()``). On an interrupt
+  (KeyboardInterrupt, or SIGTERM turned into one by the CLI) it cancels the
+  queued items, terminates the pool's processes at once and re-raises:
+  what finished is kept (tasks write their results atomically), nothing
+  waits for a running task.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import numbers
+import os
+import signal
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+__all__ = ["START_METHOD", "available_cores", "worker_count", "worker_init", "process_pool", "terminate_pool",
+           "map_tasks", "WorkerDied", "SchedulerError", "connect_scheduler"]
+
+START_METHOD = "spawn"
+
+
+class WorkerDied(RuntimeError):
+    """A worker process ended without finishing its task (killed, out of memory)."""
+
+
+class SchedulerError(ConnectionError):
+    """The Dask scheduler cannot be reached (or its address is malformed)."""
+
+
+def available_cores() -> int:
+    """Cores this process may run on (its CPU affinity), at least 1."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
+
+
+def worker_count(jobs: int | None, option: str = "--jobs") -> int:
+    """The worker count rule: ``None`` -> :func:`available_cores`; ``jobs >= 1`` -> ``jobs``; else an error."""
+    if jobs is None:
+        return available_cores()
+    if isinstance(jobs, bool) or not isinstance(jobs, numbers.Integral):
+        raise ValueError(f"{option} must be a whole number >= 1, got {jobs!r}")
+    jobs = int(jobs)
+    if jobs < 1:
+        raise ValueError(f"{option} must be >= 1 (1 = in this process), got {jobs}; leave it out for all "
+                         f"{available_cores()} cores")
+    return jobs
+
+
+_BLAS_LIMIT = None
+
+
+def worker_init(initializer: Callable[..., None] | None = None, *initargs: Any) -> None:
+    """Initialiser of every worker process: one BLAS thread, SIGINT ignored, then ``initializer(*initargs)``."""
+    global _BLAS_LIMIT
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    from threadpoolctl import threadpool_limits
+
+    _BLAS_LIMIT = threadpool_limits(limits=1, user_api="blas")
+    if initializer is not None:
+        initializer(*initargs)
+
+
+def process_pool(workers: int, initializer: Callable[..., None] | None = None,
+                 initargs: Sequence[Any] = ()) -> ProcessPoolExecutor:
+    """A process pool with :data:`START_METHOD` and :func:`worker_init` (plus ``initializer``)."""
+    ctx = multiprocessing.get_context(START_METHOD)
+    return ProcessPoolExecutor(max_workers=int(workers), mp_context=ctx, initializer=worker_init,
+                               initargs=(initializer, *initargs))
+
+
+def terminate_pool(pool: Executor) -> None:
+    """Stop ``pool`` now: cancel queued work and (process pools) terminate the worker processes."""
+    procs = list((pool._processes or {}).values()) if isinstance(pool, ProcessPoolExecutor) else []
+    for p in procs:
+        try:
+            p.terminate()
+        except Exception:  # noqa: BLE001 - already gone
+            pass
+    try:
+        pool.shutdown(wait=False, cancel_futures=True)
+    except TypeError:    # an executor without cancel_futures
+        pool.shutdown(wait=False)
+    for p in procs:
+        p.join(timeout=2.0)
+        if p.is_alive():
+            p.kill()
+
+
+def map_tasks(fn: Callable[..., Any], items: Iterable[Any], executor: Executor | int | str | None = "serial", *,
+              on_result: Callable[[int, Any], None] | None = None, star: bool = False) -> list[Any]:
+    """``[fn(item) for item in items]`` in item order, serially or in parallel.
+
+    ``executor``: ``"serial"``/``None``/``1`` (this process), an integer > 1
+    (a :func:`process_pool` of that size, created and stopped here), or an
+    ``Executor`` the caller owns (a pool, ``dask.distributed.Client.get_executor()``).
+    ``on_result(index, result)`` is called as each item finishes (in
+    completion order). ``star``: call ``fn(*item)``.
+    On KeyboardInterrupt the queued items are cancelled; a pool created
+    here is terminated at once (a caller-owned one is the caller's to stop,
+    see :func:`terminate_pool`).
+    """
+    items = list(items)
+    call = (lambda it: fn(*it)) if star else fn
+    results: list[Any] = [None] * len(items)
+    if executor in (None, "serial", 1) or len(items) == 0:
+        for i, it in enumerate(items):
+            results[i] = call(it)
+            if on_result is not None:
+                on_result(i, results[i])
+        return results
+    own = None
+    if isinstance(executor, int):
+        executor = own = process_pool(min(int(executor), len(items)))
+    futs = {}
+    try:
+        for i, it in enumerate(items):
+            futs[executor.submit(fn, *it) if star else executor.submit(fn, it)] = i
+        pending = set(futs)
+        while pending:
+            # a timeout so that a signal handler runs promptly in this (main) thread
+            done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+            for f in done:
+                i = futs[f]
+                try:
+                    results[i] = f.result()
+                except BrokenProcessPool:
+                    raise WorkerDied("a worker process died before finishing its task (killed or out of memory); "
+                                     "finished tasks are kept: rerun to resume") from None
+                if on_result is not None:
+                    on_result(i, results[i])
+    except BaseException:
+        for f in futs:
+            f.cancel()
+        if own is not None:
+            terminate_pool(own)
+            own = None
+        raise
+    finally:
+        if own is not None:
+            own.shutdown(wait=True)
+    return results
+
+
+def connect_scheduler(scheduler: str, timeout_s: float = 10.0):
+    """Connect to the Dask scheduler at ``scheduler`` (``tcp://HOST:PORT``) within ``timeout_s`` seconds.
+
+    Raises a one-line :class:`SchedulerError` (naming the address and what to
+    do) if the address is malformed or nothing answers in time.
+    """
+    if not isinstance(scheduler, str) or "://" not in scheduler or not scheduler.split("://", 1)[1]:
+        raise SchedulerError(f"--scheduler {scheduler!r}: expected an address like tcp://HOST:PORT")
+    if not (timeout_s > 0 and math.isfinite(timeout_s)):
+        raise SchedulerError(f"--scheduler-timeout must be a positive number of seconds, got {timeout_s!r}")
+    from dask.distributed import Client
+
+    try:
+        return Client(scheduler, timeout=timeout_s, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler} within {timeout_s:g} s "
+                           f"({type(exc).__name__}); start it (dask scheduler) or check --scheduler "
+                           "and --scheduler-timeout") from None
