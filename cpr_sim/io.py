@@ -272,7 +272,7 @@ def fingerprint_differences(stored: Mapping[str, Any] | None, expected: Mapping[
     for k in sorted(set(sp) | set(ep)):
         if sp.get(k) != ep.get(k):
             name = _PART_NAMES.get(k, k)
-            if k in sl and k in el:
+            if k in sl and k in el and sl[k] != el[k]:
                 out.append(f"{name}: {sl[k]} there, {el[k]} now")
             else:
                 out.append(name)
@@ -285,8 +285,14 @@ def check_fingerprint(stored: Mapping[str, Any] | None, expected: Mapping[str, A
     diff = fingerprint_differences(stored, expected)
     if diff:
         first = diff[0].split(":")[0]
-        raise StaleResultError(f"{folder} holds results of another {first if what == 'inputs' else what} "
-                               f"({'; '.join(diff)}); use another --out or --force")
+        if first.startswith("no fingerprint"):
+            raise StaleResultError(f"{folder} holds results with {first}; use another --out or --force")
+        detail = [d for d in diff if ":" in d]
+        raise StaleResultError(f"{folder} holds results of another {first if what == 'inputs' else what}"
+                               + (f" ({'; '.join(detail)})" if detail else "")
+                               + (f"; also differs: {', '.join(d for d in diff[1:] if ':' not in d)}"
+                                  if any(":" not in d for d in diff[1:]) else "")
+                               + "; use another --out or --force")
 
 
 def check_writable_dir(path: str | Path, option: str = "--out") -> Path:

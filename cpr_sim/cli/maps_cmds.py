@@ -11,6 +11,7 @@ import argparse
 import math
 from pathlib import Path
 
+from ..params import DEFAULT_ROBOT
 from .common import add_robot_argument
 
 __all__ = ["register"]
@@ -46,6 +47,8 @@ def register(subparsers) -> None:
                         "is resolved; saved in DIR/t2a_window/ and drawn in DIR/js_<model>_region2.png")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.add_argument("--force", action="store_true", help="if --out holds a map of other inputs (robot, grid, model, "
+                   "modes, seed), replace it instead of refusing")
     add_robot_argument(p)
     p.set_defaults(func=_workspace)
 
@@ -59,11 +62,21 @@ def register(subparsers) -> None:
     s.add_argument("--model", choices=("planar", "spatial"), default="spatial")
     s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     s.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786")
+    s.add_argument("--scheduler-timeout", type=float, default=10.0, metavar="S",
+                   help="give up connecting to --scheduler after S seconds, before any work (default 10)")
+    s.add_argument("--modes", type=int, default=None, help="assumed modes per strain component (default: robot file)")
     s.add_argument("--out", type=Path, required=True, metavar="DIR")
     s.add_argument("--no-plot", action="store_true")
     s.add_argument("--quiet", action="store_true")
+    s.add_argument("--force", action="store_true", help="recompute members of other inputs instead of refusing")
     add_robot_argument(s)
     s.set_defaults(func=_sweep)
+
+
+# options that only matter when computing (with their defaults): given with --redraw they are an error
+_WORKSPACE_COMPUTE_DEFAULTS = {"space": None, "model": "spatial", "grid": 101, "range": None, "seed": None,
+                               "workers": None, "modes": None, "zoom_sigma": None, "force": False,
+                               "robot": DEFAULT_ROBOT}
 
 
 def _workspace(args: argparse.Namespace) -> int:
@@ -74,12 +87,20 @@ def _workspace(args: argparse.Namespace) -> int:
     from ..maps.workspace import compute_map
     from .common import robot_from_args
 
+    from ..io import check_writable_dir, check_writable_file
+
     if args.redraw:
         from ..plots.maps import figure_from_folders, save_figure
 
+        given = [f"--{k.replace('_', '-')}" for k, default in _WORKSPACE_COMPUTE_DEFAULTS.items()
+                 if getattr(args, k) != default]
+        if given:
+            raise FloodError(f"--redraw only draws saved maps; {', '.join(given)} would be ignored: leave "
+                             f"{'it' if len(given) == 1 else 'them'} out (or run without --redraw to compute)")
         for d in args.redraw:
             if not (Path(d) / "flood.npz").exists():
                 raise FloodError(f"{d}: no saved map (flood.npz) there; run `cpr-sim workspace --out {d}` first")
+        check_writable_file(args.out)
         path = save_figure(figure_from_folders(args.redraw), args.out)
         print(f"figure: {path}")
         return 0
@@ -93,6 +114,7 @@ def _workspace(args: argparse.Namespace) -> int:
         raise FloodError(f"--workers must be >= 1, got {args.workers}")
     robot = robot_from_args(args)
     model = build_rfrfr(robot, variant=args.model, modes=args.modes)
+    check_writable_dir(args.out)         # before any flooding
     if args.space == "js":
         lo, hi = args.range if args.range else (-330.0, 150.0)
         grid = Grid.uniform("js", np.radians([lo, lo]), np.radians([hi, hi]), args.grid) if args.range \
@@ -102,7 +124,7 @@ def _workspace(args: argparse.Namespace) -> int:
         grid = default_grid("ws", args.grid, half_size_m=args.range[1]) if args.range else default_grid("ws", args.grid)
         seed = None if args.seed is None else np.asarray(args.seed, float)
     m = compute_map(model, grid, seed=seed, out_dir=args.out, workers=args.workers,
-                    settings=FloodSettings(progress=not args.quiet))
+                    settings=FloodSettings(progress=not args.quiet), force=args.force)
     areas = m.areas()
     unit = "m^2" if args.space == "ws" else "deg^2"
     scale = 1.0 if args.space == "ws" else (180 / math.pi) ** 2
@@ -144,8 +166,12 @@ def _sweep(args: argparse.Namespace) -> int:
         from ..energy.flooding import FloodError
 
         raise FloodError(f"--workers must be >= 1, got {args.workers}")
+    from ..io import check_writable_dir
+
+    check_writable_dir(args.out)
     rows = run_sweep(args.nb, args.out, robot_file=args.robot, variant=args.model, grid_n=args.grid,
-                     workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
+                     workers=args.workers, scheduler=args.scheduler, progress=not args.quiet, modes=args.modes,
+                     force=args.force, scheduler_timeout_s=args.scheduler_timeout)
     print("n_b  stable [m^2]  unstable [m^2]")
     for r in rows:
         print(f"{r['n_b']:4d}  {r['areas']['stable']:12.4f}  {r['areas']['unstable']:14.4f}")

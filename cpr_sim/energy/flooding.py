@@ -46,11 +46,11 @@ import math
 import time
 from collections import deque
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..parallel import map_tasks, terminate_pool
 from .robot import CprModel
 from .stability import measures
 from .statics import Equilibrium, SolverSettings, Status, scales, solve_fgsp, solve_igsp
@@ -545,17 +545,8 @@ _WORKER_MODEL: CprModel | None = None
 
 
 def _worker_init(model: CprModel) -> None:
-    global _WORKER_MODEL, _BLAS_LIMIT
+    global _WORKER_MODEL
     _WORKER_MODEL = model
-    try:   # one BLAS thread per process: the matrices are small and every core already runs a worker
-        from threadpoolctl import threadpool_limits
-
-        _BLAS_LIMIT = threadpool_limits(limits=1, user_api="blas")
-    except ImportError:
-        pass
-
-
-_BLAS_LIMIT = None
 
 
 def _solve_chunk(rules: _LevelRules, tasks: list) -> list[_Outcome]:
@@ -579,8 +570,10 @@ def _guided_chunks(n: int, n_procs: int, salt: int) -> list[np.ndarray]:
 
 
 def flood_pool(model: CprModel, workers: int):
-    """Processes for :func:`flood` (``pool=``): each holds ``model`` and one BLAS thread."""
-    return ProcessPoolExecutor(max_workers=int(workers), initializer=_worker_init, initargs=(model,))
+    """Processes for :func:`flood` (``pool=``): each holds ``model`` (:func:`cpr_sim.parallel.process_pool`)."""
+    from ..parallel import process_pool
+
+    return process_pool(workers, _worker_init, (model,))
 
 
 def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
@@ -692,10 +685,9 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
             if pool is None or len(tasks) < 16:
                 merge(range(len(tasks)), [_solve_target(model, pt, cands, rules, inv_scale) for pt, cands in tasks])
             else:
-                futs = {pool.submit(_solve_chunk, rules, [tasks[t] for t in idx]): idx
-                        for idx in _guided_chunks(len(tasks), n_procs, levels)}
-                for fut in as_completed(futs):
-                    merge(futs[fut], fut.result())
+                chunks = _guided_chunks(len(tasks), n_procs, levels)
+                map_tasks(_solve_chunk, [(rules, [tasks[t] for t in idx]) for idx in chunks], pool, star=True,
+                          on_result=lambda c, outcomes: merge(chunks[c], outcomes))
             for _, jv in sorted(jumps):
                 recent.append(jv)
             since_save += len(tasks)
@@ -708,7 +700,11 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 since_save = 0
     except KeyboardInterrupt:
         # keep what this level finished; the claims it did not finish are untried again, so a resumed
-        # flood solves those nodes as the uninterrupted one would
+        # flood solves those nodes as the uninterrupted one would. The worker processes ignore SIGINT
+        # (cpr_sim.parallel): stop them now rather than wait for their chunks.
+        if own_pool is not None:
+            terminate_pool(own_pool)
+            own_pool = None
         for target, cands in claims.items():
             if target not in merged:
                 for c in cands:

@@ -12,45 +12,37 @@ Boundary crossings are independent of each other and are located in chunks
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
-
 from ..energy.flooding import FloodState
 from ..energy.robot import CprModel
-from .boundaries import BoundarySettings, Crossing, locate_list, median_inverse_condition_T1
+from ..parallel import available_cores, map_tasks
+from .boundaries import BoundarySettings, Crossing, locate_crossing, median_inverse_condition_T1
 
 __all__ = ["default_workers", "parallel_locate"]
 
 
 def default_workers() -> int:
-    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
-
-
-def _single_threaded_blas() -> None:
-    """Worker initializer: one BLAS thread per process (small matrices; every core already runs a worker)."""
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:   # optional: without it the workers keep the BLAS default
-        return
-    global _BLAS_LIMIT
-    _BLAS_LIMIT = threadpool_limits(limits=1, user_api="blas")
-
-
-_BLAS_LIMIT = None
-
-
-def _pool(workers: int) -> ProcessPoolExecutor:
-    return ProcessPoolExecutor(max_workers=workers, initializer=_single_threaded_blas)
+    """Processes when ``workers`` is not given: every core this process may use."""
+    return available_cores()
 
 
 def _locate_chunk(model, state, chunk, med, settings):
-    return locate_list(model, state, chunk, med, settings)
+    """(index, point) of each located crossing of ``chunk`` = [(index, crossing), ...]."""
+    out = []
+    for k, c in chunk:
+        bp = locate_crossing(model, state, c, median_ic_T1=med, settings=settings)
+        if bp is not None:
+            out.append((k, bp))
+    return out
 
 
 def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing], *,
                     settings: BoundarySettings = BoundarySettings(), workers: int | None = None,
                     progress: bool = True) -> list:
-    """Locate ``crossings`` in ``workers`` processes (chunks of the list); order preserved."""
+    """Locate ``crossings`` in ``workers`` processes; the points come back in the order of ``crossings``.
+
+    (The chunks are interleaved for load balance; the results are put back
+    in crossing order, so the saved curves do not depend on ``workers``.)
+    """
     workers = default_workers() if workers is None else int(workers)
     med = median_inverse_condition_T1(state)
     if workers <= 1 or len(crossings) < 16:
@@ -58,20 +50,15 @@ def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing
 
         return locate_all(model, state, crossings, settings, progress=progress)
     n_chunks = min(len(crossings), 4 * workers)
-    chunks = [crossings[k::n_chunks] for k in range(n_chunks)]
+    indexed = list(enumerate(crossings))
+    chunks = [indexed[k::n_chunks] for k in range(n_chunks)]
     bar = None
     if progress:
         from tqdm.auto import tqdm
 
         bar = tqdm(total=len(crossings), desc=f"boundaries ({workers} processes)", unit="crossing", mininterval=0.5)
-    results: list[list] = [None] * n_chunks  # type: ignore[list-item]
-    with _pool(workers) as pool:
-        futs = {pool.submit(_locate_chunk, model, state, ch, med, settings): k for k, ch in enumerate(chunks)}
-        for fut in as_completed(futs):
-            k = futs[fut]
-            results[k] = fut.result()
-            if bar is not None:
-                bar.update(len(chunks[k]))
+    results = map_tasks(_locate_chunk, [(model, state, ch, med, settings) for ch in chunks], workers, star=True,
+                        on_result=(lambda k, r: bar.update(len(chunks[k]))) if bar is not None else None)
     if bar is not None:
         bar.close()
-    return [bp for r in results for bp in r]
+    return [bp for _, bp in sorted((kb for r in results for kb in r), key=lambda kb: kb[0])]

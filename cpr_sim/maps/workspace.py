@@ -9,6 +9,7 @@ boundaries are recomputed only if ``curves.npz`` is missing.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,11 +22,14 @@ from ..energy.workspace_io import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, librar
                                    save_curves, save_flood, write_json)
 from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, region_areas,
                          region_map)
+from ..io import ResultFileError, StaleResultError, check_fingerprint, fingerprint
 from .parallel import default_workers, parallel_locate
 
-__all__ = ["WorkspaceMap", "compute_map", "load_map", "summary", "CHECKPOINT_INTERVAL_S"]
+__all__ = ["WorkspaceMap", "compute_map", "load_map", "summary", "map_fingerprint", "CHECKPOINT_INTERVAL_S"]
 
 CHECKPOINT_INTERVAL_S = 10.0
+
+log = logging.getLogger("cpr_sim")
 
 
 @dataclass
@@ -75,31 +79,71 @@ def load_map(out_dir: Path) -> WorkspaceMap:
     return WorkspaceMap(None, state, curves, meta)
 
 
+def map_fingerprint(model: CprModel, grid: Grid, seed, settings: FloodSettings,
+                    boundary_settings: BoundarySettings) -> dict:
+    """What a saved map depends on (:func:`cpr_sim.io.fingerprint`): robot content, grid, variant, modes,
+    flood and boundary settings (not the progress bar or checkpoint schedule), the seed."""
+    from dataclasses import replace as dc_replace
+
+    s = dc_replace(settings, progress=False, save_every=1)    # how often it saves does not change the map
+    if seed is None:
+        seed_part = "default"
+    elif hasattr(seed, "z"):                       # an Equilibrium picks the branch
+        seed_part = {"equilibrium_z": np.asarray(seed.z, float).tolist()}
+    else:
+        seed_part = [float(v) for v in np.ravel(np.asarray(seed, float))]
+    return fingerprint(robot=model.params, grid=grid, variant=model.variant, modes=model.legs[0].rod.modes,
+                       settings={"flood": s, "boundaries": boundary_settings,
+                                 "strain_limit": model.strain_limit,
+                                 "singularity_threshold": model.singularity_threshold},
+                       seed=seed_part)
+
+
+def _remove_map_files(out: Path) -> None:
+    for name in (FLOOD_FILE, "flood.json", CURVES_FILE, "curves.json", SUMMARY_FILE):
+        if (out / name).is_file():
+            (out / name).unlink()
+
+
 def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None = None,
                 workers: int | None = None, settings: FloodSettings = FloodSettings(),
                 boundary_settings: BoundarySettings = BoundarySettings(), resume: bool = True,
-                extra_meta: dict | None = None) -> WorkspaceMap:
+                extra_meta: dict | None = None, force: bool = False) -> WorkspaceMap:
     """Flood ``grid``, locate and classify the boundaries, save everything to ``out_dir`` (if given).
 
-    Bad input (seed outside the grid, non-converging seed, a saved flood of
-    another grid or model in ``out_dir``) raises :class:`FloodError` before
-    any node is flooded.
+    Bad input (seed outside the grid, non-converging seed) raises
+    :class:`FloodError` before any node is flooded. A saved map in
+    ``out_dir`` is resumed only if it was made from the same inputs
+    (:func:`map_fingerprint`: robot content, grid, variant, modes, settings,
+    seed); otherwise :class:`~cpr_sim.io.StaleResultError` names what
+    differs, unless ``force`` (the old map is then replaced). A corrupt or
+    truncated ``flood.npz`` / ``curves.npz`` is noted and recomputed.
     """
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise FloodError(f"workers must be >= 1, got {workers}")
     out = Path(out_dir) if out_dir is not None else None
-    extra = dict(extra_meta or {})
+    fp = map_fingerprint(model, grid, seed, settings, boundary_settings)
+    extra = {**dict(extra_meta or {}), "fingerprint": fp}
     state = None
+    meta = None
     if out is not None and resume and (out / FLOOD_FILE).exists():
-        state, meta = load_flood(out)
-        if state.grid.shape != grid.shape or not (np.allclose(state.grid.axis0, grid.axis0)
-                                                  and np.allclose(state.grid.axis1, grid.axis1)) \
-                or state.grid.space != grid.space or meta["model"]["variant"] != model.variant \
-                or meta["model"]["n_z"] != model.layout.n_z:
-            raise FloodError(f"{out / FLOOD_FILE} holds a {meta['space']} flood of the {meta['model']['variant']} "
-                             f"model on a {tuple(meta['grid']['shape'])} grid, not this one; use another --out "
-                             "folder or delete it")
+        try:
+            state, meta = load_flood(out)
+        except ResultFileError as exc:
+            log.warning("%s; computing the map again", exc)
+            state = None
+        if meta is not None:
+            try:
+                check_fingerprint(meta.get("fingerprint"), fp, out)
+            except StaleResultError:
+                if not force:
+                    raise
+                log.warning("%s: replacing the map of other inputs (--force)", out)
+                state = meta = None
+            if state is None:
+                _remove_map_files(out)
+    if state is not None:
         complete = bool(meta.get("complete"))
     else:
         from ..energy.flooding import seed_equilibrium
@@ -132,7 +176,10 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
             save_flood(out, state, model, complete=True, extra=extra)
     curves = None
     if out is not None and resume and complete and (out / CURVES_FILE).exists():
-        curves = load_curves(out)
+        try:
+            curves = load_curves(out)
+        except ResultFileError as exc:
+            log.warning("%s; locating the boundaries again", exc)
     if curves is None:
         t1 = time.perf_counter()
         crossings = find_crossings(state)

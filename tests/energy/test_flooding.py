@@ -172,7 +172,10 @@ def test_saved_map_is_self_describing_and_reused(planar, tmp_path):
     m2 = compute_map(planar, g, settings=QUIET, workers=1, out_dir=tmp_path)
     assert m2.meta["timings"]["flood"] < 0.5
     assert np.array_equal(load_map(tmp_path).regions, m1.regions)
-    with pytest.raises(FloodError, match="not this one"):
+    from cpr_sim.io import StaleResultError
+
+    with pytest.raises(StaleResultError, match=r"holds results of another grid \(grid: WS 11x11 there, WS 13x13 now\)"
+                       r".*--force"):
         compute_map(planar, default_grid("ws", 13), settings=QUIET, workers=1, out_dir=tmp_path)
 
 
