@@ -324,6 +324,18 @@ class RobotParams:
         return _from_dict(data, self.path)
 
 
+def require_coaxial(robot: RobotParams) -> None:
+    """Refuse ``geometry.motor_distance_m > 0``: no engine models non-coaxial motors (l_AB > 0).
+
+    The reference model, the MuJoCo generator and the Exudyn builder all
+    call this, so the three refuse the same robots with the same message.
+    """
+    d = robot.geometry.motor_distance_m
+    if d != 0.0:
+        raise ParameterError(f"{robot.path}: [geometry] motor_distance_m = {d:g}: non-coaxial motors (l_AB > 0) "
+                             "are not modelled by any cpr_sim engine (reference, MuJoCo, Exudyn); set it to 0")
+
+
 def _from_dict(data: Mapping[str, Any], path: str) -> RobotParams:
     def fail(msg: str) -> ParameterError:
         return ParameterError(f"{path}: {msg}")

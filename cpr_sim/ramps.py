@@ -263,12 +263,11 @@ class History:
 
     def save(self, path: str | Path) -> Path:
         """Write ``.npz`` (arrays + JSON metadata); also a ``.csv`` beside it. Safe to call repeatedly."""
+        from .io import dumps, write_npz
+
         path = Path(path).with_suffix(".npz")
-        path.parent.mkdir(parents=True, exist_ok=True)
         arrays = {k: self[k] for k in self._rows}
-        tmp = path.with_name(path.stem + ".tmp.npz")
-        np.savez_compressed(tmp, __meta__=np.array(json.dumps(self._meta(), default=_json_default)), **arrays)
-        tmp.replace(path)
+        write_npz(path, __meta__=np.array(dumps(self._meta(), indent=None)), **arrays)
         self.to_csv(path.with_suffix(".csv"))
         return path
 
@@ -281,15 +280,20 @@ class History:
             else:
                 cols += [(f"{k}[{j}]", a[:, j]) for j in range(a.shape[1])]
         cols.append(("delta_pz_m", self["delta_pz_m"] if len(self) else np.zeros(0)))
+        from .io import atomic_write
+
         header = ",".join(c for c, _ in cols)
         data = np.column_stack([c for _, c in cols]) if len(self) else np.zeros((0, len(cols)))
-        np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
+        atomic_write(path, lambda tmp: np.savetxt(tmp, data, delimiter=",", header=header, comments="",
+                                                  fmt="%.10g"))
 
     @classmethod
     def load(cls, path: str | Path) -> "History":
-        with np.load(Path(path).with_suffix(".npz"), allow_pickle=False) as z:
-            meta = json.loads(str(z["__meta__"]))
-            rows = {k: list(z[k]) for k in z.files if k != "__meta__"}
+        from .io import load_npz
+
+        z = load_npz(Path(path).with_suffix(".npz"), required=("__meta__",))
+        meta = json.loads(str(z["__meta__"]))
+        rows = {k: list(v) for k, v in z.items() if k != "__meta__"}
         ramp = None
         if meta["ramp"] is not None:
             r = meta["ramp"]
@@ -301,14 +305,6 @@ class History:
             h.events.append(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]),
                                   tuple(e["p_exp_m"]), e.get("detail", "")))
         return h
-
-
-def _json_default(o: Any) -> Any:
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(type(o))
 
 
 # --------------------------------------------------------------------------- #

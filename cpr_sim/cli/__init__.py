@@ -36,8 +36,15 @@ class CliError(Exception):
     """An error the user can fix: printed as one line, exit status 2."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``cpr-sim CMD: error: ... (see cpr-sim CMD --help)``, exit status 2."""
+
+    def error(self, message: str):  # noqa: D102 - argparse API
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="cpr-sim",
         description=(
             "Continuum parallel robots: energy-based reference model (statics, stability, singularities), "
@@ -118,7 +125,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = parser.parse_args(_parse_negative(argv))
+    try:
+        args = parser.parse_args(_parse_negative(argv))
+    except SystemExit as exc:      # --help (0) or a usage error (2, one line printed)
+        return int(exc.code or 0)
     if not getattr(args, "func", None):
         parser.print_help()
         return 0

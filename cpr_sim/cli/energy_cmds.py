@@ -112,6 +112,10 @@ def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=No
 
 def _solve(args: argparse.Namespace) -> int:
     robot = robot_from_args(args)
+    if args.plot is not None:
+        from ..io import check_writable_file
+
+        check_writable_file(args.plot, "--plot")
     rep = solve_report(robot, q_a_deg=args.q_a, ee=args.ee, model=args.model, outer_legs=args.outer_legs,
                        modes=args.modes)
     eq = rep.pop("_equilibrium", None)
@@ -155,7 +159,9 @@ def _print_text(rep: dict) -> None:
 def _demo(args: argparse.Namespace) -> int:
     from ..demo import run_demo
 
+    from ..io import check_writable_dir
+
     robot = robot_from_args(args)
-    summary = run_demo(robot, args.out)
+    summary = run_demo(robot, check_writable_dir(args.out))
     print(json.dumps(summary, indent=2))
     return 0

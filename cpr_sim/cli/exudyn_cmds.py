@@ -36,6 +36,9 @@ def _settings(args: argparse.Namespace):
 
 def _export(args: argparse.Namespace) -> int:
     from ..exudyn.export import export_model
+    from ..io import check_writable_dir
+
+    check_writable_dir(args.out)
     toml_path, py_path = export_model(robot_from_args(args), args.out, stem=args.stem, settings=_settings(args))
     print(f"wrote {py_path} (loader) and {toml_path} (parameters)")
     return 0

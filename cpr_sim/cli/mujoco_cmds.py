@@ -36,8 +36,11 @@ def _settings(args: argparse.Namespace):
 
 
 def _export(args: argparse.Namespace) -> int:
+    from ..io import check_writable_file
     from ..mujoco import export_mjcf
 
+    if args.output is not None:
+        check_writable_file(args.output, "-o")
     path = export_mjcf(robot_from_args(args), args.output, _settings(args))
     print(f"wrote {path}  (view: python -m mujoco.viewer --mjcf {path})")
     return 0
@@ -47,7 +50,10 @@ def _render(args: argparse.Namespace) -> int:
     from ..mujoco import render_ramp
     from ..ramps import Ramp
 
+    from ..io import check_writable_file
+
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, hold_s=args.hold, dwell_s=args.dwell)
+    check_writable_file(args.output, "-o")
     res = render_ramp(robot_from_args(args), ramp, args.output, approach=waypoints_from_degrees(args.via),
                       settings=_settings(args), width=args.width, height=args.height, fps=args.fps,
                       playback=args.playback, camera=args.camera, progress=not args.quiet)

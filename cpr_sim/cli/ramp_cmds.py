@@ -67,14 +67,14 @@ def run_engine_ramp(robot, ramp, engine: str, *, approach=None, model: str = "sp
 
 
 def _ramp(args: argparse.Namespace) -> int:
+    from ..io import check_writable_dir, write_json
     from ..ramps import Ramp
 
     robot = robot_from_args(args)
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, steps=args.steps)
     approach = waypoints_from_degrees(args.via)
     _engine_module(args.engine)  # fail before any work if the engine is missing
-    out = args.out or Path("out") / f"ramp_{args.engine}"
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_writable_dir(args.out or Path("out") / f"ramp_{args.engine}")
     h = run_engine_ramp(robot, ramp, args.engine, approach=approach, model=args.model, progress=not args.quiet,
                         checkpoint=out / "history.npz")
     h.save(out / "history.npz")
@@ -82,8 +82,8 @@ def _ramp(args: argparse.Namespace) -> int:
 
     plot_history(h, out / "history.png")
     events = [e.to_dict() for e in h.events]
-    (out / "events.json").write_text(json.dumps({"engine": h.engine, "status": h.status, "message": h.message,
-                                                 "ramp": ramp.to_dict(), "events": events}, indent=2))
+    write_json(out / "events.json", {"engine": h.engine, "status": h.status, "message": h.message,
+                                     "ramp": ramp.to_dict(), "events": events})
     if args.json:
         print(json.dumps({"engine": h.engine, "status": h.status, "message": h.message, "events": events}, indent=2))
     else:

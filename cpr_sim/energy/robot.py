@@ -29,7 +29,7 @@ from functools import cached_property
 import numpy as np
 
 from ..chains import leg_stiffnesses
-from ..params import RobotParams
+from ..params import RobotParams, require_coaxial
 from .rod import Rod
 
 __all__ = ["Leg", "Platform", "CprModel", "Layout", "build_rfrfr", "JOINT_TYPES"]
@@ -238,6 +238,26 @@ def _copy(model: CprModel, **kw) -> CprModel:
     return dataclasses.replace(model, **kw)
 
 
+#: largest number of assumed modes per strain component accepted (see check_modes)
+MAX_MODES = 32
+
+
+def check_modes(modes) -> int:
+    """``modes`` (N_f, assumed modes per strain component) as an int in 1..MAX_MODES, or a ValueError."""
+    import numbers
+
+    if isinstance(modes, bool) or not isinstance(modes, numbers.Integral):
+        if isinstance(modes, float) and modes.is_integer():
+            modes = int(modes)
+        else:
+            raise ValueError(f"modes (N_f) must be a whole number, got {modes!r}")
+    modes = int(modes)
+    if not 1 <= modes <= MAX_MODES:
+        raise ValueError(f"modes (N_f) must be between 1 and {MAX_MODES}, got {modes}: the default quadrature is "
+                         f"verified up to N_f = {MAX_MODES} (the EE converges to 0.1 um by N_f = 8-16)")
+    return modes
+
+
 def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | None = None,
                 outer_legs: str | None = None, smear_spacer_mass: bool = True,
                 steps: int | None = None) -> CprModel:
@@ -254,8 +274,9 @@ def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | No
     """
     if variant not in ("planar", "spatial"):
         raise ValueError(f"variant must be 'planar' or 'spatial', got {variant!r}")
+    require_coaxial(robot)
     planar = variant == "planar"
-    nf = robot.model.modes_per_strain if modes is None else int(modes)
+    nf = check_modes(robot.model.modes_per_strain if modes is None else modes)
     outer = robot.model.outer_legs if outer_legs is None else outer_legs
     if outer not in ("lumped", "separate"):
         raise ValueError(f"outer_legs must be 'lumped' or 'separate', got {outer!r}")

@@ -54,18 +54,33 @@ PLANAR_GAUSS_POINTS = 4
 
 
 def DEFAULT_PLANAR_STEPS(modes: int) -> int:
-    """Default planar quadrature intervals: 4 + N_f // 4 (5 at N_f = 4, 6 at N_f = 8)."""
-    return 4 + modes // 4
+    """Default planar quadrature intervals: max(4 + N_f // 4, ceil(N_f² / 32)) (5 at N_f = 4, 6 at 8, 32 at 32).
+
+    The Legendre modes oscillate fastest near the rod ends (their zeros crowd
+    there as 1/N_f²), so equal intervals must grow as N_f², not N_f: with
+    4 + N_f // 4 intervals the EE of the default robot at q = (-40, -140) deg
+    drifted by 0.2 um at N_f = 24 and 0.4 um at 32 and the max strain read
+    0.5617 % instead of 0.5527 %; with the N_f² rule both stay at the N_f = 8
+    values (EE to 0.1 um, strain to 0.1 %). Unchanged for N_f <= 16.
+    """
+    return max(4 + modes // 4, -(-modes * modes // 32))
 
 
 def DEFAULT_SPATIAL_STEPS(modes: int) -> int:
-    """Default Magnus steps: 3 N_f (12 at N_f = 4, 24 at N_f = 8).
+    """Default Magnus steps: max(3 N_f, ceil(3 N_f² / 16)) (12 at N_f = 4, 24 at 8, 48 at 16, 192 at 32).
 
     Two Gauss points per step must resolve the highest Legendre mode; with
     3 N_f steps the integration error of the N_f = 8, α = 5 cantilever is
     ~1e-7 L (the modal error is ~5e-7 L), see benchmarks/rod_accuracy.md.
+    The modes oscillate fastest near the rod ends (zeros crowd there as
+    1/N_f²), so above N_f = 16 the steps grow as N_f²: with 3 N_f steps the
+    EE of the default robot at q = (-40, -140) deg read y = -528.3058 mm at
+    N_f = 24, -528.3104 at 32 and -528.3518 at 48 (-528.3048 at N_f = 8-16),
+    max strain 0.569 % at 32 instead of 0.553 %; with 6 N_f steps (= this
+    rule at N_f = 32) the EE stays at -528.3048 mm through N_f = 32 (max
+    strain 0.550 %).
     """
-    return 3 * modes
+    return max(3 * modes, -(-3 * modes * modes // 16))
 
 
 def rot_z(angle: float) -> np.ndarray:

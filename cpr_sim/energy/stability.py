@@ -135,7 +135,17 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     ``maps=False`` skips the kinemato-static maps J and C (floods need only
     stability and singularities). The solver's last evaluation is reused when
     it was made at exactly this state.
+
+    Raises ``ValueError`` for an equilibrium that did not converge
+    (``eq.success`` false: a failed FGSP, a stalled IGSP): its state is not
+    an equilibrium, so "stable" would mean nothing.
     """
+    if not eq.success:
+        status = getattr(eq.status, "name", str(eq.status)).lower()
+        raise ValueError(f"analyse() needs a converged equilibrium; this {eq.problem.upper()} failed ({status}: "
+                         f"{' '.join(str(eq.message).split())[:200]}); check eq.success first")
+    if not np.all(np.isfinite(eq.z)):
+        raise ValueError("analyse() needs a finite state; eq.z has NaN or infinite entries")
     model = eq.model
     lay = model.layout
     thr = model.singularity_threshold if threshold is None else threshold

@@ -348,6 +348,27 @@ def _assembly(model: CprModel) -> Equilibrium:
     return equilibrium_from_state(model, assembly_state(model, ASSEMBLY_ANGLE_RAD))
 
 
+def _real_vector(value, n: int) -> tuple[np.ndarray, str]:
+    """``value`` as a float vector of length ``n`` and "" — or a zero vector and a description of what is wrong
+    (complex entries are refused, not truncated to their real part)."""
+    try:
+        raw = np.asarray(value)
+        if np.iscomplexobj(raw):
+            return np.zeros(n), f"complex values {_fmt_values(raw)}"
+        vec = np.asarray(raw, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        return np.zeros(n), f"{value!r} (not numbers)"
+    if vec.shape != (n,):
+        return np.zeros(n), f"{vec.size} value(s) {_fmt_values(vec)}"
+    if not np.all(np.isfinite(vec)):
+        return np.zeros(n), _fmt_values(vec)
+    return vec, ""
+
+
+def _fmt_values(a) -> str:
+    return "[" + ", ".join(f"{v:.6g}" for v in np.ravel(a)) + "]"
+
+
 def _fail(model, z, lam, status, message, it, hist, problem, settings) -> Equilibrium:
     eq = Equilibrium(model, z, lam, False, status, message, it, hist[-1] if hist else math.nan, tuple(hist), problem)
     if settings.throw:
@@ -370,11 +391,12 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     ``initial``, continuation from the assembly pose along straight
     joint-space segments through ``waypoints`` (rad) to ``q_a``.
     """
-    q_a = np.asarray(q_a, dtype=float).reshape(-1)
-    if q_a.shape != (model.n_motors,) or not np.all(np.isfinite(q_a)):
+    q_a, bad = _real_vector(q_a, model.n_motors)
+    if bad:
         z = np.zeros(model.layout.n_z)
         return _fail(model, z, np.zeros(model.layout.n_constraints), Status.BAD_INPUT,
-                     f"q_a must be {model.n_motors} finite motor angles (rad), got {q_a!r}", 0, [], "fgsp", settings)
+                     f"q_a must be {model.n_motors} finite real motor angles (rad), got {bad}", 0, [], "fgsp",
+                     settings)
     first_step = 1.0
     if initial is not None:
         done, first_step = _warm_start(model, initial, q_a, "fgsp", settings, platform_force_n, continuation)
@@ -497,11 +519,11 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
     line from the assembly pose's EE position. An unreachable target (outside
     the workspace, beyond a Type-1 singularity) gives ``success=False``.
     """
-    target = np.asarray(ee_xy, dtype=float).reshape(-1)
+    target, bad = _real_vector(ee_xy, 2)
     lay = model.layout
-    if target.shape != (2,) or not np.all(np.isfinite(target)):
+    if bad:
         return _fail(model, np.zeros(lay.n_z), np.zeros(lay.n_constraints), Status.BAD_INPUT,
-                     f"ee_xy must be two finite coordinates (m), got {target!r}", 0, [], "igsp", settings)
+                     f"ee_xy must be two finite real coordinates (m), got {bad}", 0, [], "igsp", settings)
     pi = np.arange(lay.p.start, lay.p.stop)
     first_step = 1.0
     if initial is not None:

@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..chains import rod_z_offsets, spacer_arclengths
-from ..params import RobotParams
+from ..params import RobotParams, require_coaxial
 from ..ramps import ASSEMBLY_ANGLE_RAD
 from .settings import ExudynSettings
 
@@ -273,9 +273,7 @@ def build_robot(robot: RobotParams, settings: ExudynSettings | None = None) -> E
     """
     exu, eii = _exu()
     settings = settings or ExudynSettings()
-    if robot.geometry.motor_distance_m != 0.0:
-        raise NotImplementedError(f"build_robot: geometry.motor_distance_m = {robot.geometry.motor_distance_m:g}; "
-                                  "only coaxial motors (0) are modelled by the Exudyn backend")
+    require_coaxial(robot)
     geo, ch, sp, ee = robot.geometry, robot.chains, robot.spacers, robot.end_effector
     q0 = ASSEMBLY_ANGLE_RAD
     g = np.asarray(robot.model.gravity_m_per_s2, dtype=float)

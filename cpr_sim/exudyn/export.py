@@ -77,12 +77,12 @@ def export_model(robot: RobotParams, out_dir: str | Path, *, stem: str = "rfrfr_
     if not src.is_file():
         raise FileNotFoundError(f"export_model: the robot's parameter file {robot.path!r} does not exist; "
                                 "load the robot with load_robot(path) so that it can be copied")
+    model = build_robot(robot, settings)      # a robot that cannot be built fails before anything is written
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     toml_path, py_path = out / f"{stem}.toml", out / f"{stem}.py"
     if src.resolve() != toml_path.resolve():
         shutil.copyfile(src, toml_path)
-    model = build_robot(robot, settings)
     d = model.describe()
     sdict = dataclasses.asdict(settings)
     py_path.write_text(_TEMPLATE.format(

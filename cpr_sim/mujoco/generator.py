@@ -44,7 +44,7 @@ import mujoco
 import numpy as np
 
 from ..chains import rod_z_offsets, spacer_arclengths
-from ..params import ParameterError, RobotParams
+from ..params import ParameterError, RobotParams, require_coaxial
 from ..ramps import ASSEMBLY_ANGLE_RAD
 from .rod import RodHandles, RodSection, add_rod
 from .settings import MujocoSettings
@@ -189,9 +189,7 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     settings = settings or MujocoSettings()
     _check_buildable(robot, settings)
     g, c, rods, sp, ee = robot.geometry, robot.chains, robot.rods, robot.spacers, robot.end_effector
-    if g.motor_distance_m != 0.0:
-        raise ParameterError(f"{robot.path}: [geometry] motor_distance_m = {g.motor_distance_m:g}: the MuJoCo "
-                             "generator builds the coaxial design (l_AB = 0) only")
+    require_coaxial(robot)
     L, nb = g.flexible_length_m, c.connecting_constraints
     n_seg = settings.segments_per_span * (nb + 1)
     n_spans = nb + 1

@@ -136,11 +136,23 @@ class _Leg:
 def _legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target: Sequence[float],
           settings: MujocoSettings, hold_s: float) -> list[_Leg]:
     legs: list[_Leg] = []
-    pts = [np.asarray(ASSEMBLY_ANGLE_RAD, float)] + [np.asarray(w, float) for w in waypoints]
-    pts.append(np.asarray(target, float))
+
+    def check(value, what: str) -> np.ndarray:
+        try:
+            v = np.asarray(value)
+            bad = np.iscomplexobj(v)
+            v = np.asarray(v, float)
+        except (TypeError, ValueError):
+            bad = True
+        if bad or v.shape != (2,) or not np.all(np.isfinite(v)):
+            shown = ", ".join(f"{x:.6g}" for x in np.ravel(value)) if not isinstance(value, str) else repr(value)
+            raise ValueError(f"{what} must be two finite motor angles (rad), got [{shown}]")
+        return v
+
+    pts = [np.asarray(ASSEMBLY_ANGLE_RAD, float)] + [check(w, f"approach waypoint {i}")
+                                                     for i, w in enumerate(waypoints)]
+    pts.append(check(target, "the target motor angles"))
     for a, b in zip(pts[:-1], pts[1:]):
-        if a.shape != (2,) or b.shape != (2,) or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
-            raise ValueError(f"approach waypoints must be pairs of finite motor angles (rad), got {b!r}")
         dur = float(np.max(np.abs(b - a))) / settings.approach_rate_rad_per_s
         if dur > 0:
             legs.append(_Leg("approach", a, b, dur))
