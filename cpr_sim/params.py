@@ -279,6 +279,14 @@ class RobotParams:
             raise ParameterError(
                 f"{self.path}: [chains] rod_spacing_m = {h:g} must exceed rods.diameter_m = {d:g}, "
                 "otherwise neighbouring rods of a chain overlap; increase the spacing")
+        nb, ls, L = self.chains.connecting_constraints, self.spacers.length_along_rod_m, \
+            self.geometry.flexible_length_m
+        if ls >= L / (nb + 1):
+            n_max = max(0, math.ceil(L / ls * (1 - 1e-12)) - 2)
+            raise ParameterError(
+                f"{self.path}: [chains] connecting_constraints = {nb}: {nb} spacers of spacers.length_along_rod_m "
+                f"= {ls:g} m do not fit on the {L:g} m rods (each span L/(n_b+1) = {L / (nb + 1):.3g} m must exceed "
+                f"the spacer length); use at most {n_max} or shorter spacers")
         inner_half = 0.5 * (self.chains.inner_rods - 1) * h + 0.5 * d
         outer_half = 0.5 * (self.chains.outer_rods - 1) * h + 0.5 * d
         if self.chains.outer_chain_offset_m - outer_half < inner_half:
@@ -405,4 +413,6 @@ def load_robot(path: str | Path = DEFAULT_ROBOT) -> RobotParams:
         data = tomllib.loads(p.read_text())
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{p}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise ParameterError(f"{p}: not a text file (binary content); a robot file is TOML text") from None
     return _from_dict(data, str(p))

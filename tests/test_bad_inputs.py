@@ -1,0 +1,358 @@
+"""The bad-input corpus: one table of what a user can get wrong, and the one-line error each must give.
+
+Every row is run and must end with the stated exit status, one line on
+stderr that contains the stated text (which names the problem) and no
+traceback. CLI rows run in-process through ``cpr_sim.cli.main(argv)``
+(fast); API rows call the function and check the exception type and
+message. Rows cover parameter files, command-line arguments, API calls,
+corrupt and foreign result folders, and OS errors (paths that cannot be
+written: the tests may run as root, so they use paths below a regular
+file, which even root cannot create).
+
+A row: (id, setup, expected status, expected text). ``setup(ctx)`` returns
+the argv list (CLI) or a zero-argument callable (API; status 2 means "it
+raised", the text is matched against the exception message).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cpr_sim.cli import main
+from cpr_sim.params import DEFAULT_ROBOT
+
+ROBOT_TEXT = DEFAULT_ROBOT.read_text()
+
+
+class Ctx:
+    """Files for one row, in its own temporary folder; ``mapdir``: a real small saved map (planar WS 9 x 9)."""
+
+    def __init__(self, tmp: Path, mapdir: Path) -> None:
+        self.tmp = tmp
+        self._mapdir = mapdir
+
+    def robot(self, old: str | None = None, new: str = "", *, text: str | None = None, name: str = "r.toml") -> str:
+        p = self.tmp / name
+        body = ROBOT_TEXT if text is None else text
+        if old is not None:
+            assert old in body, old
+            body = body.replace(old, new)
+        p.write_text(body)
+        return str(p)
+
+    def file(self, name: str = "plain.txt", data: bytes = b"x") -> str:
+        p = self.tmp / name
+        p.write_bytes(data)
+        return str(p)
+
+    def mapcopy(self) -> str:
+        d = self.tmp / "map"
+        shutil.copytree(self._mapdir, d)
+        return str(d)
+
+    def map_with(self, name: str, data: bytes) -> str:
+        d = Path(self.mapcopy())
+        (d / name).write_bytes(data)
+        return str(d)
+
+    def truncated_map(self) -> str:
+        d = Path(self.mapcopy())
+        raw = (d / "flood.npz").read_bytes()
+        (d / "flood.npz").write_bytes(raw[: len(raw) // 2])
+        return str(d)
+
+    def validation_dir(self, edit=None) -> str:
+        from tests.validation.conftest import make_results_dir
+
+        d = make_results_dir(self.tmp / "val")
+        if edit is not None:
+            edit(d)
+        return str(d)
+
+    def validate_out_with_manifest(self, manifest: dict) -> str:
+        d = self.tmp / "val_out"
+        d.mkdir()
+        (d / "manifest.json").write_text(json.dumps(manifest))
+        return str(d)
+
+    def sweep_out_with_member_of_grid(self, grid: int) -> str:
+        d = self.tmp / "sweep"
+        shutil.copytree(self._mapdir, d / "nb_008")
+        return str(d)
+
+    def under_file(self, *parts: str) -> str:
+        """A path below a regular file: cannot be created by anyone."""
+        return str(Path(self.file("blocker")).joinpath(*parts))
+
+
+def _q(model="planar"):
+    from cpr_sim import load_robot
+    from cpr_sim.energy import build_rfrfr
+
+    return build_rfrfr(load_robot(), variant=model)
+
+
+def _api_analyse_failed():
+    from cpr_sim.energy import analyse, solve_fgsp
+
+    return analyse(solve_fgsp(_q(), [math.nan, 0.0]))
+
+
+def _api_analyse_stalled_igsp():
+    from cpr_sim.energy import analyse, solve_igsp
+
+    return analyse(solve_igsp(_q(), [5.0, 5.0]))
+
+
+def _api_complex_q():
+    from cpr_sim.energy import solve_fgsp
+
+    eq = solve_fgsp(_q(), np.array([1.0 + 2.0j, -2.0]))
+    assert not eq.success
+    raise ValueError(eq.message)
+
+
+def _api_modes(m):
+    from cpr_sim import load_robot
+    from cpr_sim.energy import build_rfrfr
+
+    return lambda: build_rfrfr(load_robot(), modes=m)
+
+
+SOLVE = ["solve", "--q-a", "-40", "-140", "--model", "planar", "--robot"]
+WS = ["workspace", "--space", "ws", "--model", "planar", "--grid", "9", "--workers", "1", "--quiet", "--no-plot"]
+
+# fmt: off
+CASES = [
+    # ---------------------------------------------------------------- parameter files
+    ("robot-missing", lambda c: SOLVE + [str(c.tmp / "nope.toml")], 2, "nope.toml: robot file not found"),
+    ("robot-binary", lambda c: SOLVE + [c.file("bin.toml", bytes(range(256)))], 2,
+     "bin.toml: not a text file (binary content)"),
+    ("robot-empty", lambda c: SOLVE + [c.file("empty.toml", b"")], 2, "empty.toml: missing [robot] name"),
+    ("robot-directory", lambda c: SOLVE + [str(c.tmp)], 2, "robot file not found"),
+    ("robot-toml-syntax", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560", "flexible_length_m = = 1")], 2,
+     "not valid TOML"),
+    ("robot-unknown-section", lambda c: SOLVE + [c.robot(text=ROBOT_TEXT + "\n[extra]\nx = 1\n")], 2,
+     "unknown section [extra]"),
+    ("robot-unknown-key", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560", "flexible_length = 0.560")], 2,
+     "unknown key(s) in [geometry]: flexible_length"),
+    ("robot-negative", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560", "flexible_length_m = -0.5")], 2,
+     "flexible_length_m"),
+    ("robot-nan", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560", "flexible_length_m = nan")], 2,
+     "flexible_length_m"),
+    ("robot-inf", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560", "flexible_length_m = inf")], 2,
+     "flexible_length_m"),
+    ("robot-string-number", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560", 'flexible_length_m = "long"')],
+     2, "flexible_length_m"),
+    ("robot-float-count", lambda c: SOLVE + [c.robot("connecting_constraints = 8", "connecting_constraints = 8.5")],
+     2, "connecting_constraints"),
+    ("robot-nb-million", lambda c: SOLVE + [c.robot("connecting_constraints = 8",
+                                                      "connecting_constraints = 1000000")], 2,
+     "connecting_constraints = 1000000: 1000000 spacers"),
+    ("robot-source-missing", lambda c: SOLVE + [c.robot('"geometry.flexible_length_m" = "given: paper Section 2 and '
+                                                          'Fig. 1"\n', "")], 2,
+     "[sources] has no entry for: geometry.flexible_length_m"),
+    ("robot-source-unmarked", lambda c: SOLVE + [c.robot('"chains.connecting_constraints" = "given: n_b = 8"',
+                                                           '"chains.connecting_constraints" = "n_b = 8"')], 2,
+     "must start with 'given' or 'assumed'"),
+    ("robot-motor-distance-reference", lambda c: SOLVE + [c.robot("motor_distance_m = 0.0", "motor_distance_m = 0.1")],
+     2, "motor_distance_m = 0.1: non-coaxial motors (l_AB > 0) are not modelled by any cpr_sim engine"),
+    ("robot-motor-distance-mujoco", lambda c: ["export-mjcf", "--robot", c.robot("motor_distance_m = 0.0",
+                                                                                 "motor_distance_m = 5"),
+                                               "-o", str(c.tmp / "m.xml")], 2,
+     "motor_distance_m = 5: non-coaxial motors (l_AB > 0) are not modelled by any cpr_sim engine"),
+    ("robot-motor-distance-exudyn", lambda c: ["export-exudyn", "--robot", c.robot("motor_distance_m = 0.0",
+                                                                                   "motor_distance_m = 0.1"),
+                                               "--out", str(c.tmp / "exu")], 2,
+     "motor_distance_m = 0.1: non-coaxial motors (l_AB > 0) are not modelled by any cpr_sim engine"),
+    ("robot-rods-overlap", lambda c: SOLVE + [c.robot("rod_spacing_m = 0.010", "rod_spacing_m = 0.001")], 2,
+     "rod_spacing_m"),
+    # ---------------------------------------------------------------- command-line arguments
+    ("cli-unknown-command", lambda c: ["frobnicate"], 2, "invalid choice: 'frobnicate'"),
+    ("cli-jobs-zero", lambda c: ["validate", "--jobs", "0", "--out", str(c.tmp / "v")], 2, "--jobs must be >= 1"),
+    ("cli-jobs-negative", lambda c: ["validate", "--jobs", "-2", "--out", str(c.tmp / "v")], 2,
+     "--jobs must be >= 1"),
+    ("cli-jobs-float", lambda c: ["validate", "--jobs", "1.5"], 2, "argument --jobs: invalid int value: '1.5'"),
+    ("cli-workspace-workers-zero", lambda c: WS[:-4] + ["--workers", "0", "--out", str(c.tmp / "w")], 2,
+     "--workers must be >= 1"),
+    ("cli-sweep-workers-negative", lambda c: ["sweep", "--workers", "-1", "--out", str(c.tmp / "s")], 2,
+     "--workers must be >= 1"),
+    ("cli-grid-one", lambda c: ["workspace", "--space", "js", "--grid", "1", "--out", str(c.tmp / "w")], 2,
+     "--grid must be at least 2"),
+    ("cli-grid-float", lambda c: ["sweep", "--grid", "2.5", "--out", str(c.tmp / "s")], 2,
+     "argument --grid: invalid int value: '2.5'"),
+    ("cli-sweep-grid-one", lambda c: ["sweep", "--grid", "1", "--out", str(c.tmp / "s")], 2, "--grid must be >= 2"),
+    ("cli-modes-float", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--modes", "2.5"], 2,
+     "argument --modes: invalid int value: '2.5'"),
+    ("cli-modes-zero", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--modes", "0"], 2, "modes (N_f) must be between 1"),
+    ("cli-modes-huge", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--modes", "100"], 2,
+     "modes (N_f) must be between 1 and 32, got 100"),
+    ("cli-space-missing", lambda c: ["workspace", "--out", str(c.tmp / "w")], 2, "--space js|ws is required"),
+    ("cli-space-bad", lambda c: ["workspace", "--space", "xy", "--out", str(c.tmp / "w")], 2,
+     "argument --space: invalid choice: 'xy'"),
+    ("cli-zoom-on-ws", lambda c: ["workspace", "--space", "ws", "--zoom-sigma", "-150", "--out", str(c.tmp / "w")],
+     2, "--zoom-sigma magnifies the T2a fold of the JS map"),
+    ("cli-redraw-with-grid", lambda c: ["workspace", "--redraw", c.mapcopy(), "--grid", "50",
+                                        "--out", str(c.tmp / "f.png")], 2, "--grid would be ignored"),
+    ("cli-redraw-with-seed", lambda c: ["workspace", "--redraw", c.mapcopy(), "--seed", "0", "-0.4",
+                                        "--out", str(c.tmp / "f.png")], 2, "--seed would be ignored"),
+    ("cli-redraw-no-map", lambda c: ["workspace", "--redraw", str(c.tmp), "--out", str(c.tmp / "f.png")], 2,
+     "no saved map (flood.npz) there"),
+    ("cli-seed-outside", lambda c: WS + ["--seed", "3", "3", "--out", str(c.tmp / "w")], 2, "seed"),
+    ("cli-sweep-nb-zero", lambda c: ["sweep", "--nb", "0", "--out", str(c.tmp / "s")], 2, "n_b must be >= 1"),
+    ("cli-sweep-nb-too-many", lambda c: ["sweep", "--nb", "8", "500", "--out", str(c.tmp / "s")], 2,
+     "connecting_constraints = 500"),
+    ("cli-sweep-nb-empty", lambda c: ["sweep", "--nb", "--out", str(c.tmp / "s")], 2,
+     "argument --nb: expected at least one argument"),
+    ("cli-case-unknown", lambda c: ["validate", "--case", "nope", "--out", str(c.tmp / "v")], 2,
+     "unknown validation case 'nope'"),
+    ("cli-case-bad-toml", lambda c: ["validate", "--case", c.file("c.toml", b"name = = 1"), "--out",
+                                     str(c.tmp / "v")], 2, "not valid TOML"),
+    ("cli-scheduler-malformed", lambda c: ["validate", "--scheduler", "localhost", "--out", str(c.tmp / "v")], 2,
+     "--scheduler 'localhost': expected an address like tcp://HOST:PORT"),
+    ("cli-scheduler-timeout-negative", lambda c: ["sweep", "--scheduler", "tcp://127.0.0.1:9", "--scheduler-timeout",
+                                                  "-1", "--out", str(c.tmp / "s")], 2,
+     "--scheduler-timeout must be a positive number of seconds"),
+    ("cli-ramp-rate-zero", lambda c: ["ramp", "--engine", "reference", "--from", "-50", "-130", "--to", "90", "-270",
+                                      "--rate", "0", "--out", str(c.tmp / "r")], 2, "rate"),
+    ("cli-ramp-nan", lambda c: ["ramp", "--engine", "reference", "--from", "nan", "-130", "--to", "90", "-270",
+                                "--out", str(c.tmp / "r")], 2, "finite"),
+    ("cli-ramp-via-odd", lambda c: ["ramp", "--engine", "reference", "--from", "-50", "-130", "--to", "90", "-270",
+                                    "--via", "1", "--out", str(c.tmp / "r")], 2, "--via takes pairs"),
+    ("cli-mujoco-settle-nan", lambda c: ["mujoco-settle", "nan", "0"], 2,
+     "the target motor angles must be two finite motor angles"),
+    ("cli-solve-inf-exponent", lambda c: ["solve", "--q-a", "1e-3", "-1e400", "--model", "planar"], 2,
+     "--q-a must be finite angles in degrees, got [0.001, -inf]"),
+    ("cli-solve-ee-nan", lambda c: ["solve", "--ee", "nan", "0", "--model", "planar"], 2,
+     "--ee must be finite coordinates in metres, got [nan, 0.0]"),
+    ("cli-report-not-validation", lambda c: ["report", str(c.tmp)], 2, "is not a validation folder"),
+    # ---------------------------------------------------------------- API calls
+    ("api-analyse-failed-fgsp", lambda c: _api_analyse_failed, 2, "analyse() needs a converged equilibrium"),
+    ("api-analyse-stalled-igsp", lambda c: _api_analyse_stalled_igsp, 2,
+     "analyse() needs a converged equilibrium; this IGSP failed (continuation_stalled"),
+    ("api-complex-motor-angles", lambda c: _api_complex_q, 2, "complex values"),
+    ("api-modes-fraction", lambda c: _api_modes(2.5), 2, "modes (N_f) must be a whole number, got 2.5"),
+    ("api-modes-too-many", lambda c: _api_modes(100), 2, "modes (N_f) must be between 1 and 32"),
+    ("api-worker-count-zero", lambda c: (lambda: __import__("cpr_sim.parallel").parallel.worker_count(0)), 2,
+     "--jobs must be >= 1"),
+    ("api-read-json-truncated", lambda c: (lambda: __import__("cpr_sim.io").io.read_json(
+        c.file("t.json", b'{"a": [1, 2'))), 2, "t.json: not valid JSON"),
+    ("api-load-flood-foreign", lambda c: (lambda: __import__("cpr_sim.energy.workspace_io").energy.workspace_io
+                                          .load_flood(c.map_with("flood.npz", _foreign_npz()))), 2,
+     "missing array(s) meta_json"),
+    ("api-history-load-garbage", lambda c: (lambda: __import__("cpr_sim.ramps").ramps.History.load(
+        c.file("h.npz", b"garbage" * 10))), 2, "h.npz: corrupt or truncated npz file"),
+    # ---------------------------------------------------------------- corrupt and foreign result folders
+    ("map-flood-empty-redraw", lambda c: ["workspace", "--redraw", c.map_with("flood.npz", b""),
+                                          "--out", str(c.tmp / "f.png")], 2, "flood.npz: empty npz file"),
+    ("map-flood-garbage-redraw", lambda c: ["workspace", "--redraw", c.map_with("flood.npz", b"not an npz at all"),
+                                            "--out", str(c.tmp / "f.png")], 2,
+     "flood.npz: corrupt or truncated npz file"),
+    ("map-flood-truncated-redraw", lambda c: ["workspace", "--redraw", c.truncated_map(),
+                                              "--out", str(c.tmp / "f.png")], 2, "flood.npz: corrupt or truncated"),
+    ("map-other-grid", lambda c: WS[:6] + ["11"] + WS[7:] + ["--out", c.mapcopy()], 2,
+     "holds results of another grid (grid: WS 9x9 there, WS 11x11 now); use another --out or --force"),
+    ("map-other-robot", lambda c: WS + ["--out", c.mapcopy(), "--robot",
+                                        c.robot("connecting_constraints = 8", "connecting_constraints = 50")], 2,
+     "holds results of another robot parameters"),
+    ("map-other-modes", lambda c: WS + ["--modes", "6", "--out", c.mapcopy()], 2,
+     "holds results of another number of modes (number of modes: modes = 4 there, modes = 6 now)"),
+    ("map-other-seed", lambda c: WS + ["--seed", "0", "-0.3", "--out", c.mapcopy()], 2,
+     "holds results of another seed"),
+    ("map-other-variant", lambda c: ["workspace", "--space", "ws", "--model", "spatial", "--grid", "9",
+                                     "--workers", "1", "--quiet", "--no-plot", "--out", c.mapcopy()], 2,
+     "holds results of another"),
+    ("sweep-member-of-other-grid", lambda c: ["sweep", "--nb", "8", "--grid", "11", "--model", "planar", "--workers",
+                                              "1", "--quiet", "--no-plot", "--out", c.sweep_out_with_member_of_grid(9)],
+     2, "nb_008 holds results of another"),
+    ("validate-other-case", lambda c: ["validate", "--case", "quick", "--quiet", "--out",
+                                       c.validate_out_with_manifest({"fingerprint": _fp_of_other_case()})], 2,
+     "holds results of another validation case"),
+    ("validate-no-fingerprint", lambda c: ["validate", "--case", "quick", "--quiet", "--out",
+                                           c.validate_out_with_manifest({"case": {"name": "quick"}})], 2,
+     "holds results with no fingerprint (written by an older cpr_sim or another program); use another --out or "
+     "--force"),
+    ("report-truncated-task", lambda c: ["report", c.validation_dir(
+        lambda d: (d / "cases" / "T2a_00_mujoco.json").write_text('{"curve": "T2a", '))], 2,
+     "T2a_00_mujoco.json: not valid JSON"),
+    ("report-empty-task", lambda c: ["report", c.validation_dir(
+        lambda d: (d / "cases" / "T2a_00_mujoco.json").write_text("{}"))], 2,
+     "T2a_00_mujoco.json: incomplete task result"),
+    ("report-empty-file-task", lambda c: ["report", c.validation_dir(
+        lambda d: (d / "stable" / next(p.name for p in (d / "stable").glob("*.json"))).write_text(""))], 2,
+     "empty file"),
+    ("report-manifest-corrupt", lambda c: ["report", c.validation_dir(
+        lambda d: (d / "manifest.json").write_text("[1, 2"))], 2, "manifest.json: not valid JSON"),
+    ("report-manifest-list", lambda c: ["report", c.validation_dir(
+        lambda d: (d / "manifest.json").write_text("[1, 2]"))], 2, "manifest.json: expected a JSON dict"),
+    # ---------------------------------------------------------------- OS errors
+    ("os-workspace-out-is-file", lambda c: WS + ["--out", c.file()], 2, "exists and is not a folder"),
+    ("os-workspace-out-uncreatable", lambda c: WS + ["--out", c.under_file("w")], 2, "cannot create the folder"),
+    ("os-validate-out-is-file", lambda c: ["validate", "--out", c.file()], 2, "exists and is not a folder"),
+    ("os-sweep-out-uncreatable", lambda c: ["sweep", "--out", c.under_file("s")], 2, "cannot create the folder"),
+    ("os-ramp-out-is-file", lambda c: ["ramp", "--engine", "reference", "--from", "-50", "-130", "--to", "90", "-270",
+                                       "--out", c.file()], 2, "exists and is not a folder"),
+    ("os-export-exudyn-out-is-file", lambda c: ["export-exudyn", "--out", c.file()], 2, "exists and is not a folder"),
+    ("os-export-mjcf-out-is-dir", lambda c: ["export-mjcf", "-o", str(c.tmp)], 2, "is a folder; give a file name"),
+    ("os-export-mjcf-uncreatable", lambda c: ["export-mjcf", "-o", c.under_file("m.xml")], 2, "is not a folder"),
+    ("os-solve-plot-uncreatable", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--plot", c.under_file("p.png")], 2,
+     "--plot"),
+    ("os-redraw-out-uncreatable", lambda c: ["workspace", "--redraw", c.mapcopy(), "--out",
+                                             c.under_file("f.png")], 2, "is not a folder"),
+    ("os-render-out-is-dir", lambda c: ["render", "--from", "44", "-44", "--to", "56", "-56", "-o", str(c.tmp)], 2,
+     "is a folder; give a file name"),
+    ("os-demo-out-is-file", lambda c: ["demo", "--out", c.file()], 2, "exists and is not a folder"),
+]
+# fmt: on
+
+
+def _foreign_npz() -> bytes:
+    import io
+
+    buf = io.BytesIO()
+    np.savez(buf, x=np.arange(3))
+    return buf.getvalue()
+
+
+def _fp_of_other_case() -> dict:
+    from cpr_sim.io import fingerprint
+
+    return fingerprint(case={"name": "another"})
+
+
+@pytest.fixture(scope="module")
+def small_map(tmp_path_factory) -> Path:
+    """A real saved map (planar WS, 9 x 9 nodes) made by the command the rows misuse."""
+    d = tmp_path_factory.mktemp("map")
+    assert main(WS + ["--out", str(d)]) == 0
+    return d
+
+
+def test_corpus_is_large_and_ids_unique():
+    ids = [c[0] for c in CASES]
+    assert len(ids) == len(set(ids)) and len(ids) >= 60
+
+
+@pytest.mark.parametrize("case_id,setup,status,text", CASES, ids=[c[0] for c in CASES])
+def test_bad_input(case_id, setup, status, text, tmp_path, small_map, capsys):
+    target = setup(Ctx(tmp_path, small_map))
+    if callable(target):
+        with pytest.raises(Exception) as info:  # noqa: PT011 - the message is what is checked
+            target()
+        msg = str(info.value)
+        assert isinstance(info.value, ValueError), f"{type(info.value).__name__}: {msg}"
+        assert "\n" not in msg.strip() and text in msg, msg
+        return
+    code = main(target)
+    err = capsys.readouterr().err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert code == status, err
+    assert "Traceback" not in err
+    assert len(lines) == 1, err
+    assert text in lines[0], lines[0]
