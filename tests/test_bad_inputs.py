@@ -190,7 +190,7 @@ CASES = [
     ("cli-sweep-grid-one", lambda c: ["sweep", "--grid", "1", "--out", str(c.tmp / "s")], 2, "--grid must be >= 2"),
     ("cli-modes-float", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--modes", "2.5"], 2,
      "argument --modes: invalid int value: '2.5'"),
-    ("cli-modes-zero", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--modes", "0"], 2, "modes (N_f) must be between 1"),
+    ("cli-modes-zero", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--modes", "0"], 2, "--modes must be >= 1, got 0"),
     ("cli-modes-huge", lambda c: SOLVE + [str(DEFAULT_ROBOT), "--modes", "100"], 2,
      "modes (N_f) must be between 1 and 32, got 100"),
     ("cli-space-missing", lambda c: ["workspace", "--out", str(c.tmp / "w")], 2, "--space js|ws is required"),
