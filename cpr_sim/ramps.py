@@ -100,7 +100,26 @@ class Ramp:
     @classmethod
     def from_degrees(cls, start_deg: Sequence[float], end_deg: Sequence[float],
                      rate_deg_per_s: float = 2.0, **kw: Any) -> "Ramp":
-        """Build a ramp from angles in degrees and a rate in deg/s."""
+        """Build a ramp from angles in degrees and a rate in deg/s (errors quote the degrees given)."""
+        def fmt(v) -> str:
+            try:
+                return "(" + ", ".join(f"{float(x):g}" for x in v) + ")"
+            except (TypeError, ValueError):
+                return repr(v)
+
+        for name, v in (("start", start_deg), ("end", end_deg)):
+            try:
+                ok = len(v) == 2 and all(math.isfinite(float(x)) for x in v)
+            except (TypeError, ValueError):
+                ok = False
+            if not ok:
+                raise RampError(f"ramp {name} must be two finite motor angles in degrees, got {fmt(v)}")
+        try:
+            rate = float(rate_deg_per_s)
+        except (TypeError, ValueError):
+            rate = math.nan
+        if not (math.isfinite(rate) and rate > 0):
+            raise RampError(f"ramp rate must be finite and > 0 deg/s, got {rate_deg_per_s!r} deg/s")
         return cls(tuple(map(math.radians, start_deg)), tuple(map(math.radians, end_deg)),  # type: ignore[arg-type]
                    math.radians(rate_deg_per_s), **kw)
 

@@ -72,9 +72,7 @@ def test_plot_and_demo_write_files(tmp_path, capsys):
 def test_every_command_has_working_help(command, capsys):
     from cpr_sim.cli import main as cli_main
 
-    with pytest.raises(SystemExit) as e:
-        cli_main([command, "--help"])
-    assert e.value.code == 0
+    assert cli_main([command, "--help"]) == 0      # main() returns the status; it does not exit
     assert "usage: cpr-sim " + command in capsys.readouterr().out
 
 

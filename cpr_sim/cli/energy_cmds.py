@@ -152,7 +152,7 @@ def _print_text(rep: dict) -> None:
     flag = lambda k: " (singular)" if s[k] else ""  # noqa: E731
     print(f"  inverse cond.    T1 {ic['T1']:.3e}{flag('T1')}, T2 {ic['T2']:.3e}{flag('T2')}, "
           f"U {ic['U']:.3e}{flag('U')}  (threshold {s['threshold']:g})")
-    print(f"  max strain       {rep['max_strain'] * 100:.3f} % (limit {rep['strain_limit'] * 100:.2f} %"
+    print(f"  max strain       {rep['max_strain'] * 100:.4g} % (limit {rep['strain_limit'] * 100:.4g} %"
           f"{'' if rep['strain_ok'] else ', EXCEEDED'})")
 
 

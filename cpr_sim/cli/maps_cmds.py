@@ -115,6 +115,12 @@ def _workspace(args: argparse.Namespace) -> int:
     robot = robot_from_args(args)
     model = build_rfrfr(robot, variant=args.model, modes=args.modes)
     check_writable_dir(args.out)         # before any flooding
+    if args.range is not None:
+        lo, hi = args.range
+        if args.space == "js" and not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise FloodError(f"--range LO HI must be finite motor angles in degrees with LO < HI, got {lo:g} {hi:g}")
+        if args.space == "ws" and not (math.isfinite(hi) and hi > 0):
+            raise FloodError(f"--range: the WS half-size HI must be a finite length > 0 in metres, got {hi:g}")
     if args.space == "js":
         lo, hi = args.range if args.range else (-330.0, 150.0)
         grid = Grid.uniform("js", np.radians([lo, lo]), np.radians([hi, hi]), args.grid) if args.range \
