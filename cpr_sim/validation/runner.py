@@ -389,7 +389,7 @@ def _curves(case: ValidationCase, out: Path, progress: bool, digest: str) -> dic
         write_json(out / "reference" / "identified_stiffness.json",
                    {"chains_nm2": {k: list(v) for k, v in ident.items()},
                     "note": "(K_x, K_y, K_z) of one chain of the detailed Exudyn model (cpr_sim.exudyn.identify), "
-                            "used for the 'identified' curves"})
+                            "used for the 'identified' curves", "fingerprint": digest})
     curves["fingerprint"] = digest       # last key: the report takes the first key as the primary reading
     write_json(path, curves)
     return curves

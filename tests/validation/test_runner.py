@@ -172,3 +172,35 @@ def test_quick_case_end_to_end(tmp_path):
         assert s["tables"]["TL"][eng]["e_q_deg"]["mean"] < 8.0
         assert s["stable_points"][eng]["mean_mm"] < 3.0
     assert (out / "report.html").stat().st_size > 100_000
+
+
+def test_results_are_keyed_by_their_inputs(tmp_path, tiny_case, fake_tasks, caplog):
+    """A folder of another robot is refused (--force recomputes); a truncated or `{}` task file is recomputed."""
+    from cpr_sim.io import StaleResultError
+    from cpr_sim.params import DEFAULT_ROBOT
+
+    out = tmp_path / "run"
+    runner.run_validation(load_case(tiny_case), out, jobs=1, progress=False)
+    n = len(fake_tasks)
+    # partial files: truncated JSON and an empty object are detected (and named), then recomputed
+    (out / "cases" / "T2a_00_mujoco.json").write_text('{"curve": "T2a", "ind')
+    (out / "stable" / "00_exudyn.json").write_text("{}")
+    summary = runner.run_validation(load_case(tiny_case), out, jobs=1, progress=False)
+    assert len(fake_tasks) == n + 2
+    notes = caplog.text
+    assert "T2a_00_mujoco.json: not valid JSON" in notes and "00_exudyn.json: incomplete task result" in notes
+    assert summary["stable_points"]["exudyn"]["n"] == 1 and summary["tables"]["T2a"]["mujoco"]["cases"] == 2
+    # the same case on another robot (n_b = 16): refused before any work, naming the robot parameters
+    nb16 = tmp_path / "nb16.toml"
+    nb16.write_text(DEFAULT_ROBOT.read_text().replace("connecting_constraints = 8", "connecting_constraints = 16"))
+    other = tmp_path / "other.toml"
+    other.write_text(tiny_case.read_text().replace(str(DEFAULT_ROBOT), str(nb16)))
+    with pytest.raises(StaleResultError, match=r"holds results of another robot parameters .*n_b = 8, .*there, .*"
+                                               r"n_b = 16, .*now.*use another --out or --force"):
+        runner.run_validation(load_case(other), out, jobs=1, progress=False)
+    assert len(fake_tasks) == n + 2
+    summary = runner.run_validation(load_case(other), out, jobs=1, progress=False, force=True)
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["robot"]["path"] == str(nb16) and len(fake_tasks) > n + 2
+    files = list(out.glob("*/*.json"))                       # everything recomputed for the new robot
+    assert files and all(json.loads(p.read_text())["fingerprint"] == man["fingerprint"]["digest"] for p in files)
