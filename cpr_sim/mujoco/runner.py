@@ -149,7 +149,7 @@ def _legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target: Seque
             raise ValueError(f"{what} must be two finite motor angles (rad), got [{shown}]")
         return v
 
-    pts = [np.asarray(ASSEMBLY_ANGLE_RAD, float)] + [check(w, f"approach waypoint {i}")
+    pts = [np.asarray(ASSEMBLY_ANGLE_RAD, float)] + [check(w, f"approach waypoints[{i}]")
                                                      for i, w in enumerate(waypoints)]
     pts.append(check(target, "the target motor angles"))
     for a, b in zip(pts[:-1], pts[1:]):
