@@ -39,7 +39,7 @@ import numpy as np
 
 __all__ = ["ResultFileError", "StaleResultError", "atomic_write", "write_json", "write_text", "write_npz",
            "read_json", "load_npz", "json_default", "versions", "fingerprint", "check_fingerprint",
-           "fingerprint_differences", "check_writable_dir", "check_writable_file"]
+           "fingerprint_differences", "check_writable_dir", "check_writable_file", "remove_temporaries"]
 
 
 class ResultFileError(ValueError):
@@ -77,6 +77,21 @@ def atomic_write(path: str | Path, write: Callable[[str], None]) -> Path:
         if os.path.exists(tmp):
             os.unlink(tmp)
     return path
+
+
+def remove_temporaries(folder: str | Path) -> int:
+    """Delete the temporary files :func:`atomic_write` left in ``folder`` (and one level below) when its process was
+    killed mid-write; returns how many. Call it at the start of a run, not while another run writes there."""
+    import re
+
+    pattern = re.compile(r"^\..+\.[A-Za-z0-9_]{8}\.tmp$")      # mkstemp(prefix=".NAME.", suffix=".tmp")
+    n = 0
+    folder = Path(folder)
+    for p in list(folder.glob(".*.tmp")) + list(folder.glob("*/.*.tmp")):
+        if p.is_file() and pattern.match(p.name):
+            p.unlink()
+            n += 1
+    return n
 
 
 def json_default(o: Any) -> Any:

@@ -139,3 +139,19 @@ def test_validate_with_workers_stops_within_5s_and_resumes_to_the_same_results(t
     ref = tmp_path / "uninterrupted"
     subprocess.run(cmd + ["--out", str(ref)], env=_env(), check=True, capture_output=True)
     assert _task_results(out) == _task_results(ref)
+
+
+def test_validate_with_worker_processes_stops_within_5s_while_tasks_run(tmp_path):
+    """The default-suite variant (~40 s): SIGINT to `cpr-sim validate --jobs 2` once its engine tasks run in
+    worker processes (the curves are written first); it must exit 130 within 5 s and leave no worker behind."""
+    out = tmp_path / "v"
+    proc = subprocess.Popen([sys.executable, "-m", "cpr_sim", "validate", "--case", str(MINI_CASE), "--quiet",
+                             "--jobs", "2", "--out", str(out)], env=_env(), start_new_session=True,
+                            stderr=subprocess.PIPE, text=True)
+    _wait_for(lambda: (out / "reference" / "curves.json").is_file(), 300, proc)
+    time.sleep(3.0)                       # the two workers have started their ramps
+    rc, dt = _stop(proc, signal.SIGINT)
+    assert rc == 130 and dt < EXIT_WITHIN_S, (rc, dt)
+    assert proc.stderr.read().strip().endswith("results saved so far are kept (rerun the same command to resume)")
+    time.sleep(0.5)
+    assert not _group_alive(proc.pid)

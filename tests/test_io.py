@@ -89,3 +89,15 @@ def test_map_tasks_keeps_item_order_serially_and_in_processes():
     assert map_tasks(_square, range(5), "serial", on_result=lambda i, r: seen.append(i)) == [0, 1, 4, 9, 16]
     assert seen == list(range(5))
     assert map_tasks(_square, range(7), 2) == [i * i for i in range(7)]
+
+
+def test_remove_temporaries_removes_only_atomic_write_leftovers(tmp_path):
+    from cpr_sim.io import remove_temporaries
+
+    (tmp_path / "cases").mkdir()
+    left = tmp_path / "cases" / ".T2a_00.json.ab12cd_9.tmp"
+    left.write_text("{")
+    keep = [tmp_path / ".mine.tmp", tmp_path / "cases" / "T2a_00.json"]
+    for k in keep:
+        k.write_text("x")
+    assert remove_temporaries(tmp_path) == 1 and not left.exists() and all(k.exists() for k in keep)

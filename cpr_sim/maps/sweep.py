@@ -20,7 +20,7 @@ from pathlib import Path
 
 from ..energy.flooding import FloodError, FloodSettings, default_grid
 from ..energy.workspace_io import SUMMARY_FILE, library_versions
-from ..io import ResultFileError, check_fingerprint, read_json, write_json
+from ..io import ResultFileError, check_fingerprint, read_json, remove_temporaries, write_json
 from ..parallel import connect_scheduler, map_tasks, worker_count
 from ..params import DEFAULT_ROBOT, load_robot
 from .boundaries import BoundarySettings
@@ -129,6 +129,7 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
     bar = None
     try:
         out.mkdir(parents=True, exist_ok=True)
+        remove_temporaries(out)          # left by member processes killed mid-write (an interrupted sweep)
         if client is not None:
             where = f"dask {client.scheduler.address}"
             executor = client.get_executor(pure=False)

@@ -25,7 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from ..io import ResultFileError, StaleResultError, check_fingerprint, fingerprint, read_json, versions, write_json
+from ..io import (ResultFileError, StaleResultError, check_fingerprint, fingerprint, read_json, remove_temporaries,
+                  versions, write_json)
 from ..parallel import connect_scheduler, map_tasks, worker_count
 from .cases import ValidationCase, load_case
 from .protocol import APPROACH_DELTA_DEG, approach_waypoints, closest_point, reference_state, sd_to_q, trace_curves
@@ -455,6 +456,7 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
     try:
         fp = validation_fingerprint(case)
         out.mkdir(parents=True, exist_ok=True)
+        remove_temporaries(out)          # left by worker processes killed mid-write (an interrupted run)
         _prepare_folder(case, out, fp, force)
         t0 = time.perf_counter()
         robot = case.robot()
