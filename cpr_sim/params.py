@@ -279,6 +279,14 @@ class RobotParams:
             raise ParameterError(
                 f"{self.path}: [chains] rod_spacing_m = {h:g} must exceed rods.diameter_m = {d:g}, "
                 "otherwise neighbouring rods of a chain overlap; increase the spacing")
+        nb, ls, L = self.chains.connecting_constraints, self.spacers.length_along_rod_m, \
+            self.geometry.flexible_length_m
+        if ls >= L / (nb + 1):
+            n_max = max(0, math.ceil(L / ls * (1 - 1e-12)) - 2)
+            raise ParameterError(
+                f"{self.path}: [chains] connecting_constraints = {nb}: {nb} spacers of spacers.length_along_rod_m "
+                f"= {ls:g} m do not fit on the {L:g} m rods (each span L/(n_b+1) = {L / (nb + 1):.3g} m must exceed "
+                f"the spacer length); use at most {n_max} or shorter spacers")
         inner_half = 0.5 * (self.chains.inner_rods - 1) * h + 0.5 * d
         outer_half = 0.5 * (self.chains.outer_rods - 1) * h + 0.5 * d
         if self.chains.outer_chain_offset_m - outer_half < inner_half:
@@ -340,6 +348,18 @@ class RobotParams:
         data["sources"] = dict(self.sources)
         new = _from_dict(data, self.path)
         return dataclasses.replace(new, changes=changed) if changed else new
+
+
+def require_coaxial(robot: RobotParams) -> None:
+    """Refuse ``geometry.motor_distance_m > 0``: no engine models non-coaxial motors (l_AB > 0).
+
+    The reference model, the MuJoCo generator and the Exudyn builder all
+    call this, so the three refuse the same robots with the same message.
+    """
+    d = robot.geometry.motor_distance_m
+    if d != 0.0:
+        raise ParameterError(f"{robot.path}: [geometry] motor_distance_m = {d:g}: non-coaxial motors (l_AB > 0) "
+                             "are not modelled by any cpr_sim engine (reference, MuJoCo, Exudyn); set it to 0")
 
 
 def _from_dict(data: Mapping[str, Any], path: str) -> RobotParams:
@@ -425,7 +445,10 @@ def load_robot(path: str | Path | None = None) -> RobotParams:
         path = DEFAULT_ROBOT_NAME
     p = Path(path)
     if p.is_file():
-        text, label = p.read_text(), str(p)
+        try:
+            text, label = p.read_text(), str(p)
+        except UnicodeDecodeError:
+            raise ParameterError(f"{p}: not a text file (binary content); a robot file is TOML text") from None
     else:
         res = packaged("robots", str(path)) if p.suffix == "" and p.name == str(path) else None
         if res is None:
@@ -436,6 +459,8 @@ def load_robot(path: str | Path | None = None) -> RobotParams:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{label}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise ParameterError(f"{label}: not a text file (binary content); a robot file is TOML text") from None
     return _from_dict(data, label)
 
 

@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from .io import atomic_write
+
 __all__ = [
     "SettledState",
     "RampError",
@@ -104,7 +106,26 @@ class Ramp:
     @classmethod
     def from_degrees(cls, start_deg: Sequence[float], end_deg: Sequence[float],
                      rate_deg_per_s: float = 2.0, **kw: Any) -> "Ramp":
-        """Build a ramp from angles in degrees and a rate in deg/s."""
+        """Build a ramp from angles in degrees and a rate in deg/s (errors quote the degrees given)."""
+        def fmt(v) -> str:
+            try:
+                return "(" + ", ".join(f"{float(x):g}" for x in v) + ")"
+            except (TypeError, ValueError):
+                return repr(v)
+
+        for name, v in (("start", start_deg), ("end", end_deg)):
+            try:
+                ok = len(v) == 2 and all(math.isfinite(float(x)) for x in v)
+            except (TypeError, ValueError):
+                ok = False
+            if not ok:
+                raise RampError(f"ramp {name} must be two finite motor angles in degrees, got {fmt(v)}")
+        try:
+            rate = float(rate_deg_per_s)
+        except (TypeError, ValueError):
+            rate = math.nan
+        if not (math.isfinite(rate) and rate > 0):
+            raise RampError(f"ramp rate must be finite and > 0 deg/s, got {rate_deg_per_s!r} deg/s")
         return cls(tuple(map(math.radians, start_deg)), tuple(map(math.radians, end_deg)),  # type: ignore[arg-type]
                    math.radians(rate_deg_per_s), **kw)
 
@@ -326,12 +347,11 @@ class History:
 
     def save(self, path: str | Path) -> Path:
         """Write ``.npz`` (arrays + JSON metadata); also a ``.csv`` beside it. Safe to call repeatedly."""
+        from .io import dumps, write_npz
+
         path = Path(path).with_suffix(".npz")
-        path.parent.mkdir(parents=True, exist_ok=True)
         arrays = {k: self[k] for k in self._rows}
-        tmp = path.with_name(path.stem + ".tmp.npz")
-        np.savez_compressed(tmp, __meta__=np.array(json.dumps(self._meta(), default=_json_default)), **arrays)
-        tmp.replace(path)
+        write_npz(path, __meta__=np.array(dumps(self._meta(), indent=None)), **arrays)
         self.to_csv(path.with_suffix(".csv"))
         return path
 
@@ -361,13 +381,16 @@ class History:
                 else:
                     cells.append(f"{v:.10g}")
             lines.append(",".join(cells))
-        Path(path).write_text("\n".join(lines) + "\n")
+        text = "\n".join(lines) + "\n"
+        atomic_write(path, lambda tmp: Path(tmp).write_text(text))
 
     @classmethod
     def load(cls, path: str | Path) -> "History":
-        with np.load(Path(path).with_suffix(".npz"), allow_pickle=False) as z:
-            meta = json.loads(str(z["__meta__"]))
-            rows = {k: list(z[k]) for k in z.files if k != "__meta__"}
+        from .io import load_npz
+
+        z = load_npz(Path(path).with_suffix(".npz"), required=("__meta__",))
+        meta = json.loads(str(z["__meta__"]))
+        rows = {k: list(v) for k, v in z.items() if k != "__meta__"}
         ramp = None
         if meta["ramp"] is not None:
             r = meta["ramp"]
@@ -380,14 +403,6 @@ class History:
             h.events.append(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]),
                                   tuple(e["p_exp_m"]), e.get("detail", ""), e.get("mode")))
         return h
-
-
-def _json_default(o: Any) -> Any:
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(type(o))
 
 
 # --------------------------------------------------------------------------- #

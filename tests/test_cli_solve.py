@@ -73,9 +73,7 @@ def test_plot_and_demo_write_files(tmp_path, capsys):
 def test_every_command_has_working_help(command, capsys):
     from cpr_sim.cli import main as cli_main
 
-    with pytest.raises(SystemExit) as e:
-        cli_main([command, "--help"])
-    assert e.value.code == 0
+    assert cli_main([command, "--help"]) == 0      # main() returns the status; it does not exit
     assert "usage: cpr-sim " + command in capsys.readouterr().out
 
 
@@ -91,8 +89,11 @@ def test_engine_setting_defaults_in_the_help_are_the_settings_defaults(capsys):
     for command, cls, flag, field_name in (("export-mjcf", MujocoSettings, "--timestep", "timestep_s"),
                                            ("export-exudyn", ExudynSettings, "--elements-per-segment",
                                             "elements_per_segment")):
-        with pytest.raises(SystemExit):
-            cli_main([command, "--help"])
+        try:
+            code = cli_main([command, "--help"])
+        except SystemExit as exc:      # argparse's own exit for --help
+            code = exc.code
+        assert code == 0
         text = " ".join(capsys.readouterr().out.split())
         default = {f.name: f.default for f in dataclasses.fields(cls)}[field_name]
         assert f"(default {default:g})" in text.rsplit(flag, 1)[1][:200], (command, flag)

@@ -105,6 +105,10 @@ def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=No
 
 def _solve(args: argparse.Namespace) -> int:
     robot = robot_from_args(args)
+    if args.plot is not None:
+        from ..io import check_writable_file
+
+        check_writable_file(args.plot, "--plot")
     rep = solve_report(robot, q_a_deg=args.q_a, ee=args.ee, model=args.model, outer_legs=args.outer_legs,
                        modes=args.modes)
     eq = rep.pop("_equilibrium", None)
@@ -141,14 +145,16 @@ def _print_text(rep: dict) -> None:
     flag = lambda k: " (singular)" if s[k] else ""  # noqa: E731
     print(f"  inverse cond.    T1 {ic['T1']:.3e}{flag('T1')}, T2 {ic['T2']:.3e}{flag('T2')}, "
           f"U {ic['U']:.3e}{flag('U')}  (threshold {s['threshold']:g})")
-    print(f"  max strain       {rep['max_strain'] * 100:.3f} % (limit {rep['strain_limit'] * 100:.2f} %"
+    print(f"  max strain       {rep['max_strain'] * 100:.4g} % (limit {rep['strain_limit'] * 100:.4g} %"
           f"{'' if rep['strain_ok'] else ', EXCEEDED'})")
 
 
 def _demo(args: argparse.Namespace) -> int:
     from ..demo import run_demo
 
+    from ..io import check_writable_dir
+
     robot = robot_from_args(args)
-    summary = run_demo(robot, args.out)
+    summary = run_demo(robot, check_writable_dir(args.out))
     print(json.dumps(summary, indent=2))
     return 0

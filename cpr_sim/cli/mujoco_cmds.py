@@ -36,8 +36,11 @@ def _settings(args: argparse.Namespace):
 
 
 def _export(args: argparse.Namespace) -> int:
+    from ..io import check_writable_file
     from ..mujoco import export_mjcf
 
+    if args.output is not None:
+        check_writable_file(args.output, "-o")
     path = export_mjcf(robot_from_args(args), args.output, _settings(args))
     print(f"wrote {path}  (view: python -m mujoco.viewer --mjcf {path})")
     return 0
@@ -47,12 +50,15 @@ def _render(args: argparse.Namespace) -> int:
     from ..mujoco import render_history, render_ramp
     from ..ramps import History, Ramp
 
+    from ..io import check_writable_file
+
     if args.history is not None:
         if args.from_deg is not None or args.to_deg is not None:
             raise ValueError("render: give either --history FILE (a saved run) or --from/--to (a new run), not both")
         if not Path(args.history).with_suffix(".npz").is_file():
             raise ValueError(f"render: {args.history}: no such history (.npz); save one with "
                              "`cpr-sim ramp --engine mujoco --out DIR` or `render ... --save-history FILE`")
+        check_writable_file(args.output, "-o")
         res = render_history(History.load(args.history), args.output, width=args.width, height=args.height,
                              fps=args.fps, playback=args.playback, camera=args.camera)
         print(f"wrote {res.video_path} ({res.n_frames} frames from {args.history}, {res.wall_time_s:.1f} s wall)")
@@ -60,6 +66,7 @@ def _render(args: argparse.Namespace) -> int:
     if args.from_deg is None or args.to_deg is None:
         raise ValueError("render: give --from Q1 Q2 and --to Q1 Q2 (a new run) or --history FILE (a saved run)")
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, hold_s=args.hold, dwell_s=args.dwell)
+    check_writable_file(args.output, "-o")
     res = render_ramp(robot_from_args(args), ramp, args.output, approach=waypoints_from_degrees(args.via),
                       settings=_settings(args), width=args.width, height=args.height, fps=args.fps,
                       playback=args.playback, camera=args.camera, progress=not args.quiet)

@@ -36,7 +36,7 @@ import numpy as np
 
 from .lib import exudyn_module, item_interface
 from ..chains import rod_z_offsets, spacer_arclengths
-from ..params import RobotParams
+from ..params import RobotParams, require_coaxial
 from ..paths import ASSEMBLY_Q_RAD
 from .settings import ExudynSettings
 
@@ -264,9 +264,7 @@ def build_model(robot: RobotParams, settings: ExudynSettings | None = None) -> E
     """
     exu, eii = exudyn_module(), item_interface()
     settings = settings or ExudynSettings()
-    if robot.geometry.motor_distance_m != 0.0:
-        raise NotImplementedError(f"build_model: geometry.motor_distance_m = {robot.geometry.motor_distance_m:g}; "
-                                  "only coaxial motors (0) are modelled by the Exudyn backend")
+    require_coaxial(robot)
     geo, ch, sp, ee = robot.geometry, robot.chains, robot.spacers, robot.end_effector
     q0 = ASSEMBLY_Q_RAD
     g = np.asarray(robot.model.gravity_m_per_s2, dtype=float)

@@ -54,7 +54,7 @@ import mujoco
 import numpy as np
 
 from ..chains import rod_z_offsets, spacer_arclengths
-from ..params import ParameterError, RobotParams
+from ..params import ParameterError, RobotParams, require_coaxial
 from ..paths import ASSEMBLY_Q_RAD
 from .rod import RodHandles, RodSection, add_rod
 from .settings import MujocoSettings
@@ -378,9 +378,7 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     settings = settings or MujocoSettings()
     _check_buildable(robot, settings)
     g, rods = robot.geometry, robot.rods
-    if g.motor_distance_m != 0.0:
-        raise ParameterError(f"{robot.path}: [geometry] motor_distance_m = {g.motor_distance_m:g}: the MuJoCo "
-                             "generator builds the coaxial design (l_AB = 0) only")
+    require_coaxial(robot)
     section = RodSection(rods.radius_m, rods.bending_stiffness_nm2,
                          rods.torsional_stiffness_nm2 * settings.rod_twist_stiffness_scale, rods.density_kg_per_m3)
     b = _Build(_new_spec(robot, settings), robot, settings)

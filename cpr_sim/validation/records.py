@@ -353,7 +353,7 @@ class TaskFailure:
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "TaskFailure":
-        args = {k: v for k, v in d.items() if k not in ("status", "message", "traceback", "wall_s")}
+        args = {k: v for k, v in d.items() if k not in ("status", "message", "traceback", "wall_s", FINGERPRINT)}
         return cls(args, d["message"], d["traceback"], d["wall_s"])
 
     @staticmethod
@@ -361,6 +361,10 @@ class TaskFailure:
         """Is the JSON object ``d`` the record of a task that raised?"""
         return d.get("status") == Status.FAILED.value and "traceback" in d
 
+
+#: The key under which the runner stores the fingerprint of a result's inputs (cpr_sim.io.fingerprint) in every
+#: file it writes; the records do not carry it (the runner checks it before reading a record).
+FINGERPRINT = "fingerprint"
 
 TaskRecord = Union[RampCase, StablePoint, PerturbedConfiguration, StiffnessStudy, VideoRender, TaskFailure]
 _BY_KIND: dict[str, type] = {c.kind: c for c in (RampCase, StablePoint, PerturbedConfiguration, StiffnessStudy,
@@ -425,7 +429,8 @@ class ReferenceCurves:
         def point(p):
             return CurvePoint(p["sigma_deg"], p["delta_deg"], tuple(p["q_deg"]), tuple(p["p_m"]), p["kind"])
 
-        return cls({r: {Curve(c): tuple(point(p) for p in pts) for c, pts in cs.items()} for r, cs in d.items()})
+        return cls({r: {Curve(c): tuple(point(p) for p in pts) for c, pts in cs.items()} for r, cs in d.items()
+                    if r != FINGERPRINT})
 
     @classmethod
     def from_traced(cls, traced: Mapping[str, Mapping[str, Sequence[CurvePoint]]]) -> "ReferenceCurves":

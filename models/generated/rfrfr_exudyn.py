@@ -95,7 +95,7 @@ MODEL = {'robot': 'RFRFR prototype (Design 3)',
 
 
 # --------------------------------------------------------------------------------------------------
-# The model: built from MODEL in the order of cpr_sim.exudyn.build_robot (see the module docstring).
+# The model: built from MODEL in the order of cpr_sim.exudyn.build_model (see the module docstring).
 # --------------------------------------------------------------------------------------------------
 def build(model=MODEL):
     """Build the robot at the assembly pose; returns (SystemContainer, mbs, handles).

@@ -14,9 +14,9 @@ from pathlib import Path
 
 from ..metrics import Summary, summarize_records, variants_present
 from ..records import (Curve, Manifest, PerturbedConfiguration, RampCase, RecordError, ReferenceCurves, StablePoint,
-                       StiffnessStudy, TaskFailure, Variant, VideoRender, read_record)
+                       StiffnessStudy, TaskFailure, Variant, VideoRender, read_record, task_record_from_json)
 
-__all__ = ["Results", "load_results"]
+__all__ = ["Results", "load_results", "check_result_files"]
 
 
 @dataclass(frozen=True)
@@ -70,6 +70,31 @@ class Results:
 
     def confusion_variants(self) -> list[Variant]:
         return variants_present(self.confusion)
+
+
+#: the task folders of a validation run and the record kind of their files
+TASK_FOLDERS = (("cases", "curve"), ("stable", "stable"), ("confusion", "confusion"), ("videos", "video"))
+
+
+def check_result_files(out_dir: str | Path) -> None:
+    """Raise :class:`~cpr_sim.io.ResultFileError` naming the first unusable task file of ``out_dir``.
+
+    Unusable: empty, truncated or not JSON, or a JSON object that is not a
+    complete task result (e.g. ``{}``). ``cpr-sim report`` refuses such a
+    folder instead of writing a report with silently missing cases; ``cpr-sim
+    validate`` on the same folder recomputes exactly those tasks.
+    """
+    from ...io import ResultFileError, read_json
+
+    out_dir = Path(out_dir)
+    for sub, kind in TASK_FOLDERS:
+        for p in sorted((out_dir / sub).glob("*.json")) if (out_dir / sub).is_dir() else []:
+            data = read_json(p, expect=dict)
+            try:
+                task_record_from_json(kind, data)
+            except RecordError as exc:
+                raise ResultFileError(f"{p}: incomplete task result ({exc}); rerun cpr-sim validate on this "
+                                      "folder to recompute it") from None
 
 
 def _read_dir(out_dir: Path, sub: str, kind: str, errors: list) -> list:
