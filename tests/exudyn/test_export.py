@@ -47,7 +47,8 @@ def test_script_rebuilds_the_same_model_and_statics(exported):
     """Same ODE2/AE counts and, at two configurations, the same static EE as build_robot + reach.
 
     Tolerance 1e-9 m: the script repeats the builder's arithmetic and the same warm-started march, so
-    the two Newton solutions agree to round-off, far inside the solver's 1e-8 tolerance."""
+    the two Newton solutions agree to round-off, far inside the solver's 1e-8 tolerance (measured: bitwise
+    equal, 0.0 m, at both configurations)."""
     _, py = exported
     for q_deg in CONFIGS_DEG:
         res = _run(py, *(str(v) for v in q_deg))
