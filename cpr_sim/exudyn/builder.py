@@ -255,75 +255,70 @@ class ExudynModel:
                 "ode2_coordinates": self.n_ode2, "algebraic_equations": int(self.mbs.systemData.AEsize())}
 
 
-def build_model(robot: RobotParams, settings: ExudynSettings | None = None) -> ExudynModel:
-    """Build the Exudyn model of ``robot`` at the assembly pose (both motors at -90 deg).
+def _box_inertia(m: float, a: float, b: float, c: float) -> list[float]:
+    return [m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12]
 
-    Returns an :class:`ExudynModel` (assembled; motor angles = assembly pose).
-    ``robot.model.outer_legs`` does not matter here: the detailed model always
-    has both outer chains at +-z_o (that is what it checks the lumped leg against).
-    """
-    exu, eii = exudyn_module(), item_interface()
-    settings = settings or ExudynSettings()
-    require_coaxial(robot)
-    geo, ch, sp, ee = robot.geometry, robot.chains, robot.spacers, robot.end_effector
-    q0 = ASSEMBLY_Q_RAD
-    g = np.asarray(robot.model.gravity_m_per_s2, dtype=float)
-    L, rb, rt, h = geo.flexible_length_m, geo.rigid_base_length_m, geo.rigid_tip_length_m, ch.rod_spacing_m
-    n_seg = ch.connecting_constraints + 1
-    n_el = n_seg * settings.elements_per_segment
-    section = rod_section(robot, settings)
 
-    sc = exu.SystemContainer()
-    mbs = sc.AddSystem()
-    ground = mbs.AddObject(eii.ObjectGround(name="ground"))
-    ground_node = mbs.AddNode(eii.NodePointGround(name="ground/node"))
-    ground_coord = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+@dataclass
+class _Assembly:
+    """The system under construction and the item builders the parts share (see :func:`build_model`)."""
 
-    def rigid_body(name: str, pos, angle: float, mass: float, inertia_diag, gravity: bool = True) -> tuple[int, int]:
+    mbs: Any
+    gravity: np.ndarray
+    ground_coord: int
+
+    def rigid_body(self, name: str, pos, angle: float, mass: float, inertia_diag,
+                   gravity: bool = True) -> tuple[int, int]:
+        eii, mbs = item_interface(), self.mbs
         n = mbs.AddNode(eii.NodeRigidBodyRxyz(name=f"{name}/node", referenceCoordinates=list(pos) + [0.0, 0.0, angle]))
         b = mbs.AddObject(eii.ObjectRigidBody(name=name, nodeNumber=n, mass=mass,
                                               inertia=list(inertia_diag) + [0.0, 0.0, 0.0]))
-        if gravity and np.any(g):
+        if gravity and np.any(self.gravity):
             mk = mbs.AddMarker(eii.MarkerBodyMass(name=f"{name}/mass", bodyNumber=b))
-            mbs.AddLoad(eii.LoadMassProportional(name=f"{name}/gravity", markerNumber=mk, loadVector=list(g)))
+            mbs.AddLoad(eii.LoadMassProportional(name=f"{name}/gravity", markerNumber=mk, loadVector=list(self.gravity)))
         return n, b
 
-    def clamp(name: str, body: int, local_pos, node: int, axes=(1, 1, 1, 1, 1, 1)) -> int:
+    def clamp(self, name: str, body: int, local_pos, node: int, axes=(1, 1, 1, 1, 1, 1)) -> int:
+        eii, mbs = item_interface(), self.mbs
         m0 = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=body, localPosition=[float(v) for v in local_pos]))
         m1 = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=node))
         return mbs.AddObject(eii.ObjectJointGeneric(name=name, markerNumbers=[m0, m1], constrainedAxes=list(axes)))
 
-    # -- motors (transmission): motor 2 drives both outer chains through one body
-    motor_nodes, motor_constraints = {}, {}
-    motor_bodies = {}
+
+def _add_motors(a: _Assembly) -> tuple[dict, dict, dict]:
+    """The motor bodies, each held by six coordinate constraints (the rz one drives it); motor 2 drives both
+    outer chains through one body (the transmission). Returns (nodes, rz constraints, bodies) by motor."""
+    eii = item_interface()
+    motor_nodes, motor_constraints, motor_bodies = {}, {}, {}
     for i, m in enumerate(("motor1", "motor2")):
-        n, b = rigid_body(m, (0.0, 0.0, 0.0), q0[i], _MOTOR_MASS_KG, [_MOTOR_INERTIA_KG_M2] * 3, gravity=False)
+        n, b = a.rigid_body(m, (0.0, 0.0, 0.0), ASSEMBLY_Q_RAD[i], _MOTOR_MASS_KG, [_MOTOR_INERTIA_KG_M2] * 3,
+                            gravity=False)
         for c in range(6):
-            mc = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n, coordinate=c))
-            obj = mbs.AddObject(eii.ObjectConnectorCoordinate(name=f"{m}/coord{c}", markerNumbers=[ground_coord, mc],
-                                                              offset=0.0))
+            mc = a.mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n, coordinate=c))
+            obj = a.mbs.AddObject(eii.ObjectConnectorCoordinate(name=f"{m}/coord{c}",
+                                                                markerNumbers=[a.ground_coord, mc], offset=0.0))
             if c == 5:
                 motor_constraints[m] = obj
         motor_nodes[m], motor_bodies[m] = n, b
+    return motor_nodes, motor_constraints, motor_bodies
 
-    # -- EE and outer-tip bodies on the joint axis
-    tip_r = rb + L + rt
-    d0 = np.array([math.cos(q0[0]), math.sin(q0[0]), 0.0])
-    ee_pos = tip_r * d0
-    ee_node, ee_body = rigid_body("ee", ee_pos, q0[0], ee.mass_kg, ee.inertia_kg_m2)
+
+def _add_end_effector(a: _Assembly, robot: RobotParams, settings: ExudynSettings) -> dict[str, int]:
+    """The EE body and the outer-tip body on the joint axis, their revolute joint and the imperfection load."""
+    eii, mbs = item_interface(), a.mbs
+    geo, ch, sp, ee = robot.geometry, robot.chains, robot.spacers, robot.end_effector
+    q0 = ASSEMBLY_Q_RAD
+    tip_r = geo.rigid_base_length_m + geo.flexible_length_m + geo.rigid_tip_length_m
+    ee_pos = tip_r * np.array([math.cos(q0[0]), math.sin(q0[0]), 0.0])
+    ee_node, ee_body = a.rigid_body("ee", ee_pos, q0[0], ee.mass_kg, ee.inertia_kg_m2)
     if any(ee.com_offset_m):
         raise NotImplementedError("build_model: end_effector.com_offset_m must be [0, 0, 0] (centre of mass on the "
                                   f"joint axis) for the Exudyn backend, got {ee.com_offset_m}")
     n_outer_spacers = 2  # outer tip body carries both outer chains' clamps: give it two spacers' worth of mass
-    w, ls = sp.width_m, sp.length_along_rod_m
-
-    def box_inertia(m: float, a: float, b: float, c: float) -> list[float]:
-        return [m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12]
-
-    span_outer = 2 * ch.outer_chain_offset_m + (ch.outer_rods - 1) * h + robot.rods.diameter_m
+    span_outer = 2 * ch.outer_chain_offset_m + (ch.outer_rods - 1) * ch.rod_spacing_m + robot.rods.diameter_m
     ot_mass = n_outer_spacers * sp.mass_kg
-    outer_tip_node, outer_tip_body = rigid_body("outer_tip", ee_pos, q0[1], ot_mass,
-                                                box_inertia(ot_mass, ls, w, span_outer))
+    outer_tip_node, outer_tip_body = a.rigid_body("outer_tip", ee_pos, q0[1], ot_mass,
+                                                  _box_inertia(ot_mass, sp.length_along_rod_m, sp.width_m, span_outer))
     me = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ee_body, localPosition=[0.0, 0.0, 0.0]))
     mo = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=outer_tip_body, localPosition=[0.0, 0.0, 0.0]))
     ee_joint = mbs.AddObject(eii.ObjectJointGeneric(name="ee_joint", markerNumbers=[me, mo],
@@ -331,44 +326,78 @@ def build_model(robot: RobotParams, settings: ExudynSettings | None = None) -> E
     mi = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=ee_node))
     imperfection = mbs.AddLoad(eii.LoadForceVector(name="ee/imperfection", markerNumber=mi,
                                                    loadVector=[0.0, 0.0, settings.imperfection_force_n]))
+    return {"ee_node": ee_node, "ee_body": ee_body, "outer_tip_node": outer_tip_node,
+            "outer_tip_body": outer_tip_body, "ee_joint": ee_joint, "imperfection_load": imperfection}
 
-    # -- chains
+
+def _add_chains(a: _Assembly, robot: RobotParams, settings: ExudynSettings, motor_bodies: dict,
+                ee: dict[str, int]) -> dict[str, dict]:
+    """Every chain: its spacer bodies, its rods (beam elements) and the clamps of each rod to the motor, the
+    spacers and its tip body. Returns the handles (chains, rod_nodes, rod_elements, clamps, spacer_bodies,
+    spacer_nodes) by name."""
+    geo, ch, sp = robot.geometry, robot.chains, robot.spacers
+    q0, h = ASSEMBLY_Q_RAD, ch.rod_spacing_m
+    L, rb, rt = geo.flexible_length_m, geo.rigid_base_length_m, geo.rigid_tip_length_m
+    n_el = (ch.connecting_constraints + 1) * settings.elements_per_segment
+    section = rod_section(robot, settings)
     chains = {
-        "inner": {"motor": "motor1", "z": rod_z_offsets(ch.inner_rods, h, 0.0), "tip_body": ee_body, "centre": 0.0},
+        "inner": {"motor": "motor1", "z": rod_z_offsets(ch.inner_rods, h, 0.0), "tip_body": ee["ee_body"],
+                  "centre": 0.0},
         "outer_pos": {"motor": "motor2", "z": rod_z_offsets(ch.outer_rods, h, ch.outer_chain_offset_m),
-                      "tip_body": outer_tip_body, "centre": ch.outer_chain_offset_m},
+                      "tip_body": ee["outer_tip_body"], "centre": ch.outer_chain_offset_m},
         "outer_neg": {"motor": "motor2", "z": rod_z_offsets(ch.outer_rods, h, -ch.outer_chain_offset_m),
-                      "tip_body": outer_tip_body, "centre": -ch.outer_chain_offset_m},
+                      "tip_body": ee["outer_tip_body"], "centre": -ch.outer_chain_offset_m},
     }
     s_sp = spacer_arclengths(L, ch.connecting_constraints)
-    rod_nodes, rod_elements, clamps = {}, {}, {}
-    spacer_bodies, spacer_nodes = {}, {}
+    out = {"chains": chains, "rod_nodes": {}, "rod_elements": {}, "clamps": {}, "spacer_bodies": {},
+           "spacer_nodes": {}}
+    clamps = out["clamps"]
     for cname, c in chains.items():
         angle = q0[0] if c["motor"] == "motor1" else q0[1]
         d = np.array([math.cos(angle), math.sin(angle), 0.0])
         c["spacer_s_m"] = s_sp
         span = (len(c["z"]) - 1) * h + robot.rods.diameter_m
-        spacer_bodies[cname], spacer_nodes[cname] = [], []
+        bodies, nodes_sp = out["spacer_bodies"].setdefault(cname, []), out["spacer_nodes"].setdefault(cname, [])
         for k, s in enumerate(s_sp):
-            n, b = rigid_body(f"{cname}/spacer{k}", d * (rb + s) + np.array([0, 0, c["centre"]]), angle, sp.mass_kg,
-                              box_inertia(sp.mass_kg, ls, w, span))
-            spacer_bodies[cname].append(b)
-            spacer_nodes[cname].append(n)
+            n, b = a.rigid_body(f"{cname}/spacer{k}", d * (rb + s) + np.array([0, 0, c["centre"]]), angle, sp.mass_kg,
+                                _box_inertia(sp.mass_kg, sp.length_along_rod_m, sp.width_m, span))
+            bodies.append(b)
+            nodes_sp.append(n)
         for j, z in enumerate(c["z"]):
             rname = f"{cname}/rod{j}"
-            nodes, els = add_rod(mbs, rname, d * rb + np.array([0.0, 0.0, z]), angle, L, n_el, section,
-                                  robot.rods.radius_m, g)
-            rod_nodes[rname], rod_elements[rname] = nodes, els
-            clamps[f"{rname}/base"] = clamp(f"{rname}/base", motor_bodies[c["motor"]], (rb, 0.0, z), nodes[0])
+            nodes, els = add_rod(a.mbs, rname, d * rb + np.array([0.0, 0.0, z]), angle, L, n_el, section,
+                                 robot.rods.radius_m, a.gravity)
+            out["rod_nodes"][rname], out["rod_elements"][rname] = nodes, els
+            clamps[f"{rname}/base"] = a.clamp(f"{rname}/base", motor_bodies[c["motor"]], (rb, 0.0, z), nodes[0])
             for k in range(len(s_sp)):
                 node = nodes[(k + 1) * settings.elements_per_segment]
-                clamps[f"{rname}/spacer{k}"] = clamp(f"{rname}/spacer{k}", spacer_bodies[cname][k],
-                                                     (0.0, 0.0, z - c["centre"]), node)
-            clamps[f"{rname}/tip"] = clamp(f"{rname}/tip", c["tip_body"], (-rt, 0.0, z), nodes[-1])
+                clamps[f"{rname}/spacer{k}"] = a.clamp(f"{rname}/spacer{k}", bodies[k],
+                                                       (0.0, 0.0, z - c["centre"]), node)
+            clamps[f"{rname}/tip"] = a.clamp(f"{rname}/tip", c["tip_body"], (-rt, 0.0, z), nodes[-1])
+    return out
+
+
+def build_model(robot: RobotParams, settings: ExudynSettings | None = None) -> ExudynModel:
+    """Build the Exudyn model of ``robot`` at the assembly pose (both motors at -90 deg).
+
+    Returns an :class:`ExudynModel` (assembled; motor angles = assembly pose).
+    ``robot.model.outer_legs`` does not matter here: the detailed model always
+    has both outer chains at +-z_o (that is what it checks the lumped leg against).
+    Composed of part builders, called in this order (the order fixes Exudyn's
+    item numbers): ground, motors, end effector, chains.
+    """
+    exu, eii = exudyn_module(), item_interface()
+    settings = settings or ExudynSettings()
+    require_coaxial(robot)
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    mbs.AddObject(eii.ObjectGround(name="ground"))
+    ground_node = mbs.AddNode(eii.NodePointGround(name="ground/node"))
+    ground_coord = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+    a = _Assembly(mbs, np.asarray(robot.model.gravity_m_per_s2, dtype=float), ground_coord)
+    motor_nodes, motor_constraints, motor_bodies = _add_motors(a)
+    ee = _add_end_effector(a, robot, settings)
+    parts = _add_chains(a, robot, settings, motor_bodies, ee)
     mbs.Assemble()
-    return ExudynModel(robot=robot, settings=settings, system_container=sc, mbs=mbs, q_ref_rad=tuple(q0),
-                       motor_nodes=motor_nodes, motor_constraints=motor_constraints, ee_node=ee_node,
-                       ee_body=ee_body, outer_tip_node=outer_tip_node, outer_tip_body=outer_tip_body,
-                       ee_joint=ee_joint, spacer_bodies=spacer_bodies, spacer_nodes=spacer_nodes,
-                       rod_nodes=rod_nodes, rod_elements=rod_elements, clamps=clamps,
-                       imperfection_load=imperfection, chains=chains)
+    return ExudynModel(robot=robot, settings=settings, system_container=sc, mbs=mbs, q_ref_rad=tuple(ASSEMBLY_Q_RAD),
+                       motor_nodes=motor_nodes, motor_constraints=motor_constraints, **ee, **parts)
