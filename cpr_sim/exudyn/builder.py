@@ -48,8 +48,8 @@ SHEAR_COEFFICIENT_CIRCLE = 6 * 1.3 / (7 + 6 * 0.3)
 
 # Transmission bodies: fully guided by the motor constraints, so their inertia
 # only has to make the mass matrix regular (values chosen, not physical).
-_MOTOR_MASS_KG = 0.05
-_MOTOR_INERTIA_KG_M2 = 1e-5
+MOTOR_MASS_KG = 0.05
+MOTOR_INERTIA_KG_M2 = 1e-5
 
 
 
@@ -291,7 +291,7 @@ def _add_motors(a: _Assembly) -> tuple[dict, dict, dict]:
     eii = item_interface()
     motor_nodes, motor_constraints, motor_bodies = {}, {}, {}
     for i, m in enumerate(("motor1", "motor2")):
-        n, b = a.rigid_body(m, (0.0, 0.0, 0.0), ASSEMBLY_Q_RAD[i], _MOTOR_MASS_KG, [_MOTOR_INERTIA_KG_M2] * 3,
+        n, b = a.rigid_body(m, (0.0, 0.0, 0.0), ASSEMBLY_Q_RAD[i], MOTOR_MASS_KG, [MOTOR_INERTIA_KG_M2] * 3,
                             gravity=False)
         for c in range(6):
             mc = a.mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n, coordinate=c))

@@ -29,7 +29,7 @@ from typing import Any
 from ..chains import rod_z_offsets, spacer_arclengths
 from ..params import RobotParams, robot_to_toml
 from ..paths import ASSEMBLY_Q_RAD
-from .builder import _MOTOR_INERTIA_KG_M2, _MOTOR_MASS_KG, beam_section_matrices
+from .builder import MOTOR_INERTIA_KG_M2, MOTOR_MASS_KG, beam_section_matrices
 from .settings import ExudynSettings
 
 __all__ = ["export_model", "model_data"]
@@ -73,8 +73,8 @@ def model_data(robot: RobotParams, settings: ExudynSettings) -> dict[str, Any]:
         "spacer_mass_kg": sp.mass_kg,
         "section": {"stiffness": sec["stiffness"].tolist(), "damping": sec["damping"].tolist(),
                     "mass_per_length_kg_per_m": float(sec["mass_per_length"]), "inertia": sec["inertia"].tolist()},
-        "motor_mass_kg": _MOTOR_MASS_KG,
-        "motor_inertia_kg_m2": [_MOTOR_INERTIA_KG_M2] * 3,
+        "motor_mass_kg": MOTOR_MASS_KG,
+        "motor_inertia_kg_m2": [MOTOR_INERTIA_KG_M2] * 3,
         "ee_mass_kg": ee.mass_kg,
         "ee_inertia_kg_m2": list(ee.inertia_kg_m2),
         "outer_tip_mass_kg": ot_mass,
