@@ -35,6 +35,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="if --out holds results of other inputs (robot, case, version), remove them and recompute "
                         "instead of refusing")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--strict", action="store_true",
+                   help="exit with status 1 if a goal of the validation is missed (the verdict lines say which)")
     p.set_defaults(func=_validate)
     r = sub.add_parser("report", help="rebuild summary.json and the report of a validation folder from its cache",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -43,6 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _print_summary(summary: dict) -> None:
+    from ..validation.metrics import Verdict
+
     for curve in ("T2a", "TL"):
         for eng, t in summary["tables"].get(curve, {}).items():
             s = t["e_q_deg"]
@@ -60,6 +64,13 @@ def _print_summary(summary: dict) -> None:
         print(f"  confusion {eng:7s} agreement: {', '.join(parts)}")
     for f in summary.get("failures", []):
         print(f"  FAILED {f['file']}: {f['message'][:160]}")
+    verdict = [Verdict.from_json(v) for v in summary.get("verdict", [])]
+    if verdict:
+        met = sum(v.met is True for v in verdict)
+        missed = sum(v.met is False for v in verdict)
+        print(f"verdict: {met} of {len(verdict)} goals met, {missed} missed")
+        for v in verdict:
+            print("  " + v.line())
 
 
 def _write_report(out: Path, command: str | None) -> list[Path]:
@@ -88,9 +99,14 @@ def _validate(args: argparse.Namespace) -> int:
         raise CliError(str(exc)) from None
     written = _write_report(args.out, command)
     print(f"validation case {case.name!r} -> {args.out}")
-    _print_summary(summary.to_json())
+    js = summary.to_json()
+    _print_summary(js)
     for p in written:
         print(f"wrote {p}")
+    missed = [v for v in js["verdict"] if v["verdict"] == "missed"]
+    if args.strict and missed:
+        print(f"validation: {len(missed)} goal(s) missed (--strict)", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -106,7 +122,11 @@ def _report(args: argparse.Namespace) -> int:
 
     manifest = read_json(args.out / "manifest.json", expect=dict)
     check_result_files(args.out)      # a truncated or incomplete task file: refuse, name it (validate recomputes it)
-    case = load_case(manifest["case"]["source"]) if manifest["case"].get("source") else None
+    try:    # the case file the run was made from, for the notes that need its settings
+        case = load_case(manifest["case"]["source"]) if manifest["case"].get("source") else None
+    except ValueError as exc:
+        print(f"cpr-sim report: note: {exc}; the summary is rebuilt from the results alone", file=sys.stderr)
+        case = None
     summary = summarize(args.out, case).to_json()
     old = args.out / "summary.json"
     if old.is_file():

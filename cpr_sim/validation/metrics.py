@@ -27,7 +27,7 @@ from .records import Curve, PerturbedConfiguration, RampCase, StablePoint, Statu
 __all__ = ["e_q", "e_p", "e_m", "closest_point", "stats", "Stats", "CurveTable", "StableStats", "ConfusionCounts",
            "confusion_counts", "agrees", "region_counts", "variants_present", "FailureKind", "Failure", "failures",
            "Summary", "summarize", "summarize_records", "PAPER_TABLES", "PAPER_COUNTS", "PAPER_STABLE_EM_MM",
-           "GOALS"]
+           "GOALS", "Verdict", "verdicts", "SMALL_SAMPLE"]
 
 #: The paper's experimental numbers (Tables 1 and 2; stable points Section 5.4): context, not targets.
 PAPER_TABLES = {
@@ -300,6 +300,81 @@ def failures(records: Iterable[Any], unreadable: Iterable[tuple[str, str]] = ())
     return out
 
 
+# --------------------------------------------------------------------------------------------- verdict
+#: below this many cases a mean or a rate is reported with a small-sample warning
+SMALL_SAMPLE = 5
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One goal for one engine: the measured value, the goal, and met / missed / not measured."""
+
+    goal: str                 # what is measured, e.g. "T2a e_q mean"
+    engine: str
+    measured: float | None
+    target: float
+    unit: str                 # "deg", "mm", "%", "" (a count)
+    at_most: bool             # the goal is measured <= target (else >=)
+    n: int                    # how many cases the measurement rests on
+
+    @property
+    def met(self) -> bool | None:
+        if self.measured is None:
+            return None
+        return self.measured <= self.target if self.at_most else self.measured >= self.target
+
+    @property
+    def word(self) -> str:
+        return {True: "met", False: "missed", None: "not measured"}[self.met]
+
+    @property
+    def small_sample(self) -> bool:
+        return 0 < self.n < SMALL_SAMPLE
+
+    def format(self, v: float) -> str:
+        """A value of this goal as the report and the terminal show it."""
+        return f"{v:.0f}" if self.unit in ("", "%") else f"{v:.2f}"
+
+    def line(self) -> str:
+        """One line for the terminal: ``MET          T2a e_q mean, mujoco: 0.99 deg (goal <= 1.00 deg, n = 3; small sample)``."""
+        unit = f" {self.unit}" if self.unit else ""
+        got = "—" if self.measured is None else self.format(self.measured) + unit
+        cmp = "<=" if self.at_most else ">="
+        warn = "; small sample" if self.small_sample else ""
+        return f"{self.word.upper():12s} {self.goal}, {self.engine}: {got} " \
+               f"(goal {cmp} {self.format(self.target)}{unit}, n = {self.n}{warn})"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"goal": self.goal, "engine": self.engine, "measured": self.measured, "target": self.target,
+                "unit": self.unit, "at_most": self.at_most, "n": self.n, "verdict": self.word}
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, Any]) -> "Verdict":
+        return cls(d["goal"], d["engine"], d["measured"], d["target"], d["unit"], d["at_most"], d["n"])
+
+
+def verdicts(summary: "Summary") -> tuple[Verdict, ...]:
+    """Every goal of :data:`GOALS` per engine: e_q mean per curve, every ramp finding its event, stable-point
+    EE error mean, agreement of the perturbed configurations with the (spatial) reference."""
+    out: list[Verdict] = []
+    for curve in (Curve.T2A, Curve.TL):
+        for eng, t in summary.tables.get(curve, {}).items():
+            e = t.errors["e_q_deg"]
+            out.append(Verdict(f"{curve.value} e_q mean", eng, e.mean, GOALS["e_q_deg"], "deg", True, e.n))
+            out.append(Verdict(f"{curve.value} events found", eng, float(t.events) if t.cases else None,
+                               float(t.cases), "", False, t.cases))
+    for eng, st in summary.stable_points.items():
+        out.append(Verdict("stable points EE error mean", eng, st.error.mean, GOALS["stable_mm"], "mm", True,
+                           st.error.n))
+    for eng, per in summary.confusion.items():
+        k = per.get(Variant.SPATIAL)
+        if k is not None:
+            a = None if k.agreement is None else 100.0 * k.agreement
+            out.append(Verdict("stability agreement (spatial reference)", eng, a,
+                               100.0 * GOALS["confusion_agreement"], "%", False, k.decided))
+    return tuple(out)
+
+
 # --------------------------------------------------------------------------------------------- summary
 @dataclass(frozen=True)
 class Summary:
@@ -320,7 +395,8 @@ class Summary:
              "paper": self.paper, "stable_points": {e: s.to_json() for e, s in self.stable_points.items()},
              "confusion": {e: {v.value: k.to_json() for v, k in cs.items()} for e, cs in self.confusion.items()},
              "notes": list(self.notes), "goals": self.goals, "engines": list(self.engines),
-             "failures": [{"file": f.label, "message": f.message} for f in self.failures]}
+             "failures": [{"file": f.label, "message": f.message} for f in self.failures],
+             "verdict": [v.to_json() for v in verdicts(self)]}
         if self.wall_time_s_this_run is not None:
             d["wall_time_s_this_run"] = self.wall_time_s_this_run
         return d

@@ -231,3 +231,47 @@ def test_chromium_renders_report(results_dir, chromium, tmp_path):
     ink = (img[..., :3] < 0.9).any(axis=2)
     assert ink.mean() > 0.02  # text, tables and figures, not a blank page
     assert ink[2000:].mean() > 0.005  # content well down the page (figures decoded), not only a header
+
+
+def test_verdict_first_in_words_and_in_the_summary(results_dir):
+    """The report opens with the verdict (met / missed in words, colour second), provenance collapsed after it;
+    summary.json carries the same verdict lines the terminal prints."""
+    from cpr_sim.validation.metrics import GOALS, Verdict, verdicts
+    from cpr_sim.validation.report.results import load_results
+
+    r = load_results(results_dir)
+    vs = verdicts(r.summary)
+    assert vs and {v.word for v in vs} <= {"met", "missed", "not measured"}
+    for v in vs:   # each verdict follows from its numbers and the goal
+        if v.measured is not None:
+            assert v.met == (v.measured <= v.target if v.at_most else v.measured >= v.target)
+    eq = [v for v in vs if v.goal.endswith("e_q mean")]
+    assert eq and all(v.target == GOALS["e_q_deg"] for v in eq)
+    page = write_report(results_dir)["html"].read_text()
+    top = page.index('id="verdict"')
+    assert top < page.index('id="provenance"') and top < page.index("Table 1")
+    assert "MET" in page[top:top + 20000] or "MISSED" in page[top:top + 20000]
+    assert page.index("<details>") < page.index('id="provenance"')       # provenance is collapsed
+    line = vs[0].line()
+    assert line.split()[0] in ("MET", "MISSED", "NOT") and vs[0].goal in line and "goal" in line
+    assert Verdict.from_json(vs[0].to_json()) == vs[0]
+
+
+def test_strict_exits_1_when_a_goal_is_missed(results_dir, capsys, monkeypatch):
+    """`cpr-sim validate --strict`: status 1 when the verdict has a missed goal, and the verdict lines printed."""
+    from cpr_sim.cli import validate_cmds
+    from cpr_sim.validation.report.results import load_results
+
+    summary = load_results(results_dir).summary
+    monkeypatch.setattr("cpr_sim.validation.runner.run_validation", lambda *a, **k: summary)
+    monkeypatch.setattr("cpr_sim.io.check_writable_dir", lambda *a, **k: None)
+    import argparse
+
+    args = argparse.Namespace(case="quick", out=results_dir, jobs=1, scheduler=None, quiet=True, force=False,
+                              scheduler_timeout=1.0, strict=True)
+    missed = any(v["verdict"] == "missed" for v in summary.to_json()["verdict"])
+    assert validate_cmds._validate(args) == (1 if missed else 0)
+    out = capsys.readouterr().out
+    assert "verdict:" in out and ("MISSED" in out) == missed
+    args.strict = False
+    assert validate_cmds._validate(args) == 0

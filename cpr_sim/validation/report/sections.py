@@ -14,6 +14,7 @@ from typing import Any
 
 from ..metrics import GOALS, PAPER_COUNTS, PAPER_STABLE_EM_MM, PAPER_TABLES, Failure, confusion_counts, failures, \
     region_counts
+from ..metrics import verdicts
 from ..records import Curve, RampCase, StablePoint, Status, StiffnessStudy, TaskFailure, VideoRender
 from .document import Cell, Doc, Table, fmt, fmt_vec, num, sci
 from .results import Results
@@ -56,6 +57,32 @@ def _kv(label: str, value) -> list[Cell]:
 
 
 # ------------------------------------------------------------------------------------------ 1. provenance
+def section_verdict(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    """What passed, first: per goal and engine the measured value, the goal and met / missed in words."""
+    doc.h(2, "Verdict", "verdict")
+    vs = verdicts(r.summary)
+    if not vs:
+        doc.p("No goal could be measured: no engine result in this folder (" + NOT_RUN + ").", cls="notrun")
+        return
+    rows = []
+    for v in vs:
+        unit = f" {v.unit}" if v.unit else ""
+        got = "—" if v.measured is None else v.format(v.measured) + unit
+        n = f"{v.n}" + (" (small sample)" if v.small_sample else "")
+        rows.append([Cell(v.goal, "l"), Cell(v.engine, "l"), got,
+                     f"{'≤' if v.at_most else '≥'} {v.format(v.target)}{unit}", Cell(n, "l"),
+                     Cell([("b", v.word.upper())], {True: "ok", False: "miss", None: None}[v.met])])
+    met = sum(v.met is True for v in vs)
+    missed = sum(v.met is False for v in vs)
+    doc.p([("b", f"{met} of {len(vs)} goals met, {missed} missed"),
+           f", {len(vs) - met - missed} not measured." if len(vs) - met - missed else "."])
+    doc.table(Table([Cell("goal", "l"), Cell("engine", "l"), "measured", "goal", Cell("cases", "l"), "verdict"], rows))
+    doc.p("The verdict is written out in words (MET, MISSED, NOT MEASURED); the cell colour repeats it "
+          "(green: met, red: missed). Means and rates from fewer than 5 cases are marked 'small sample': "
+          "read them as indications, not as statistics. Details, tables and the reasons for every missed goal "
+          "follow; provenance and parameters are collapsed below.", cls="context")
+
+
 def section_provenance(doc: Doc, r: Results, ctx: "ReportContext") -> None:
     doc.h(2, "1. How this report was made", "provenance")
     m = r.manifest
@@ -401,13 +428,22 @@ class ReportContext:
 
 
 SECTIONS: tuple[Callable[[Doc, Results, ReportContext], None], ...] = (
-    section_provenance, section_parameters, section_maps, section_tables, section_stable, section_confusion,
-    section_stiffness, section_failures, section_videos, section_notes)
+    section_verdict, section_provenance, section_parameters, section_maps, section_tables, section_stable,
+    section_confusion, section_stiffness, section_failures, section_videos, section_notes)
+
+#: sections shown collapsed (``<details>``) under their title: long reference material, not results
+COLLAPSED = {section_provenance: "1. How this report was made (command, versions, case settings)",
+             section_parameters: "2. Robot parameters (given and assumed values)"}
 
 
 def write_sections(r: Results, ctx: ReportContext) -> Doc:
-    """The report body: every section of :data:`SECTIONS` in order."""
+    """The report body: every section of :data:`SECTIONS` in order, the verdict first."""
     doc = Doc()
     for section in SECTIONS:
-        section(doc, r, ctx)
+        if section in COLLAPSED:
+            sub = Doc()
+            section(sub, r, ctx)
+            doc.details(COLLAPSED[section], sub)
+        else:
+            section(doc, r, ctx)
     return doc
