@@ -376,7 +376,7 @@ def verdicts(summary: "Summary") -> tuple[Verdict, ...]:
 
 
 # --------------------------------------------------------------------------------------------- summary
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Summary:
     """What ``summary.json`` holds: Tables 1-2 per engine, stable points, confusion, notes, goals, failures."""
 
@@ -389,6 +389,13 @@ class Summary:
     wall_time_s_this_run: float | None = None
     paper: Mapping[str, Any] = field(default_factory=lambda: PAPER_TABLES)
     goals: Mapping[str, float] = field(default_factory=lambda: GOALS)
+
+    def __repr__(self) -> str:
+        vs = verdicts(self)
+        met, missed = sum(v.met is True for v in vs), sum(v.met is False for v in vs)
+        lines = [f"Summary({', '.join(self.engines) or 'no engine'}: {met} of {len(vs)} goals met, {missed} missed, "
+                 f"{len(self.failures)} failed task(s))"] + ["  " + v.line() for v in vs]
+        return "\n".join(lines)
 
     def to_json(self) -> dict[str, Any]:
         d = {"tables": {c.value: {e: t.to_json() for e, t in ts.items()} for c, ts in self.tables.items()},
