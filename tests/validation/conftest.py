@@ -135,9 +135,18 @@ def _stiffness(root: Path) -> None:
         {"literal": 129.6, "with_rod_torsion": 173.4}, ("TEST DATA: torsion identified from a twist test.",)))
 
 
+def _tiny_mp4(path: Path) -> None:
+    """A real 1 s H.264 MP4 (10 frames of 64 x 48), so that a browser can load the embedded video."""
+    import imageio.v2 as imageio
+    import numpy as np
+
+    frames = [np.full((48, 64, 3), 25 * k, dtype=np.uint8) for k in range(10)]
+    imageio.mimwrite(path, frames, fps=10, codec="libx264", macro_block_size=16, output_params=["-pix_fmt", "yuv420p"])
+
+
 def _videos(root: Path) -> None:
     (root / "videos" / "T2a_00_mujoco.png").write_bytes(_tiny_png())
-    (root / "videos" / "T2a_00_mujoco.mp4").write_bytes(b"\x00\x00\x00\x18ftypmp42 test data")
+    _tiny_mp4(root / "videos" / "T2a_00_mujoco.mp4")
     snap = Event("snap", 40, 3.2, (0.1, -1.2), (0.2, -0.3, 0.0), "TEST DATA: snap")
     _write(root / "videos" / "snap_t2a.json",
            VideoRender("videos/T2a_00_mujoco.mp4", ("videos/T2a_00_mujoco.png",), 240, (snap,)))

@@ -192,6 +192,14 @@ window.addEventListener('load', function () {
   d.textContent = 'images=' + imgs.length + ' decoded=' + ok.length + ' tables=' +
     document.querySelectorAll('table').length + ' h1=' + document.querySelector('h1').textContent;
   document.body.appendChild(d);
+  var vids = Array.prototype.slice.call(document.querySelectorAll('video'));
+  var v = document.createElement('div');
+  v.id = 'video-check';
+  document.body.appendChild(v);
+  function report() { v.textContent = 'videos=' + vids.length + ' durations=' +
+    vids.map(function (x) { return x.duration; }).join(','); }
+  vids.forEach(function (x) { x.addEventListener('loadedmetadata', report); x.load(); });
+  report();
 });
 </script>"""
 
@@ -220,6 +228,11 @@ def test_chromium_renders_report(results_dir, chromium, tmp_path):
     assert n_img >= 5 and n_ok == n_img, f"{n_ok} of {n_img} images decoded"
     assert n_tab >= 15
     assert m.group(4) == TITLE and f"<title>{TITLE}</title>" in dom
+    # the embedded video (a data URI: the page works when shared alone) loads in the browser
+    v = re.search(r'id="video-check">videos=(\d+) durations=([^<]*)<', dom)
+    assert v and int(v.group(1)) >= 1, dom[-2000:]
+    assert all(float(x) > 0 for x in v.group(2).split(",")), v.group(0)
+    assert 'src="data:video/mp4;base64,' in page
     # the page itself (no probe) renders to a non-blank screenshot
     shot = tmp_path / "report.png"
     res = _chromium(chromium, tmp_path, "--window-size=1200,3000", f"--screenshot={shot}", out["html"].as_uri())

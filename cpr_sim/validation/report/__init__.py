@@ -85,6 +85,16 @@ def _stills(r: Results) -> dict[str, bytes]:
     return out
 
 
+def _videos(r) -> dict[str, bytes]:
+    """The videos of the results folder, embedded in report.html so that the page works when shared alone."""
+    out = {}
+    for name in r.videos:
+        p = Path(r.out_dir) / name
+        if p.is_file():
+            out[name] = p.read_bytes()
+    return out
+
+
 def write_report(out_dir: str | Path, *, command: str | None = None) -> dict[str, Path]:
     """Write report.html, report.md, figures/*.png and the CSVs into ``out_dir`` from its records.
 
@@ -106,7 +116,7 @@ def write_report(out_dir: str | Path, *, command: str | None = None) -> dict[str
     html_path = out_dir / "report.html"
     html_path.write_text(env.get_template("page.html.j2").render(
         title=title, css=Markup(css), toc=TOC,
-        body=Markup(doc.to_html(images, stills))), encoding="utf-8")
+        body=Markup(doc.to_html(images, stills, _videos(r)))), encoding="utf-8")
     md_images = {n: f"figures/{p.name}" for n, p in fig_paths.items()}
     md_images.update({s: s for s in stills})
     md_path = out_dir / "report.md"

@@ -142,8 +142,12 @@ class Doc:
     def details(self, summary: str, doc: "Doc"):
         self.blocks.append(("details", summary, doc))
 
+    def video(self, name: str, caption: str):
+        """An MP4 of the results folder: embedded (data URI, ``<video controls>``) in HTML, linked in Markdown."""
+        self.blocks.append(("video", name, caption))
+
     # -- HTML
-    def to_html(self, images: dict[str, bytes], stills: dict[str, bytes]) -> str:
+    def to_html(self, images: dict[str, bytes], stills: dict[str, bytes], videos: dict[str, bytes] | None = None) -> str:
         out = []
         for b in self.blocks:
             k = b[0]
@@ -167,8 +171,18 @@ class Doc:
                 out.append(f'<figure><img src="{uri}" alt="{html.escape(cap, quote=True)}">'
                            f"<figcaption>{html.escape(cap)}</figcaption></figure>")
             elif k == "details":
-                out.append(f"<details><summary>{html.escape(b[1])}</summary>{b[2].to_html(images, stills)}"
+                out.append(f"<details><summary>{html.escape(b[1])}</summary>{b[2].to_html(images, stills, videos)}"
                            "</details>")
+            elif k == "video":
+                _, name, cap = b
+                data = (videos or {}).get(name)
+                if data is None:
+                    out.append(f'<p class="notrun">video {html.escape(name)}: file missing</p>')
+                    continue
+                uri = "data:video/mp4;base64," + base64.b64encode(data).decode("ascii")
+                out.append(f'<figure><video controls preload="metadata" style="max-width:100%" src="{uri}" '
+                           f'title="{html.escape(cap, quote=True)}"></video>'
+                           f"<figcaption>{html.escape(cap)}</figcaption></figure>")
             elif k == "table":
                 out.append(_table_html(b[1]))
         return "\n".join(out)
@@ -192,6 +206,9 @@ class Doc:
                     out.append(f"![{_md_esc(cap)}]({image_paths[name]})\n\n*{_md_esc(cap)}*")
             elif k == "details":
                 out.append(f"**{b[1]}**\n\n" + b[2].to_md(image_paths))
+            elif k == "video":
+                _, name, cap = b
+                out.append(f"[video: {_md_esc(cap)}]({name})")
             elif k == "table":
                 out.append(_table_md(b[1]))
         return "\n\n".join(out) + "\n"

@@ -387,22 +387,45 @@ def section_failures(doc: Doc, r: Results, ctx: "ReportContext") -> None:
 
 
 # ---------------------------------------------------------------------------------------------- 9. videos
+def _event_text(e) -> str:
+    return f"{e.kind} at t = {e.time_s:.2f} s, q = ({e.q_exp_deg[0]:.2f}, {e.q_exp_deg[1]:.2f}) deg"
+
+
+def _still_caption(still: str, v: VideoRender) -> str:
+    """Caption of a still of ``v`` (``<stem>_before.png`` at the event, ``<stem>_after.png`` after it)."""
+    ev = v.events[0] if v.events else None
+    if ev is None:
+        return f"still {still}"
+    if still.endswith("_before.png"):
+        return f"at the {ev.kind}: {_event_text(ev)} (last frame before it)"
+    if still.endswith("_after.png"):
+        return f"after the {ev.kind}: later frame of the same ramp ({still})"
+    return f"still {still} ({_event_text(ev)})"
+
+
 def section_videos(doc: Doc, r: Results, ctx: "ReportContext") -> None:
     doc.h(2, "9. Videos", "videos")
+    shown: set[str] = set()
     for v in r.video_tasks:
         if isinstance(v, TaskFailure):
             doc.p(f"Rendering {v.file} failed (see Failures): {v.message}", cls="notrun")
         elif isinstance(v, VideoRender):
-            kinds = ", ".join(str(e.kind) for e in v.events) or "none"
-            doc.p(f"{v.video}: {v.frames} frames; events in the rendered ramp: {kinds}.")
+            events = "; ".join(_event_text(e) for e in v.events) or "no event detected"
+            doc.video(v.video, f"MuJoCo ramp ({v.frames} frames): {events}")
+            doc.p("The video is embedded in this page; the file beside it: ", ("a", v.video, v.video))
+            shown.add(v.video)
+            for still in v.stills:          # in the order they were taken: before, then after the event
+                doc.img(still, _still_caption(still, v))
+                shown.add(still)
     if not r.videos and not r.stills:
         doc.p("Videos: " + NOT_RUN + ".", cls="notrun")
         return
-    if r.videos:
-        doc.p("Videos (relative links; open them next to this report):")
-        doc.ul([[("a", v, v)] for v in r.videos])
-    for s in r.stills:
-        doc.img(s, f"still: {s}")
+    for name in r.videos:
+        if name not in shown:
+            doc.video(name, f"video {name}")
+    for still in r.stills:
+        if still not in shown:
+            doc.img(still, f"still: {still}")
 
 
 # ----------------------------------------------------------------------------------------------- 10. notes
