@@ -41,8 +41,11 @@ square |x|, |y| ≤ 0.6 m about the motor axis (the link is 0.564 m long).
 from __future__ import annotations
 
 import bisect
+import contextlib
 import enum
 import math
+import signal
+import threading
 import time
 from collections import deque
 from collections.abc import Callable, Sequence
@@ -569,6 +572,29 @@ def _guided_chunks(n: int, n_procs: int, salt: int) -> list[np.ndarray]:
     return out
 
 
+@contextlib.contextmanager
+def _signals_held():
+    """Hold SIGINT and SIGTERM back in the main thread: their handlers run when the block ends."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[tuple[int, object]] = []
+    old = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        old[sig] = signal.signal(sig, lambda signum, frame: pending.append((signum, frame)))
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+        for signum, frame in pending[:1]:
+            handler = old[signum]
+            if callable(handler):
+                handler(signum, frame)
+            elif handler == signal.SIG_DFL:
+                signal.raise_signal(signum)
+
+
 def flood_pool(model: CprModel, workers: int):
     """Processes for :func:`flood` (``pool=``): each holds ``model`` (:func:`cpr_sim.parallel.process_pool`)."""
     from ..parallel import process_pool
@@ -682,14 +708,22 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                     if a["reason"][ii, jj] == StopReason.EXPANDED:
                         nxt.append((ii, jj))
 
+            # A level is merged whole or not at all: the outcomes are collected first and merged with
+            # SIGINT/SIGTERM held back, so an interrupt drops the unfinished level (its claims are undone
+            # below) and a resumed flood repeats it exactly. (Merging chunks as they finished left a
+            # half-merged level whose new nodes joined the next frontier early: the resumed map differed.)
             if pool is None or len(tasks) < 16:
-                merge(range(len(tasks)), [_solve_target(model, pt, cands, rules, inv_scale) for pt, cands in tasks])
+                parts = [(range(len(tasks)), [_solve_target(model, pt, cands, rules, inv_scale)
+                                              for pt, cands in tasks])]
             else:
                 chunks = _guided_chunks(len(tasks), n_procs, levels)
-                map_tasks(_solve_chunk, [(rules, [tasks[t] for t in idx]) for idx in chunks], pool, star=True,
-                          on_result=lambda c, outcomes: merge(chunks[c], outcomes))
-            for _, jv in sorted(jumps):
-                recent.append(jv)
+                parts = list(zip(chunks, map_tasks(_solve_chunk, [(rules, [tasks[t] for t in idx]) for idx in chunks],
+                                                   pool, star=True)))
+            with _signals_held():
+                for idx, outcomes in parts:
+                    merge(idx, outcomes)
+                for _, jv in sorted(jumps):
+                    recent.append(jv)
             since_save += len(tasks)
             if bar is not None:
                 bar.update(len(tasks))
