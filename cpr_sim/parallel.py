@@ -32,7 +32,8 @@ from concurrent.futures import Executor, FIRST_COMPLETED, ProcessPoolExecutor, w
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-__all__ = ["START_METHOD", "available_cores", "worker_count", "worker_init", "process_pool", "terminate_pool",
+__all__ = ["START_METHOD", "available_cores", "worker_count", "one_blas_thread", "worker_init", "process_pool",
+           "terminate_pool",
            "map_tasks", "WorkerDied", "SchedulerError", "connect_scheduler"]
 
 START_METHOD = "spawn"
@@ -69,13 +70,22 @@ def worker_count(jobs: int | None, option: str = "--jobs") -> int:
 _BLAS_LIMIT = None
 
 
+def one_blas_thread():
+    """Limit BLAS/OpenMP pools to one thread (a ``threadpoolctl`` limiter; also usable as a context manager).
+
+    Used by :func:`worker_init` for pool workers and around each task that
+    may run where no initialiser ran (a Dask worker, this process).
+    """
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1)
+
+
 def worker_init(initializer: Callable[..., None] | None = None, *initargs: Any) -> None:
     """Initialiser of every worker process: one BLAS thread, SIGINT ignored, then ``initializer(*initargs)``."""
     global _BLAS_LIMIT
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from threadpoolctl import threadpool_limits
-
-    _BLAS_LIMIT = threadpool_limits(limits=1, user_api="blas")
+    _BLAS_LIMIT = one_blas_thread()
     if initializer is not None:
         initializer(*initargs)
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..io import (ResultFileError, StaleResultError, check_fingerprint, fingerprint, read_json, remove_temporaries,
                   versions, write_json)
-from ..parallel import connect_scheduler, map_tasks, worker_count
+from ..parallel import connect_scheduler, map_tasks, one_blas_thread, worker_count
 from .cases import ValidationCase, load_case
 from .protocol import APPROACH_DELTA_DEG, approach_waypoints, closest_point, reference_state, sd_to_q, trace_curves
 
@@ -342,9 +342,7 @@ def execute(case_source: str, out_dir: str, task: Task, digest: str) -> str:
     try:
         # one BLAS thread per task: tasks already run one per core, and OpenBLAS threading made the
         # small dense solves of the Exudyn eigenvalue path ~100x slower on this 2-core machine
-        from threadpoolctl import threadpool_limits
-
-        with threadpool_limits(limits=1):
+        with one_blas_thread():
             res = _TASKS[task.kind](case, out, curves, task.args)
     except KeyboardInterrupt:
         raise
