@@ -30,7 +30,7 @@ import numpy as np
 
 from ..io import (ResultFileError, StaleResultError, check_fingerprint, fingerprint, read_json, remove_temporaries,
                   versions, write_json)
-from ..parallel import connect_scheduler, map_tasks, worker_count
+from ..parallel import connect_scheduler, map_tasks, one_blas_thread, worker_count
 from ..ramps import Event
 from .cases import ValidationCase, load_case
 from ..energy.curves import reference_state, trace_curves
@@ -310,9 +310,7 @@ def execute(case_source: str, out_dir: str, task: Task, digest: str) -> str:
     try:
         # one BLAS thread per task: tasks already run one per core, and OpenBLAS threading made the
         # small dense solves of the Exudyn eigenvalue path ~100x slower on this 2-core machine
-        from threadpoolctl import threadpool_limits
-
-        with threadpool_limits(limits=1):
+        with one_blas_thread():
             res = _TASKS[task.kind](case, out, curves, task.args)
     except KeyboardInterrupt:
         raise
