@@ -123,7 +123,8 @@ def _report(args: argparse.Namespace) -> int:
     manifest = read_json(args.out / "manifest.json", expect=dict)
     check_result_files(args.out)      # a truncated or incomplete task file: refuse, name it (validate recomputes it)
     try:    # the case file the run was made from, for the notes that need its settings
-        case = load_case(manifest["case"]["source"]) if manifest["case"].get("source") else None
+        ref = manifest["case"].get("ref") or manifest["case"].get("source")
+        case = load_case(ref) if ref else None
     except ValueError as exc:
         print(f"cpr-sim report: note: {exc}; the summary is rebuilt from the results alone", file=sys.stderr)
         case = None

@@ -71,6 +71,9 @@ class ValidationCase:
     video: bool = True
     source: str = ""
     extra: dict = field(default_factory=dict)
+    #: what :func:`load_case` takes to load this case again in another process: the packaged case's name, or
+    #: the case file's absolute path (Dask workers and process pools run in other working directories)
+    ref: str = field(default="", compare=False)
 
     def robot(self) -> RobotParams:
         """The robot with the case's primary torsion reading."""
@@ -132,12 +135,14 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
             raise CaseError(f"{p}: validation case file not found; give an existing .toml or a packaged case "
                             f"({', '.join(case_names())})")
         text, path, base = p.read_text(), str(p), p.resolve().parent
+        case_ref = str(p.resolve())
     else:
         res = packaged("validation", str(name_or_path))
         if res is None:
             raise CaseError(f"unknown validation case {str(name_or_path)!r}; available: {', '.join(case_names())}, "
                             "or give a path to a case .toml")
         text, path = res.read_text(), f"{name_or_path} (packaged case)"
+        case_ref = str(name_or_path)
     try:
         d = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -197,4 +202,4 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
         confusion_sigma_deg=tuple(float(x) for x in _need(cf, "sigma_deg", "[confusion] ", list, path)),
         confusion_margin_deg=_num(cf, "margin_deg", "[confusion] ", path),
         stiffness_nb=nb, out_of_plane_threshold_m=_num(th, "out_of_plane_m", "[thresholds] ", path),
-        video=bool(_need(d, "video", "", bool, path)) if "video" in d else True, source=path)
+        video=bool(_need(d, "video", "", bool, path)) if "video" in d else True, source=path, ref=case_ref)

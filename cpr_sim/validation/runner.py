@@ -57,7 +57,7 @@ RESULT_PATHS = ("cases", "stable", "confusion", "videos", "reference", "stiffnes
 def validation_fingerprint(case: ValidationCase) -> dict:
     """Fingerprint of what a validation folder's results depend on: the case and the robot's content."""
     d = case.to_dict()
-    for k in ("source", "robot_path", "name"):
+    for k in ("source", "robot_path", "name", "ref"):
         d.pop(k, None)
     fp = fingerprint(robot=case.robot(), case={"name": case.name, **d})
     fp["labels"]["case"] = f"case {case.name!r} ({case.source})"
@@ -435,7 +435,7 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
         todo = [t for t in tasks if not t.done(out, digest, force=force)]
         bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=f"validation ({case.name})",
                    unit="task", disable=not progress)
-        src = str(Path(case.source).absolute())
+        src = case.ref or case.source
         items = [(src, str(out), t, digest) for t in todo]
         if client is not None:
             executor = client.get_executor(pure=False)

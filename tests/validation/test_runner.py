@@ -209,3 +209,15 @@ def test_results_are_keyed_by_their_inputs(tmp_path, tiny_case, fake_tasks, capl
     assert man["robot"]["path"] == str(nb16) and len(fake_tasks) > n + 2
     files = list(out.glob("*/*.json"))                       # everything recomputed for the new robot
     assert files and all(json.loads(p.read_text())["fingerprint"] == man["fingerprint"]["digest"] for p in files)
+
+
+def test_a_case_loads_again_from_its_ref_in_any_directory(tmp_path, tiny_case, monkeypatch):
+    """Worker processes (and Dask workers, in other working directories) reload the case from ``case.ref``:
+    the packaged case by its name, a case file by its absolute path. (The packaged quick case once reached the
+    workers as the label 'quick (packaged case)' and every task failed.)"""
+    for name in ("quick", "full"):
+        c = load_case(name)
+        assert c.ref == name and load_case(c.ref) == c
+    c = load_case(tiny_case)
+    monkeypatch.chdir(tmp_path)
+    assert Path(c.ref).is_absolute() and load_case(c.ref) == c
