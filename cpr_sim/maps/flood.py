@@ -594,6 +594,99 @@ def flood_pool(model: CprModel, workers: int):
     return process_pool(workers, _worker_init, (model,))
 
 
+def _start(model: CprModel, grid: Grid, seed, state: FloodState | None, settings: FloodSettings) -> FloodState:
+    """A new flood state solved at ``seed`` (checked before any other work), or the given one checked."""
+    if state is None:
+        ij, eq = seed_equilibrium(model, grid, seed, settings.solver)
+        state = FloodState.empty(grid, model, ij)
+        _store(state, *ij, eq, node_values(eq, grid.space))
+        state.arrays["depth"][ij] = 0
+        if state.arrays["reason"][ij] != StopReason.EXPANDED:
+            raise FloodError(f"the seed node {grid._fmt(grid.point(*ij))} converged but cannot be expanded "
+                             f"({StopReason(state.arrays['reason'][ij]).name.lower()}); choose another seed")
+    elif state.grid.shape != grid.shape:
+        raise FloodError(f"the saved flood has grid shape {state.grid.shape}, not {grid.shape}")
+    return state
+
+
+def _claim(state: FloodState, frontier: Sequence[tuple[int, int]],
+           use_predictor: bool) -> dict[tuple[int, int], list[_Candidate]]:
+    """Every frontier node (in order) claims its untried unsolved neighbours; returns target -> candidates.
+
+    The claim is marked ``tried`` on the claimant after it is made, so an interrupt can undo it
+    (:func:`_undo_claims`).
+    """
+    a, grid = state.arrays, state.grid
+    n0, n1 = grid.shape
+    claims: dict[tuple[int, int], list[_Candidate]] = {}
+    for i, j in frontier:
+        for k, (di, dj) in enumerate(NEIGHBOURS):
+            ii, jj = i + di, j + dj
+            if not (0 <= ii < n0 and 0 <= jj < n1) or (a["tried"][i, j] >> k) & 1 or a["solved"][ii, jj]:
+                continue
+            pi, pj = i - di, j - dj
+            zp = lp = None
+            if use_predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
+                zp = 2.0 * state.z[i, j] - state.z[pi, pj]
+                lp = 2.0 * state.lam[i, j] - state.lam[pi, pj]
+            claims.setdefault((ii, jj), []).append(_Candidate(
+                i, j, k, grid.point(i, j), state.z[i, j].copy(), state.lam[i, j].copy(), zp, lp,
+                int(a["negative_eigenvalues"][i, j])))
+            a["tried"][i, j] |= np.uint8(1 << k)
+    return claims
+
+
+def _merge(model: CprModel, state: FloodState, problem: str, targets: list, tasks: list, index: Sequence[int],
+           outcomes: list[_Outcome], merged: set, jumps: list, nxt: list) -> None:
+    """Store the ``outcomes`` of the targets ``index`` of a level: solved nodes, failed claims, stop reasons.
+
+    Every target of a level is a different node, so merging in any order gives the same state (the
+    running-median jumps are appended in target order after the level).
+    """
+    a = state.arrays
+    for t, out in zip(index, outcomes):
+        ii, jj = targets[t]
+        cands = tasks[t][1]
+        for pos in out.failed_from:
+            c = cands[pos]
+            a["failed"][c.i, c.j] |= np.uint8(1 << c.k)
+        if out.used < 0:
+            a["reason"][ii, jj] = out.reason
+            merged.add((ii, jj))
+            continue
+        c = cands[out.used]
+        a["depth"][ii, jj] = a["depth"][c.i, c.j] + 1
+        di, dj = NEIGHBOURS[c.k]
+        a["tried"][ii, jj] |= np.uint8(1 << NEIGHBOURS.index((-di, -dj)))   # not back where it came from
+        eq = Equilibrium(model, out.z, out.lam, True, Status.SUCCESS, "flood node", out.iterations, 0.0, (), problem)
+        _store(state, ii, jj, eq, out.vals)
+        merged.add((ii, jj))
+        if out.jump is not None:
+            jumps.append((t, out.jump))
+        if a["reason"][ii, jj] == StopReason.EXPANDED:
+            nxt.append((ii, jj))
+
+
+def _solve_level(model: CprModel, tasks: list, rules: "_LevelRules", inv_scale: np.ndarray, pool, n_procs: int,
+                 level: int) -> list[tuple[Sequence[int], list[_Outcome]]]:
+    """Solve every target of a level, in this process or in ``pool`` (guided chunks); returns
+    (target indices, their outcomes) per chunk, for :func:`_merge`."""
+    if pool is None or len(tasks) < 16:
+        return [(range(len(tasks)), [_solve_target(model, pt, cands, rules, inv_scale) for pt, cands in tasks])]
+    chunks = _guided_chunks(len(tasks), n_procs, level)
+    return list(zip(chunks, map_tasks(_solve_chunk, [(rules, [tasks[t] for t in idx]) for idx in chunks],
+                                      pool, star=True)))
+
+
+def _undo_claims(state: FloodState, claims: dict, merged: set) -> None:
+    """Mark the claims of an unfinished level untried again, so that a resumed flood repeats the level."""
+    a = state.arrays
+    for target, cands in claims.items():
+        if target not in merged:
+            for c in cands:
+                a["tried"][c.i, c.j] &= np.uint8(~(1 << c.k) & 0xFF)
+
+
 def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
           state: FloodState | None = None, settings: FloodSettings = FloodSettings(), workers: int = 1,
           pool=None, checkpoint: Callable[[FloodState], None] | None = None, desc: str | None = None) -> FloodState:
@@ -613,18 +706,8 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     ``checkpoint(state)`` is called after a level once ``settings.save_every``
     nodes were attempted since the last call, and at the end.
     """
-    if state is None:
-        ij, eq = seed_equilibrium(model, grid, seed, settings.solver)
-        state = FloodState.empty(grid, model, ij)
-        _store(state, *ij, eq, node_values(eq, grid.space))
-        state.arrays["depth"][ij] = 0
-        if state.arrays["reason"][ij] != StopReason.EXPANDED:
-            raise FloodError(f"the seed node {grid._fmt(grid.point(*ij))} converged but cannot be expanded "
-                             f"({StopReason(state.arrays['reason'][ij]).name.lower()}); choose another seed")
-    elif state.grid.shape != grid.shape:
-        raise FloodError(f"the saved flood has grid shape {state.grid.shape}, not {grid.shape}")
+    state = _start(model, grid, seed, state, settings)
     a = state.arrays
-    n0, n1 = grid.shape
     problem = "fgsp" if grid.space == "js" else "igsp"
     step = float(np.max(grid.step)) * 1.001
     solver = replace(settings.solver, max_step_rad=step, max_step_m=step)
@@ -653,67 +736,21 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
             levels += 1
             limit = settings.max_jump * recent.median() if len(recent) >= 8 else settings.first_jump
             rules = _LevelRules(grid.space, problem, solver, predictor_solver, use_predictor, limit)
-            claims = {}
             merged = set()          # targets of this level whose outcome is stored
-            for i, j in frontier:
-                for k, (di, dj) in enumerate(NEIGHBOURS):
-                    ii, jj = i + di, j + dj
-                    if not (0 <= ii < n0 and 0 <= jj < n1) or (a["tried"][i, j] >> k) & 1 or a["solved"][ii, jj]:
-                        continue
-                    pi, pj = i - di, j - dj
-                    zp = lp = None
-                    if use_predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
-                        zp = 2.0 * state.z[i, j] - state.z[pi, pj]
-                        lp = 2.0 * state.lam[i, j] - state.lam[pi, pj]
-                    claims.setdefault((ii, jj), []).append(_Candidate(
-                        i, j, k, grid.point(i, j), state.z[i, j].copy(), state.lam[i, j].copy(), zp, lp,
-                        int(a["negative_eigenvalues"][i, j])))
-                    a["tried"][i, j] |= np.uint8(1 << k)      # after the claim: an interrupt can undo it
+            claims = _claim(state, frontier, use_predictor)
             targets = list(claims)
             tasks = [(grid.point(ii, jj), claims[(ii, jj)]) for ii, jj in targets]
             nxt: list[tuple[int, int]] = []
             jumps: list[tuple[int, float]] = []
 
-            def merge(index: Sequence[int], outcomes: list[_Outcome]) -> None:
-                # every target of a level is a different node: merging in any order gives the same state
-                # (the running-median jumps are appended in target order after the level)
-                for t, out in zip(index, outcomes):
-                    ii, jj = targets[t]
-                    cands = tasks[t][1]
-                    for pos in out.failed_from:
-                        c = cands[pos]
-                        a["failed"][c.i, c.j] |= np.uint8(1 << c.k)
-                    if out.used < 0:
-                        a["reason"][ii, jj] = out.reason
-                        merged.add((ii, jj))
-                        continue
-                    c = cands[out.used]
-                    a["depth"][ii, jj] = a["depth"][c.i, c.j] + 1
-                    di, dj = NEIGHBOURS[c.k]
-                    a["tried"][ii, jj] |= np.uint8(1 << NEIGHBOURS.index((-di, -dj)))   # not back where it came from
-                    eq = Equilibrium(model, out.z, out.lam, True, Status.SUCCESS, "flood node", out.iterations, 0.0,
-                                     (), problem)
-                    _store(state, ii, jj, eq, out.vals)
-                    merged.add((ii, jj))
-                    if out.jump is not None:
-                        jumps.append((t, out.jump))
-                    if a["reason"][ii, jj] == StopReason.EXPANDED:
-                        nxt.append((ii, jj))
-
             # A level is merged whole or not at all: the outcomes are collected first and merged with
             # SIGINT/SIGTERM held back, so an interrupt drops the unfinished level (its claims are undone
             # below) and a resumed flood repeats it exactly. (Merging chunks as they finished left a
             # half-merged level whose new nodes joined the next frontier early: the resumed map differed.)
-            if pool is None or len(tasks) < 16:
-                parts = [(range(len(tasks)), [_solve_target(model, pt, cands, rules, inv_scale)
-                                              for pt, cands in tasks])]
-            else:
-                chunks = _guided_chunks(len(tasks), n_procs, levels)
-                parts = list(zip(chunks, map_tasks(_solve_chunk, [(rules, [tasks[t] for t in idx]) for idx in chunks],
-                                                   pool, star=True)))
+            parts = _solve_level(model, tasks, rules, inv_scale, pool, n_procs, levels)
             with _signals_held():
                 for idx, outcomes in parts:
-                    merge(idx, outcomes)
+                    _merge(model, state, problem, targets, tasks, idx, outcomes, merged, jumps, nxt)
                 for _, jv in sorted(jumps):
                     recent.append(jv)
             since_save += len(tasks)
@@ -731,10 +768,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
         if own_pool is not None:
             terminate_pool(own_pool)
             own_pool = None
-        for target, cands in claims.items():
-            if target not in merged:
-                for c in cands:
-                    a["tried"][c.i, c.j] &= np.uint8(~(1 << c.k) & 0xFF)
+        _undo_claims(state, claims, merged)
         state.meta["recent_jumps"] = list(recent)
         if checkpoint is not None:
             state.meta["interrupted"] = True       # the checkpoint saves now, whatever its own schedule
