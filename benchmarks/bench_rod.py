@@ -43,13 +43,16 @@ def main(argv=None):
         name = "planar " if planar else "spatial"
         t_k = median_time(lambda: evaluate_kinematics(rod, q, 0.3), args.repeats)
         if planar:
-            tabs = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            *tabs, _ = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
             p0 = np.zeros(3)
-            t_raw = median_time(lambda: planar_kernel(q, 0.3, p0, *tabs, rod.length_m, 2), args.repeats)
+            snap = np.zeros(0, dtype=np.int64)
+            t_raw = median_time(lambda: planar_kernel(q, 0.3, p0, *tabs, rod.length_m, 2, snap), args.repeats)
         else:
-            phi, frac, h = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
+            phi, frac, hs, s0, _ = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
             R0, p0 = np.eye(3), np.zeros(3)
-            t_raw = median_time(lambda: spatial_kernel(q, phi, frac, h, R0, p0, rod.length_m, 2), args.repeats)
+            snap = np.zeros(0, dtype=np.int64)
+            t_raw = median_time(lambda: spatial_kernel(q, phi, frac, hs, s0, R0, p0, rod.length_m, 2, snap),
+                                args.repeats)
         loads = RodLoads((0.0, -5.0, 0.0), (0, 0, 0), (0, -9.81, 0))
         t_e = median_time(lambda: rod_energy(rod, loads, q, 0.3), args.repeats)
         res = solve_rod(rod, RodLoads((0.0, -5.0 / 0.56**2, 0.0)))

@@ -60,6 +60,7 @@ __all__ = [
     "inner_chain_stiffness",
     "outer_chain_stiffness",
     "leg_stiffnesses",
+    "outer_tip_mass_kg",
     "rod_z_offsets",
     "spacer_arclengths",
 ]
@@ -187,3 +188,13 @@ def spacer_arclengths(flexible_length_m: float, connecting_constraints: int) -> 
     if nb < 1:
         raise ParameterError(f"spacer_arclengths: connecting_constraints must be >= 1, got {nb}")
     return flexible_length_m * np.arange(1, nb + 1) / (nb + 1)
+
+
+def outer_tip_mass_kg(robot) -> float:
+    """Mass of the outer tip body (E_B + E_C, turning together about the EE joint axis) [kg].
+
+    It carries the tips of both outer chains: two spacers' worth of mass, its
+    centre of mass on the joint axis. The one definition the reference model
+    (``spacer_mass="bodies"``), MuJoCo and Exudyn use.
+    """
+    return 2.0 * robot.spacers.mass_kg

@@ -2,13 +2,14 @@
 
 For ``z = [q_a, x]`` (see :mod:`cpr_sim.energy.robot`) and multipliers λ:
 
-    V(z)   = Σ_legs [ ½ q_eᵀ K q_e − ρA gᵀ ∫p ds ] − m gᵀ p_G − f_pᵀ p_p
+    V(z)   = Σ_legs [ ½ q_eᵀ K q_e − ρA gᵀ ∫p ds − Σ_k m_k gᵀ p(s_k) ] − m gᵀ p_G − f_pᵀ p_p
     Φ(z)   = leg-tip attachment points meet the platform, plus orientation rows
     L(z,λ) = V + λᵀ Φ
 
 The elastic term carries the physical ½ (the paper's Eq. 3 omits it). Each
 leg's attachment point is a = p_tip + R_tip d (d the rigid tip part); the
-platform point is b = p_p + R_p r. Position rows are a − b. Orientation rows
+platform point is b = p_p + R_p r; m_k are a leg's point masses (spacers)
+at arc lengths s_k. Position rows are a − b. Orientation rows
 use M = R_pᵀ R_tip:
 
 * spatial clamp: vee(skew(M)) = ½ (M₃₂ − M₂₃, M₁₃ − M₃₁, M₂₁ − M₁₂) — zero at
@@ -31,7 +32,7 @@ import numpy as np
 
 from .kernels.assembly import leg_kernel, platform_kernel
 from .robot import CprModel
-from .rod import RodKinematics, evaluate_kinematics, planar_tables, spatial_tables
+from .rod import RodKinematics, evaluate_kinematics, interior_breaks, planar_tables, point_nodes, spatial_tables
 
 __all__ = ["Evaluation", "evaluate", "evaluate_reference", "platform_rotation", "platform_pose", "platform_position",
            "assembly_state", "build_assembly_data", "build_stacked_assembly_data",
@@ -184,7 +185,8 @@ def evaluate_reference(model: CprModel, z: np.ndarray, lam: np.ndarray | None = 
         sl = lay.leg_slices[j]
         q = z[sl]
         qa = z[leg.motor]
-        kin = evaluate_kinematics(rod, q, qa, leg.clamp_position_m, None, order=max(order, 1))
+        kin = evaluate_kinematics(rod, q, qa, leg.clamp_position_m, None, order=max(order, 1),
+                                  points=leg.point_arclengths)
         kins.append(kin)
         idx = _leg_local_indices(model, j)
         nv = rod.n_variables        # q_e + q_a
@@ -202,6 +204,12 @@ def evaluate_reference(model: CprModel, z: np.ndarray, lam: np.ndarray | None = 
             grad[idx[:nv]] += gg @ kin.d_position_integral
             if H is not None:
                 H[np.ix_(idx[:nv], idx[:nv])] += np.einsum("i,ikl->kl", gg, kin.dd_position_integral)
+        if leg.point_masses:  # point masses: −Σ m_k gᵀ p(s_k)
+            fk = np.array([m for _, m in leg.point_masses])[:, None] * g[None, :]  # (K, 3)
+            energy -= float(np.einsum("ki,ki->", fk, kin.point_positions))
+            grad[idx[:nv]] -= np.einsum("ki,kil->l", fk, kin.d_point_positions)
+            if H is not None:
+                H[np.ix_(idx[:nv], idx[:nv])] -= np.einsum("ki,kilm->lm", fk, kin.dd_point_positions)
 
         # -- constraints of this leg over w = [v, pose]
         Rt = kin.tip_rotation
@@ -279,11 +287,14 @@ class _LegData(NamedTuple):
     rho_g: np.ndarray
     tables: tuple
     length: float
+    snap: np.ndarray
+    snap_f: np.ndarray
 
 
 _DUMMY2 = np.zeros((1, 1))
 _DUMMY1 = np.zeros(1)
 _DUMMY4 = np.zeros((1, 3, 2, 1))
+_DUMMY_SH = np.zeros((2, 1))
 
 
 def build_assembly_data(model: CprModel):
@@ -298,17 +309,24 @@ def build_assembly_data(model: CprModel):
     legs = []
     for j, leg in enumerate(model.legs):
         rod = leg.rod
+        masses = sorted(leg.point_masses)
+        pts = tuple(s for s, _ in masses)
+        breaks = interior_breaks(rod, pts)
         if rod.planar:
-            pt = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
-            tables = (*pt, _DUMMY4, _DUMMY1, 0.0)
+            *pt, ends = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes, breaks)
+            tables = (*pt, _DUMMY4, _DUMMY1, _DUMMY_SH)
+            last = pt[1].shape[0] - 1
         else:
-            phi, frac, h = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
-            tables = (_DUMMY2, _DUMMY1, _DUMMY1, _DUMMY1, phi, frac, float(h))
+            phi, frac, hs, s0, ends = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes, breaks)
+            tables = (_DUMMY2, _DUMMY1, _DUMMY1, _DUMMY1, phi, frac, np.ascontiguousarray(np.stack([hs, s0])))
+            last = hs.shape[0] - 1
+        snap = point_nodes(rod.length_m, pts, breaks, ends, last)
+        snap_f = np.array([m * g for _, m in masses], dtype=float).reshape(-1, 3)
         legs.append(_LegData(_leg_local_indices(model, j).astype(np.int64), lay.constraint_slices[j].start,
                              leg.joint == "clamped", np.asarray(leg.clamp_position_m, float),
                              np.asarray(leg.tip_offset_m, float), np.asarray(leg.attachment_m, float),
                              np.ascontiguousarray(rod.elastic_diagonal(), dtype=float),
-                             -rod.linear_density_kg_per_m * g, tables, rod.length_m))
+                             -rod.linear_density_kg_per_m * g, tables, rod.length_m, snap, snap_f))
     return (tuple(legs), g, np.asarray(lay.pose_index, dtype=np.int64),
             np.asarray(model.platform.com_m, dtype=float))
 
@@ -333,6 +351,8 @@ class StackedAssemblyData(NamedTuple):
     st1: np.ndarray
     sh: np.ndarray
     length: np.ndarray
+    snap: np.ndarray
+    snap_f: np.ndarray
     pidx: np.ndarray
     mass: float
     com: np.ndarray
@@ -352,6 +372,7 @@ def build_stacked_assembly_data(model: CprModel) -> StackedAssemblyData | None:
     homogeneous = first is not None and all(
         leg.idx.shape == first.idx.shape and leg.kdiag.shape == first.kdiag.shape
         and all(np.shape(a) == np.shape(b) for a, b in zip(leg.tables, first.tables))
+        and leg.snap.shape == first.snap.shape
         for leg in legs)
     if homogeneous:
         def stack(values, dtype=float):
@@ -363,6 +384,8 @@ def build_stacked_assembly_data(model: CprModel) -> StackedAssemblyData | None:
                 stack([leg.d for leg in legs]), stack([leg.r for leg in legs]),
                 stack([leg.kdiag for leg in legs]), stack([leg.rho_g for leg in legs]),
                 *tabs, stack([leg.length for leg in legs]),
+                stack([leg.snap for leg in legs], np.int64),
+                stack([leg.snap_f for leg in legs]).reshape(len(legs), -1, 3),
                 pidx, float(model.platform.mass_kg), com, g)
     return data
 
@@ -396,7 +419,7 @@ def evaluate(model: CprModel, z: np.ndarray, lam: np.ndarray | None = None, *, o
         t = leg.tables
         e, _, _ = leg_kernel(model.planar, order, z, lam, leg.idx, leg.row0, leg.clamped, leg.pc, leg.d, leg.r,
                              leg.kdiag, leg.rho_g, t[0], t[1], t[2], t[3], t[4], t[5], t[6], leg.length,
-                             pp, dpp, Rp, dRp, ddRp, grad, H, phi, dphi)
+                             leg.snap, leg.snap_f, pp, dpp, Rp, dRp, ddRp, grad, H, phi, dphi)
         energy += e
     if order >= 2:
         H = 0.5 * (H + H.T)

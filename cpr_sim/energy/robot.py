@@ -29,7 +29,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..chains import leg_stiffnesses
+from ..chains import leg_stiffnesses, outer_tip_mass_kg, spacer_arclengths
 from ..params import RobotParams
 from .rod import Rod
 
@@ -50,6 +50,9 @@ class Leg:
     platform frame. A ``"clamped"`` joint also fixes the tip section frame to
     the platform frame (R_p = R_tip); a ``"revolute"`` one keeps the tip's
     e_3 axis parallel to the platform's z axis (spatial) and nothing else.
+    ``point_masses`` ((s, m), ...) are rigid masses m [kg] carried at arc
+    lengths s ∈ (0, L] of the flexible part (the spacers): dead loads m g at
+    p(s), with the model's gravity.
     """
 
     name: str
@@ -61,6 +64,7 @@ class Leg:
     attachment_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     rods_in_chain: int = 1
     rod_radius_m: float = 0.0
+    point_masses: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self) -> None:
         if self.joint not in JOINT_TYPES:
@@ -72,6 +76,23 @@ class Leg:
             if len(v) != 3 or not all(map(math.isfinite, v)):
                 raise ValueError(f"Leg {self.name!r}: {name} must be 3 finite numbers, got {getattr(self, name)!r}")
             object.__setattr__(self, name, v)
+        masses = []
+        for item in self.point_masses:
+            try:
+                s, m = (float(x) for x in item)
+            except (TypeError, ValueError):
+                raise ValueError(f"Leg {self.name!r}: point_masses entries must be (arc_length_m, mass_kg), "
+                                 f"got {item!r}") from None
+            if not (math.isfinite(s) and 0.0 < s <= self.rod.length_m) or not (math.isfinite(m) and m >= 0.0):
+                raise ValueError(f"Leg {self.name!r}: point mass ({s!r} m, {m!r} kg) needs 0 < s <= L = "
+                                 f"{self.rod.length_m:g} m and a finite mass >= 0")
+            masses.append((s, m))
+        object.__setattr__(self, "point_masses", tuple(masses))
+
+    @property
+    def point_arclengths(self) -> tuple[float, ...]:
+        """Arc lengths of the point masses, in their order."""
+        return tuple(s for s, _ in self.point_masses)
 
     def n_constraints(self, planar: bool) -> int:
         if planar:
@@ -283,8 +304,12 @@ def _copy(model: CprModel, **kw) -> CprModel:
     return dataclasses.replace(model, **kw)
 
 
+#: how :func:`build_rfrfr` carries the spacers' (and the outer tip body's) mass
+SPACER_MASS_MODELS = ("bodies", "smeared", "none")
+
+
 def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | None = None,
-                outer_legs: str | None = None, smear_spacer_mass: bool = True,
+                outer_legs: str | None = None, spacer_mass: str = "smeared",
                 steps: int | None = None) -> CprModel:
     """The RFRFR prototype's reference model from its parameters.
 
@@ -292,11 +317,22 @@ def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | No
     ``"spatial"`` (3 strain components, 6-DoF platform). ``outer_legs``
     overrides the file's ``model.outer_legs`` (``"lumped"``: one outer leg
     with 2 K_out on the mid-plane, the paper's model; ``"separate"``: one leg
-    per outer chain at z = ±z_o). ``smear_spacer_mass`` adds the spacers'
-    mass to the chains' distributed weight (the paper does not say; the
-    detailed models carry the spacers as bodies, so this keeps the weights
-    equal). Motor 1 (index 0) turns the inner chain, motor 2 both outer ones.
+    per outer chain at z = ±z_o). ``spacer_mass`` says how the spacers'
+    mass enters (the paper does not say):
+
+    * ``"bodies"``: as the detailed models carry it: each spacer a point
+      mass at its arc length (:func:`cpr_sim.chains.spacer_arclengths`) on
+      its chain's leg, and the outer tip body
+      (:func:`cpr_sim.chains.outer_tip_mass_kg`, on the joint axis) added to
+      the platform;
+    * ``"smeared"``: the spacers' mass spread evenly into the chains'
+      distributed weight (same total, no outer tip body);
+    * ``"none"``: massless spacers.
+
+    Motor 1 (index 0) turns the inner chain, motor 2 both outer ones.
     """
+    if spacer_mass not in SPACER_MASS_MODELS:
+        raise ValueError(f"spacer_mass must be one of {', '.join(SPACER_MASS_MODELS)}, got {spacer_mass!r}")
     if variant not in ("planar", "spatial"):
         raise ValueError(f"variant must be 'planar' or 'spatial', got {variant!r}")
     planar = variant == "planar"
@@ -310,7 +346,8 @@ def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | No
     L = g.flexible_length_m
     rho_a = robot.rods.linear_density_kg_per_m
     nb = robot.chains.connecting_constraints
-    spacer_per_m = nb * robot.spacers.mass_kg / L if smear_spacer_mass else 0.0
+    spacer_per_m = nb * robot.spacers.mass_kg / L if spacer_mass == "smeared" else 0.0
+    s_spacers = spacer_arclengths(L, nb) if spacer_mass == "bodies" else np.zeros(0)
     stiff = leg_stiffnesses(robot)
     r = robot.rods.radius_m
     base = (g.rigid_base_length_m, 0.0, 0.0)
@@ -320,21 +357,30 @@ def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | No
         return Rod(L, k.as_tuple(), modes=nf, planar=planar,
                    linear_density_kg_per_m=n_chains * (n_rods * rho_a + spacer_per_m), steps=steps)
 
+    def spacers(n_chains=1):
+        return tuple((float(s), n_chains * robot.spacers.mass_kg) for s in s_spacers)
+
     legs = [Leg("inner", rod(stiff["inner"], robot.chains.inner_rods), 0, "clamped", base, tip,
-                rods_in_chain=robot.chains.inner_rods, rod_radius_m=r)]
+                rods_in_chain=robot.chains.inner_rods, rod_radius_m=r, point_masses=spacers())]
     if outer == "lumped":
         legs.append(Leg("outer", rod(stiff["outer"], robot.chains.outer_rods, 2), 1, "revolute", base, tip,
-                        rods_in_chain=2 * robot.chains.outer_rods, rod_radius_m=r))
+                        rods_in_chain=2 * robot.chains.outer_rods, rod_radius_m=r, point_masses=spacers(2)))
     else:
         zo = robot.chains.outer_chain_offset_m
         for name, sgn in (("outer_pos", 1.0), ("outer_neg", -1.0)):
             legs.append(Leg(name, rod(stiff[name], robot.chains.outer_rods), 1, "revolute",
                             (base[0], 0.0, sgn * zo), tip, (0.0, 0.0, sgn * zo),
-                            rods_in_chain=robot.chains.outer_rods, rod_radius_m=r))
+                            rods_in_chain=robot.chains.outer_rods, rod_radius_m=r, point_masses=spacers()))
+    ee = robot.end_effector
+    m_p, com = ee.mass_kg, np.asarray(ee.com_offset_m, dtype=float)
+    if spacer_mass == "bodies":  # the outer tip body turns about the joint axis, its centre of mass on it
+        m_ot = outer_tip_mass_kg(robot)
+        com = com * m_p / (m_p + m_ot)
+        m_p = m_p + m_ot
     return CprModel(
         name=f"{robot.name} [{variant}, N_f={nf}, outer legs {outer}]",
         legs=tuple(legs),
-        platform=Platform(robot.end_effector.mass_kg, robot.end_effector.com_offset_m),
+        platform=Platform(m_p, tuple(float(c) for c in com)),
         planar=planar,
         gravity_m_per_s2=robot.model.gravity_m_per_s2,
         n_motors=2,

@@ -42,6 +42,7 @@ from .kernels.spatial import GAUSS_C, spatial_frames, spatial_kernel
 
 __all__ = ["Rod", "RodLoads", "RodKinematics", "RodEnergy", "BLOCK_COMPONENT",
            "evaluate_kinematics", "elastic_energy", "gravity_energy", "tip_load_energy",
+           "point_force_energy", "point_moment_energy",
            "rod_energy", "centerline", "max_bending_curvature", "rot_z",
            "DEFAULT_PLANAR_STEPS", "DEFAULT_SPATIAL_STEPS", "PLANAR_GAUSS_POINTS"]
 
@@ -161,19 +162,61 @@ class Rod:
         return np.concatenate([self.stiffness_nm2[b] * gram for b in range(blocks)])
 
 
+def _vector3(owner: str, value) -> tuple:
+    try:
+        arr = np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        arr = np.zeros(0)
+    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{owner} must be three finite numbers (x, y, z), got {value!r}")
+    return tuple(float(v) for v in arr)
+
+
+def _point_list(name: str, items) -> tuple:
+    out = []
+    try:
+        entries = list(items)
+    except TypeError:
+        raise ValueError(f"RodLoads.{name} must be a sequence of (arc_length_m, (x, y, z)) pairs, "
+                         f"got {items!r}") from None
+    for i, item in enumerate(entries):
+        try:
+            s, vec = item
+            s = float(s)
+        except (TypeError, ValueError):
+            raise ValueError(f"RodLoads.{name}[{i}] must be a pair (arc_length_m, (x, y, z)), got {item!r}") from None
+        if not (math.isfinite(s) and s > 0.0):
+            raise ValueError(f"RodLoads.{name}[{i}]: arc length must be a positive finite number of metres "
+                             f"(0 < s <= L), got {s!r}")
+        out.append((s, _vector3(f"RodLoads.{name}[{i}] vector", vec)))
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class RodLoads:
-    """Dead loads on one rod (world frame, SI).
+    """Dead loads on one rod (world frame, SI): fixed in magnitude and direction.
 
-    tip_force_n : force at the tip [N].
-    tip_moment_nm : tip moment [N m].  Only the component about z (normal to
-        the motion plane) is supported, with the potential −M_z ψ_tip, ψ_tip
-        the in-plane angle of the tip tangent (exact for planar rods; in
-        space its gradient is the fixed-axis moment M_z e_z to first order
-        about in-plane states).  A fixed-axis 3-D moment is not conservative
-        for large rotations (the paper does not consider such moments), so
-        x/y moment components are rejected for spatial rods and ignored by
-        planar ones.
+    tip_force_n : force at the tip [N] (the same as a point force at s = L).
+    point_forces : ((s, (f_x, f_y, f_z)), ...): forces [N] at arc lengths
+        s ∈ (0, L] [m], any number, 3-D.  Their potential −Σ F_kᵀ p(s_k) is
+        exact, with exact gradient and Hessian (the integration grid ends an
+        interval at every s_k, see :func:`evaluate_kinematics`).
+    tip_moment_nm, point_moments : moments [N m] at the tip / at arc lengths
+        ((s, (m_x, m_y, m_z)), ...).
+        *Planar rods* take the z component anywhere: −M_z θ(s_k) is the exact
+        potential of an in-plane moment (θ linear in the coordinates).
+        *Spatial rods* take only a tip moment about z, with the potential
+        −M_z ψ_tip (ψ_tip the in-plane angle of the tip tangent; its gradient
+        is the fixed-axis moment M_z e_z to first order about in-plane states).
+        A world-fixed 3-D moment has no potential for finite 3-D rotations
+        (its virtual work M·δθ is not the variation of any function of the
+        pose), so its load stiffness is not symmetric: the equilibrium would
+        no longer be a stationary point of an energy, and the reduced-Hessian
+        stability test, which this package applies to every equilibrium,
+        would not be valid for it.  Spatial rods therefore refuse x/y moment
+        components and interior moments with a message, rather than give a
+        stability verdict that is not justified; apply such a moment as a
+        force couple (two point forces), which is conservative.
     gravity_m_per_s2 : acceleration of gravity acting on ρA.
     Planar rods ignore the out-of-plane parts (f_z, m_x, m_y, g_z).
     """
@@ -181,19 +224,26 @@ class RodLoads:
     tip_force_n: tuple = (0.0, 0.0, 0.0)
     tip_moment_nm: tuple = (0.0, 0.0, 0.0)
     gravity_m_per_s2: tuple = (0.0, 0.0, 0.0)
+    point_forces: tuple = ()
+    point_moments: tuple = ()
 
     def __post_init__(self):
         for name in ("tip_force_n", "tip_moment_nm", "gravity_m_per_s2"):
-            arr = np.asarray(getattr(self, name), dtype=float).reshape(-1)
-            if arr.shape != (3,) or not np.all(np.isfinite(arr)):
-                raise ValueError(f"RodLoads.{name} must be three finite numbers (x, y, z), "
-                                 f"got {getattr(self, name)!r}")
-            object.__setattr__(self, name, tuple(float(v) for v in arr))
+            object.__setattr__(self, name, _vector3(f"RodLoads.{name}", getattr(self, name)))
+        for name in ("point_forces", "point_moments"):
+            object.__setattr__(self, name, _point_list(name, getattr(self, name)))
+
+    @property
+    def force_points(self) -> tuple:
+        """Arc lengths of the point forces, in their order."""
+        return tuple(s for s, _ in self.point_forces)
 
     def scaled(self, factor: float) -> "RodLoads":
         f = float(factor)
         return RodLoads(tuple(f * v for v in self.tip_force_n), tuple(f * v for v in self.tip_moment_nm),
-                        tuple(f * v for v in self.gravity_m_per_s2))
+                        tuple(f * v for v in self.gravity_m_per_s2),
+                        tuple((s, tuple(f * v for v in vec)) for s, vec in self.point_forces),
+                        tuple((s, tuple(f * v for v in vec)) for s, vec in self.point_moments))
 
 
 class RodKinematics(NamedTuple):
@@ -203,7 +253,9 @@ class RodKinematics(NamedTuple):
     d_tip_position (3, n), tip_twist (3, n) with ∂R/∂v_k = hat(w_k) R,
     dd_tip_position (3, n, n), dd_tip_rotation (3, 3, n, n),
     position_integral (3,), d_position_integral (3, n),
-    dd_position_integral (3, n, n).  Derivative arrays beyond the requested
+    dd_position_integral (3, n, n); at the K arc lengths asked for
+    (``points``): point_positions (K, 3), d_point_positions (K, 3, n),
+    dd_point_positions (K, 3, n, n).  Derivative arrays beyond the requested
     ``order`` are zero.
     """
 
@@ -216,40 +268,102 @@ class RodKinematics(NamedTuple):
     position_integral: np.ndarray
     d_position_integral: np.ndarray
     dd_position_integral: np.ndarray
+    point_positions: np.ndarray = np.zeros((0, 3))
+    d_point_positions: np.ndarray = np.zeros((0, 3, 0))
+    dd_point_positions: np.ndarray = np.zeros((0, 3, 0, 0))
+
+
+def _intervals(length: float, steps: int, breaks: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Integration intervals (start (J,), length (J,)) and, per break, the index of the interval it ends.
+
+    Without breaks: ``steps`` equal intervals. With breaks (interior arc
+    lengths, ascending, in (0, L)) each segment between neighbouring breaks
+    gets ⌈steps · segment / L⌉ equal intervals, so no interval is longer
+    than L / steps and every break is an interval end (where a point load's
+    position is a partial sum of the scheme).
+    """
+    if not breaks:
+        h = length / steps
+        return np.arange(steps) * h, np.full(steps, h), np.zeros(0, dtype=np.int64)
+    edges = (0.0, *breaks, length)
+    starts, widths, ends = [], [], []
+    for a, b in zip(edges[:-1], edges[1:]):
+        count = max(1, math.ceil(steps * (b - a) / length - 1e-9))
+        hseg = (b - a) / count
+        starts.extend(a + i * hseg for i in range(count))
+        widths.extend([hseg] * count)
+        ends.append(len(starts) - 1)
+    return np.array(starts), np.array(widths), np.array(ends[:-1], dtype=np.int64)
+
+
+def _check_breaks(length: float, breaks) -> tuple:
+    b = tuple(sorted({float(x) for x in breaks}))
+    if any(not (0.0 < x < length) for x in b):
+        raise ValueError(f"interior breaks must lie in (0, L = {length:g} m), got {b}")
+    return b
 
 
 @functools.lru_cache(maxsize=256)
-def planar_tables(length, modes, steps, normalised):
+def planar_tables(length, modes, steps, normalised, breaks=()):
+    """Planar quadrature tables (psi (M, N), weights (M,), lever L − s (M,), psi_tip (N,), break nodes (B,)).
+
+    ``breaks``: interior arc lengths (ascending) that must end an interval;
+    the last item holds, per break, the index of its interval's last node.
+    """
+    breaks = _check_breaks(length, breaks)
     nodes, weights = [], []
     x, w = basis.gauss_legendre(PLANAR_GAUSS_POINTS)
-    h = length / steps
-    for j in range(steps):
-        nodes.append(j * h + h * x)
-        weights.append(h * w)
+    if breaks:
+        starts, widths, ends = _intervals(length, steps, breaks)
+        for a, h in zip(starts, widths):
+            nodes.append(a + h * x)
+            weights.append(h * w)
+    else:  # equal intervals (kept literally: default results stay bit-identical)
+        h = length / steps
+        for j in range(steps):
+            nodes.append(j * h + h * x)
+            weights.append(h * w)
+        ends = np.zeros(0, dtype=np.int64)
     s = np.concatenate(nodes)
     wts = np.concatenate(weights)
     psi = np.ascontiguousarray(basis.mode_integrals(s, length, modes, normalised))
     psi_tip = basis.mode_integrals(np.array([length]), length, modes, normalised)[0]
-    out = (psi, wts, length - s, np.ascontiguousarray(psi_tip))
+    out = (psi, wts, length - s, np.ascontiguousarray(psi_tip),
+           (ends + 1) * PLANAR_GAUSS_POINTS - 1)
     for a in out:
         a.setflags(write=False)
     return out
 
 
 @functools.lru_cache(maxsize=256)
-def spatial_tables(length, modes, steps, normalised):
-    h = length / steps
+def spatial_tables(length, modes, steps, normalised, breaks=()):
+    """Spatial Magnus tables (phi (J, 3, 2, N), frac (3,), step lengths (J,), step starts (J,), break steps (B,)).
+
+    ``breaks``: interior arc lengths (ascending) that must end a step; the
+    last item holds, per break, the index of the step it ends.
+    """
+    breaks = _check_breaks(length, breaks)
+    s0, hs, ends = _intervals(length, steps, breaks)
     c1, c2 = GAUSS_C
     frac = np.array([1.0, c1, c2])
-    phi = np.empty((steps, 3, 2, modes))
-    for j in range(steps):
+    phi = np.empty((s0.size, 3, 2, modes))
+    for j in range(s0.size):
         for xi in range(3):
-            hx = frac[xi] * h
-            s = j * h + hx * np.array([c1, c2])
+            hx = frac[xi] * hs[j]
+            s = s0[j] + hx * np.array([c1, c2])
             phi[j, xi] = basis.mode_values(s, length, modes, normalised)
-    phi.setflags(write=False)
-    frac.setflags(write=False)
-    return phi, frac, h
+    out = (phi, frac, hs, s0, ends)
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
+def point_nodes(length: float, points, breaks: tuple, break_nodes: np.ndarray, last: int) -> np.ndarray:
+    """Kernel ``snap`` index of each arc length in ``points`` (each in ``breaks`` or equal to L)."""
+    out = np.empty(len(points), dtype=np.int64)
+    for i, s in enumerate(points):
+        out[i] = last if s == length else break_nodes[breaks.index(s)]
+    return out
 
 
 def _clamp(rod, clamp_angle, clamp_position, clamp_rotation):
@@ -274,23 +388,58 @@ def check_q(rod, q_e):
     return q
 
 
+def check_points(rod: Rod, points) -> tuple:
+    """The arc lengths ``points`` as floats, each in (0, L] (ValueError naming the bad one)."""
+    out = []
+    for s in points:
+        try:
+            v = float(s)
+        except (TypeError, ValueError):
+            raise ValueError(f"arc length of a point load must be a number in (0, L], got {s!r}") from None
+        if not (math.isfinite(v) and 0.0 < v <= rod.length_m * (1.0 + 1e-12)):
+            raise ValueError(f"arc length of a point load must lie in (0, L = {rod.length_m:g} m], got {v!r} m; "
+                             "a load at s = 0 acts on the clamp and does no work")
+        out.append(min(v, rod.length_m))
+    return tuple(out)
+
+
+def interior_breaks(rod: Rod, points) -> tuple:
+    """Sorted distinct arc lengths of ``points`` strictly inside the rod (the integration breaks)."""
+    return tuple(sorted({s for s in points if s < rod.length_m}))
+
+
 def evaluate_kinematics(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=(0.0, 0.0, 0.0),
-                        clamp_rotation=None, order: int = 2) -> RodKinematics:
+                        clamp_rotation=None, order: int = 2, points=()) -> RodKinematics:
     """Tip pose and ∫p ds of ``rod`` at ``q_e`` with exact derivatives up to ``order``.
 
     The base frame is R_0 = Rz(clamp_angle) clamp_rotation,
     p_0 = Rz(clamp_angle) clamp_position; derivatives are with respect to
-    v = [q_e, clamp_angle].
+    v = [q_e, clamp_angle].  ``points``: arc lengths s ∈ (0, L] where the
+    positions p(s) are wanted too (for point loads); the integration grid then
+    ends an interval at each of them, so p(s) is a partial sum of the same
+    scheme (and the tip values change at the level of the integration error).
     """
     q = check_q(rod, q_e)
+    pts = check_points(rod, points)
+    breaks = interior_breaks(rod, pts)
+    order_idx = np.argsort(np.asarray(pts, dtype=float), kind="stable")
+    sorted_pts = [pts[i] for i in order_idx]
     R0, p0, Rc = _clamp(rod, clamp_angle, clamp_position, clamp_rotation)
     if rod.planar:
         theta0 = float(clamp_angle) + _planar_clamp_angle(Rc)
-        psi, wts, lever, psi_tip = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
-        out = planar_kernel(q, theta0, p0, psi, wts, lever, psi_tip, rod.length_m, int(order))
+        psi, wts, lever, psi_tip, ends = planar_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes,
+                                                       breaks)
+        snap = point_nodes(rod.length_m, sorted_pts, breaks, ends, wts.shape[0] - 1)
+        out = planar_kernel(q, theta0, p0, psi, wts, lever, psi_tip, rod.length_m, int(order), snap)
     else:
-        phi, frac, h = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes)
-        out = spatial_kernel(q, phi, frac, h, np.ascontiguousarray(R0), p0, rod.length_m, int(order))
+        phi, frac, hs, s0, ends = spatial_tables(rod.length_m, rod.modes, rod.steps, rod.normalised_modes, breaks)
+        snap = point_nodes(rod.length_m, sorted_pts, breaks, ends, hs.shape[0] - 1)
+        out = spatial_kernel(q, phi, frac, hs, s0, np.ascontiguousarray(R0), p0, rod.length_m, int(order), snap)
+    out = list(out)
+    if len(pts) > 1:
+        inverse = np.empty_like(order_idx)
+        inverse[order_idx] = np.arange(len(pts))
+        out[9:] = [a[inverse] for a in out[9:]]
     return RodKinematics(*out)
 
 
@@ -321,8 +470,8 @@ def centerline(rod: Rod, q_e, clamp_angle: float = 0.0, clamp_position=(0.0, 0.0
         return s, p, R
     sub = Rod(rod.length_m, rod.stiffness_nm2, rod.modes, False, rod.linear_density_kg_per_m,
               m - 1, rod.normalised_modes)
-    phi, frac, h = spatial_tables(sub.length_m, sub.modes, sub.steps, sub.normalised_modes)
-    R, p = spatial_frames(q, phi, frac, h, np.ascontiguousarray(R0), p0)
+    phi, frac, hs, _, _ = spatial_tables(sub.length_m, sub.modes, sub.steps, sub.normalised_modes)
+    R, p = spatial_frames(q, phi, frac, hs, np.ascontiguousarray(R0), p0)
     return s, p, R
 
 
@@ -430,16 +579,66 @@ def tip_load_energy(rod: Rod, q_e, kin: RodKinematics, tip_force_n, tip_moment_n
     return RodEnergy(value, grad, hess)
 
 
+def point_force_energy(rod: Rod, kin: RodKinematics, point_forces) -> RodEnergy:
+    """−Σ F_kᵀ p(s_k) for ``point_forces`` ((s_k, F_k), ...), from ``kin`` evaluated at ``points`` = (s_k, ...)."""
+    n = rod.n_variables
+    forces = np.array([f for _, f in point_forces], dtype=float).reshape(-1, 3)
+    if kin.point_positions.shape[0] != forces.shape[0]:
+        raise ValueError(f"kinematics carry {kin.point_positions.shape[0]} point positions for "
+                         f"{forces.shape[0]} point forces: evaluate them with points=loads.force_points")
+    if forces.shape[0] == 0:
+        return RodEnergy(0.0, np.zeros(n), np.zeros((n, n)))
+    if rod.planar:
+        forces = forces * np.array([1.0, 1.0, 0.0])
+    return RodEnergy(-float(np.einsum("ki,ki->", forces, kin.point_positions)),
+                     -np.einsum("ki,kil->l", forces, kin.d_point_positions),
+                     -np.einsum("ki,kilm->lm", forces, kin.dd_point_positions))
+
+
+def point_moment_energy(rod: Rod, q_e, point_moments, clamp_angle: float = 0.0, clamp_rotation=None) -> RodEnergy:
+    """−Σ M_z,k θ(s_k) for a planar rod (exact: θ is linear in v, the Hessian is zero).
+
+    Spatial rods refuse point moments (see :class:`RodLoads` for why).
+    """
+    q = check_q(rod, q_e)
+    n = rod.n_variables
+    if not point_moments:
+        return RodEnergy(0.0, np.zeros(n), np.zeros((n, n)))
+    if not rod.planar:
+        raise ValueError("RodLoads.point_moments: spatial rods take no point moments (a world-fixed 3-D moment "
+                         "has no potential for finite rotations, so the energy-based statics and stability test "
+                         "do not apply to it); use tip_moment_nm = (0, 0, M_z), or apply the moment as a force "
+                         "couple with two point_forces")
+    pts = check_points(rod, [s for s, _ in point_moments])
+    th0 = float(clamp_angle) + _planar_clamp_angle(_clamp(rod, 0.0, (0, 0, 0), clamp_rotation)[2])
+    psi = basis.mode_integrals(np.asarray(pts), rod.length_m, rod.modes, rod.normalised_modes)  # (K, N)
+    mz = np.array([m[2] for _, m in point_moments])
+    grad = np.zeros(n)
+    grad[:-1] = -(mz @ psi)
+    grad[-1] = -float(mz.sum())
+    return RodEnergy(-float(mz @ (th0 + psi @ q)), grad, np.zeros((n, n)))
+
+
 def rod_energy(rod: Rod, loads: RodLoads, q_e, clamp_angle: float = 0.0,
                clamp_position=(0.0, 0.0, 0.0), clamp_rotation=None, kin: RodKinematics | None = None) -> RodEnergy:
-    """Total potential energy of one loaded rod, with gradient and Hessian over v = [q_e, q_a]."""
+    """Total potential energy of one loaded rod, with gradient and Hessian over v = [q_e, q_a].
+
+    ``kin``, if given, must be evaluated with ``points=loads.force_points``.
+    """
     q = check_q(rod, q_e)
     if kin is None:
-        kin = evaluate_kinematics(rod, q, clamp_angle, clamp_position, clamp_rotation, order=2)
+        kin = evaluate_kinematics(rod, q, clamp_angle, clamp_position, clamp_rotation, order=2,
+                                  points=loads.force_points)
     e = elastic_energy(rod, q)
     t = tip_load_energy(rod, q, kin, loads.tip_force_n, loads.tip_moment_nm, clamp_angle, clamp_rotation)
     value, grad, hess = e.value + t.value, e.gradient + t.gradient, e.hessian + t.hessian
     if rod.linear_density_kg_per_m > 0.0 and any(loads.gravity_m_per_s2):
         gr = gravity_energy(rod, kin, loads.gravity_m_per_s2)
         value, grad, hess = value + gr.value, grad + gr.gradient, hess + gr.hessian
+    if loads.point_forces:
+        pf = point_force_energy(rod, kin, loads.point_forces)
+        value, grad, hess = value + pf.value, grad + pf.gradient, hess + pf.hessian
+    if loads.point_moments:
+        pm = point_moment_energy(rod, q, loads.point_moments, clamp_angle, clamp_rotation)
+        value, grad, hess = value + pm.value, grad + pm.gradient, hess + pm.hessian
     return RodEnergy(value, grad, hess)

@@ -155,7 +155,8 @@ def rod_residual(rod, loads, q_e, multipliers=None, constraint=None, clamp_angle
     Returns (r, jac, energy, hess_qq_of_L, A) with A = ∂Φ/∂q_e.
     """
     q = check_q(rod, q_e)
-    kin = evaluate_kinematics(rod, q, clamp_angle, clamp_position, clamp_rotation, order=2)
+    kin = evaluate_kinematics(rod, q, clamp_angle, clamp_position, clamp_rotation, order=2,
+                              points=loads.force_points)
     e = rod_energy(rod, loads, q, clamp_angle, clamp_position, clamp_rotation, kin=kin)
     ne = rod.n_elastic
     g = e.gradient[:ne]
@@ -298,7 +299,8 @@ def solve_rod(rod: Rod, loads: RodLoads, *, q0=None, settings: RodSolveSettings 
     increment.  Raises :class:`RodSolveError` on failure if ``settings.throw``.
     """
     res = _solve(rod, loads, q0, settings, tip_constraint, clamp_angle, clamp_position, clamp_rotation)
-    kin = evaluate_kinematics(rod, res.q_e, clamp_angle, clamp_position, clamp_rotation, order=0)
+    kin = evaluate_kinematics(rod, res.q_e, clamp_angle, clamp_position, clamp_rotation, order=0,
+                              points=loads.force_points)
     res = dataclasses.replace(res, tip_position=kin.tip_position.copy(), tip_rotation=kin.tip_rotation.copy())
     if not res.success and settings.throw:
         raise RodSolveError(res)

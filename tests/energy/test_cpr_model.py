@@ -50,15 +50,18 @@ def path_solutions():
 
 # --------------------------------------------------------------------------- derivatives
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
-@pytest.mark.parametrize("outer", ["lumped", "separate"])
-def test_hessian_and_constraint_jacobian_match_central_differences(variant, outer):
+@pytest.mark.parametrize("outer, spacer_mass", [("lumped", "smeared"), ("separate", "smeared"),
+                                                ("lumped", "bodies"), ("separate", "bodies")])
+def test_hessian_and_constraint_jacobian_match_central_differences(variant, outer, spacer_mass):
     """Every block of ∂²L/∂z² and ∂Φ/∂z (q_a, q_e, q_u, q_p) against central differences.
 
     h = 1e-6 gives truncation ~h² |f'''| ~ 1e-12 and round-off ~eps |f|/h ~
     1e-10 relative to the entries, so 1e-7 (relative to the largest entry)
     leaves a margin of 1000 while still catching any wrong term.
+    ``spacer_mass="bodies"`` adds the spacers as point masses (dead point
+    forces at interior arc lengths) and the outer tip body.
     """
-    m = rfrfr(variant, outer_legs=outer)
+    m = rfrfr(variant, outer_legs=outer, spacer_mass=spacer_mass)
     lay = m.layout
     rng = np.random.default_rng(7)
     z = assembly_state(m) + 0.3 * rng.standard_normal(lay.n_z)
@@ -268,12 +271,13 @@ def test_bad_input_gives_messages_not_states():
 
 
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
-@pytest.mark.parametrize("outer", ["lumped", "separate"])
-def test_compiled_assembly_equals_numpy_reference(variant, outer):
+@pytest.mark.parametrize("outer, spacer_mass", [("lumped", "smeared"), ("separate", "smeared"),
+                                                ("lumped", "bodies"), ("separate", "bodies")])
+def test_compiled_assembly_equals_numpy_reference(variant, outer, spacer_mass):
     """The numba kernels reproduce the readable numpy assembly to round-off (1e-12 relative)."""
     from cpr_sim.energy.assembly import evaluate_reference
 
-    m = rfrfr(variant, outer_legs=outer)
+    m = rfrfr(variant, outer_legs=outer, spacer_mass=spacer_mass)
     lay = m.layout
     rng = np.random.default_rng(3)
     z = assembly_state(m) + 0.3 * rng.standard_normal(lay.n_z)

@@ -20,9 +20,14 @@ EPS = 1e-5
 TOL = 1e-8
 
 
-def _kin(case, v, order=2):
+#: interior arc lengths (fractions of L) of the point-load positions checked with the tip; 1.0 is the tip
+POINTS = (0.23, 0.5, 0.81, 1.0)
+
+
+def _kin(case, v, order=2, points=()):
     rod, _, _, pc, rc = case
-    return evaluate_kinematics(rod, v[:-1], v[-1], pc, rc, order=order)
+    return evaluate_kinematics(rod, v[:-1], v[-1], pc, rc, order=order,
+                               points=tuple(f * rod.length_m for f in points))
 
 
 def _dR(kin):
@@ -38,6 +43,61 @@ def test_first_derivatives_match_central_differences(rod_case):
     np.testing.assert_allclose(_dR(kin), central_difference(lambda x: _kin(rod_case, x, 0).tip_rotation, v, EPS), atol=TOL)
     np.testing.assert_allclose(kin.d_position_integral,
                                central_difference(lambda x: _kin(rod_case, x, 0).position_integral, v, EPS), atol=TOL)
+
+
+def test_point_position_derivatives_match_central_differences(rod_case):
+    """p(s_k) at interior arc lengths: first and second derivatives against central differences."""
+    rod, q, qa, pc, rc = rod_case
+    v = np.r_[q, qa]
+    kin = _kin(rod_case, v, 2, POINTS)
+    assert kin.point_positions.shape == (len(POINTS), 3)
+    np.testing.assert_allclose(kin.d_point_positions,
+                               central_difference(lambda x: _kin(rod_case, x, 0, POINTS).point_positions, v, EPS),
+                               atol=TOL)
+    np.testing.assert_allclose(kin.dd_point_positions,
+                               central_difference(lambda x: _kin(rod_case, x, 1, POINTS).d_point_positions, v, EPS),
+                               atol=TOL)
+    np.testing.assert_array_equal(kin.dd_point_positions, np.swapaxes(kin.dd_point_positions, -1, -2))
+    # the point at s = L is the tip (the same partial sum; ∂² differs by the order of one rounding)
+    np.testing.assert_array_equal(kin.point_positions[-1], kin.tip_position)
+    np.testing.assert_allclose(kin.dd_point_positions[-1], kin.dd_tip_position, rtol=0, atol=1e-14)
+
+
+def test_point_positions_lie_on_the_centerline():
+    """p(s_k) from the kernel equals the centreline integrated independently (DOP853) at s_k.
+
+    The kernel's grid ends a step at each s_k. These curvatures are large
+    (|u| up to ~5/m on L = 0.8 m); measured errors 9.6e-6, 1.5e-6, 1.0e-7,
+    6.4e-9 m at 12, 24, 48, 96 steps (fourth order), so 48 steps and 1e-6 L.
+    """
+    rng = np.random.default_rng(8)
+    n, length = 4, 0.8
+    q = rng.normal(size=3 * n) * 1.5
+    pts = (0.1, 0.37, 0.5, 0.66)
+
+    def rhs(s, y):
+        R = y[:9].reshape(3, 3)
+        phi = basis.mode_values(np.array([s]), length, n)[0]
+        u = np.array([phi @ q[2 * n:], phi @ q[n:2 * n], phi @ q[:n]])
+        return np.r_[(R @ hat(u)).ravel(), R[:, 0]]
+
+    sol = solve_ivp(rhs, (0, length), np.r_[np.eye(3).ravel(), 0, 0, 0], method="DOP853", rtol=1e-13,
+                    atol=1e-14, t_eval=pts)
+    k = evaluate_kinematics(Rod(length, modes=n, planar=False, steps=48), q, order=0, points=pts[::-1])
+    np.testing.assert_allclose(k.point_positions[::-1], sol.y[9:].T, atol=1e-6 * length)
+    qp = q[:n]
+    kp = evaluate_kinematics(Rod(length, modes=n, planar=True), qp, order=0, points=pts)
+    th = lambda s: float(basis.mode_integrals(np.array([s]), length, n)[0] @ qp)
+    ref = solve_ivp(lambda s, y: [np.cos(th(s)), np.sin(th(s))], (0, length), [0.0, 0.0], rtol=1e-13, atol=1e-14,
+                    t_eval=pts)
+    np.testing.assert_allclose(kp.point_positions[:, :2], ref.y.T, atol=1e-9 * length)
+
+
+def test_points_are_validated():
+    rod = Rod(1.0, modes=2, planar=False)
+    for bad in (0.0, -0.1, 1.5, float("nan")):
+        with pytest.raises(ValueError, match=r"arc length of a point load must"):
+            evaluate_kinematics(rod, np.zeros(rod.n_elastic), points=(bad,))
 
 
 def test_second_derivatives_match_central_differences_and_are_symmetric(rod_case):

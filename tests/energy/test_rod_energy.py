@@ -9,6 +9,7 @@ import pytest
 
 from cpr_sim.energy import (Rod, RodLoads, elastic_energy, evaluate_kinematics, gravity_energy, rod_energy,
                             tip_load_energy)
+from cpr_sim.energy.rod import point_force_energy, point_moment_energy
 
 from .conftest import central_difference
 
@@ -17,11 +18,18 @@ EPS = 1e-5
 
 def _energy_fn(case, which):
     rod, _, _, pc, rc = case
-    loads = RodLoads((0.7, -1.2, 0.4), (0.0, 0.0, 0.9), (0.3, -9.81, 0.5))
+    L = rod.length_m
+    forces = ((0.3 * L, (0.5, 0.8, -0.6)), (0.71 * L, (-1.1, 0.2, 0.9)), (L, (0.2, -0.4, 0.3)))
+    moments = ((0.4 * L, (0.0, 0.0, 0.7)), (L, (0.0, 0.0, -0.3))) if rod.planar else ()
+    loads = RodLoads((0.7, -1.2, 0.4), (0.0, 0.0, 0.9), (0.3, -9.81, 0.5), forces, moments)
 
     def f(v):
         q, qa = v[:-1], v[-1]
-        kin = evaluate_kinematics(rod, q, qa, pc, rc)
+        kin = evaluate_kinematics(rod, q, qa, pc, rc, points=loads.force_points)
+        if which == "point_forces":
+            return point_force_energy(rod, kin, loads.point_forces)
+        if which == "point_moments":
+            return point_moment_energy(rod, q, loads.point_moments, qa, rc)
         if which == "elastic":
             return elastic_energy(rod, q)
         if which == "gravity":
@@ -32,7 +40,7 @@ def _energy_fn(case, which):
     return f
 
 
-@pytest.mark.parametrize("which", ["elastic", "gravity", "tip", "total"])
+@pytest.mark.parametrize("which", ["elastic", "gravity", "tip", "point_forces", "point_moments", "total"])
 def test_energy_derivatives(rod_case, which):
     rod, q, qa, _, _ = rod_case
     f = _energy_fn(rod_case, which)
@@ -76,6 +84,53 @@ def test_spatial_out_of_plane_moment_is_rejected():
 def test_rod_rejects_bad_parameters(kwargs, field):
     with pytest.raises(ValueError, match=field):
         Rod(**kwargs)
+
+
+def test_point_forces_equal_tip_force_at_the_tip():
+    """A point force at s = L is the tip force: same energy, gradient and Hessian to round-off."""
+    for planar in (True, False):
+        rod = Rod(0.6, (1.0, 2.0, 0.7), modes=3, planar=planar)
+        q = np.random.default_rng(1).normal(size=rod.n_elastic) * 0.5
+        f = (0.3, -0.8, 0.4)
+        a = rod_energy(rod, RodLoads(tip_force_n=f), q, 0.2)
+        b = rod_energy(rod, RodLoads(point_forces=((0.6, f),)), q, 0.2)
+        assert abs(a.value - b.value) < 1e-15
+        np.testing.assert_allclose(b.gradient, a.gradient, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(b.hessian, a.hessian, rtol=0, atol=1e-14)
+
+
+def test_planar_point_moment_is_the_angle_potential():
+    """Planar: −M θ(s) exactly; moments at the tip agree with tip_moment_nm."""
+    rod = Rod(0.6, (1.0, 2.0, 0.7), modes=3, planar=True)
+    q = np.array([0.4, -0.2, 0.1])
+    a = rod_energy(rod, RodLoads(tip_moment_nm=(0.0, 0.0, 0.5)), q, 0.3)
+    b = rod_energy(rod, RodLoads(point_moments=((0.6, (0.0, 0.0, 0.5)),)), q, 0.3)
+    assert abs(a.value - b.value) < 1e-14
+    np.testing.assert_allclose(b.gradient, a.gradient, atol=1e-14)
+
+
+def test_spatial_point_moments_are_refused_with_the_reason():
+    rod = Rod(1.0, modes=2, planar=False)
+    q = np.zeros(rod.n_elastic)
+    with pytest.raises(ValueError, match="no potential for finite rotations"):
+        rod_energy(rod, RodLoads(point_moments=((0.5, (0.0, 0.0, 1.0)),)), q)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(point_forces=((0.5, (1.0, 2.0)),)), r"point_forces\[0\] vector"),
+    (dict(point_forces=((-0.1, (1.0, 2.0, 0.0)),)), r"point_forces\[0\]: arc length"),
+    (dict(point_forces=(0.5,)), r"point_forces\[0\] must be a pair"),
+    (dict(point_moments=((float("inf"), (0.0, 0.0, 1.0)),)), r"point_moments\[0\]: arc length"),
+])
+def test_point_loads_are_validated(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        RodLoads(**kwargs)
+
+
+def test_point_force_beyond_the_rod_is_refused():
+    rod = Rod(1.0, modes=2)
+    with pytest.raises(ValueError, match=r"\(0, L = 1 m\]"):
+        rod_energy(rod, RodLoads(point_forces=((1.2, (0.0, 1.0, 0.0)),)), np.zeros(2))
 
 
 def test_loads_and_q_are_validated():

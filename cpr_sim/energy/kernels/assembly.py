@@ -183,13 +183,16 @@ def _m_entry(i, j, Rp, Rt, dRt, ddRt, dRp, ddRp, nv, n_pose, order):
 
 @njit(cache=True)
 def leg_kernel(planar, order, z, lam, idx, row0, clamped, pc, d, r, kdiag, rho_g,
-               ptab0, ptab1, ptab2, ptab3, stab0, stab1, sh, length,
+               ptab0, ptab1, ptab2, ptab3, stab0, stab1, sh, length, snap, snap_f,
                pp, dpp, Rp, dRp, ddRp, grad, H, phi, dphi):
-    """One leg: elastic + gravity energy and its closure rows, scattered into the global arrays.
+    """One leg: elastic, gravity and point-force energy and its closure rows, scattered into the global arrays.
 
     ``idx`` = global indices of w = [q_e, q_a, pose]; ``row0`` its first constraint row.
-    ``ptab*`` are the planar quadrature tables, ``stab*``/``sh`` the spatial ones
-    (the unused set may be dummies). Returns (energy, tip_position, tip_rotation).
+    ``ptab*`` are the planar quadrature tables, ``stab*`` and ``sh`` = [step
+    lengths; step starts] (2, steps) the spatial ones (the unused set may be
+    dummies). ``snap`` (K,) are the kernel indices of the point forces
+    ``snap_f`` (K, 3) (dead loads, energy −Σ F_kᵀ p(s_k)). Returns (energy,
+    tip_position, tip_rotation).
     """
     n_pose = dpp.shape[1]
     nw = idx.shape[0]
@@ -202,12 +205,12 @@ def leg_kernel(planar, order, z, lam, idx, row0, clamped, pc, d, r, kdiag, rho_g
     c, s = math.cos(qa), math.sin(qa)
     p0 = np.array([c * pc[0] - s * pc[1], s * pc[0] + c * pc[1], pc[2]])
     if planar:
-        p_tip, Rt, dp, tw, ddp, ddRt, pint, dpint, ddpint = planar_kernel(
-            q, qa, p0, ptab0, ptab1, ptab2, ptab3, length, max(order, 1))
+        p_tip, Rt, dp, tw, ddp, ddRt, pint, dpint, ddpint, ps, dps, ddps = planar_kernel(
+            q, qa, p0, ptab0, ptab1, ptab2, ptab3, length, max(order, 1), snap)
     else:
         R0 = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        p_tip, Rt, dp, tw, ddp, ddRt, pint, dpint, ddpint = spatial_kernel(
-            q, stab0, stab1, sh, R0, p0, length, max(order, 1))
+        p_tip, Rt, dp, tw, ddp, ddRt, pint, dpint, ddpint, ps, dps, ddps = spatial_kernel(
+            q, stab0, stab1, sh[0], sh[1], R0, p0, length, max(order, 1), snap)
     # -- energy: elastic (diagonal) + distributed gravity over v = [q_e, q_a]
     energy = 0.0
     for k in range(ne):
@@ -228,6 +231,18 @@ def leg_kernel(planar, order, z, lam, idx, row0, clamped, pc, d, r, kdiag, rho_g
                 for i in range(3):
                     sh2 += rho_g[i] * ddpint[i, k, l]
                 H[idx[k], idx[l]] += sh2
+    # -- point forces (dead loads): −Σ F_kᵀ p(s_k)
+    for m in range(snap.shape[0]):
+        for i in range(3):
+            f = snap_f[m, i]
+            if f == 0.0:
+                continue
+            energy -= f * ps[m, i]
+            for k in range(nv):
+                grad[idx[k]] -= f * dps[m, i, k]
+                if order >= 2:
+                    for l in range(nv):
+                        H[idx[k], idx[l]] -= f * ddps[m, i, k, l]
     # -- dR_tip/dv_k = hat(w_k) R_tip
     dRt = np.zeros((3, 3, nv))
     for k in range(nv):

@@ -31,7 +31,7 @@ _TINY = 1e-100
 
 @njit(cache=True)
 def assemble_kernel(planar, z, lam, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0, st1, sh,
-                    length, pidx, mass, com, g, fp, grad, H, phi, dphi, Wz):
+                    length, snap, snap_f, pidx, mass, com, g, fp, grad, H, phi, dphi, Wz):
     """Order-2 :func:`~cpr_sim.energy.assembly.evaluate` into the given (overwritten) arrays; returns the energy.
 
     H is symmetrised in place (½(H + Hᵀ), bitwise the same as the numpy expression).
@@ -48,7 +48,7 @@ def assemble_kernel(planar, z, lam, idx, row0, clamped, pc, d, r, kdiag, rho_g, 
     energy, pp, dpp, Rp, dRp, ddRp = platform_kernel(pose, planar, mass, com, g, fp, pidx, grad, H, Wz, 2)
     for j in range(idx.shape[0]):
         e, _, _ = leg_kernel(planar, 2, z, lam, idx[j], row0[j], clamped[j], pc[j], d[j], r[j], kdiag[j], rho_g[j],
-                             pt0[j], pt1[j], pt2[j], pt3[j], st0[j], st1[j], sh[j], length[j],
+                             pt0[j], pt1[j], pt2[j], pt3[j], st0[j], st1[j], sh[j], length[j], snap[j], snap_f[j],
                              pp, dpp, Rp, dRp, ddRp, grad, H, phi, dphi)
         energy += e
     n = H.shape[0]
@@ -116,7 +116,7 @@ def _solve(J, rhs):
 
 @njit(cache=True)
 def newton_kernel(planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0, st1, sh, length,
-                  pidx, mass, com, g, fp, z0, lam0, unknown_z, sz, slam, grad_rows, con_rows, x0, x1,
+                  snap, snap_f, pidx, mass, com, g, fp, z0, lam0, unknown_z, sz, slam, grad_rows, con_rows, x0, x1,
                   tol, max_iterations, line_search):
     """The Newton iteration of :func:`cpr_sim.energy.statics.newton` in one compiled call.
 
@@ -146,7 +146,7 @@ def newton_kernel(planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, 
     F_t = np.zeros(n_f)
     J_t = np.zeros((n_f, nu + nc))
     energy = assemble_kernel(planar, z, lam, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0,
-                             st1, sh, length, pidx, mass, com, g, fp, grad, H, phi, dphi, Wz)
+                             st1, sh, length, snap, snap_f, pidx, mass, com, g, fp, grad, H, phi, dphi, Wz)
     _scaled_system(grad, H, phi, dphi, lam, x0, x1, unknown_z, sz, slam, grad_rows, con_rows, F, J)
     r_norm = _max_abs(F)
     nh = 0
@@ -180,7 +180,7 @@ def newton_kernel(planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, 
                 if abs(lt[c]) < _TINY:
                     lt[c] = 0.0
             energy_t = assemble_kernel(planar, zt, lt, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2,
-                                       pt3, st0, st1, sh, length, pidx, mass, com, g, fp, grad_t, H_t, phi_t,
+                                       pt3, st0, st1, sh, length, snap, snap_f, pidx, mass, com, g, fp, grad_t, H_t, phi_t,
                                        dphi_t, Wz_t)
             _scaled_system(grad_t, H_t, phi_t, dphi_t, lt, x0, x1, unknown_z, sz, slam, grad_rows, con_rows, F_t,
                            J_t)

@@ -15,8 +15,14 @@ derivatives of the discrete sums are closed form: ∂t/∂v_k = G_k n with
 n = e_z × t, ∂²t/∂v_k∂v_l = −G_k G_l t.  They are therefore the *exact*
 derivatives of the discrete scheme.
 
+Positions at interior arc lengths (for point loads) are partial sums of the
+same quadrature: the node tables are built (``rod.planar_tables``) so that
+every such arc length s_k ends a quadrature interval, and ``snap[k]`` is the
+index of its last node, so p(s_k) = p_0 + Σ_{m ≤ snap[k]} w_m t(s_m) with the
+same exact derivatives.
+
 Shapes: q (N,), psi_nodes (M, N), weights (M,), lever (M,) = L − s_m,
-psi_tip (N,); n = N + 1 variables.
+psi_tip (N,), snap (K,) ascending node indices; n = N + 1 variables.
 """
 
 from __future__ import annotations
@@ -28,11 +34,13 @@ __all__ = ["planar_kernel"]
 
 
 @njit(cache=True)
-def planar_kernel(q, theta0, p0, psi_nodes, weights, lever, psi_tip, length, order):
-    """Return (p_tip, R_tip, dp, twist, ddp, ddR, pint, dpint, ddpint).
+def planar_kernel(q, theta0, p0, psi_nodes, weights, lever, psi_tip, length, order, snap):
+    """Return (p_tip, R_tip, dp, twist, ddp, ddR, pint, dpint, ddpint, ps, dps, ddps).
 
     ``order`` 0, 1 or 2 selects how many derivative levels are filled (the
-    arrays are always allocated; unfilled ones are zero).
+    arrays are always allocated; unfilled ones are zero). ``ps`` (K, 3),
+    ``dps`` (K, 3, n), ``ddps`` (K, 3, n, n) are the positions p(s_k) after
+    the nodes ``snap`` (K,) (ascending) and their derivatives.
     """
     nq = q.shape[0]
     n = nq + 1
@@ -57,6 +65,11 @@ def planar_kernel(q, theta0, p0, psi_nodes, weights, lever, psi_tip, length, ord
         ddp[1, nq, nq] = -p0[1]
         ddpint[0, nq, nq] = -length * p0[0]
         ddpint[1, nq, nq] = -length * p0[1]
+    n_snap = snap.shape[0]
+    ps = np.zeros((n_snap, 3))
+    dps = np.zeros((n_snap, 3, n))
+    ddps = np.zeros((n_snap, 3, n, n))
+    ptr = 0
     g = np.empty(n)
     for m in range(m_nodes):
         th = theta0
@@ -87,6 +100,9 @@ def planar_kernel(q, theta0, p0, psi_nodes, weights, lever, psi_tip, length, ord
                         ddp[1, k, l] -= w * s * gg
                         ddpint[0, k, l] -= wl * c * gg
                         ddpint[1, k, l] -= wl * s * gg
+        while ptr < n_snap and snap[ptr] == m:
+            _snapshot(ptr, p_tip, dp, ddp, ps, dps, ddps, order)
+            ptr += 1
     if order >= 2:
         for k in range(n):
             for l in range(k + 1, n):
@@ -118,4 +134,23 @@ def planar_kernel(q, theta0, p0, psi_nodes, weights, lever, psi_tip, length, ord
                 ddR[0, 1, k, l] = s * gg
                 ddR[1, 0, k, l] = -s * gg
                 ddR[1, 1, k, l] = -c * gg
-    return p_tip, R, dp, twist, ddp, ddR, pint, dpint, ddpint
+    return p_tip, R, dp, twist, ddp, ddR, pint, dpint, ddpint, ps, dps, ddps
+
+
+@njit(cache=True)
+def _snapshot(k, p, dp, ddp, ps, dps, ddps, order):
+    """ps[k] = p, dps[k] = dp, ddps[k] = ddp mirrored from its upper triangle (l ≥ k)."""
+    n = dp.shape[1]
+    for i in range(3):
+        ps[k, i] = p[i]
+    if order >= 1:
+        for i in range(3):
+            for a in range(n):
+                dps[k, i, a] = dp[i, a]
+    if order >= 2:
+        for i in range(2):
+            for a in range(n):
+                for b in range(a, n):
+                    v = ddp[i, a, b]
+                    ddps[k, i, a, b] = v
+                    ddps[k, i, b, a] = v

@@ -35,9 +35,15 @@ p_0 = Rz(q_a) p_clamp contributes ∂p_0/∂q_a = e_z × p_0.
 Strain ordering (paper order): q = [in-plane block → u_3 (K_x),
 out-of-plane block → u_2 (K_y), torsion block → u_1 (K_z)].
 
+Steps need not be equal: step j starts at s0[j] and has length hs[j]
+(``rod.spatial_tables`` makes them equal unless point loads need step
+boundaries at their arc lengths). The positions p(s_k) at the ends of the
+steps ``snap`` (for point loads) are copied out with their derivatives.
+
 Shapes: q (3N,), phi (steps, 3, 2, N) = φ_m at the 2 Gauss points of the
 3 Magnus intervals (full step, sub-interval 1, sub-interval 2) of each step,
-frac (3,) = (1, c_1, c_2), h scalar; n = 3N + 1 variables.
+frac (3,) = (1, c_1, c_2), hs (steps,), s0 (steps,), snap (K,) ascending step
+indices; n = 3N + 1 variables.
 """
 
 from __future__ import annotations
@@ -215,26 +221,30 @@ def _dj_tensor(R, om, al, be, da, db, bv, G, M, RM):
 
 
 @njit(cache=True, inline="always")
-def _add_second(WL, WIL, l, k, wl, d0, d1, d2, a0, a1, a2, e0, e1, e2, t0, t1, t2):
-    """WL[l, k] += z, WIL[l, k] += wl z with z = d × t + a × e (∂²t = DX_kl × t + η_k × (η_l × t))."""
+def _add_second(WL, WIL, l, k, wl, rj, d0, d1, d2, a0, a1, a2, e0, e1, e2, t0, t1, t2):
+    """WL[l, k] += rj z, WIL[l, k] += wl z with z = d × t + a × e (∂²t = DX_kl × t + η_k × (η_l × t)).
+
+    rj = h_j / h_0 is the step's weight relative to the first step (1 on equal steps)."""
     x0, x1, x2 = _cross(d0, d1, d2, t0, t1, t2)
     y0, y1, y2 = _cross(a0, a1, a2, e0, e1, e2)
     x0 += y0
     x1 += y1
     x2 += y2
-    WL[l, k, 0] += x0
-    WL[l, k, 1] += x1
-    WL[l, k, 2] += x2
+    WL[l, k, 0] += rj * x0
+    WL[l, k, 1] += rj * x1
+    WL[l, k, 2] += rj * x2
     WIL[l, k, 0] += wl * x0
     WIL[l, k, 1] += wl * x1
     WIL[l, k, 2] += wl * x2
 
 
 @njit(cache=True)
-def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
-    """Return (p_tip, R_tip, dp, twist, ddp, ddR, pint, dpint, ddpint).
+def spatial_kernel(q, phi, frac, hs, s0, R0, p0, length, order, snap):
+    """Return (p_tip, R_tip, dp, twist, ddp, ddR, pint, dpint, ddpint, ps, dps, ddps).
 
     ``order`` 0, 1 or 2 selects how many derivative levels are filled.
+    ``ps`` (K, 3), ``dps`` (K, 3, n), ``ddps`` (K, 3, n, n) are the positions at
+    the ends of the steps ``snap`` (K,) (ascending) and their derivatives.
 
     Second order works on the lower triangle k ≥ l only.  D_kl is not
     symmetric (D_kl − D_lk = η_l × η_k), but every output is: ∂²p, ∂²∫p and
@@ -249,7 +259,8 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
     since ∂_{q_a}Ω = 0).  Inner loops over k run block by block (one strain
     component, hence one pair of Q_l vectors, per block).  The triangles are
     stored as [l, k, component], contiguous in k; the ∂²p triangle is
-    accumulated without the common weight h/2, which is applied at the end.
+    accumulated without the common weight h_0/2 (steps of other lengths add
+    with the factor h_j/h_0), which is applied at the end.
     """
     steps = phi.shape[0]
     nb = phi.shape[3]
@@ -295,8 +306,16 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
     A = np.zeros((3, n))  # R_j J ∂_kΩ
     etaX = np.zeros((3, n))
     RX = np.empty((3, 3))
+    h0 = hs[0]
+    n_snap = snap.shape[0]
+    ps = np.zeros((n_snap, 3))
+    dps = np.zeros((n_snap, 3, n))
+    ddps = np.zeros((n_snap, 3, n, n))
+    ptr = 0
     for j in range(steps):
-        s_j = j * h
+        h = hs[j]
+        s_j = s0[j]
+        rj = h / h0
         for xi in (1, 2, 0):  # sub-interval nodes first (they use the step-start state)
             hx = frac[xi] * h
             kap = _magnus_node(q, nb, phi, j, xi, hx, comp, om, bv)
@@ -385,13 +404,13 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                             for k in range(max(l, bk * nb), (bk + 1) * nb):
                                 fak = fa[k]
                                 fbk = fb[k]
-                                _add_second(WL, WIL, l, k, wl,
+                                _add_second(WL, WIL, l, k, wl, rj,
                                             DL[l, k, 0] + fak * qa0 + fbk * qb0,
                                             DL[l, k, 1] + fak * qa1 + fbk * qb1,
                                             DL[l, k, 2] + fak * qa2 + fbk * qb2,
                                             etaX[0, k], etaX[1, k], etaX[2, k], e0, e1, e2, t0, t1, t2)
                         # k = n_e (clamp angle): ∂_{q_a}Ω = 0, so DX = D
-                        _add_second(WL, WIL, l, ne, wl, DL[l, ne, 0], DL[l, ne, 1], DL[l, ne, 2],
+                        _add_second(WL, WIL, l, ne, wl, rj, DL[l, ne, 0], DL[l, ne, 1], DL[l, ne, 2],
                                     etaX[0, ne], etaX[1, ne], etaX[2, ne], e0, e1, e2, t0, t1, t2)
             else:
                 R[:, :] = RX
@@ -407,6 +426,9 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                                     DL[l, k, a] += fak * Q[l, ik, a] + fbk * Q[l, ik + 1, a]
                 if order >= 1:
                     eta[:, :] = etaX
+        while ptr < n_snap and snap[ptr] == j:
+            _snapshot(ptr, p, dp, WL, 0.5 * h0, p0, ps, dps, ddps, order)
+            ptr += 1
     if order >= 2:  # every entry is written below
         ddp = np.empty((3, n, n))
         ddpint = np.empty((3, n, n))
@@ -416,7 +438,7 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
         ddpint = np.zeros((3, n, n))
         ddR = np.zeros((3, 3, n, n))
     if order >= 2:
-        hw = 0.5 * h  # WL holds Σ ∂²t over the sub-interval nodes, each of weight h/2
+        hw = 0.5 * h0  # WL holds Σ (h_j/h_0) ∂²t over the sub-interval nodes, each of weight h_j/2
         WL[ne, ne, 0] -= p0[0] / hw
         WL[ne, ne, 1] -= p0[1] / hw
         for l in range(n):
@@ -452,11 +474,33 @@ def spatial_kernel(q, phi, frac, h, R0, p0, length, order):
                         v = M[r, 0] * R[0, c] + M[r, 1] * R[1, c] + M[r, 2] * R[2, c]
                         ddR[r, c, k, l] = v
                         ddR[r, c, l, k] = v
-    return p, R, dp, eta, ddp, ddR, pint, dpint, ddpint
+    return p, R, dp, eta, ddp, ddR, pint, dpint, ddpint, ps, dps, ddps
 
 
 @njit(cache=True)
-def spatial_frames(q, phi, frac, h, R0, p0):
+def _snapshot(k, p, dp, WL, hw, p0, ps, dps, ddps, order):
+    """Copy the running p, ∂p and ∂²p (= hw WL on the lower triangle, plus the clamp term) into slot k."""
+    n = dp.shape[1]
+    ne = n - 1
+    for a in range(3):
+        ps[k, a] = p[a]
+    if order >= 1:
+        for a in range(3):
+            for c in range(n):
+                dps[k, a, c] = dp[a, c]
+    if order >= 2:
+        for l in range(n):
+            for c in range(l, n):
+                for a in range(3):
+                    v = hw * WL[l, c, a]
+                    ddps[k, a, c, l] = v
+                    ddps[k, a, l, c] = v
+        ddps[k, 0, ne, ne] -= p0[0]
+        ddps[k, 1, ne, ne] -= p0[1]
+
+
+@njit(cache=True)
+def spatial_frames(q, phi, frac, hs, R0, p0):
     """Frames at the step boundaries (no derivatives): R (steps+1, 3, 3), p (steps+1, 3)."""
     steps = phi.shape[0]
     nb = phi.shape[3]
@@ -472,6 +516,7 @@ def spatial_frames(q, phi, frac, h, R0, p0):
     for j in range(steps):
         R = Rs[j]
         pn = ps[j].copy()
+        h = hs[j]
         for xi in (1, 2, 0):
             _magnus_node(q, nb, phi, j, xi, frac[xi] * h, comp, om, bv)
             _exp_and_jac(om[0], om[1], om[2], E, J)
