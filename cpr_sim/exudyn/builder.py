@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from .lib import exudyn_module, item_interface
-from ..chains import rod_z_offsets, spacer_arclengths
+from ..chains import outer_tip_mass_kg, rod_z_offsets, spacer_arclengths
 from ..params import RobotParams
 from ..paths import ASSEMBLY_Q_RAD
 from .settings import ExudynSettings
@@ -316,14 +316,13 @@ def build_robot(robot: RobotParams, settings: ExudynSettings | None = None) -> E
     if any(ee.com_offset_m):
         raise NotImplementedError("build_robot: end_effector.com_offset_m must be [0, 0, 0] (centre of mass on the "
                                   f"joint axis) for the Exudyn backend, got {ee.com_offset_m}")
-    n_outer_spacers = 2  # outer tip body carries both outer chains' clamps: give it two spacers' worth of mass
     w, ls = sp.width_m, sp.length_along_rod_m
 
     def box_inertia(m: float, a: float, b: float, c: float) -> list[float]:
         return [m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12]
 
     span_outer = 2 * ch.outer_chain_offset_m + (ch.outer_rods - 1) * h + robot.rods.diameter_m
-    ot_mass = n_outer_spacers * sp.mass_kg
+    ot_mass = outer_tip_mass_kg(robot)  # carries both outer chains' clamps: two spacers' mass
     outer_tip_node, outer_tip_body = rigid_body("outer_tip", ee_pos, q0[1], ot_mass,
                                                 box_inertia(ot_mass, ls, w, span_outer))
     me = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ee_body, localPosition=[0.0, 0.0, 0.0]))

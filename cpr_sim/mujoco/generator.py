@@ -43,7 +43,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from ..chains import rod_z_offsets, spacer_arclengths
+from ..chains import outer_tip_mass_kg, rod_z_offsets, spacer_arclengths
 from ..params import ParameterError, RobotParams
 from ..paths import ASSEMBLY_Q_RAD
 from .rod import RodHandles, RodSection, add_rod
@@ -319,9 +319,10 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     ot = eeb.add_body(name="outer_tip", pos=[0, 0, 0])
     ot.explicitinertial = True
     ot.ipos = [0.0, 0.0, 0.0]
-    ot.mass = settings.outer_tip_mass_kg
+    m_ot = outer_tip_mass_kg(robot) if settings.outer_tip_mass_kg is None else settings.outer_tip_mass_kg
+    ot.mass = m_ot
     zo = c.outer_chain_offset_m
-    ot.inertia = [settings.outer_tip_mass_kg * zo**2 / 3 + 1e-7] * 2 + [1e-7]
+    ot.inertia = [m_ot * zo**2 / 3 + 1e-7] * 2 + [1e-7]
     ot.add_joint(name="ee/joint", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1],
                  damping=settings.ee_joint_damping_nms_per_rad)
     ot.add_geom(name="outer_tip/axle", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.004, zo + 0.01, 0],

@@ -84,7 +84,9 @@ class MujocoSettings:
     motor_kv_nms_per_rad: float = setting(200.0, non_negative())
     motor_armature_kg_m2: float = setting(1.0, positive())
     ee_joint_damping_nms_per_rad: float = setting(1e-3, non_negative())
-    outer_tip_mass_kg: float = setting(0.004, positive())
+    #: None: the robot's outer tip body, :func:`cpr_sim.chains.outer_tip_mass_kg` (two spacers' mass, as
+    #: Exudyn and the reference model use); a number overrides it (e.g. to switch it off in a test)
+    outer_tip_mass_kg: float | None = setting(None, lambda v: None if v is None else positive()(v))
     imperfection_force_n: float = setting(1e-3, finite())
     record_interval_s: float = setting(0.01, positive())
     approach_rate_rad_per_s: float = setting(math.radians(10.0), positive())
