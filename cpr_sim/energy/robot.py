@@ -309,7 +309,7 @@ SPACER_MASS_MODELS = ("bodies", "smeared", "none")
 
 
 def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | None = None,
-                outer_legs: str | None = None, spacer_mass: str = "smeared",
+                outer_legs: str | None = None, spacer_mass: str = "bodies",
                 steps: int | None = None) -> CprModel:
     """The RFRFR prototype's reference model from its parameters.
 
@@ -320,7 +320,7 @@ def build_rfrfr(robot: RobotParams, *, variant: str = "spatial", modes: int | No
     per outer chain at z = ±z_o). ``spacer_mass`` says how the spacers'
     mass enters (the paper does not say):
 
-    * ``"bodies"``: as the detailed models carry it: each spacer a point
+    * ``"bodies"`` (default): as the detailed models carry it: each spacer a point
       mass at its arc length (:func:`cpr_sim.chains.spacer_arclengths`) on
       its chain's leg, and the outer tip body
       (:func:`cpr_sim.chains.outer_tip_mass_kg`, on the joint axis) added to

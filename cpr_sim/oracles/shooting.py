@@ -6,7 +6,9 @@ integrated from its clamp as a boundary-value ODE in arc length,
 
     x' = cos θ,  y' = sin θ,  θ' = m / K_x,  n' = −ρA g,  m' = n_x sin θ − n_y cos θ,
 
-with n(s), m(s) the internal force and moment exerted on [0, s] by (s, L].
+with n(s), m(s) the internal force and moment exerted on [0, s] by (s, L];
+a leg's point masses m_k (spacers) at s_k make n jump by −m_k g there (the
+ODE is integrated segment by segment between them).
 The unknowns are each leg's clamp wrench (n_x, n_y, m); the equations are
 closure (all attachment points meet), the relative angle of clamped legs,
 zero moment at revolute joints, and the platform's force and moment balance.
@@ -55,9 +57,20 @@ def _integrate(leg, qa, wrench, g, rtol, atol):
         # n' = -f_ext (f_ext = rho A g is the external load; here f holds -rho A g)
         return [ct, st, m / K, f[0], f[1], nx * st - ny * ct]
 
-    y0 = [p0[0], p0[1], qa, wrench[0], wrench[1], wrench[2]]
-    sol = solve_ivp(rhs, (0.0, L), y0, method="DOP853", rtol=rtol, atol=atol)
-    x, yy, th, nx, ny, m = sol.y[:, -1]
+    y = np.array([p0[0], p0[1], qa, wrench[0], wrench[1], wrench[2]], dtype=float)
+    masses = sorted(getattr(leg, "point_masses", ()))
+    edges = [0.0] + [s_k for s_k, _ in masses if s_k < L] + [L]
+    jumps = {}
+    for s_k, m_k in masses:
+        jumps[s_k] = jumps.get(s_k, 0.0) + m_k
+    for a, b in zip(edges[:-1], edges[1:]):
+        if b > a:
+            sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=rtol, atol=atol)
+            y = sol.y[:, -1].copy()
+        if b in jumps:  # the point mass at s_k: n(s_k+) = n(s_k-) - m_k g
+            y[3] -= jumps[b] * g[0]
+            y[4] -= jumps[b] * g[1]
+    x, yy, th, nx, ny, m = y
     d = np.asarray(leg.tip_offset_m)
     ct, st = math.cos(th), math.sin(th)
     arm = np.array([ct * d[0] - st * d[1], st * d[0] + ct * d[1]])

@@ -15,6 +15,7 @@ import pytest
 from cpr_sim.energy import analyse, build_rfrfr, solve_fgsp
 from cpr_sim.energy.stability import measures
 from cpr_sim.params import load_robot
+from cpr_sim.paths import approach_waypoints
 
 ROBOT = load_robot()
 # stable opening, wide opening past TL (spatial: unstable), tilted, near the T2a fold (sigma = -150, delta 8.6)
@@ -27,6 +28,8 @@ def test_measures_equal_analyse(variant, q_deg):
     model = build_rfrfr(ROBOT, variant=variant)
     waypoints = [np.radians([-90 + 40.0, -90 - 40.0]), np.radians([-150 + 40.0, -150 - 40.0])] \
         if q_deg == CONFIGS_DEG[-1] else None
+    if q_deg == (-10.0, -30.0):  # the validation's approach (the straight path from the hanging pose stalls there)
+        waypoints = approach_waypoints(0.5 * (q_deg[0] + q_deg[1]))
     eq = solve_fgsp(model, np.radians(q_deg), waypoints=waypoints)
     assert eq.success, eq.message
     ref = analyse(eq, maps=False)

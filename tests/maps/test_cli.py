@@ -52,7 +52,9 @@ def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys, monkey
     w = json.loads((out / "t2a_window" / "summary.json").read_text())
     assert {"T1a", "T2a"} <= set(w["curves"])
     meta = json.loads((out / "t2a_window" / "flood.json").read_text())
-    assert abs(meta["t2a_window"]["delta_deg"] - 8.30) < 0.01      # the traced fold (see test_flooding)
+    # the traced fold (see test_flooding); 8.37 deg with the spacers and the outer tip body as the detailed
+    # models carry them (8.30 with the spacer mass smeared and no outer tip body)
+    assert abs(meta["t2a_window"]["delta_deg"] - 8.37) < 0.01
     assert main(["workspace", "--space", "js", "--model", "planar", "--grid", "21", "--out", str(out), "--quiet",
                  "--workers", "1", "--zoom-sigma", "-90"]) == 2
     assert "no T2a fold at sigma = -90" in capsys.readouterr().err

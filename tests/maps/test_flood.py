@@ -386,7 +386,9 @@ def test_default_js_maps_have_the_papers_curves(planar, spatial):
     assert {"T1a", "T2a", "T2b"} <= set(mp.curves) and "TL" not in mp.curves
     assert mp.areas()["unstable"] == 0.0
     r = {k: np.hypot(v[:, 2], v[:, 3]) for k, v in mp.curves.items()}
-    assert np.all(r["T2a"] > 0.45) and np.all(r["T1a"] > 0.45) and np.all(r["T2b"] < 0.1)
+    # nearest points 0.442 m (T1a) / 0.446 m (T2a) at (δ, σ) ≈ (±69°, 69°); 0.451 / 0.453 m before the outer
+    # tip body's 4 g were added to the EE
+    assert np.all(r["T2a"] > 0.44) and np.all(r["T1a"] > 0.44) and np.all(r["T2b"] < 0.1)
     ms = compute_map(spatial, default_grid("js", 31), settings=QUIET, workers=1)
     assert {"T1a", "T2a", "T2b", "TL"} <= set(ms.curves)
     assert np.all(ms.curves["TL"][:, 13] < 1e-3)            # no q_p in the T2 null vector: U singular

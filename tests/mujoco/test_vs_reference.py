@@ -1,10 +1,12 @@
 """Settled MuJoCo states against the reference model's FGSP (same parameter file).
 
 The reference represents each chain by an equivalent beam (4 Legendre modes
-per strain component, spacer mass smeared along the chain); the MuJoCo model
-has every rod and spacer. In-plane both have K_x = n_rods E I, so the poses
-must agree closely; the measured differences are 0.07-3.6 mm (largest with
-the EE far out sideways, where the bundle is bent most). The 6 mm bound is
+per strain component, the spacers as point masses and the outer tip body on
+the EE, as MuJoCo carries them); the MuJoCo model has every rod and spacer.
+In-plane both have K_x = n_rods E I, so the poses must agree closely; the
+measured differences were 0.07-3.6 mm with the spacer mass smeared and no
+outer tip body, and are 0.06-0.34 mm at seven stable points with the masses
+matched (README, "One physical robot in all three models"). The 6 mm bound is
 ~1 % of the link length: it checks that the two models describe the same
 robot, not which one is more accurate (the MuJoCo bundle is within 0.4 mm of
 the exact elastica in ``test_ramps.py``).
