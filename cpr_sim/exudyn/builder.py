@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from .lib import exudyn_module, item_interface
-from ..chains import rod_z_offsets, spacer_arclengths
+from ..chains import outer_tip_mass_kg, rod_z_offsets, spacer_arclengths
 from ..params import RobotParams, require_coaxial
 from ..paths import ASSEMBLY_Q_RAD
 from .settings import ExudynSettings
@@ -314,9 +314,8 @@ def _add_end_effector(a: _Assembly, robot: RobotParams, settings: ExudynSettings
     if any(ee.com_offset_m):
         raise NotImplementedError("build_model: end_effector.com_offset_m must be [0, 0, 0] (centre of mass on the "
                                   f"joint axis) for the Exudyn backend, got {ee.com_offset_m}")
-    n_outer_spacers = 2  # outer tip body carries both outer chains' clamps: give it two spacers' worth of mass
     span_outer = 2 * ch.outer_chain_offset_m + (ch.outer_rods - 1) * ch.rod_spacing_m + robot.rods.diameter_m
-    ot_mass = n_outer_spacers * sp.mass_kg
+    ot_mass = outer_tip_mass_kg(robot)  # carries both outer chains' clamps: two spacers' mass
     outer_tip_node, outer_tip_body = a.rigid_body("outer_tip", ee_pos, q0[1], ot_mass,
                                                   _box_inertia(ot_mass, sp.length_along_rod_m, sp.width_m, span_outer))
     me = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ee_body, localPosition=[0.0, 0.0, 0.0]))
