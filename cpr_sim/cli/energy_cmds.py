@@ -138,8 +138,12 @@ def _print_text(rep: dict) -> None:
     print(f"  EE position      p   = ({p[0] * 1e3:.3f}, {p[1] * 1e3:.3f}, {p[2] * 1e3:.3f}) mm, "
           f"angle {rep['ee_angle_deg']:.3f} deg")
     ev = rep["hessian_eigenvalues"]
-    print(f"  stability        {'STABLE' if rep['stable'] else 'UNSTABLE'} "
-          f"(lowest H_r eigenvalues {', '.join(f'{v:.4g}' for v in ev[:3])} EI_ref/L)")
+    oop = rep.get("lowest_mode_out_of_plane_fraction")
+    mode = "" if rep["stable"] or oop is None else (" (the unstable mode is out of plane: beyond TL)" if oop > 0.5
+                                                     else " (the unstable mode is in plane)")
+    print(f"  stability        {'STABLE' if rep['stable'] else 'UNSTABLE'}{mode}")
+    print(f"                   lowest eigenvalues of the reduced Hessian H_r: {', '.join(f'{v:.4g}' for v in ev[:3])}"
+          " EI_ref/L (EI_ref: the largest leg bending stiffness, L: the rod length)")
     ic = rep["inverse_condition"]
     s = rep["singular"]
     flag = lambda k: " (singular)" if s[k] else ""  # noqa: E731

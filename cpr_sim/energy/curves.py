@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..progress import progress_bar
 from ..params import RobotParams
 from ..paths import APPROACH_DELTA_DEG, approach_waypoints, sd_to_q
 from .ramp import locate_stability_loss
@@ -84,13 +85,11 @@ def trace_curves(robot: RobotParams, variant: str, sigmas_deg, *, progress: bool
     base = reference_state(model, sd_to_q(sig[0], APPROACH_DELTA_DEG), sig[0])
     if not base.success:
         raise RuntimeError(f"reference model: cannot reach sigma = {sig[0]} deg: {base.message}")
-    it = sig
-    if progress:
-        from tqdm import tqdm
-
-        it = tqdm(sig, desc=f"tracing curves ({variant}, {robot.chains.torsion_reading})", unit="sigma", leave=False)
+    bar = progress_bar(len(sig), f"tracing curves ({variant}, {robot.chains.torsion_reading})", "sigma",
+                       enabled=progress)
     prev = {"T2a": None, "TL": None}
-    for s in it:
+    for s in sig:
+        bar.update(1)
         e = solve_fgsp(model, np.radians(sd_to_q(s, APPROACH_DELTA_DEG)), initial=base)
         if not e.success:
             raise RuntimeError(f"reference model: continuation in sigma failed at {s} deg: {e.message}")

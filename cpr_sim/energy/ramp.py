@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..progress import progress_bar
 from ..params import RobotParams
 from ..ramps import History, Mode, Ramp
 from .robot import CprModel, build_model
@@ -123,11 +124,7 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
     _record(h, eq, ramp.hold_s, 0.0)
     stable = bool(h["lowest_eigenvalue"][-1] > 0)
     path = ramp.static_path()
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=ramp.steps, desc=f"reference ({model.variant}) ramp", unit="step", leave=False)
+    bar = progress_bar(ramp.steps, f"reference ({model.variant}) ramp", "step", enabled=progress)
     try:
         for k in range(1, len(path)):
             frac = k / ramp.steps
@@ -160,11 +157,9 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
             eq = e
             _record(h, eq, ramp.hold_s + frac * travel, frac)
             save()
-            if bar is not None:
-                bar.update(1)
+            bar.update(1)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     h.status, h.message = "completed", "ramp completed"
     save()
     return h

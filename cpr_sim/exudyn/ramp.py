@@ -37,6 +37,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..progress import progress_bar
 from ..params import RobotParams
 from ..ramps import History, Mode, Ramp, SettledState, detect_sign_change, detect_snap
 from ._quiet import no_solution_file
@@ -185,7 +186,8 @@ def _crossing_detail(h: History, column: str, ev) -> str:
 
 
 def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], direction: Sequence[float],
-                *, rate_rad_per_s: float, t0: float, record_state: bool = False) -> tuple[bool, str]:
+                *, rate_rad_per_s: float, t0: float, record_state: bool = False,
+                progress: bool = False) -> tuple[bool, str]:
     """Dynamics from the current static state: the motors move from ``q_from`` along the unit
     ``direction`` (rad) by ``motor_increment_dynamic_deg`` at ``rate_rad_per_s`` and then hold,
     for ``dynamic_duration_s``; rows (``phase`` = 1) appended to ``history`` every ``sample_interval_s``."""
@@ -205,8 +207,12 @@ def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], d
     sd.SetODE2Coordinates_t(np.zeros(sd.ODE2Size()), ini)
     sd.SetODE2Coordinates_tt(np.zeros(sd.ODE2Size()), ini)
     next_sample = [0.0]
+    bar = progress_bar(int(math.ceil(s.dynamic_duration_s / s.sample_interval_s)) + 1,
+                       f"exudyn dynamics through the jump ({s.dynamic_duration_s:g} s simulated)", "sample",
+                       enabled=progress)
 
     def record(t: float) -> None:
+        bar.update(1)
         v = np.asarray(sd.GetODE2Coordinates_t(cur), dtype=float)
         dv, dr = _joint_violation(model)
         q = q_from + d * inc * min(max(t / t_move, 0.0), 1.0)
@@ -236,7 +242,8 @@ def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], d
     no_solution_file(ss)
     mbs.SetPreStepUserFunction(prestep)
     try:
-        ok = bool(mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha))
+        with bar:
+            ok = bool(mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha))
         msg = "dynamic run completed" if ok else "SolveDynamic did not finish"
     except Exception as exc:
         ok, msg = False, f"SolveDynamic failed: {type(exc).__name__}: {str(exc).strip()[:200]}"
@@ -287,10 +294,7 @@ def _static_ramp(robot: RobotParams, ramp: Ramp, model: ExudynModel, solver: Sta
     ratios: list[float] = []
     link = robot.geometry.link_length_m
     last = {"message": ""}
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=ramp.steps, desc="exudyn ramp", unit="step", leave=False)
+    bar = progress_bar(ramp.steps, "exudyn ramp (static)", "step", enabled=progress)
 
     def attempt(f: float, step: float) -> bool:
         q = start + (f + step) * delta
@@ -306,17 +310,14 @@ def _static_ramp(robot: RobotParams, ramp: Ramp, model: ExudynModel, solver: Sta
             return False
         _record_static(h, model, ramp.hold_s + (f + step) * ramp.travel_s, q, f + step, eig(), record_state)
         save()
-        if bar is not None:
-            bar.n = int(round((f + step) * ramp.steps))
-            bar.refresh()
+        bar.update(int(round((f + step) * ramp.steps)) - bar.n)
         _mark_crossings(h, found)
         return True
 
     try:
         run = march(attempt, first_step=nominal, max_step=nominal, min_step=settings.ramp_min_step_fraction * nominal)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     if run.reached:
         return run.fraction, False
     q_deg = np.degrees(start + run.fraction * delta)
@@ -374,7 +375,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     elif limit:
         n0 = len(h)
         ok, msg = run_dynamic(model, h, start + f * delta, delta, rate_rad_per_s=ramp.rate_rad_per_s,
-                              t0=float(h["time_s"][-1]), record_state=record_state)
+                              t0=float(h["time_s"][-1]), record_state=record_state, progress=progress)
         snap = detect_snap(h, start_index=n0 + 2, window=20) if len(h) > n0 + 2 else None
         h.status = "limit_point"
         h.message = (f"limit point at q = {tuple(round(v, 3) for v in h.event('limit_point').q_exp_deg)} deg; "

@@ -52,6 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..progress import progress_bar
 from ..continuation import last_good
 from .flood import NEIGHBOURS, FloodState, StopReason, same_branch, solve_node
 from ..energy.robot import CprModel
@@ -337,12 +338,17 @@ def locate_all(model: CprModel, state: FloodState, crossings: list[Crossing],
                settings: BoundarySettings = BoundarySettings(), progress: bool = False) -> list[BoundaryPoint]:
     """Locate every crossing (sequentially; :mod:`cpr_sim.maps.pipeline` spreads this over processes)."""
     med = median_inverse_condition_T1(state)
-    it = crossings
-    if progress:
-        from tqdm.auto import tqdm
+    bar = progress_bar(len(crossings), "boundaries", "crossing", enabled=progress)
 
-        it = tqdm(crossings, desc="boundaries", unit="crossing", mininterval=0.5)
-    return locate_list(model, state, it, med, settings)
+    def counted():
+        for c in crossings:
+            yield c
+            bar.update(1)
+
+    try:
+        return locate_list(model, state, counted(), med, settings)
+    finally:
+        bar.close()
 
 
 def locate_list(model: CprModel, state: FloodState, crossings, median_ic_T1: float,

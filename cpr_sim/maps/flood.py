@@ -53,6 +53,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..progress import progress_bar
 from ..energy.robot import CprModel
 from ..parallel import map_tasks, terminate_pool
 from ..settings import integer, positive, setting, validate
@@ -719,12 +720,10 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     if pool is None and workers > 1:
         pool = own_pool = flood_pool(model, workers)
     n_procs = max(1, workers if own_pool is not None else getattr(pool, "_max_workers", 2))
-    bar = None
-    if settings.progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=None, desc=desc or f"{grid.space.upper()} flood ({model.variant}"
-                   + (f", {workers} processes)" if workers > 1 else ")"), unit="node", mininterval=0.5)
+    n_nodes = grid.shape[0] * grid.shape[1]
+    bar = progress_bar(n_nodes, desc or f"{grid.space.upper()} flood ({model.variant}"
+                       + (f", {workers} processes" if workers > 1 else "") + f"; at most {n_nodes} grid nodes)",
+                       "node", enabled=settings.progress, initial=int(np.count_nonzero(state.arrays["solved"])))
     since_save = 0
     levels = 0
     t0 = time.perf_counter()
@@ -754,8 +753,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 for _, jv in sorted(jumps):
                     recent.append(jv)
             since_save += len(tasks)
-            if bar is not None:
-                bar.update(len(tasks))
+            bar.update(len(tasks))
             frontier = sorted(nxt)
             if checkpoint is not None and since_save >= settings.save_every:
                 state.meta["recent_jumps"] = list(recent)
@@ -777,8 +775,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     finally:
         if own_pool is not None:
             own_pool.shutdown()
-        if bar is not None:
-            bar.close()
+        bar.close()
     state.meta["recent_jumps"] = list(recent)
     state.meta["flood_seconds"] = state.meta.get("flood_seconds", 0.0) + time.perf_counter() - t0
     state.meta["levels"] = state.meta.get("levels", 0) + levels

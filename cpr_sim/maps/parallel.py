@@ -12,6 +12,7 @@ Boundary crossings are independent of each other and are located in chunks
 
 from __future__ import annotations
 
+from ..progress import progress_bar
 from .flood import FloodState
 from ..energy.robot import CprModel
 from ..parallel import available_cores, map_tasks
@@ -50,11 +51,7 @@ def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing
     n_chunks = min(len(crossings), 4 * workers)
     indexed = list(enumerate(crossings))
     chunks = [indexed[k::n_chunks] for k in range(n_chunks)]
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(crossings), desc=f"boundaries ({workers} processes)", unit="crossing", mininterval=0.5)
+    bar = progress_bar(len(crossings), f"boundaries ({workers} processes)", "crossing", enabled=progress)
     results = map_tasks(_locate_chunk, [(model, state, ch, med, settings) for ch in chunks], workers, star=True,
                         on_result=(lambda k, r: bar.update(len(chunks[k]))) if bar is not None else None)
     if bar is not None:

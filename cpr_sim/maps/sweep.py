@@ -18,6 +18,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from ..progress import progress_bar
 from .flood import FloodError, FloodSettings, default_grid
 from .files import SUMMARY_FILE, library_versions
 from ..io import ResultFileError, check_fingerprint, read_json, remove_temporaries, write_json
@@ -137,10 +138,8 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
         else:
             executor = min(n_workers, len(nbs)) if n_workers > 1 and len(nbs) > 1 else "serial"
             where = f"{n_workers} local processes" if executor != "serial" else "1 process"
-        if progress:
-            from tqdm.auto import tqdm
-
-            bar = tqdm(total=len(nbs), desc=f"n_b sweep ({variant} {space.upper()}, grid {grid_n})", unit="member")
+        bar = progress_bar(len(nbs), f"n_b sweep ({variant} {space.upper()}, grid {grid_n})", "member",
+                           enabled=progress)
         rows = map_tasks(_run_member_star, [(robot_ref, n, str(out), args) for n in nbs], executor,
                          on_result=(lambda i, r: bar.update(1)) if bar is not None else None)
     finally:

@@ -37,6 +37,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from ..progress import progress_bar
 from ..params import RobotParams
 from ..paths import ASSEMBLY_Q_RAD
 from ..ramps import History, Ramp, RampError, SettledState, detect_out_of_plane, detect_snap
@@ -202,11 +203,9 @@ def drive(run: MujocoRun, legs: list[MotionLeg], history: History, *, progress: 
     s = run.settings
     nsub = s.steps_per_record
     dt_row = nsub * s.timestep_s
-    total = sum(l.duration_s for l in legs)
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-        bar = tqdm(total=round(total, 2), unit="sim s", desc="mujoco ramp", leave=False)
+    # in recorded samples of dt_row simulated seconds (a whole number; settling may add a few)
+    total = sum(max(1, int(math.ceil(l.duration_s / dt_row - 1e-9))) for l in legs)
+    bar = progress_bar(total, f"mujoco ramp ({dt_row * 1e3:g} ms samples)", "sample", enabled=progress)
     last_ckpt = time.monotonic()
     try:
         for leg in legs:
@@ -233,8 +232,8 @@ def drive(run: MujocoRun, legs: list[MotionLeg], history: History, *, progress: 
                         history.add_event("failure", len(history) - 1, why)
                     return
                 history.append(**run.measure(state=record_state), phase=PHASES[leg.phase])
-                if bar is not None:
-                    bar.update(round(dt_row, 6) if k <= n_rows else 0)
+                if k <= n_rows:
+                    bar.update(1)
                 if checkpoint is not None and time.monotonic() - last_ckpt > s.checkpoint_interval_s:
                     history.save(checkpoint)
                     last_ckpt = time.monotonic()
@@ -245,8 +244,7 @@ def drive(run: MujocoRun, legs: list[MotionLeg], history: History, *, progress: 
                     {"t_end_s": run.time_s, "kinetic_energy_j": ke, "at_rest": ke <= s.settle_kinetic_energy_j})
         history.status = "completed"
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
 
 
 def run_metadata(robot: RobotParams, run: MujocoRun) -> dict:

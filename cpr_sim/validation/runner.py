@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from ..progress import progress_bar
 from ..io import (ResultFileError, StaleResultError, check_fingerprint, fingerprint, read_json, remove_temporaries,
                   versions, write_json)
 from ..parallel import connect_scheduler, map_tasks, one_blas_thread, worker_count
@@ -396,8 +397,6 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
     a ``dask.distributed.Client``. Interrupts (KeyboardInterrupt) stop the
     worker processes at once; finished tasks are kept.
     """
-    from tqdm import tqdm
-
     from .metrics import summarize
 
     if isinstance(case, str):
@@ -433,8 +432,8 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
         curves = _curves(case, out, progress, digest)
         tasks = plan_tasks(case, curves)
         todo = [t for t in tasks if not t.done(out, digest, force=force)]
-        bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc=f"validation ({case.name})",
-                   unit="task", disable=not progress)
+        bar = progress_bar(len(tasks), f"validation ({case.name})", "task", enabled=progress,
+                           initial=len(tasks) - len(todo))
         src = case.ref or case.source
         items = [(src, str(out), t, digest) for t in todo]
         if client is not None:
