@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from ..chains import rod_z_offsets, spacer_arclengths
+from ..io import write_text
 from ..params import RobotParams, robot_to_toml
 from ..paths import ASSEMBLY_Q_RAD
 from .builder import MOTOR_INERTIA_KG_M2, MOTOR_MASS_KG, beam_section_matrices
@@ -359,6 +360,6 @@ def export_model(robot: RobotParams, out_dir: str | Path = ".", *, stem: str = "
     toml_path, py_path = out / f"{stem}.toml", out / f"{stem}.py"
     d = build_model(robot, settings).describe()
     text = _header(robot, settings, d, toml_path.name).replace("{script}", py_path.name) + _CODE
-    toml_path.write_text(robot_to_toml(robot))
-    py_path.write_text(text)
+    write_text(toml_path, robot_to_toml(robot))     # atomic: an interrupted export leaves no half file
+    write_text(py_path, text)
     return toml_path, py_path

@@ -54,6 +54,7 @@ import mujoco
 import numpy as np
 
 from ..chains import outer_tip_mass_kg, rod_z_offsets, spacer_arclengths
+from ..io import write_text
 from ..params import ParameterError, RobotParams, require_coaxial
 from ..paths import ASSEMBLY_Q_RAD
 from .rod import RodHandles, RodSection, add_rod
@@ -378,7 +379,7 @@ def build_spec(robot: RobotParams, settings: MujocoSettings | None = None) -> tu
     """
     settings = settings or MujocoSettings()
     _check_buildable(robot, settings)
-    g, rods = robot.geometry, robot.rods
+    rods = robot.rods
     require_coaxial(robot)
     section = RodSection(rods.radius_m, rods.bending_stiffness_nm2,
                          rods.torsional_stiffness_nm2 * settings.rod_twist_stiffness_scale, rods.density_kg_per_m3)
@@ -416,5 +417,5 @@ def export_mjcf(robot: RobotParams, path: str | Path | None = None,
         path = Path(f"{stem}.xml")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(mr.to_xml())
+    write_text(path, mr.to_xml())     # atomic: an interrupted export leaves no half file
     return path
