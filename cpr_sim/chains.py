@@ -17,7 +17,7 @@ the segment stiffness k_zs = 60 E I h^2 / L_s^3 (N m/rad), sums n_b of them
 in series to k_z = 60 n_b^2 h^2 E I / L^3 and then "normalises over L^3",
 which leaves E I h^2 (N m^4), not N m^2. Two readings are offered:
 
-``"literal"`` (default)
+``"literal"`` (the packaged robot ``rfrfr_paper_eq15``)
     K_z = 60 n_b^2 h^2 E I with h in metres, exactly as printed. With h = 10 mm
     the inner chain's K_z / K_x = 15 n_b^2 h^2 = 0.096 at n_b = 8, for which
     the out-of-plane (TL) instability appears near the motor axis and
@@ -33,7 +33,10 @@ which leaves E I h^2 (N m^4), not N m^2. Two readings are offered:
     ("we neglect the torsion that acts on each beam"). With nu = 0.3 this is
     0.77 E I per rod, larger than the spacer term at n_b = 8: it is the
     equivalent beam of the detailed MuJoCo/Exudyn models, which twist every
-    rod about its own axis.
+    rod about its own axis. It is the default (packaged robot
+    ``rfrfr_prototype``) because the detailed models confirm it: on the
+    symmetric opening their TL lies within a few degrees of this reading's,
+    and ~45 deg from the literal one (README, validation report).
 
 The in-plane bending entry (n E I) and the out-of-plane one are common to
 all readings.
@@ -112,7 +115,7 @@ def chain_stiffness(
     connecting_constraints: int,
     rod_spacing_m: float,
     flexible_length_m: float,
-    torsion_reading: str = "literal",
+    torsion_reading: str = "with_rod_torsion",
     poisson_ratio: float = 0.3,
 ) -> ChainStiffness:
     """Equivalent stiffness of a chain of ``n_rods`` rods (paper Eq. 15).

@@ -67,7 +67,7 @@ def _opening_path(robot: RobotParams) -> tuple[np.ndarray, dict, list[dict], dic
     variant, summary rows, spatial shapes at d = 30/90/150 deg)."""
     models = {v: build_model(robot, variant=v) for v in ("planar", "spatial")}
     eqs = {v: None for v in models}
-    ds = np.arange(0.0, 171.0, 2.5)
+    ds = np.arange(0.0, 186.0, 2.5)   # past TL (174 deg with the rods' torsion, 130 deg with Eq. 15 literal)
     lam = {v: [] for v in models}
     shapes, rows = {}, []
     for d in tqdm(ds, desc="opening path", unit="pose"):

@@ -29,16 +29,24 @@ def test_consistent_reading_divides_h_by_L():
     assert math.isclose(con.torsion_nm2, lit.torsion_nm2 / L**2)
 
 
-def test_spec_ratio_at_default():
+def test_spec_ratio_of_the_paper_reading():
     # SPEC.md: with the literal Eq. 15 and h ~ 10 mm the inner ratio is 15 n_b^2 h^2 ~ 0.1 at n_b = 8
-    assert math.isclose(inner_chain_stiffness(load_robot()).torsion_to_bending, 15 * 64 * 1e-4)
+    assert math.isclose(inner_chain_stiffness(load_robot("rfrfr_paper_eq15")).torsion_to_bending, 15 * 64 * 1e-4)
+
+
+def test_default_robot_carries_the_rods_own_torsion():
+    # with_rod_torsion: 60 n_b^2 (h/L)^2 EI + 4 G J, G J = EI / (1 + nu) for a round rod
+    r = load_robot()
+    ei = r.rods.bending_stiffness_nm2
+    expected = 60 * 64 * (0.01 / 0.56) ** 2 * ei + 4 * ei / (1 + r.rods.poisson_ratio)
+    assert math.isclose(inner_chain_stiffness(r).torsion_nm2, expected, rel_tol=1e-12)
 
 
 def test_general_rule_reproduces_appendix_derivation_for_four_rods():
     # Appendix A: two rods at h/2 and two at 3h/2, 12 E I x^2 each -> 12 (2 (1/4) + 2 (9/4)) = 60
     offsets = rod_z_offsets(4, 1.0)
     assert math.isclose(12 * np.sum(offsets**2), 60.0)
-    k3 = chain_stiffness(E, D, 3, 1, 0.01, L)
+    k3 = chain_stiffness(E, D, 3, 1, 0.01, L, "literal")
     assert np.allclose(k3.as_tuple(), (3 * EI, 36 * EI, 24 * 1e-4 * EI))
 
 

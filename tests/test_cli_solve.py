@@ -37,8 +37,9 @@ def test_solve_igsp_round_trip_and_planar_model(capsys):
 
 
 def test_spatial_model_reports_tl_instability_the_planar_does_not(capsys):
-    _, s = run_json(capsys, "--q-a", "45", "-225")
-    _, p = run_json(capsys, "--q-a", "45", "-225", "--model", "planar")
+    # beyond TL of the default robot (delta = 173.7 deg on the symmetric opening)
+    _, s = run_json(capsys, "--q-a", "88", "-268")
+    _, p = run_json(capsys, "--q-a", "88", "-268", "--model", "planar")
     assert s["stable"] is False and p["stable"] is True
     assert s["lowest_mode_out_of_plane_fraction"] > 0.9
 
@@ -64,7 +65,7 @@ def test_plot_and_demo_write_files(tmp_path, capsys):
     assert (tmp_path / "c.png").stat().st_size > 10_000
     assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
-    assert 120 <= summary["spatial_stability_lost_at_d_deg"] <= 140 and summary["planar_stable_everywhere"]
+    assert 165 <= summary["spatial_stability_lost_at_d_deg"] <= 180 and summary["planar_stable_everywhere"]
     assert {"cantilevers.png", "opening_path.png", "shapes.png"} <= {p.name for p in (tmp_path / "demo").iterdir()}
 
 

@@ -52,7 +52,7 @@ def test_assumed_values_are_marked():
     ("inner_rods = 4", "inner_rods = 4.0", r"inner_rods: expected an integer"),
     ("connecting_constraints = 8", "connecting_constraints = 0", r"connecting_constraints: must be >= 1"),
     ("poisson_ratio = 0.3", "poisson_ratio = 0.6", r"poisson_ratio: must be < 0.5"),
-    ('torsion_reading = "literal"', 'torsion_reading = "other"', r"torsion_reading: expected one of"),
+    ('torsion_reading = "with_rod_torsion"', 'torsion_reading = "other"', r"torsion_reading: expected one of"),
     ("mass_kg = 0.218", "mass_kg = true", r"mass_kg: expected a number"),
     ("com_offset_m = [0.0, 0.0, 0.0]", "com_offset_m = [0.0, 0.0]", r"com_offset_m: expected a list of 3"),
     ("rod_spacing_m = 0.010", "rod_spacing_m = 0.001", r"rod_spacing_m = 0.001 must exceed rods.diameter_m"),
@@ -95,10 +95,10 @@ def test_replace_revalidates():
 def test_packaged_robot_by_name_and_a_helpful_error_for_a_missing_one(tmp_path):
     from cpr_sim.params import robot_names
 
-    assert robot_names() == ["rfrfr_prototype"]
+    assert robot_names() == ["rfrfr_paper_eq15", "rfrfr_prototype"]
     assert load_robot("rfrfr_prototype").as_dict() == load_robot().as_dict()
     with pytest.raises(ParameterError, match=r"robot file not found; give a robot TOML file or a packaged robot "
-                                             r"\(rfrfr_prototype; the default is rfrfr_prototype\)"):
+                                             r"\(rfrfr_paper_eq15, rfrfr_prototype; the default is rfrfr_prototype\)"):
         load_robot(tmp_path / "nope.toml")
 
 

@@ -106,7 +106,9 @@ def run_sweep(nbs: Sequence[int] = DEFAULT_NB, out: Path = Path("out/sweep"), *,
     n_workers = worker_count(workers, "--workers")
     robot = load_robot(robot_file)
     # None: the packaged default; a file is sent to workers as an absolute path
-    robot_ref = None if robot_file is None else str(Path(robot_file).absolute())
+    # a file is passed to the workers by absolute path (they may run elsewhere); a packaged robot by its name
+    robot_ref = None if robot_file is None else (str(Path(robot_file).absolute()) if Path(robot_file).is_file()
+                                                 else str(robot_file))
     for n in nbs:
         robot.replace({"chains.connecting_constraints": n})   # validates each member's parameters
     out = Path(out).absolute()

@@ -35,12 +35,13 @@ def sym(d_deg):
 
 @pytest.fixture(scope="module")
 def path_solutions():
-    """Planar and spatial FGSP along the symmetric opening d = 0..170 deg (warm-started)."""
+    """Planar and spatial FGSP along the symmetric opening d = 0..185 deg (warm-started; TL at ~174 deg on the
+    default robot, whose chains' torsion includes the rods' own)."""
     out = {}
     for variant in ("planar", "spatial"):
         m = rfrfr(variant)
         eq, sols = None, {}
-        for d in range(0, 171, 5):
+        for d in range(0, 186, 5):
             eq = solve_fgsp(m, sym(d), initial=eq)
             assert eq.success, eq.message
             sols[d] = eq
@@ -203,7 +204,8 @@ def test_default_prototype_TL_seen_by_spatial_model_only(path_solutions):
         assert np.linalg.norm(planar[d].ee_position - spatial[d].ee_position) < 1e-5  # same in-plane shape
         if not a_s.stable and first_unstable is None:
             first_unstable = d
-    assert first_unstable is not None and 100 <= first_unstable <= 160
+    # the default robot's TL at delta = 173.7 deg (README; 129.9 deg with the paper's literal Eq. 15)
+    assert first_unstable is not None and 165 <= first_unstable <= 180
     d_c, eq_c = _bisect_stability(rfrfr("spatial"), first_unstable - 5, first_unstable, spatial[first_unstable - 5])
     a = analyse(eq_c)
     # at the crossing: T2, T1 and U all singular; the null vector of T2 has no q_p part (TL);
@@ -224,8 +226,8 @@ def test_t2_singular_iff_hr_singular_along_a_stability_change(path_solutions):
     """
     m = rfrfr("spatial")
     spatial = path_solutions["spatial"]
-    ds = np.arange(100.0, 160.0, 1.0)
-    eq = spatial[100]
+    ds = np.arange(150.0, 185.0, 1.0)
+    eq = spatial[150]
     sd_t2, sd_h = [], []
     for d in ds:
         eq = solve_fgsp(m, sym(d), initial=eq)

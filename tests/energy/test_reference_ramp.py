@@ -18,14 +18,14 @@ ROBOT = load_robot()
 
 def test_tl_bifurcation_on_a_symmetric_opening():
     """The event equals a direct bisection of lambda_min(H_r) along the same path, to the bisection tolerance."""
-    ramp = Ramp.from_degrees([-50, -130], [70, -250], steps=24)
+    ramp = Ramp.from_degrees([-50, -130], [90, -270], steps=28)   # TL at delta ~ 174 deg on the default robot
     h = run_ramp(ROBOT, ramp, progress=False)
     ev = h.event("bifurcation")
     assert h.status == "completed" and ev is not None and ev.detail.startswith("TL")
     # independent: march in 0.25 deg and bisect the sign change of the lowest eigenvalue
     m = build_model(ROBOT, variant="spatial")
-    eq, d, lo, hi = None, 40.0, None, None
-    while d < 160:
+    eq, d, lo, hi = None, 150.0, None, None
+    while d < 185:
         eq = solve_fgsp(m, np.radians([-90 + d, -90 - d]), initial=eq)
         if not analyse(eq).stable:
             hi = d

@@ -93,7 +93,8 @@ def test_nb_sweep_on_a_dask_local_cluster_unstable_area_shrinks(tmp_path):
 
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
-        rows = run_sweep([8, 24, 64], tmp_path, grid_n=15, scheduler=client, progress=False)
+        rows = run_sweep([8, 24, 64], tmp_path, grid_n=15, scheduler=client, progress=False,
+                         robot_file="rfrfr_paper_eq15")   # the paper's Fig. 15 is drawn with its literal Eq. 15
     un = [r["areas"]["unstable"] for r in rows]
     st = [r["areas"]["stable"] for r in rows]
     assert un[0] > un[1] > un[2], un

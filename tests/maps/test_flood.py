@@ -22,7 +22,9 @@ from cpr_sim.maps import compute_map, load_map
 from cpr_sim.maps.boundaries import find_crossings, region_areas
 from cpr_sim.params import load_robot
 
-ROBOT = load_robot()
+# The paper's Figs. 6/7 are drawn with its literal Eq. 15 (TL at delta ~ 130 deg on the symmetric opening, in
+# the middle of the JS grid); the flood's machinery does not depend on the torsion reading.
+ROBOT = load_robot("rfrfr_paper_eq15")
 QUIET = FloodSettings(progress=False)
 REACH_M = ROBOT.geometry.flexible_length_m + ROBOT.geometry.rigid_base_length_m + ROBOT.geometry.rigid_tip_length_m
 
