@@ -15,15 +15,30 @@ state at ``f`` to ``f + h`` and return True if the new state is accepted.
 ``max_step``), halves it after a failure, and stops when the halved step
 falls below ``min_step`` (the path is lost there: a fold, a singularity, no
 solution on this branch).
+
+Branch jumps
+------------
+
+A converged step is not always a step along the branch: close to a fold,
+Newton can converge to another equilibrium branch. :class:`JumpGuard` tells
+the two apart by the EE displacement of each accepted step per unit of motor
+rotation, r = |Δp| / (|Δq|∞ · link length): near a fold r grows like
+1/√(distance), gradually as the steps halve, while a jump moves the EE by
+centimetres for a tiny increment, more than ``factor`` times the running
+median of r. The caller treats a jump like a failed step (halve and retry),
+so a march that can only jump stalls at the fold — the target lies past a
+fold on that path.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TypeVar
 
-__all__ = ["MarchResult", "march", "last_good"]
+import numpy as np
+
+__all__ = ["MarchResult", "march", "last_good", "JumpGuard"]
 
 S = TypeVar("S")
 
@@ -74,3 +89,34 @@ def last_good(solve: Callable[[float, S], S | None], good: S, *, t_tol: float,
         else:
             lo, state = t, s
     return lo, state, hi
+
+
+@dataclass
+class JumpGuard:
+    """Rejects a converged step that landed on another equilibrium branch (module docstring).
+
+    ``link_m``: the length that turns a motor rotation into an EE displacement (the leg length);
+    ``factor``: how far above the running median of the ratio a jump lies (25: a branch jump moved the EE
+    ~40x the median; the steepest approach to a fold, ~8x, measured on the Exudyn T2a ramps);
+    ``min_jump_m``: EE displacements below this are never jumps; ``warmup``: accepted steps before the guard
+    judges (the median needs a few).
+    """
+
+    link_m: float
+    factor: float = 25.0
+    min_jump_m: float = 1e-3
+    warmup: int = 3
+    ratios: list[float] = field(default_factory=list)
+
+    def accept(self, dp_m: float, dq_rad: float) -> bool:
+        """True if a step that moved the EE by ``dp_m`` for a motor increment ``dq_rad`` (∞-norm) is along the
+        branch (its ratio is then recorded); False for a jump."""
+        arc = abs(float(dq_rad)) * self.link_m
+        if arc <= 0.0:
+            return True
+        r = float(dp_m) / arc
+        if len(self.ratios) >= self.warmup and dp_m > self.min_jump_m and r > self.factor * float(
+                np.median(self.ratios)):
+            return False
+        self.ratios.append(r)
+        return True

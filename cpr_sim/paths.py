@@ -4,12 +4,15 @@ Every engine (reference, MuJoCo, Exudyn) assembles the robot at the
 unstressed hanging pose, both motors at :data:`ASSEMBLY_ANGLE_RAD`, and
 reaches a configuration from there along waypoints (:func:`motor_path`).
 
-The validation describes joint space by σ = (q₁ + q₂)/2 (direction of the
-chains' bisector, roughly the EE direction) and δ = (q₁ − q₂)/2 (half the
-angle between the clamps), and reaches every configuration from the hanging
-pose (σ, δ) = (−90°, 0) through (−90°, 40°) and then (σ, 40°)
-(:func:`approach_waypoints`): a path that stays in the stable region (1) of
-every model on the default robot.
+Joint space is described by σ = (q₁ + q₂)/2 (direction of the chains'
+bisector, roughly the EE direction) and δ = (q₁ − q₂)/2 (half the angle
+between the clamps). Every command and the validation reach a configuration
+(σ, δ) from the hanging pose (σ, δ) = (−90°, 0) through (−90°, ±40°) and
+then (σ, ±40°), the sign of δ's (:func:`default_approach`): a path that
+stays in the stable region (1) of every model on the default robot, so that
+the reference and both engines land on the same equilibrium branch. A caller
+passes ``approach=None`` for this default, an explicit list of waypoints for
+another path, and ``()`` for the straight segment from the assembly pose.
 """
 
 from __future__ import annotations
@@ -17,8 +20,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["ASSEMBLY_ANGLE_RAD", "ASSEMBLY_Q_RAD", "APPROACH_DELTA_DEG", "sd_to_q", "approach_waypoints",
-           "motor_path"]
+__all__ = ["ASSEMBLY_ANGLE_RAD", "ASSEMBLY_Q_RAD", "APPROACH_DELTA_DEG", "sd_to_q", "q_to_sd", "approach_waypoints",
+           "default_approach", "resolve_approach", "motor_path", "describe_approach"]
+
+Waypoints = Sequence[Sequence[float]]
 
 #: Motor angle at which every engine assembles the robot (each motor): both
 #: clamps at -90 deg, i.e. all rods straight and hanging along gravity (-y).
@@ -38,24 +43,58 @@ def sd_to_q(sigma_deg: float, delta_deg: float) -> tuple[float, float]:
     return (sigma_deg + delta_deg, sigma_deg - delta_deg)
 
 
-def approach_waypoints(sigma_deg: float) -> list[tuple[float, float]]:
-    """Waypoints (rad) from the assembly pose to (σ, 40°), through (−90°, 40°)."""
-    pts = [sd_to_q(-90.0, APPROACH_DELTA_DEG)]
+def q_to_sd(q1_deg: float, q2_deg: float) -> tuple[float, float]:
+    """Motor angles (q₁, q₂) in degrees → (σ, δ)."""
+    return (0.5 * (q1_deg + q2_deg), 0.5 * (q1_deg - q2_deg))
+
+
+def approach_waypoints(sigma_deg: float, delta_sign: float = 1.0) -> list[tuple[float, float]]:
+    """Waypoints (rad) from the assembly pose to (σ, ±40°), through (−90°, ±40°) (the sign of ``delta_sign``)."""
+    d = math.copysign(APPROACH_DELTA_DEG, delta_sign)
+    pts = [sd_to_q(-90.0, d)]
     if abs(sigma_deg + 90.0) > 1e-9:
-        pts.append(sd_to_q(sigma_deg, APPROACH_DELTA_DEG))
+        pts.append(sd_to_q(sigma_deg, d))
     return [(math.radians(a), math.radians(b)) for a, b in pts]
 
 
-def motor_path(q_target_rad: Sequence[float], approach: Sequence[Sequence[float]] | None) -> list[tuple[float, float]]:
-    """Waypoints (rad) from the assembly pose through ``approach`` to ``q_target_rad``."""
-    pts = [ASSEMBLY_Q_RAD]
-    for i, w in enumerate(approach or ()):
-        w = tuple(float(v) for v in w)
-        if len(w) != 2 or not all(math.isfinite(v) for v in w):
-            raise ValueError(f"approach[{i}] must be two finite motor angles in rad, got {w!r}")
-        pts.append(w)
-    q = tuple(float(v) for v in q_target_rad)
-    if len(q) != 2 or not all(math.isfinite(v) for v in q):
-        raise ValueError(f"q_a_rad must be two finite motor angles in rad, got {q_target_rad!r}")
-    pts.append(q)
-    return pts
+def default_approach(q_target_rad: Sequence[float]) -> list[tuple[float, float]]:
+    """The default approach waypoints (rad) to ``q_target_rad``: through (−90°, ±40°) and (σ, ±40°) of the target.
+
+    δ keeps the target's sign, so the path never closes the clamps through
+    δ = 0 on its way, where the two chains' lens snaps (T2a). A target on the
+    stretched line δ = 0 (the assembly pose included) is reached straight,
+    along that line: opening to ±40° and closing again would cross the fold.
+    """
+    q = _check_pair(q_target_rad, "the target motor angles")
+    sigma, delta = q_to_sd(math.degrees(q[0]), math.degrees(q[1]))
+    if abs(delta) < 1e-9:
+        return []
+    return approach_waypoints(sigma, -1.0 if delta < 0 else 1.0)
+
+
+def resolve_approach(q_target_rad: Sequence[float], approach: Waypoints | None) -> list[tuple[float, float]]:
+    """``approach`` as a list of waypoints (rad): ``None`` → :func:`default_approach`; ``()`` → straight."""
+    if approach is None:
+        return default_approach(q_target_rad)
+    return [_check_pair(w, f"approach waypoints[{i}]") for i, w in enumerate(approach)]
+
+
+def describe_approach(waypoints: Waypoints) -> str:
+    """A one-line description of the path through ``waypoints`` (rad), for messages."""
+    if not waypoints:
+        return "straight from the assembly pose (-90, -90) deg"
+    pts = ", ".join(f"({math.degrees(a):.4g}, {math.degrees(b):.4g})" for a, b in waypoints)
+    return f"from the assembly pose (-90, -90) deg via {pts} deg"
+
+
+def _check_pair(w: Sequence[float], what: str) -> tuple[float, float]:
+    t = tuple(float(v) for v in w)
+    if len(t) != 2 or not all(math.isfinite(v) for v in t):
+        raise ValueError(f"{what} must be two finite motor angles in rad, got {w!r}")
+    return t
+
+
+def motor_path(q_target_rad: Sequence[float], approach: Waypoints | None) -> list[tuple[float, float]]:
+    """Points (rad) from the assembly pose through ``approach`` (:func:`resolve_approach`) to ``q_target_rad``."""
+    q = _check_pair(q_target_rad, "the target motor angles")
+    return [ASSEMBLY_Q_RAD, *resolve_approach(q, approach), q]

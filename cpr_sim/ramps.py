@@ -62,6 +62,7 @@ class SettledState:
     converged: bool
     message: str = ""
     residual: float = float("nan")  # engine-specific: kinetic energy (J) or static residual norm
+    stable: bool | None = None      # the engine's own stability verdict where it has one (None: not assessed)
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)

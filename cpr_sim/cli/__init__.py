@@ -50,8 +50,11 @@ def build_parser() -> argparse.ArgumentParser:
             "Continuum parallel robots: energy-based reference model (statics, stability, singularities), "
             "generated MuJoCo and Exudyn models, quasi-static motor ramps, and cross-model validation. "
             "Motor angles are given and shown in degrees, lengths in metres unless a flag says otherwise. "
-            "The default robot is the packaged rfrfr_prototype (--robot FILE for your own); outputs go to the "
-            "current directory unless -o/--out says otherwise."
+            "The default robot is the packaged rfrfr_prototype, whose reference model the detailed engines "
+            "confirm; --robot rfrfr_paper_eq15 is the paper's literal Eq. 15 (its Figs. 6, 7, 15), --robot FILE "
+            "your own. Every engine reaches a configuration from the hanging pose (-90, -90) deg along the same "
+            "default path (--via to change it). Outputs go to the current directory unless -o/--out says "
+            "otherwise."
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

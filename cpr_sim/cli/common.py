@@ -22,13 +22,33 @@ def robot_from_args(args: argparse.Namespace) -> RobotParams:
     return load_robot(args.robot)
 
 
-def waypoints_from_degrees(values: Sequence[float] | None) -> list[tuple[float, float]] | None:
-    """``--via Q1 Q2 [Q1 Q2 ...]`` (degrees) -> motor-angle waypoints in radians, or None."""
+VIA_HELP = ("the path from the assembly pose (-90, -90) deg to {target}: waypoints Q1 Q2 [Q1 Q2 ...] in "
+            "degrees, or 'straight' for the straight segment; default the path every engine and the validation "
+            "take, through (sigma, delta) = (-90, +-40) and (sigma_target, +-40) deg (sigma = (Q1 + Q2)/2, "
+            "delta = (Q1 - Q2)/2, the sign of the target's delta)")
+
+
+def add_via_argument(p: argparse.ArgumentParser, target: str = "the target") -> None:
+    """``--via``: the approach path from the assembly pose (see :func:`approach_from_args`)."""
+    p.add_argument("--via", nargs="+", default=None, metavar="DEG", help=VIA_HELP.format(target=target))
+
+
+def waypoints_from_degrees(values: Sequence[str | float] | None) -> list[tuple[float, float]] | None:
+    """``--via`` values -> waypoints in radians: None (not given: the default approach), ``[]`` for
+    ``straight``, else pairs of motor angles in degrees."""
     if not values:
         return None
-    if len(values) % 2:
-        raise ValueError("--via takes pairs of motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...]")
-    return [(math.radians(values[i]), math.radians(values[i + 1])) for i in range(0, len(values), 2)]
+    if len(values) == 1 and str(values[0]).lower() == "straight":
+        return []
+    try:
+        deg = [float(v) for v in values]
+    except ValueError:
+        raise ValueError(f"--via takes pairs of motor angles in degrees (--via Q1 Q2 [Q1 Q2 ...]) or 'straight', "
+                         f"got {' '.join(map(str, values))}") from None
+    if len(deg) % 2 or not all(math.isfinite(v) for v in deg):
+        raise ValueError("--via takes pairs of finite motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...] "
+                         "(or 'straight')")
+    return [(math.radians(deg[i]), math.radians(deg[i + 1])) for i in range(0, len(deg), 2)]
 
 
 # (flag, settings field, type, metavar, help): one command-line option per engine setting; the default
@@ -54,5 +74,4 @@ def add_settle_arguments(p: argparse.ArgumentParser) -> None:
     """The motor angles to settle at and the approach waypoints, in degrees (``*-settle`` commands)."""
     # a tuple metavar on a positional breaks --help in Python 3.11 (argparse), hence "Q"
     p.add_argument("q_deg", type=float, nargs=2, metavar="Q", help="the two motor angles Q1 Q2 (deg)")
-    p.add_argument("--via", type=float, nargs="+", default=None, metavar="DEG",
-                   help="approach waypoints from the assembly pose (-90, -90): Q1 Q2 [Q1 Q2 ...]")
+    add_via_argument(p, "Q1 Q2")

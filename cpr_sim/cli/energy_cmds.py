@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from .common import add_robot_argument, robot_from_args
+from .common import add_robot_argument, add_via_argument, robot_from_args, waypoints_from_degrees
 from . import CliError
 
 
@@ -20,7 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             "Solve the reference model's FGSP (given motor angles) or IGSP (given EE position) on the "
             "default robot or --robot FILE, then print the configuration, its stability (eigenvalues of the "
             "reduced Hessian H_r), the inverse condition numbers of T1, T2 and U, and the largest rod strain. "
-            "The solve is cold-started by continuation from the hanging assembly pose (both motors at -90 deg)."
+            "The FGSP is cold-started by continuation from the hanging assembly pose (both motors at -90 deg) along "
+            "the approach path MuJoCo and Exudyn take too (or --via), so that all three land on the same "
+            "equilibrium branch; a target past a fold on that path is reported as such."
         ),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
@@ -28,6 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--q-a", nargs=2, type=float, metavar=("DEG1", "DEG2"),
                    help="motor angles in degrees (motor 1: inner chain, motor 2: outer chains)")
     g.add_argument("--ee", nargs=2, type=float, metavar=("X", "Y"), help="EE position in metres")
+    add_via_argument(p, "--q-a (FGSP only)")
     add_robot_argument(p)
     p.add_argument("--model", choices=("planar", "spatial"), default="spatial", help="model variant")
     p.add_argument("--outer-legs", choices=("lumped", "separate"), default=None,
@@ -50,8 +53,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     d.set_defaults(func=_demo)
 
 
-def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=None, modes=None) -> dict:
-    """Solve and assess one configuration; return the JSON-ready report (also used by tests)."""
+def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=None, modes=None,
+                 via=None) -> dict:
+    """Solve and assess one configuration; return the JSON-ready report (also used by tests).
+
+    ``via``: FGSP approach waypoints (rad); None the default approach, ``[]`` the straight path.
+    """
     import numpy as np
 
     from ..energy import analyse, build_model, solve_fgsp, solve_igsp
@@ -63,8 +70,10 @@ def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=No
         q = [float(v) for v in q_a_deg]
         if not all(math.isfinite(v) for v in q):
             raise CliError(f"--q-a must be finite angles in degrees, got {q_a_deg}")
-        eq = solve_fgsp(m, np.radians(q))
+        eq = solve_fgsp(m, np.radians(q), waypoints=via)
     else:
+        if via is not None:
+            raise CliError("--via sets the FGSP's approach path (--q-a); the IGSP (--ee) follows the straight EE line")
         e = [float(v) for v in ee]
         if not all(math.isfinite(v) for v in e):
             raise CliError(f"--ee must be finite coordinates in metres, got {ee}")
@@ -110,7 +119,7 @@ def _solve(args: argparse.Namespace) -> int:
 
         check_writable_file(args.plot, "--plot")
     rep = solve_report(robot, q_a_deg=args.q_a, ee=args.ee, model=args.model, outer_legs=args.outer_legs,
-                       modes=args.modes)
+                       modes=args.modes, via=waypoints_from_degrees(args.via))
     eq = rep.pop("_equilibrium", None)
     if args.plot is not None and eq is not None:
         from ..plots.chains import plot_equilibrium

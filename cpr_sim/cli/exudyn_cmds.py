@@ -43,7 +43,7 @@ def _export(args: argparse.Namespace) -> int:
 def _settle(args: argparse.Namespace) -> int:
     from ..exudyn import settle
     q = tuple(math.radians(v) for v in args.q_deg)
-    st = settle(robot_from_args(args), q, approach=waypoints_from_degrees(args.via) or [], settings=_settings(args))
+    st = settle(robot_from_args(args), q, approach=waypoints_from_degrees(args.via), settings=_settings(args))
     print(json.dumps(st.to_dict(), indent=2))
     return 0 if st.converged else 1
 
@@ -62,7 +62,8 @@ def register(subparsers) -> None:
     p.set_defaults(func=_export)
 
     p = subparsers.add_parser("exudyn-settle", help="static equilibrium of the Exudyn model at given motor angles",
-                              description="Reach Q1 Q2 (deg) statically from the assembly pose (-90,-90) and print "
+                              description="Reach Q1 Q2 (deg) statically from the assembly pose (-90,-90) along the default approach path "
+                                          "(or --via) and print "
                                           "the EE pose, residual and stability (JSON).")
     add_robot_argument(p)
     add_settle_arguments(p)

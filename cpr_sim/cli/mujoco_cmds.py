@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..mujoco.settings import MujocoSettings
 from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
-                     settings_from_args, waypoints_from_degrees)
+                     add_via_argument, settings_from_args, waypoints_from_degrees)
 
 __all__ = ["register"]
 
@@ -124,8 +124,7 @@ def register(subparsers) -> None:
     p.add_argument("--to", dest="to_deg", type=float, nargs=2, default=None, metavar=("Q1", "Q2"),
                    help="ramp end motor angles (deg)")
     p.add_argument("--rate", type=float, default=2.0, metavar="DEG_PER_S", help="ramp rate (default 2 deg/s)")
-    p.add_argument("--via", type=float, nargs="+", default=None, metavar="DEG",
-                   help="approach waypoints from the assembly pose (-90, -90): Q1 Q2 [Q1 Q2 ...]")
+    add_via_argument(p, "--from")
     p.add_argument("--hold", type=float, default=1.0, help="settling time at the start (s)")
     p.add_argument("--dwell", type=float, default=2.0, help="time at the end (s)")
     p.add_argument("-o", "--output", type=Path, default=Path("snap.mp4"), help="MP4 file")
@@ -142,7 +141,7 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser("mujoco-settle", help="bring the MuJoCo model to rest at given motor angles",
                               description="Settle the MuJoCo model at motor angles (deg), reached from the "
-                                          "assembly pose via optional waypoints; print the EE pose as JSON.")
+                                          "assembly pose along the default approach path or --via; print the EE pose as JSON.")
     add_robot_argument(p)
     add_settle_arguments(p)
     _settings_args(p)

@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 from . import CliError
-from .common import add_robot_argument, robot_from_args, waypoints_from_degrees
+from .common import add_robot_argument, add_via_argument, robot_from_args, waypoints_from_degrees
 
 __all__ = ["register", "ENGINES"]
 
@@ -24,7 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             "(motor angles, EE pose, out-of-plane displacement, kinetic energy or stability eigenvalues). "
             "Events: snap / limit point (in-plane fold, T2a), out-of-plane departure / bifurcation (TL), with "
             "q_exp and p_exp at the last state before each. Every engine assembles the robot at the hanging "
-            "pose (-90, -90) deg and reaches --from through the --via waypoints. Writes history.npz/.csv, "
+            "pose (-90, -90) deg and reaches --from along the same path (the default approach, or --via). Writes history.npz/.csv, "
             "events.json and history.png to --out."
         ),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
@@ -35,8 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rate", type=float, default=2.0, metavar="DEG_PER_S",
                    help="speed of the faster motor (dynamic engines)")
     p.add_argument("--steps", type=int, default=100, help="static increments (reference, Exudyn)")
-    p.add_argument("--via", nargs="+", type=float, default=None, metavar="DEG",
-                   help="waypoints between the assembly pose and --from: Q1 Q2 [Q1 Q2 ...] in degrees")
+    add_via_argument(p, "--from")
     p.add_argument("--model", choices=("planar", "spatial"), default="spatial", help="reference model variant")
     add_robot_argument(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default out/ramp_<engine>)")

@@ -38,6 +38,30 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--strict", action="store_true",
                    help="exit with status 1 if a goal of the validation is missed (the verdict lines say which)")
     p.set_defaults(func=_validate)
+    b = sub.add_parser(
+        "branches",
+        help="same path, same branch: settle every engine on a grid of configurations and compare",
+        description=(
+            "Settle the reference model, MuJoCo and Exudyn at a grid of joint-space configurations (default 56: "
+            "sigma -150..60 deg every 30, delta -70, -40, 5, 15, 40, 70, 100 deg), each reached along the default "
+            "approach path, and check that all land on the same equilibrium (EE within --tol-mm) or all report "
+            "that the target lies past a fold on that path. Writes branches.json, branches.csv and branches.png "
+            "to --out; exit 1 if a configuration disagrees."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    from .common import add_robot_argument
+
+    add_robot_argument(b)
+    b.add_argument("--out", type=Path, default=Path("out/branches"), help="output folder")
+    b.add_argument("--engines", nargs="+", default=["reference", "mujoco", "exudyn"],
+                   choices=["reference", "mujoco", "exudyn"], help="engines to compare")
+    b.add_argument("--sigma", type=float, nargs="+", default=None, metavar="DEG", help="sigma values (deg)")
+    b.add_argument("--delta", type=float, nargs="+", default=None, metavar="DEG", help="delta values (deg)")
+    b.add_argument("--tol-mm", type=float, default=1.0, help="EE distance that still counts as the same equilibrium")
+    b.add_argument("--jobs", type=int, default=None, help="local worker processes, >= 1 (default: all cores)")
+    b.add_argument("--quiet", action="store_true", help="no progress")
+    b.set_defaults(func=_branches)
     r = sub.add_parser("report", help="rebuild summary.json and the report of a validation folder from its cache",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     r.add_argument("out", type=Path, metavar="DIR", help="a folder written by cpr-sim validate")
@@ -137,3 +161,39 @@ def _report(args: argparse.Namespace) -> int:
     for p in _write_report(args.out, manifest.get("command")):
         print(f"wrote {p}")
     return 0
+
+
+def _branches(args: argparse.Namespace) -> int:
+    from ..io import check_writable_dir
+    from ..parallel import worker_count
+    from ..plots.branches import plot_branch_study
+    from ..progress import progress_bar
+    from ..validation.branches import default_grid, run_branch_study, write_study
+    from .common import robot_from_args
+
+    robot = robot_from_args(args)
+    if args.tol_mm <= 0:
+        raise CliError(f"--tol-mm must be > 0, got {args.tol_mm:g}")
+    grid = default_grid()
+    if args.sigma or args.delta:
+        sig = args.sigma or sorted({s for s, _ in grid})
+        dl = args.delta or sorted({d for _, d in grid})
+        grid = [(float(s), float(d)) for s in sig for d in dl]
+    out = check_writable_dir(args.out)
+    jobs = worker_count(args.jobs)
+    bar = progress_bar(len(grid) * len(args.engines), "branches", "settle", enabled=not args.quiet)
+    study = run_branch_study(robot, grid, engines=args.engines, tol_m=args.tol_mm * 1e-3,
+                             executor=jobs, on_result=lambda i, r: bar.update(1))
+    bar.close()
+    paths = write_study(study, out)
+    plot_branch_study(study, out / "branches.png")
+    paths.append(out / "branches.png")
+    for p in study.points:
+        if p.verdict == "disagree":
+            print(f"  disagree at (sigma, delta) = ({p.sigma_deg:g}, {p.delta_deg:g}) deg:")
+            for x in p.landings:
+                print(f"    {x.engine:9s} {x.outcome.value:9s} EE ({x.ee_position_m[0] * 1e3:.1f}, "
+                      f"{x.ee_position_m[1] * 1e3:.1f}) mm: {x.message[:160]}")
+    print(study.summary())
+    print("wrote " + ", ".join(str(p) for p in paths))
+    return 0 if study.counts()["disagree"] == 0 else 1

@@ -35,6 +35,7 @@ import numpy as np
 
 from ..progress import progress_bar
 from ..params import RobotParams
+from ..paths import resolve_approach
 from ..ramps import History, Mode, Ramp
 from .robot import CprModel, build_model
 from ..settings import choice, positive, setting, validate
@@ -102,13 +103,18 @@ def locate_stability_loss(model: CprModel, lo: Equilibrium, q_hi: np.ndarray, *,
 def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
              settings: ReferenceRampSettings | None = None, progress: bool = True,
              checkpoint: str | Path | None = None) -> History:
-    """Follow ``ramp`` with the reference model; returns a :class:`History` with its events."""
+    """Follow ``ramp`` with the reference model; returns a :class:`History` with its events.
+
+    ``approach``: waypoints (rad) from the assembly pose to ``ramp.start``; None takes
+    :func:`cpr_sim.paths.default_approach` (the path the engines take), ``()`` the straight path.
+    """
     settings = settings or ReferenceRampSettings()
+    approach = resolve_approach(ramp.start_rad, approach)
     model = robot if isinstance(robot, CprModel) else build_model(
         robot, variant=settings.variant, modes=settings.modes, outer_legs=settings.outer_legs)
     h = History(f"reference-{model.variant}", ramp, plane_z_m=0.0, metadata={
         "model": model.name, "eigenvalue_units": "EI_ref / L (scaled variables)",
-        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])],
+        "approach_deg": [[math.degrees(v) for v in w] for w in approach],
         "angle_tol_rad": settings.angle_tol_rad})
 
     def save():

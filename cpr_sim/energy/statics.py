@@ -32,8 +32,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .assembly import Evaluation, assembly_state, evaluate, platform_pose, platform_position
-from ..continuation import march
-from ..paths import ASSEMBLY_ANGLE_RAD
+from ..continuation import JumpGuard, march
+from ..paths import ASSEMBLY_ANGLE_RAD, resolve_approach
 from ..settings import flag, integer, positive, setting, validate
 from .robot import CprModel, Scales
 
@@ -50,6 +50,7 @@ class Status(enum.IntEnum):
     NON_FINITE = 3
     CONTINUATION_STALLED = 4
     BAD_INPUT = 5
+    BRANCH_JUMP = 6
 
     @property
     def text(self) -> str:
@@ -61,6 +62,7 @@ class Status(enum.IntEnum):
             4: "continuation stalled: the step became smaller than the minimum (a singularity, "
                "the workspace boundary, or no solution on this branch)",
             5: "bad input",
+            6: "Newton converged to another equilibrium branch (the EE jumped far more than the motors moved)",
         }[int(self)]
 
 
@@ -364,7 +366,10 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     fails, a continuation from its motor angles is tried (unless
     ``continuation=False``: bisections near a fold want a quick "no"). Without
     ``initial``, continuation from the assembly pose along straight
-    joint-space segments through ``waypoints`` (rad) to ``q_a``.
+    joint-space segments through ``waypoints`` (rad) to ``q_a``: None takes
+    :func:`cpr_sim.paths.default_approach`, the path the MuJoCo and Exudyn
+    engines take too (so all land on the same branch), ``()`` the straight
+    segment.
     """
     q_a, bad = _real_vector(q_a, model.n_motors)
     if bad:
@@ -380,6 +385,7 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
         start = initial
     else:
         start = _assembly(model)
+        waypoints = resolve_approach(q_a, waypoints)
     path = [start.q_a] + [np.asarray(w, float) for w in (waypoints or [])] + [q_a]
     eq = start
     total_it = 0
@@ -391,9 +397,9 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
             q_deg = np.degrees(eq.q_a)
             return _fail(model, eq.z, eq.lam, Status.CONTINUATION_STALLED,
                          f"FGSP continuation toward q_a = {np.degrees(q_a).round(3).tolist()} deg stalled at "
-                         f"{q_deg.round(3).tolist()} deg: {eq.message}. The target may lie beyond a Type-2 "
-                         "singularity (snap) on this branch; approach it from another side (waypoints=) or "
-                         "from a solved neighbour (initial=).", total_it, list(eq.residual_history), "fgsp",
+                         f"{q_deg.round(3).tolist()} deg: {eq.message}. The target lies past a fold (Type-2 "
+                         "singularity: a snap) on this path, or outside the workspace; approach it along another "
+                         "path (waypoints=, --via) or from a solved neighbour (initial=).", total_it, list(eq.residual_history), "fgsp",
                          settings)
     return replace(eq, iterations=total_it, message="converged (continuation)")
 
@@ -460,6 +466,8 @@ def _continue(model: CprModel, start: Equilibrium, target: np.ndarray, *, proble
     cur = {"z": start.z.copy(), "lam": start.lam.copy(), "ev": None, "z_prev": None, "last_h": 1.0,
            "total": 0, "hist": [], "status": Status.SUCCESS}
 
+    guard = JumpGuard(model.reach_m) if problem == "fgsp" else None
+
     def attempt(frac: float, h: float) -> bool:
         z = cur["z"]
         z_try = z.copy()
@@ -469,6 +477,10 @@ def _continue(model: CprModel, start: Equilibrium, target: np.ndarray, *, proble
         zn, ln, st, it, cur["hist"], evn = newton(model, z_try, cur["lam"], unknown, settings, platform_force_n)
         cur["total"] += it
         cur["status"] = st
+        if st == Status.SUCCESS and guard is not None and not guard.accept(
+                float(np.linalg.norm(platform_position(model, zn) - platform_position(model, z))),
+                h * float(np.max(np.abs(delta)))):
+            st = cur["status"] = Status.BRANCH_JUMP
         if st != Status.SUCCESS:
             return False
         cur.update(z_prev=z, last_h=h, z=zn, lam=ln, ev=evn)
@@ -512,7 +524,7 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
         # The assembly pose is fully stretched (Type-1 singular: the EE cannot
         # move radially), so the IGSP starts from the FGSP at a slightly
         # opened pose instead.
-        start = solve_fgsp(model, np.full(lay.n_a, ASSEMBLY_ANGLE_RAD) + _IGSP_SEED_OPENING,
+        start = solve_fgsp(model, np.full(lay.n_a, ASSEMBLY_ANGLE_RAD) + _IGSP_SEED_OPENING, waypoints=(),
                            settings=replace(settings, throw=False), platform_force_n=platform_force_n)
         if not start.success:
             return _fail(model, start.z, start.lam, start.status, "IGSP cold start failed: " + start.message,

@@ -44,7 +44,7 @@ from ._quiet import no_solution_file
 from .builder import ExudynModel, build_model
 from .settings import ExudynSettings
 from .stability import mass_matrix, stability_eigenvalues, static_residual
-from ..paths import motor_path
+from ..paths import motor_path, resolve_approach
 from .statics import StaticSolver
 from ..continuation import march
 
@@ -129,7 +129,9 @@ def reach(model: ExudynModel, q_a_rad: Sequence[float], approach: Sequence[Seque
 
 def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[Sequence[float]] | None = None,
            settings: ExudynSettings | None = None) -> SettledState:
-    """Static equilibrium at motor angles ``q_a_rad`` (rad) reached from the assembly pose.
+    """Static equilibrium at motor angles ``q_a_rad`` (rad) reached from the assembly pose via ``approach``.
+
+    ``approach``: waypoints (rad); None takes :func:`cpr_sim.paths.default_approach`, ``()`` the straight path.
 
     ``residual`` is the norm of the static ODE2 residual (N); the message says
     whether the state is stable (corrected eigenvalues) and its lowest ω².
@@ -147,7 +149,8 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     msg = (f"static equilibrium, {'stable' if st.stable else 'UNSTABLE'}: lowest omega^2 = {st.lowest:.4g} rad^2/s^2 "
            f"(in plane {st.lowest_in_plane:.4g}, out of plane {st.lowest_out_of_plane:.4g})")
     return SettledState("exudyn", q, tuple(float(v) for v in model.ee_position()),
-                        tuple(tuple(float(v) for v in row) for row in model.ee_rotation()), True, msg, r2)
+                        tuple(tuple(float(v) for v in row) for row in model.ee_rotation()), True, msg, r2,
+                        bool(st.stable))
 
 
 #: Values of the ``phase`` column of an Exudyn history.
@@ -333,7 +336,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     (``rod_centrelines_m``; rods in ``metadata["rods"]``) for re-plotting.
 
     ``approach``: intermediate motor-angle waypoints (rad) between the
-    assembly pose and ``ramp.start``; ``checkpoint``: the history is saved
+    assembly pose and ``ramp.start`` (None: :func:`cpr_sim.paths.default_approach`, ``()``: straight); ``checkpoint``: the history is saved
     there after every accepted step. Never raises for a solver failure: the
     history's ``status`` is ``"completed"``, ``"limit_point"`` or ``"failed"``
     and ``message`` says what happened.
@@ -341,13 +344,14 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     settings = _check_inputs(robot, settings)
     if not isinstance(ramp, Ramp):
         raise TypeError(f"ramp must be a cpr_sim.ramps.Ramp, got {type(ramp).__name__}")
+    approach = resolve_approach(ramp.start_rad, approach)
     model = build_model(robot, settings)
     h = History("exudyn", ramp, plane_z_m=0.0, metadata={
         "settings": {k: getattr(settings, k) for k in settings.__dataclass_fields__},
         "model": model.describe(), "robot": robot.path, "robot_origin": robot.origin,
         "rods": list(model.rod_nodes),
         "eigenvalue_units": "rad^2/s^2 (omega^2 of the constrained tangent, constraint-force stiffness included)",
-        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])]}, phase_names=PHASE_NAMES)
+        "approach_deg": [[math.degrees(v) for v in w] for w in approach]}, phase_names=PHASE_NAMES)
 
     def save() -> None:
         if checkpoint is not None:

@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 
 from ..params import RobotParams, robot_from_dict
+from ..paths import resolve_approach
 from ..ramps import History, Ramp
 from .generator import MujocoModel, build_model
 from .runner import PHASES, MujocoRun, drive, motion_legs, run_metadata, detect_events
@@ -74,7 +75,8 @@ def render_ramp(robot: RobotParams, ramp: Ramp, video_path: str | Path, *,
                 progress: bool = True) -> RenderResult:
     """Simulate ``ramp`` and write an MP4 of it (``playback`` x real time) plus PNG stills at the event.
 
-    ``from_ramp_start``: skip the approach and hold phases in the video (they
+    ``approach``: waypoints (rad) to ``ramp.start``; None takes :func:`cpr_sim.paths.default_approach`,
+    ``()`` the straight path. ``from_ramp_start``: skip the approach and hold phases in the video (they
     are still simulated). Stills are written beside the video as
     ``<stem>_before.png`` / ``<stem>_after.png``.
     """
@@ -89,7 +91,7 @@ def render_ramp(robot: RobotParams, ramp: Ramp, video_path: str | Path, *,
     if camera not in ("front", "oblique"):
         raise ValueError(f"render_ramp: camera must be 'front' or 'oblique', got {camera!r}")
     history = History("mujoco", ramp, plane_z_m=0.0, metadata=run_metadata(robot, run))
-    legs = motion_legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
+    legs = motion_legs(ramp, resolve_approach(ramp.start_rad, approach), ramp.start_rad, settings, ramp.hold_s)
     frame_dt = playback / fps
     t_wall = time.perf_counter()
     frames_t: list[float] = []

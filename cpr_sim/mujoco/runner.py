@@ -39,7 +39,7 @@ import numpy as np
 
 from ..progress import progress_bar
 from ..params import RobotParams
-from ..paths import ASSEMBLY_Q_RAD
+from ..paths import ASSEMBLY_Q_RAD, resolve_approach
 from ..ramps import History, Ramp, RampError, SettledState, detect_out_of_plane, detect_snap
 from .generator import MOTOR_CTRL_RANGE_RAD, MujocoModel, build_model
 from .settings import MujocoSettings
@@ -187,7 +187,8 @@ def motion_legs(ramp: Ramp | None, waypoints: Sequence[Sequence[float]], target:
                                                  for i, w in enumerate(waypoints)]
     pts.append(check(target, "the target motor angles"))
     for a, b in zip(pts[:-1], pts[1:]):
-        dur = float(np.max(np.abs(b - a))) / settings.approach_rate_rad_per_s
+        # the smoothstep profile's peak speed is 1.5x its mean: the approach rate is the peak
+        dur = 1.5 * float(np.max(np.abs(b - a))) / settings.approach_rate_rad_per_s
         if dur > 0:
             legs.append(MotionLeg("approach", a, b, dur))
     legs.append(MotionLeg("hold", pts[-1], pts[-1], hold_s, settle=True))
@@ -218,6 +219,8 @@ def drive(run: MujocoRun, legs: list[MotionLeg], history: History, *, progress: 
                             and (run.kinetic_energy() > s.settle_kinetic_energy_j or run.time_s - t0 < s.settle_min_s)):
                         break
                 frac = min(1.0, (k + 1) / n_rows)
+                if leg.phase == "approach":  # smoothstep: no velocity jump at a waypoint, so no swing to damp
+                    frac = frac * frac * (3.0 - 2.0 * frac)
                 q_cmd = leg.q_from + frac * (leg.q_to - leg.q_from)
                 run.advance(q_cmd, nsub)
                 k += 1
@@ -272,6 +275,40 @@ def detect_events(history: History, settings: MujocoSettings) -> None:
     detect_out_of_plane(history, threshold_m=settings.out_of_plane_threshold_m, start_index=start)
 
 
+def snap_on_path(history: History, reach_m: float, settings: MujocoSettings, window_s: float = 0.25) -> str | None:
+    """Why the settle ``history`` (approach + hold rows) snapped, or None.
+
+    A quasi-static path moves the EE at most ``reach_m`` x the motors' rotation (rigid rotation of the robot);
+    near a fold the EE outruns that bound, and past it the EE travels on with the motors at rest. Flagged: over
+    any ``window_s`` the EE moved more than ``settings.settle_snap_speed_ratio`` x the bound +
+    ``settings.settle_snap_slack_m``, or it travelled more than ``settings.settle_snap_travel_m`` in the hold.
+    """
+    if not len(history):
+        return None
+    t, p = history["time_s"], history["ee_position_m"]
+    q, phase = history["q_cmd_rad"], history["phase"]
+    w = max(1, int(round(window_s / max(float(np.median(np.diff(t))) if len(t) > 1 else window_s, 1e-9))))
+    if len(t) > w:
+        dp = np.linalg.norm(p[w:] - p[:-w], axis=1)
+        dq = np.max(np.abs(q[w:] - q[:-w]), axis=1)
+        hit = np.nonzero(dp > settings.settle_snap_speed_ratio * reach_m * dq + settings.settle_snap_slack_m)[0]
+        if hit.size:
+            i = int(hit[0])
+            qd = np.degrees(q[i])
+            return (f"the path crossed a fold (snap) near q = ({qd[0]:.1f}, {qd[1]:.1f}) deg: the EE moved "
+                    f"{dp[i] * 1e3:.0f} mm in {window_s:g} s, more than the motors' motion allows; the target lies "
+                    "past a fold on this path (approach it along another path, --via)")
+    hold = np.nonzero(phase >= PHASES["hold"])[0]
+    if hold.size:
+        travel = float(np.max(np.linalg.norm(p[hold] - p[hold[0]], axis=1)))
+        if travel > settings.settle_snap_travel_m:
+            qd = np.degrees(q[hold[0]])
+            return (f"the EE travelled {travel * 1e3:.0f} mm with the motors at rest at ({qd[0]:.1f}, {qd[1]:.1f}) "
+                    "deg: it snapped, the target lies just past a fold on this path (approach it along another "
+                    "path, --via)")
+    return None
+
+
 def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[float]] | None = None,
              settings: MujocoSettings | None = None, progress: bool = True,
              checkpoint: str | Path | None = None, record_state: bool = True) -> History:
@@ -281,17 +318,19 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     :func:`cpr_sim.mujoco.render_history`; ~7 kB per row at the default discretisation).
 
     ``approach``: intermediate motor-angle waypoints (rad) between the
-    assembly pose and ``ramp.start``. ``checkpoint``: the history is saved
+    assembly pose and ``ramp.start`` (None: :func:`cpr_sim.paths.default_approach`,
+    ``()``: straight). ``checkpoint``: the history is saved
     there every ``settings.checkpoint_interval_s`` of wall time, on failure,
     on interruption and at the end. See the module docstring for the phases,
     columns and failure handling.
     """
     settings = settings or MujocoSettings()
+    approach = resolve_approach(ramp.start_rad, approach)
     run = MujocoRun(robot, settings)
     history = History("mujoco", ramp, plane_z_m=0.0, metadata=run_metadata(robot, run), phase_names=PHASE_NAMES)
-    history.metadata["approach_deg"] = [list(np.degrees(w)) for w in (approach or [])]
+    history.metadata["approach_deg"] = [list(np.degrees(w)) for w in approach]
     ckpt = None if checkpoint is None else Path(checkpoint)
-    legs = motion_legs(ramp, approach or [], ramp.start_rad, settings, ramp.hold_s)
+    legs = motion_legs(ramp, approach, ramp.start_rad, settings, ramp.hold_s)
     t_wall = time.perf_counter()
     try:
         for _ in drive(run, legs, history, progress=progress, checkpoint=ckpt, record_state=record_state):
@@ -322,6 +361,8 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
            settings: MujocoSettings | None = None) -> SettledState:
     """Bring the model to rest at motor angles ``q_a_rad`` (reached from the assembly pose via ``approach``).
 
+    ``approach``: waypoints (rad); None takes :func:`cpr_sim.paths.default_approach`, ``()`` the straight path.
+
     ``converged`` is True when the kinetic energy fell below
     ``settings.settle_kinetic_energy_j`` within ``settings.settle_max_s`` of
     holding and no numerical failure occurred; ``residual`` is that kinetic
@@ -330,7 +371,7 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     settings = settings or MujocoSettings()
     run = MujocoRun(robot, settings)
     history = History("mujoco", None)
-    legs = motion_legs(None, approach or [], q_a_rad, settings, settings.settle_min_s)
+    legs = motion_legs(None, resolve_approach(q_a_rad, approach), q_a_rad, settings, settings.settle_min_s)
     for _ in drive(run, legs, history, progress=False, checkpoint=None):
         pass
     d = run.data
@@ -342,6 +383,12 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     e_m, e_r = run.mr.weld_error(d)
     if ok:
         msg += f"; weld violation {e_m * 1e6:.3g} um / {e_r:.3g} rad"
+    g = robot.geometry
+    reach = g.rigid_base_length_m + g.flexible_length_m + g.rigid_tip_length_m
+    snap = snap_on_path(history, reach, settings) if history.status == "completed" else None
+    if snap is not None:
+        ok = False
+        msg = f"{snap}; it came to rest on another equilibrium branch ({msg})"
     rot = d.xmat[run.mr.ee_body_id].reshape(3, 3)
     q = d.qpos[run.mr.motor_qpos]
     return SettledState("mujoco", (float(q[0]), float(q[1])), tuple(float(x) for x in d.site_xpos[run.mr.ee_site_id]),

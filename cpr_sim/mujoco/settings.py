@@ -93,6 +93,14 @@ class MujocoSettings:
     settle_min_s: float = setting(1.0, non_negative())
     settle_max_s: float = setting(20.0, positive())
     settle_kinetic_energy_j: float = setting(1e-9, positive())
+    #: a settle snapped (its path crossed a fold) when, over any 0.25 s, the EE moved more than
+    #: ``settle_snap_speed_ratio`` x the motors' rigid-rotation bound (reach x rotation) + ``settle_snap_slack_m``,
+    #: or when it travelled farther than ``settle_snap_travel_m`` in the hold. Measured with the smooth approach
+    #: (issue 11): without a snap the excess over the bound stayed <= 5 mm and the hold travel <= 10 mm (seven
+    #: configurations, the largest at delta = 15 deg near the fold); the two snaps measured 61-72 mm of excess.
+    settle_snap_travel_m: float = setting(0.04, positive())
+    settle_snap_slack_m: float = setting(0.02, positive())
+    settle_snap_speed_ratio: float = setting(2.0, positive())
     max_weld_violation_m: float = setting(1e-3, positive())
     max_weld_violation_rad: float = setting(0.05, positive())
     snap_factor: float = setting(100.0, positive())

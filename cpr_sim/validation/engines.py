@@ -85,11 +85,13 @@ class ReferenceEngine:
 
     def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
                approach: Waypoints | None = None) -> SettledState:
+        from ..energy.stability import measures
+
         eq = self._equilibrium(robot, q_a_rad, approach)
         p = eq.ee_position
         return SettledState(self.name, (float(q_a_rad[0]), float(q_a_rad[1])), (float(p[0]), float(p[1]), float(p[2])),
                             tuple(tuple(float(x) for x in row) for row in eq.ee_rotation), bool(eq.success),
-                            eq.message, float(eq.residual_norm))
+                            eq.message, float(eq.residual_norm), bool(measures(eq).stable) if eq.success else None)
 
     def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
                   threshold_m: float = 2e-3) -> StabilityVerdict:
