@@ -2,16 +2,20 @@
 # The paper's Figs. 6, 7 (WS and JS maps, planar and spatial model) and Fig. 15 (n_b sweep) on the default
 # robot, from scratch, into OUT (default out/paper_maps); ~6 min on 2 cores. Re-running reuses saved maps.
 #   ./scripts/paper_maps.sh [OUT] [GRID]
+# Environment: CPR (the cpr-sim command, default .venv/bin/cpr-sim), FIGURE_FORMAT (e.g. "svg pdf": the
+# figures also in these formats beside the PNGs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-out/paper_maps}
 GRID=${2:-200}
-CPR=.venv/bin/cpr-sim
+CPR=${CPR:-.venv/bin/cpr-sim}
+FMT=()
+if [ -n "${FIGURE_FORMAT:-}" ]; then read -r -a FMT <<< "--figure-format $FIGURE_FORMAT"; fi
 for model in planar spatial; do
-  $CPR workspace --space ws --model $model --grid "$GRID" --out "$OUT/ws_$model" --quiet
-  $CPR workspace --space js --model $model --grid "$GRID" --out "$OUT/js_$model" --zoom-sigma -150 --quiet
+  $CPR workspace --space ws --model $model --grid "$GRID" --out "$OUT/ws_$model" --quiet "${FMT[@]}"
+  $CPR workspace --space js --model $model --grid "$GRID" --out "$OUT/js_$model" --zoom-sigma -150 --quiet "${FMT[@]}"
 done
 $CPR workspace --redraw "$OUT"/ws_planar "$OUT"/js_planar "$OUT"/ws_spatial "$OUT"/js_spatial \
-  --out "$OUT/fig6_fig7.png"
-$CPR sweep --nb 8 16 24 32 50 64 --out "$OUT/sweep" --quiet
+  --out "$OUT/fig6_fig7.png" "${FMT[@]}"
+$CPR sweep --nb 8 16 24 32 50 64 --out "$OUT/sweep" --quiet "${FMT[@]}"
 echo "figures: $OUT/fig6_fig7.png, $OUT/js_*/js_*_region2.png, $OUT/sweep/"

@@ -60,12 +60,30 @@ def test_bad_input_is_a_one_line_error(capsys):
 
 
 def test_plot_and_demo_write_files(tmp_path, capsys):
-    assert main(["solve", "--q-a", "-40", "-140", "--plot", str(tmp_path / "c.png")]) == 0
+    assert main(["solve", "--q-a", "-40", "-140", "--plot", str(tmp_path / "c.png"), "--figure-format", "pdf"]) == 0
     assert (tmp_path / "c.png").stat().st_size > 10_000
-    assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    assert (tmp_path / "c.pdf").read_bytes().startswith(b"%PDF-")
+    assert main(["demo", "--out", str(tmp_path / "demo"), "--figure-format", "svg"]) == 0
     summary = json.loads((tmp_path / "demo" / "summary.json").read_text())
     assert 120 <= summary["spatial_stability_lost_at_d_deg"] <= 140 and summary["planar_stable_everywhere"]
-    assert {"cantilevers.png", "opening_path.png", "shapes.png"} <= {p.name for p in (tmp_path / "demo").iterdir()}
+    names = {p.name for p in (tmp_path / "demo").iterdir()}
+    assert {f"{n}.{f}" for n in ("cantilevers", "opening_path", "shapes") for f in ("png", "svg")} <= names
+    # the elastica beside the model: tips within 1e-6 L (8 modes reproduce it to ~1e-7 L; Mattiasson 5 digits)
+    assert all(r["tip_error_over_L"] < 1e-6 for r in summary["cantilevers"])
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["solve", "--q-a", "-40", "-140", "--figure-format", "svg"], "give --plot FILE too"),
+    (["solve", "--q-a", "-40", "-140", "--plot", "c.jpg"], "use one of png, svg, pdf"),
+    (["demo", "--figure-format", "eps"], "invalid choice: 'eps'"),
+    (["workspace", "--redraw", ".", "--out", "fig.tiff"], "use one of png, svg, pdf"),
+])
+def test_figure_format_errors_are_one_line(tmp_path, capsys, monkeypatch, argv, message):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and (message is None or message in err), err
+    assert not list(tmp_path.iterdir())
 
 
 @pytest.mark.parametrize("command", ["solve", "ramp", "workspace", "sweep", "calibrate", "demo", "export-mjcf",

@@ -18,6 +18,15 @@ def add_robot_argument(p: argparse.ArgumentParser) -> None:
                         f"{DEFAULT_ROBOT_NAME}")
 
 
+def add_figure_format_argument(p: argparse.ArgumentParser) -> None:
+    """``--figure-format FMT [FMT ...]``: also write every figure of the command as SVG and/or PDF beside its PNG."""
+    from ..plots import FIGURE_FORMATS   # no matplotlib import: --help stays fast
+
+    p.add_argument("--figure-format", dest="figure_formats", nargs="+", choices=FIGURE_FORMATS, default=[],
+                   metavar="FMT", help="also write each figure in these formats beside the PNG, same name: "
+                                       f"{', '.join(FIGURE_FORMATS)} (e.g. --figure-format svg pdf)")
+
+
 def robot_from_args(args: argparse.Namespace) -> RobotParams:
     return load_robot(args.robot)
 

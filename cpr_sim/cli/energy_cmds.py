@@ -8,7 +8,7 @@ import math
 import sys
 from pathlib import Path
 
-from .common import add_robot_argument, robot_from_args
+from .common import add_figure_format_argument, add_robot_argument, robot_from_args
 from . import CliError
 
 
@@ -34,7 +34,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="override the file's model.outer_legs")
     p.add_argument("--modes", type=int, default=None, metavar="N", help="assumed modes per strain component N_f")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
-    p.add_argument("--plot", type=Path, default=None, metavar="PNG", help="draw the chains to this image")
+    p.add_argument("--plot", type=Path, default=None, metavar="FILE",
+                   help="draw the chains to this image (.png, .svg or .pdf)")
+    add_figure_format_argument(p)
     p.set_defaults(func=_solve)
 
     d = sub.add_parser(
@@ -47,6 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_robot_argument(d)
     d.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
+    add_figure_format_argument(d)
     d.set_defaults(func=_demo)
 
 
@@ -108,14 +111,19 @@ def _solve(args: argparse.Namespace) -> int:
     if args.plot is not None:
         from ..io import check_writable_file
 
+        from ..plots import figure_paths
+
         check_writable_file(args.plot, "--plot")
+        figure_paths(args.plot, args.figure_formats)     # a bad suffix: one line, before solving
+    elif args.figure_formats:
+        raise CliError("--figure-format applies to the --plot figure: give --plot FILE too")
     rep = solve_report(robot, q_a_deg=args.q_a, ee=args.ee, model=args.model, outer_legs=args.outer_legs,
                        modes=args.modes)
     eq = rep.pop("_equilibrium", None)
     if args.plot is not None and eq is not None:
         from ..plots.chains import plot_equilibrium
 
-        plot_equilibrium(eq, args.plot)
+        plot_equilibrium(eq, args.plot, formats=args.figure_formats)
     if args.json:
         print(json.dumps(rep, indent=2))
     else:
@@ -159,6 +167,6 @@ def _demo(args: argparse.Namespace) -> int:
     from ..io import check_writable_dir
 
     robot = robot_from_args(args)
-    summary = run_demo(robot, check_writable_dir(args.out))
+    summary = run_demo(robot, check_writable_dir(args.out), formats=args.figure_formats)
     print(json.dumps(summary, indent=2))
     return 0

@@ -11,7 +11,7 @@ import argparse
 import math
 from pathlib import Path
 
-from .common import add_robot_argument
+from .common import add_figure_format_argument, add_robot_argument
 
 __all__ = ["register"]
 
@@ -36,7 +36,7 @@ def register(subparsers) -> None:
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
     p.add_argument("--modes", type=int, default=None, help="assumed modes per strain component (default: robot file)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
-                   help="output folder (with --redraw: the PNG file to write)")
+                   help="output folder (with --redraw: the figure file to write, .png, .svg or .pdf)")
     p.add_argument("--redraw", type=Path, nargs="+", metavar="MAP_DIR", default=None,
                    help="no computation: draw the saved maps in these folders side by side (planar/spatial x WS/JS, "
                         "paper Figs. 6-7) into --out")
@@ -45,6 +45,7 @@ def register(subparsers) -> None:
                         "sigma = (q_a1 + q_a2)/2, e.g. -150, where the small stable region (2) between T1a and T2a "
                         "is resolved; saved in DIR/t2a_window/ and drawn in DIR/js_<model>_region2.png")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
+    add_figure_format_argument(p)
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.add_argument("--force", action="store_true", help="if --out holds a map of other inputs (robot, grid, model, "
                    "modes, seed), replace it instead of refusing")
@@ -66,6 +67,7 @@ def register(subparsers) -> None:
     s.add_argument("--modes", type=int, default=None, help="assumed modes per strain component (default: robot file)")
     s.add_argument("--out", type=Path, required=True, metavar="DIR")
     s.add_argument("--no-plot", action="store_true")
+    add_figure_format_argument(s)
     s.add_argument("--quiet", action="store_true")
     s.add_argument("--force", action="store_true", help="recompute members of other inputs instead of refusing")
     add_robot_argument(s)
@@ -89,6 +91,7 @@ def _workspace(args: argparse.Namespace) -> int:
     from ..io import check_writable_dir, check_writable_file
 
     if args.redraw:
+        from ..plots import figure_paths
         from ..plots.maps import figure_from_folders, save_figure
 
         given = [f"--{k.replace('_', '-')}" for k, default in _WORKSPACE_COMPUTE_DEFAULTS.items()
@@ -96,12 +99,13 @@ def _workspace(args: argparse.Namespace) -> int:
         if given:
             raise FloodError(f"--redraw only draws saved maps; {', '.join(given)} would be ignored: leave "
                              f"{'it' if len(given) == 1 else 'them'} out (or run without --redraw to compute)")
+        figure_paths(args.out, args.figure_formats)      # a bad suffix: one line, before reading anything
         for d in args.redraw:
             if not (Path(d) / "flood.npz").exists():
                 raise FloodError(f"{d}: no saved map (flood.npz) there; run `cpr-sim workspace --out {d}` first")
         check_writable_file(args.out)
-        path = save_figure(figure_from_folders(args.redraw), args.out)
-        print(f"figure: {path}")
+        path = save_figure(figure_from_folders(args.redraw), args.out, formats=args.figure_formats)
+        _print_figures(path, args.figure_formats)
         return 0
     if args.space is None:
         raise FloodError("--space js|ws is required (or --redraw MAP_DIR...)")
@@ -139,13 +143,14 @@ def _workspace(args: argparse.Namespace) -> int:
     if not args.no_plot:
         from matplotlib.figure import Figure
 
-        from ..plots.maps import draw_map, save_figure
+        from ..plots.maps import draw_map, label_paper_regions, save_figure
 
-        fig = Figure(figsize=(6.5, 6))
+        fig = Figure(figsize=(6.5, 6.8), layout="constrained")
         ax = fig.subplots()
         draw_map(ax, m, title=f"{args.model} model, {args.space.upper()}")
-        path = save_figure(fig, args.out / f"{args.space}_{args.model}.png")
-        print(f"figure: {path}")
+        label_paper_regions(ax, m)
+        path = save_figure(fig, args.out / f"{args.space}_{args.model}.png", formats=args.figure_formats)
+        _print_figures(path, args.figure_formats)
     print(f"data: {args.out}/flood.npz, curves.npz, summary.json")
     if args.zoom_sigma is not None:
         from ..maps.zoom import compute_t2a_window, region2_width_deg
@@ -158,9 +163,16 @@ def _workspace(args: argparse.Namespace) -> int:
         if not args.no_plot:
             from ..plots.maps import figure_t2a_window, save_figure
 
-            path = save_figure(figure_t2a_window(w, m), args.out / f"js_{args.model}_region2.png")
-            print(f"figure: {path}")
+            path = save_figure(figure_t2a_window(w, m), args.out / f"js_{args.model}_region2.png",
+                               formats=args.figure_formats)
+            _print_figures(path, args.figure_formats)
     return 0
+
+
+def _print_figures(path: Path, formats) -> None:
+    from ..plots import figure_paths
+
+    print("figure: " + ", ".join(str(p) for p in figure_paths(path, formats)))
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -186,7 +198,8 @@ def _sweep(args: argparse.Namespace) -> int:
         nbs = [r["n_b"] for r in rows]
         pick = sorted({nbs[0], nbs[len(nbs) // 3], nbs[(2 * len(nbs)) // 3], nbs[-1]})
         maps = {n: load_map(member_dir(args.out, n)) for n in pick}
-        path = save_figure(figure_nb_sweep(rows, maps, show_nb=pick), args.out / "sweep.png")
-        print(f"figure: {path}")
+        path = save_figure(figure_nb_sweep(rows, maps, show_nb=pick), args.out / "sweep.png",
+                           formats=args.figure_formats)
+        _print_figures(path, args.figure_formats)
     print(f"data: {args.out}/sweep.json and nb_*/")
     return 0

@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 from . import CliError
-from .common import add_robot_argument, robot_from_args, waypoints_from_degrees
+from .common import add_figure_format_argument, add_robot_argument, robot_from_args, waypoints_from_degrees
 
 __all__ = ["register", "ENGINES"]
 
@@ -40,6 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--model", choices=("planar", "spatial"), default="spatial", help="reference model variant")
     add_robot_argument(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default out/ramp_<engine>)")
+    add_figure_format_argument(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the events as JSON")
     p.set_defaults(func=_ramp)
@@ -80,7 +81,7 @@ def _ramp(args: argparse.Namespace) -> int:
     h.save(out / "history.npz")
     from ..plots.history import plot_history
 
-    plot_history(h, out / "history.png")
+    plot_history(h, out / "history.png", formats=args.figure_formats)
     events = [e.to_dict() for e in h.events]
     write_json(out / "events.json", {"engine": h.engine, "status": h.status, "message": h.message,
                                      "ramp": ramp.to_dict(), "events": events})
@@ -93,5 +94,6 @@ def _ramp(args: argparse.Namespace) -> int:
                   f"({ev.p_exp_m[0] * 1e3:8.2f}, {ev.p_exp_m[1] * 1e3:8.2f}, {ev.p_exp_m[2] * 1e3:6.2f}) mm  {ev.detail}")
         if not h.events:
             print("  no event on this ramp")
-        print(f"wrote {out}/history.npz, history.csv, events.json, history.png")
+        extra = "".join(f", history.{f}" for f in args.figure_formats if f != "png")
+        print(f"wrote {out}/history.npz, history.csv, events.json, history.png{extra}")
     return 1 if h.status == "failed" else 0

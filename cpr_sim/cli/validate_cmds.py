@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from . import CliError
+from .common import add_figure_format_argument
 
 __all__ = ["register"]
 
@@ -37,10 +38,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--strict", action="store_true",
                    help="exit with status 1 if a goal of the validation is missed (the verdict lines say which)")
+    add_figure_format_argument(p)
     p.set_defaults(func=_validate)
     r = sub.add_parser("report", help="rebuild summary.json and the report of a validation folder from its cache",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     r.add_argument("out", type=Path, metavar="DIR", help="a folder written by cpr-sim validate")
+    add_figure_format_argument(r)
     r.set_defaults(func=_report)
 
 
@@ -73,14 +76,14 @@ def _print_summary(summary: dict) -> None:
             print("  " + v.line())
 
 
-def _write_report(out: Path, command: str | None) -> list[Path]:
+def _write_report(out: Path, command: str | None, figure_formats=()) -> list[Path]:
     import importlib.util
 
     if importlib.util.find_spec("cpr_sim.validation.report") is None:
         return []
     from ..validation.report import write_report
 
-    return list(write_report(out, command=command).values())
+    return list(write_report(out, command=command, figure_formats=figure_formats).values())
 
 
 def _validate(args: argparse.Namespace) -> int:
@@ -97,7 +100,7 @@ def _validate(args: argparse.Namespace) -> int:
                                  command=command, force=args.force, scheduler_timeout_s=args.scheduler_timeout)
     except RuntimeError as exc:
         raise CliError(str(exc)) from None
-    written = _write_report(args.out, command)
+    written = _write_report(args.out, command, args.figure_formats)
     print(f"validation case {case.name!r} -> {args.out}")
     js = summary.to_json()
     _print_summary(js)
@@ -134,6 +137,6 @@ def _report(args: argparse.Namespace) -> int:
         summary["wall_time_s_this_run"] = read_json(old).get("wall_time_s_this_run")
     write_json(old, summary)
     _print_summary(summary)
-    for p in _write_report(args.out, manifest.get("command")):
+    for p in _write_report(args.out, manifest.get("command"), args.figure_formats):
         print(f"wrote {p}")
     return 0

@@ -9,6 +9,7 @@ palette (agreement blue, disagreement red, undetermined grey) and one
 colour per engine (:data:`ENGINE_COLORS`).
 """
 
+from collections.abc import Sequence
 from pathlib import Path
 
 COLORS = {
@@ -33,14 +34,52 @@ ENGINE_COLORS = {"mujoco": "#d95f02", "exudyn": "#7570b3", "reference": "#1b9e77
 EXTRA_ENGINE_COLORS = ("#e7298a", "#66a61e", "#a6761d")
 
 
-def save_figure(fig, path, *, dpi: int = 150, tight: bool = False):
-    """Save ``fig`` at ``path`` (parent folders created; format from the suffix), return the path.
+#: The formats :func:`save_figure` writes (matplotlib's own writers, no backend needed).
+FIGURE_FORMATS = ("png", "svg", "pdf")
+
+
+class FigureFormatError(ValueError):
+    """A figure file name or format that :func:`save_figure` does not write (the message lists the valid ones)."""
+
+
+def _format_of(name: str) -> str:
+    fmt = name.lower().lstrip(".")
+    if fmt not in FIGURE_FORMATS:
+        raise FigureFormatError(f"cannot write a figure as {name!r}: use one of "
+                                f"{', '.join(FIGURE_FORMATS)} (the file suffix or --figure-format)")
+    return fmt
+
+
+def figure_paths(path: str | Path, formats: Sequence[str] = ()) -> list[Path]:
+    """The files :func:`save_figure` writes: ``path`` (its suffix is its format), then ``path`` with the suffix of
+    each further format in ``formats`` (duplicates dropped), e.g. ``map.png`` + ``("svg",)`` -> map.png, map.svg."""
+    path = Path(path)
+    first = _format_of(path.suffix or "?")
+    out, seen = [path], {first}
+    for f in formats:
+        fmt = _format_of(f)
+        if fmt not in seen:
+            seen.add(fmt)
+            out.append(path.with_suffix(f".{fmt}"))
+    return out
+
+
+def save_figure(fig, path: str | Path, *, formats: Sequence[str] = (), dpi: int = 150, tight: bool = False) -> Path:
+    """Save ``fig`` at ``path`` (format from its suffix: .png, .svg or .pdf) and in each of ``formats`` beside it
+    (same name, other suffix); parent folders created. Returns ``path``; :func:`figure_paths` lists every file.
 
     ``tight``: crop to the drawn content (``bbox_inches="tight"``). A figure
     made with :class:`matplotlib.figure.Figure` needs no backend and holds no
-    pyplot state; one made through pyplot is closed there.
+    pyplot state; saving neither switches the backend nor closes the figure.
+    Raises :class:`FigureFormatError` (before writing anything) for another suffix or format.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, **({"bbox_inches": "tight"} if tight else {}))
-    return path
+    paths = figure_paths(path, formats)
+    paths[0].parent.mkdir(parents=True, exist_ok=True)
+    from matplotlib import rc_context
+
+    for p in paths:
+        # no dates in SVG/PDF and fixed SVG element ids: the same figure gives the same file
+        meta = {"Date": None} if p.suffix == ".svg" else {"CreationDate": None} if p.suffix == ".pdf" else None
+        with rc_context({"svg.hashsalt": "cpr_sim"}):
+            fig.savefig(p, dpi=dpi, metadata=meta, **({"bbox_inches": "tight"} if tight else {}))
+    return paths[0]

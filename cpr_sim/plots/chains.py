@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -46,9 +47,10 @@ def draw_chains(ax, eq: Equilibrium, *, label: bool = True, alpha: float = 1.0, 
         ax.plot([0], [0], "k+", ms=10)
 
 
-def plot_equilibrium(eq: Equilibrium, path: str | Path | None = None, title: str | None = None) -> Figure:
+def plot_equilibrium(eq: Equilibrium, path: str | Path | None = None, title: str | None = None, *,
+                     formats: Sequence[str] = ()) -> Figure:
     """A figure of ``eq`` (plane view; plus a 3-D view for the spatial model), saved at ``path`` if given
-    (format from the suffix: .png, .svg, .pdf)."""
+    (format from the suffix: .png, .svg, .pdf; and in each of ``formats`` beside it)."""
     spatial = not eq.model.planar
     fig = Figure(figsize=(11 if spatial else 6, 5.5))
     ax = fig.add_subplot(1, 2 if spatial else 1, 1)
@@ -76,5 +78,5 @@ def plot_equilibrium(eq: Equilibrium, path: str | Path | None = None, title: str
         ax3.set_title(f"3-D view (max |z| = {np.max(np.abs(pts[:, 2])) * 1e3:.2f} mm)")
     fig.tight_layout()
     if path is not None:
-        save_figure(fig, path, dpi=120)
+        save_figure(fig, path, dpi=120, formats=formats)
     return fig

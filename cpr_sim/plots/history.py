@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -16,9 +17,10 @@ _EVENT_STYLE = {"snap": ("k", "snap"), "limit_point": ("k", "limit point"), "out
                 "bifurcation": ("g", "bifurcation"), "failure": ("r", "failure")}
 
 
-def plot_history(h: History, path: str | Path | None = None, title: str | None = None) -> Figure:
+def plot_history(h: History, path: str | Path | None = None, title: str | None = None, *,
+                 formats: Sequence[str] = ()) -> Figure:
     """Four panels against time, events marked with vertical lines; saved at ``path`` if given
-    (format from the suffix: .png, .svg, .pdf)."""
+    (format from the suffix: .png, .svg, .pdf; and in each of ``formats`` beside it)."""
     t = h["time_s"]
     fig = Figure(figsize=(11, 7))
     axs = fig.subplots(2, 2)
@@ -59,5 +61,5 @@ def plot_history(h: History, path: str | Path | None = None, title: str | None =
     fig.suptitle(title or f"{h.engine} ramp: {h.status} — {h.message}"[:120], fontsize=10)
     fig.tight_layout()
     if path is not None:
-        save_figure(fig, path, dpi=110)
+        save_figure(fig, path, dpi=110, formats=formats)
     return fig

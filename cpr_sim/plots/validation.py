@@ -9,7 +9,11 @@ Colours are the package palette (:data:`cpr_sim.plots.COLORS`, the
 paper's Fig. 9): predicted T2a black (Type 2), TL green; the "paper
 reading" curves (the literal Eq. 15 torsion) are dashed. Engines get their
 own marker and colour (:data:`cpr_sim.plots.ENGINE_COLORS`), used in every
-figure; agreement with the reference is blue, disagreement red.
+figure; agreement with the reference is blue, disagreement red. Where
+engines answer at the same configuration, the first engine's marker is
+the largest and the later ones are drawn smaller on top of it
+(:func:`engine_marker_size`), so that none hides another. Legends sit below
+the panels, never on the data; panels of multi-panel figures are lettered.
 """
 
 from __future__ import annotations
@@ -20,13 +24,15 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from . import COLORS, ENGINE_COLORS, EXTRA_ENGINE_COLORS
+from .layout import legend_below, legend_entries, panel_title
 from ..validation.metrics import GOALS, agrees
 from ..validation.records import Curve, PerturbedConfiguration, RampCase, StablePoint
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..validation.report.results import Results
 
-__all__ = ["ENGINE_STYLES", "CURVE_COLOURS", "engine_style", "figure_js_map", "figure_ws_map",
+__all__ = ["ENGINE_STYLES", "CURVE_COLOURS", "ENGINE_MARKER_SIZES", "engine_style", "engine_marker_size",
+           "figure_js_map", "figure_ws_map",
            "figure_curve_errors", "figure_stable_points", "figure_confusion"]
 
 CURVE_COLOURS = {"T2a": COLORS["T2"], "TL": COLORS["TL"]}
@@ -41,6 +47,20 @@ def engine_style(engine: str, engines: list[str] | None = None) -> dict:
     others = [e for e in (engines or []) if e not in ENGINE_STYLES]
     k = others.index(engine) if engine in others else 0
     return _FALLBACK_STYLES[k % len(_FALLBACK_STYLES)]
+
+
+#: Marker areas [pt²] of the 1st, 2nd, 3rd ... engine: each later one fits inside the one before.
+ENGINE_MARKER_SIZES = (90.0, 36.0, 14.0, 6.0)
+
+
+def engine_marker_size(engine: str, engines: list[str]) -> float:
+    """Marker area of ``engine``: the earlier in ``engines``, the larger (later engines are drawn on top)."""
+    k = engines.index(engine) if engine in engines else len(engines)
+    return ENGINE_MARKER_SIZES[min(k, len(ENGINE_MARKER_SIZES) - 1)]
+
+
+def _engine_order(res: "Results") -> list[str]:
+    return list(res.engines)
 
 
 def _vec(v, n: int) -> np.ndarray | None:
@@ -136,27 +156,29 @@ def _draw_ramps(ax, res: "Results") -> None:
 
 def _map_figure(res: "Results", space: str) -> Figure | None:
     pts = _event_points(res, space)
-    fig = Figure(figsize=(7.0, 6.2))
+    fig = Figure(figsize=(7.0, 7.6), layout="constrained")
     ax = fig.subplots()
     drawn = _draw_predicted(ax, res, "q_deg" if space == "js" else "p_m", 1.0 if space == "js" else 1e3)
     if space == "js":
         _draw_ramps(ax, res)
     if not drawn and not pts:
         return None
-    for (curve, engine), items in sorted(pts.items()):
+    order = _engine_order(res)
+    for (curve, engine), items in sorted(pts.items(), key=lambda kv: (kv[0][0], -engine_marker_size(kv[0][1], order))):
         st = engine_style(engine, res.engines)
         e = np.array([i[0] for i in items])
         for ee, tt in items:
             if tt is not None:
                 ax.plot([ee[0], tt[0]], [ee[1], tt[1]], "-", lw=0.7, color=st["color"], alpha=0.6, zorder=3)
         face = st["color"] if curve == "T2a" else "white"
-        ax.scatter(e[:, 0], e[:, 1], marker=st["marker"], s=30, facecolors=face, edgecolors=st["color"],
-                   linewidths=1.2, zorder=4, label=f"{engine}: {'$q_{exp}$' if space == 'js' else '$p_{exp}$'} "
-                                                   f"at {curve}")
+        size = engine_marker_size(engine, order)
+        ax.scatter(e[:, 0], e[:, 1], marker=st["marker"], s=size, facecolors=face, edgecolors=st["color"],
+                   linewidths=1.2, zorder=4 + 1.0 / size,
+                   label=f"{engine}: {'$q_{exp}$' if space == 'js' else '$p_{exp}$'} at {curve}")
     _finish(ax, space)
     ax.set_title("Joint space: predicted curves and detected events" if space == "js"
                  else "Workspace: predicted curves and EE at the events")
-    ax.legend(fontsize=7, loc="best", framealpha=0.85)
+    legend_below(fig, legend_entries([ax]), ncol=2)
     return fig
 
 
@@ -171,15 +193,16 @@ def figure_ws_map(res: "Results") -> Figure | None:
 
 
 def figure_curve_errors(res: "Results") -> Figure | None:
-    """e_q, e_p and e_m along each curve (against the curve parameter sigma), per engine."""
+    """e_q, e_p and e_m along each curve (against the curve parameter sigma), per engine; panels (a)-(c)."""
     metrics = (("e_q_deg", "$e_q$ [deg]"), ("e_p_mm", "$e_p$ [mm]"), ("e_m_mm", "$e_m$ [mm]"))
     have = [c for c in _ramp_cases(res) if any(getattr(c, m) is not None for m, _ in metrics)]
     if not have:
         return None
-    fig = Figure(figsize=(11.5, 3.4))
+    fig = Figure(figsize=(11.5, 4.0), layout="constrained")
     axes = fig.subplots(1, 3)
     goal = GOALS["e_q_deg"]
-    for ax, (m, lab) in zip(axes, metrics):
+    order = _engine_order(res)
+    for k, (ax, (m, lab)) in enumerate(zip(axes, metrics)):
         for curve, fill in ((Curve.T2A, True), (Curve.TL, False)):
             for engine in res.engines_in_cases():
                 rows = [(c.sigma_deg, getattr(c, m)) for c in have
@@ -188,23 +211,25 @@ def figure_curve_errors(res: "Results") -> Figure | None:
                     continue
                 a = np.array(rows, dtype=float)
                 st = engine_style(engine, res.engines)
-                ax.scatter(a[:, 0], a[:, 1], marker=st["marker"], s=22, edgecolors=st["color"],
-                           facecolors=st["color"] if fill else "white", label=f"{engine} {curve}")
+                size = engine_marker_size(engine, order)
+                ax.scatter(a[:, 0], a[:, 1], marker=st["marker"], s=size, edgecolors=st["color"],
+                           facecolors=st["color"] if fill else "white", zorder=3 + 1.0 / size,
+                           label=f"{engine} {curve}")
         if m == "e_q_deg":
             ax.axhline(goal, color=COLORS["goal"], lw=0.8, ls=":", label=f"goal {goal:g}°")
         ax.set_xlabel("curve parameter σ [deg]")
         ax.set_ylabel(lab)
         ax.set_ylim(bottom=0)
         ax.grid(True, lw=0.3, alpha=0.5)
-    axes[0].legend(fontsize=7)
+        panel_title(ax, k, lab.split(" [")[0], fontsize=10)
+    legend_below(fig, legend_entries(axes))
     fig.suptitle("Errors per configuration along the curves (filled: T2a, open: TL)", fontsize=10)
-    fig.tight_layout()
     return fig
 
 
-def _stable_panel(ax, res: "Results", engine: str, vmax: float):
+def _stable_panel(ax, res: "Results", engine: str, vmax: float, *, label: bool):
     """One engine's stable points on ``ax``; returns the colour-mapped scatter (or None)."""
-    _draw_predicted(ax, res, "q_deg", label=False)
+    _draw_predicted(ax, res, "q_deg", label=label)
     good, bad = [], []
     for s in res.stable:
         if s.engine != engine or not isinstance(s, StablePoint):
@@ -221,29 +246,30 @@ def _stable_panel(ax, res: "Results", engine: str, vmax: float):
     if bad:
         a = np.array([b[:2] for b in bad])
         ax.scatter(a[:, 0], a[:, 1], marker="x", color=COLORS["disagree"], s=40, zorder=5, label="not converged")
-        ax.legend(fontsize=7)
     _finish(ax, "js")
-    ax.set_title(f"{engine}: stable-point EE error", fontsize=10)
     return sc
 
 
 def figure_stable_points(res: "Results") -> Figure | None:
-    """JS map of the stable points, coloured by the EE disagreement |p_engine - p_reference| [mm], per engine."""
+    """JS map of the stable points, coloured by the EE disagreement |p_engine - p_reference| [mm], one panel per
+    engine ((a), (b), ...), one colour bar, the legend below."""
     found = {s.engine or "?" for s in res.stable}
     engines = [e for e in res.engines if e in found] + sorted(found - set(res.engines))
     if not engines:
         return None
-    fig = Figure(figsize=(5.6 * len(engines), 4.8))
+    fig = Figure(figsize=(5.0 * len(engines) + 1.2, 5.6), layout="constrained")
     axes = fig.subplots(1, len(engines), squeeze=False)
     errs = [s.error_mm for s in res.stable if isinstance(s, StablePoint) and s.error_mm is not None]
     vmax = max(errs) if errs else 1.0
     vmax = vmax if vmax > 0 else 1.0
     sc = None
-    for ax, engine in zip(axes[0], engines):
-        panel = _stable_panel(ax, res, engine, vmax)
+    for k, (ax, engine) in enumerate(zip(axes[0], engines)):
+        panel = _stable_panel(ax, res, engine, vmax, label=k == 0)
+        panel_title(ax, k, f"{engine}: stable-point EE error", fontsize=10)
         sc = panel if panel is not None else sc
     if sc is not None:
         fig.colorbar(sc, ax=list(axes[0]), label="|p_engine − p_reference| [mm]", shrink=0.85)
+    legend_below(fig, legend_entries(axes[0]), ncol=2)
     return fig
 
 
@@ -255,30 +281,49 @@ def _agreement(c: PerturbedConfiguration, variant) -> tuple[str, str]:
 
 
 def figure_confusion(res: "Results") -> Figure | None:
-    """JS scatter of the perturbed configurations, one panel per reference variant, coloured by agreement."""
+    """JS scatter of the perturbed configurations, one panel per reference variant ((a), (b), ...).
+
+    Colour says agreement with that variant's label; the marker says the
+    engine: the first engine a large ring, later ones smaller filled markers
+    inside it (:func:`engine_marker_size`), so that engines answering at the
+    same configuration are all visible. One legend below: engines, then colours.
+    """
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
     variants = res.confusion_variants()
     if not variants:
         return None
-    fig = Figure(figsize=(5.4 * len(variants), 4.9))
+    fig = Figure(figsize=(5.0 * len(variants), 5.6), layout="constrained")
     axes = fig.subplots(1, len(variants), squeeze=False)
-    for ax, var in zip(axes[0], variants):
+    order = _engine_order(res)
+    engines_seen, colours_seen = {}, {}
+    for k, (ax, var) in enumerate(zip(axes[0], variants)):
         _draw_predicted(ax, res, "q_deg", label=False)
-        seen = set()
+        drawn = False
         for c in res.confusion:
             if not isinstance(c, PerturbedConfiguration) or _vec(c.q_deg, 2) is None:
                 continue
             st = engine_style(c.engine, res.engines)
             col, lab = _agreement(c, var)
-            key = (lab, c.engine)
-            ax.scatter([c.q_deg[0]], [c.q_deg[1]], marker=st["marker"], s=44, color=col, edgecolors="k",
-                       linewidths=0.4, zorder=4, label=None if key in seen else f"{c.engine}: {lab}")
-            seen.add(key)
+            size = engine_marker_size(c.engine, order)
+            ring = size == ENGINE_MARKER_SIZES[0]
+            size *= 1.8 if ring else 0.9        # a wider ring: room for the filled markers inside
+            ax.scatter([c.q_deg[0]], [c.q_deg[1]], marker=st["marker"], s=size, facecolors="none" if ring else col,
+                       edgecolors=col if ring else "k", linewidths=2.0 if ring else 0.4, zorder=4 + 1.0 / size)
+            engines_seen[c.engine] = Line2D([], [], ls="", marker=st["marker"], ms=np.sqrt(size) * 0.8,
+                                            mfc="none" if ring else "0.5", mec="k", mew=1.5 if ring else 0.4)
+            colours_seen[lab] = Patch(color=col)
+            drawn = True
         _finish(ax, "js")
-        ax.set_title(f"reference variant: {var}", fontsize=10)
-        if seen:
-            ax.legend(fontsize=7)
-        else:
+        panel_title(ax, k, f"reference variant: {var}", fontsize=10)
+        if not drawn:
             ax.text(0.5, 0.5, "no confusion cases in this run", transform=ax.transAxes, ha="center",
                     color=COLORS["text"])
+    shades = ("agree", "disagree", "undetermined / failed")
+    entries = {**{e: engines_seen[e] for e in sorted(engines_seen, key=lambda e: engine_marker_size(e, order),
+                                                     reverse=True)},
+               **{lab: colours_seen[lab] for lab in shades if lab in colours_seen}}
+    legend_below(fig, entries)
     fig.suptitle("Stability: engine perturbation response vs the reference model", fontsize=10)
     return fig

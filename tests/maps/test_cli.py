@@ -14,9 +14,10 @@ from cpr_sim.maps.sweep import member_dir, run_sweep
 def test_workspace_cli_writes_data_summary_and_figure_and_resumes(tmp_path, capsys):
     out = tmp_path / "ws"
     argv = ["workspace", "--space", "ws", "--model", "planar", "--grid", "13", "--out", str(out), "--quiet",
-            "--workers", "1"]
+            "--workers", "1", "--figure-format", "svg"]
     assert main(argv) == 0
-    for f in ("flood.npz", "flood.json", "curves.npz", "curves.json", "summary.json", "ws_planar.png"):
+    for f in ("flood.npz", "flood.json", "curves.npz", "curves.json", "summary.json", "ws_planar.png",
+              "ws_planar.svg"):
         assert (out / f).exists(), f
     s = json.loads((out / "summary.json").read_text())
     assert s["model_variant"] == "planar" and s["space"] == "ws" and s["grid"]["shape"] == [13, 13]
@@ -58,14 +59,16 @@ def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys, monkey
     assert main(["workspace", "--space", "js", "--model", "planar", "--grid", "21", "--out", str(out), "--quiet",
                  "--workers", "1", "--zoom-sigma", "-90"]) == 2
     assert "no T2a fold at sigma = -90" in capsys.readouterr().err
-    # Figs. 6/7 redrawn from the saved data alone, with the window as an inset of the JS panel
+    # Figs. 6/7 redrawn from the saved data alone, with the window as a panel beside the JS panel
     from cpr_sim.plots import maps as plots_maps
 
     drawn = []
-    real_inset = plots_maps._inset_window
-    monkeypatch.setattr(plots_maps, "_inset_window", lambda ax, w: (drawn.append(w.grid.shape), real_inset(ax, w)))
-    assert main(["workspace", "--redraw", str(out), "--out", str(tmp_path / "fig.png")]) == 0
-    assert (tmp_path / "fig.png").stat().st_size > 10_000 and drawn == [(51, 51)]
+    real_panel = plots_maps._window_panel
+    monkeypatch.setattr(plots_maps, "_window_panel",
+                        lambda ax, js_ax, w, k: (drawn.append(None if w is None else w.grid.shape),
+                                                 real_panel(ax, js_ax, w, k))[1])
+    assert main(["workspace", "--redraw", str(out), "--out", str(tmp_path / "fig.svg")]) == 0
+    assert (tmp_path / "fig.svg").stat().st_size > 10_000 and drawn == [(51, 51)]
     assert main(["workspace", "--redraw", str(tmp_path / "nothing"), "--out", str(tmp_path / "f2.png")]) == 2
     assert "no saved map" in capsys.readouterr().err
 
@@ -73,10 +76,11 @@ def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys, monkey
 def test_sweep_cli_local_processes_and_reuse(tmp_path, capsys):
     out = tmp_path / "sweep"
     argv = ["sweep", "--nb", "8", "16", "--grid", "9", "--model", "planar", "--workers", "2", "--out", str(out),
-            "--quiet"]
+            "--quiet", "--figure-format", "pdf"]
     assert main(argv) == 0
     sw = json.loads((out / "sweep.json").read_text())
     assert [m["n_b"] for m in sw["members"]] == [8, 16] and (out / "sweep.png").exists()
+    assert (out / "sweep.pdf").read_bytes().startswith(b"%PDF-")
     assert (member_dir(out, 8) / "summary.json").exists()
     # planar: n_b changes only out-of-plane stiffness, so the planar maps are identical
     a8, a16 = (m["areas"] for m in sw["members"])

@@ -281,7 +281,7 @@ def test_strict_exits_1_when_a_goal_is_missed(results_dir, capsys, monkeypatch):
     import argparse
 
     args = argparse.Namespace(case="quick", out=results_dir, jobs=1, scheduler=None, quiet=True, force=False,
-                              scheduler_timeout=1.0, strict=True)
+                              scheduler_timeout=1.0, strict=True, figure_formats=[])
     missed = any(v["verdict"] == "missed" for v in summary.to_json()["verdict"])
     assert validate_cmds._validate(args) == (1 if missed else 0)
     out = capsys.readouterr().out

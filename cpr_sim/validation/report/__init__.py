@@ -27,13 +27,14 @@ simulators have no friction, belt elasticity or backlash.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 
 import jinja2
 from markupsafe import Markup
 
-from ...plots import save_figure
+from ...plots import figure_paths, save_figure
 from ...plots import validation as figures
 from .csvs import write_csvs
 from .results import Results, load_results
@@ -53,8 +54,10 @@ _FIGURES = {"js_map": figures.figure_js_map, "ws_map": figures.figure_ws_map,
             "confusion": figures.figure_confusion}
 
 
-def _make_figures(r: Results, fig_dir: Path) -> tuple[dict[str, str], dict[str, Path], list[tuple[str, str]]]:
-    """Draw and save every figure; a figure that fails is listed (as a failure of the report), not fatal."""
+def _make_figures(r: Results, fig_dir: Path, formats: Sequence[str] = ()
+                  ) -> tuple[dict[str, str], dict[str, Path], list[tuple[str, str]]]:
+    """Draw and save every figure (PNG, embedded; also each of ``formats`` beside it); a figure that fails is
+    listed (as a failure of the report), not fatal."""
     captions, paths, errors = {}, {}, []
     for name, fn in _FIGURES.items():
         try:
@@ -64,7 +67,7 @@ def _make_figures(r: Results, fig_dir: Path) -> tuple[dict[str, str], dict[str, 
             continue
         if fig is None:
             continue
-        paths[name] = save_figure(fig, fig_dir / f"{name}.png", dpi=110, tight=True)
+        paths[name] = save_figure(fig, fig_dir / f"{name}.png", dpi=110, tight=True, formats=formats)
         captions[name] = FIGURE_CAPTIONS[name]
     return captions, paths, errors
 
@@ -95,18 +98,22 @@ def _videos(r) -> dict[str, bytes]:
     return out
 
 
-def write_report(out_dir: str | Path, *, command: str | None = None) -> dict[str, Path]:
+def write_report(out_dir: str | Path, *, command: str | None = None,
+                 figure_formats: Sequence[str] = ()) -> dict[str, Path]:
     """Write report.html, report.md, figures/*.png and the CSVs into ``out_dir`` from its records.
 
     ``command`` (optional) is the command line that asked for the report; the run's own command comes
-    from manifest.json. Returns the written paths: keys ``html``, ``markdown``, ``t2a_cases``,
-    ``tl_cases``, ``stable_points``, ``confusion`` and ``figure_<name>`` for each figure.
+    from manifest.json. ``figure_formats``: also write each figure in these formats ("svg", "pdf")
+    beside its PNG (the page embeds the PNG). Returns the written paths: keys ``html``, ``markdown``,
+    ``t2a_cases``, ``tl_cases``, ``stable_points``, ``confusion``, ``figure_<name>`` for each figure and
+    ``figure_<name>_<format>`` for each further format.
     """
     out_dir = Path(out_dir)
     if not out_dir.is_dir():
         raise FileNotFoundError(f"no results directory {out_dir}")
     r = load_results(out_dir)
-    captions, fig_paths, fig_errors = _make_figures(r, out_dir / "figures")
+    figure_paths(out_dir / "figures" / "x.png", figure_formats)     # an unknown format fails before any work
+    captions, fig_paths, fig_errors = _make_figures(r, out_dir / "figures", figure_formats)
     doc = write_sections(r, ReportContext(command, captions, fig_errors))
     title = f"cpr_sim cross-model validation — {r.robot_name}"
     images = {n: p.read_bytes() for n, p in fig_paths.items()}
@@ -125,4 +132,6 @@ def write_report(out_dir: str | Path, *, command: str | None = None) -> dict[str
     out = {"html": html_path, "markdown": md_path}
     out.update(write_csvs(r))
     out.update({f"figure_{n}": p for n, p in fig_paths.items()})
+    out.update({f"figure_{n}_{q.suffix[1:]}": q for n, p in fig_paths.items()
+                for q in figure_paths(p, figure_formats)[1:]})
     return out
