@@ -83,7 +83,7 @@ def test_settings_and_inputs_are_validated_with_names():
         ExudynSettings().replace(no_such_field=1)
     with pytest.raises(TypeError, match="RobotParams"):
         settle("robot.toml", (0.0, 0.0))
-    with pytest.raises(ValueError, match="approach\\[0\\]"):
+    with pytest.raises(ValueError, match="approach waypoints\\[0\\]"):
         settle(ROBOT, (0.0, 0.0), approach=[(float("nan"), 0.0)], settings=COARSE)
 
 
