@@ -167,6 +167,8 @@ def _report(args: argparse.Namespace) -> int:
 
 
 def _branches(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from ..io import check_writable_dir
     from ..parallel import worker_count
     from ..plots.branches import plot_branch_study
@@ -192,11 +194,14 @@ def _branches(args: argparse.Namespace) -> int:
     plot_branch_study(study, out / "branches.png")
     paths.append(out / "branches.png")
     for p in study.points:
-        if p.verdict == "disagree":
-            print(f"  disagree at (sigma, delta) = ({p.sigma_deg:g}, {p.delta_deg:g}) deg:")
+        if p.verdict in ("disagree", "same branch, beyond tolerance"):
+            print(f"  {p.verdict} at (sigma, delta) = ({p.sigma_deg:g}, {p.delta_deg:g}) deg:")
             for x in p.landings:
                 print(f"    {x.engine:9s} {x.outcome.value:9s} EE ({x.ee_position_m[0] * 1e3:.1f}, "
                       f"{x.ee_position_m[1] * 1e3:.1f}) mm: {x.message[:160]}")
     print(study.summary())
+    for pair, d in study.pair_spreads_m().items():
+        print(f"  {pair}: mean {np.mean(d) * 1e3:.2f} mm, max {np.max(d) * 1e3:.2f} mm over {len(d)} configurations")
     print("wrote " + ", ".join(str(p) for p in paths))
-    return 0 if study.counts()["disagree"] == 0 else 1
+    c = study.counts()
+    return 0 if c["disagree"] == 0 and c["same branch, beyond tolerance"] == 0 else 1

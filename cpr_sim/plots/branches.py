@@ -13,6 +13,8 @@ __all__ = ["plot_branch_study"]
 
 _STYLE = {
     "same equilibrium": dict(marker="o", color=COLORS["agree"], label="same equilibrium (all engines)"),
+    "same branch, beyond tolerance": dict(marker="D", color=COLORS["unstable"],
+                                          label="same branch, farther apart than the tolerance"),
     "all past a fold": dict(marker="x", color=COLORS["T2"], label="past a fold on the path (all engines)"),
     "disagree": dict(marker="s", color=COLORS["disagree"], label="engines disagree"),
 }
@@ -28,8 +30,8 @@ def plot_branch_study(study, path: str | Path | None = None) -> Figure:
     for verdict, st in _STYLE.items():
         pts = [p for p in study.points if p.verdict == verdict]
         ax.scatter([p.sigma_deg for p in pts], [p.delta_deg for p in pts], s=46, marker=st["marker"],
-                   facecolors="none" if st["marker"] in "os" else st["color"], edgecolors=st["color"]
-                   if st["marker"] in "os" else None, color=st["color"],
+                   facecolors="none" if st["marker"] in "osD" else st["color"], edgecolors=st["color"]
+                   if st["marker"] in "osD" else None, color=st["color"],
                    label=f"{st['label']}: {len(pts)}")
     ax.set_xlabel("σ = (q₁ + q₂)/2 (deg)")
     ax.set_ylabel("δ = (q₁ − q₂)/2 (deg)")

@@ -82,10 +82,14 @@ class GridPoint:
 
     @property
     def verdict(self) -> str:
-        """``same equilibrium``, ``all past a fold`` or ``disagree``."""
+        """``same equilibrium`` (all reached it, within ``tol_m``), ``same branch, beyond tolerance`` (all reached
+        it, within 10 ``tol_m``: the engines' accuracy, not another branch, which lies centimetres away),
+        ``all past a fold`` or ``disagree``."""
         outs = {x.outcome for x in self.landings}
         if outs == {Outcome.REACHED} and self.spread_m <= self.tol_m:
             return "same equilibrium"
+        if outs == {Outcome.REACHED} and self.spread_m <= 10.0 * self.tol_m:
+            return "same branch, beyond tolerance"
         if outs == {Outcome.PAST_FOLD}:
             return "all past a fold"
         return "disagree"
@@ -101,19 +105,33 @@ class BranchStudy:
     points: tuple[GridPoint, ...] = field(default_factory=tuple)
 
     def counts(self) -> dict[str, int]:
-        out = {"same equilibrium": 0, "all past a fold": 0, "disagree": 0}
+        out = {"same equilibrium": 0, "same branch, beyond tolerance": 0, "all past a fold": 0, "disagree": 0}
         for p in self.points:
             out[p.verdict] += 1
         return out
 
     def summary(self) -> str:
         c = self.counts()
-        spreads = [p.spread_m for p in self.points if p.verdict == "same equilibrium"]
-        s = (f"{len(self.points)} configurations, engines {', '.join(self.engines)}: {c['same equilibrium']} on the "
-             f"same equilibrium (within {self.tol_m * 1e3:g} mm"
-             + (f"; spread mean {np.mean(spreads) * 1e3:.2f} mm, max {np.max(spreads) * 1e3:.2f} mm" if spreads else "")
-             + f"), {c['all past a fold']} past a fold in every engine, {c['disagree']} disagree")
-        return s
+        spreads = [p.spread_m for p in self.points if np.isfinite(p.spread_m)
+                   and p.verdict in ("same equilibrium", "same branch, beyond tolerance")]
+        return (f"{len(self.points)} configurations, engines {', '.join(self.engines)}: {c['same equilibrium']} on the "
+                f"same equilibrium within {self.tol_m * 1e3:g} mm, {c['same branch, beyond tolerance']} on the same "
+                f"branch but farther apart"
+                + (f" (spread over both: mean {np.mean(spreads) * 1e3:.2f} mm, max {np.max(spreads) * 1e3:.2f} mm)"
+                   if spreads else "")
+                + f", {c['all past a fold']} past a fold in every engine, {c['disagree']} disagree")
+
+    def pair_spreads_m(self) -> dict[str, list[float]]:
+        """EE distance per engine pair over the configurations all engines reached."""
+        out: dict[str, list[float]] = {}
+        for p in self.points:
+            if {x.outcome for x in p.landings} != {Outcome.REACHED}:
+                continue
+            for i, a in enumerate(p.landings):
+                for b in p.landings[i + 1:]:
+                    d = float(np.linalg.norm(np.subtract(a.ee_position_m, b.ee_position_m)))
+                    out.setdefault(f"{a.engine}-{b.engine}", []).append(d)
+        return out
 
     def to_json(self) -> dict[str, Any]:
         return {"robot": self.robot, "engines": list(self.engines), "tol_m": self.tol_m, "counts": self.counts(),

@@ -38,7 +38,8 @@ def test_study_serialises(small_study, tmp_path):
 
     paths = write_study(small_study, tmp_path)
     data = json.loads(paths[0].read_text())
-    assert data["counts"] == {"same equilibrium": 1, "all past a fold": 1, "disagree": 0}
+    assert data["counts"] == {"same equilibrium": 1, "same branch, beyond tolerance": 0, "all past a fold": 1,
+                              "disagree": 0}
     assert paths[1].read_text().count("\n") == 1 + 6
     assert "2 configurations" in small_study.summary()
 
@@ -55,3 +56,6 @@ def test_default_grid_all_models_agree():
     bad = [(p.sigma_deg, p.delta_deg, [(x.engine, x.outcome.value, x.message[:90]) for x in p.landings])
            for p in study.points if p.verdict == "disagree"]
     assert not bad, bad
+    # measured (README): 45/56 within 1 mm, the other 6 reached configurations within 2.6 mm (MuJoCo's 2 nodes
+    # per span); reference-Exudyn stays within 1.2 mm everywhere
+    assert max(study.pair_spreads_m()["reference-exudyn"]) < 1.5e-3
