@@ -276,7 +276,7 @@ def detect_events(history: History, settings: MujocoSettings) -> None:
 
 
 def snap_on_path(history: History, reach_m: float, settings: MujocoSettings, window_s: float = 0.25) -> str | None:
-    """Why the settle ``history`` (approach + hold rows) snapped, or None.
+    """Why the approach + hold rows of ``history`` (a settle, or a ramp's way to its start) snapped, or None.
 
     A quasi-static path moves the EE at most ``reach_m`` x the motors' rotation (rigid rotation of the robot);
     near a fold the EE outruns that bound, and past it the EE travels on with the motors at rest. Flagged: over
@@ -285,8 +285,9 @@ def snap_on_path(history: History, reach_m: float, settings: MujocoSettings, win
     """
     if not len(history):
         return None
-    t, p = history["time_s"], history["ee_position_m"]
-    q, phase = history["q_cmd_rad"], history["phase"]
+    keep = history["phase"] <= PHASES["hold"]          # the way to the start (a ramp's own rows are its business)
+    t, p = history["time_s"][keep], history["ee_position_m"][keep]
+    q, phase = history["q_cmd_rad"][keep], history["phase"][keep]
     w = max(1, int(round(window_s / max(float(np.median(np.diff(t))) if len(t) > 1 else window_s, 1e-9))))
     if len(t) > w:
         dp = np.linalg.norm(p[w:] - p[:-w], axis=1)
@@ -343,6 +344,11 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     wall = time.perf_counter() - t_wall
     history.metadata["wall_time_s"] = wall
     history.metadata["realtime_factor"] = run.time_s / wall if wall > 0 else float("nan")
+    g = robot.geometry
+    snap = snap_on_path(history, g.rigid_base_length_m + g.flexible_length_m + g.rigid_tip_length_m, settings)
+    if snap is not None and history.status == "completed":
+        # the ramp would start on another branch than the one every other engine starts on
+        history.status, history.message = "failed", f"could not reach the ramp start on its branch: {snap}"
     detect_events(history, settings)
     if history.status == "failed":
         warnings.warn(history.message, RuntimeWarning, stacklevel=2)

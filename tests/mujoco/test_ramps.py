@@ -133,3 +133,12 @@ def test_failed_run_stops_with_a_message_and_keeps_its_history(tmp_path):
 def test_bad_approach_waypoint_is_rejected():
     with pytest.raises(ValueError, match="waypoints"):
         run_ramp(ROBOT, Ramp.from_degrees((0, 0), (1, 1)), approach=[(0.0, float("nan"))], progress=False)
+
+
+def test_a_ramp_whose_approach_snaps_fails_instead_of_starting_on_another_branch():
+    """The default path to (sigma, delta) = (0, 5) deg crosses the T2a fold (delta 11.4 deg): the ramp must not
+    start from the branch MuJoCo snapped to (every other engine stops at the fold)."""
+    ramp = Ramp.from_degrees([5.0, -5.0], [6.0, -6.0], 2.0, hold_s=0.5, dwell_s=0.1)
+    with pytest.warns(RuntimeWarning, match="could not reach the ramp start"):
+        h = run_ramp(ROBOT, ramp, progress=False, record_state=False)
+    assert h.status == "failed" and "past a fold" in h.message
