@@ -11,6 +11,10 @@ from pathlib import Path
 from .common import add_robot_argument, robot_from_args
 from . import CliError
 
+#: the one-line meaning of the printed singularity measures (cpr_sim.energy.stability)
+INVERSE_CONDITION_MEANING = ("sigma_min/sigma_max, stiffness-scaled: ~1e-2..1e-1 away from singularities; "
+                             "-> 0 at Type-1 (T1), Type-2/TL (T2), TL (U)")
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -19,7 +23,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         description=(
             "Solve the reference model's FGSP (given motor angles) or IGSP (given EE position) on the "
             "default robot or --robot FILE, then print the configuration, its stability (eigenvalues of the "
-            "reduced Hessian H_r), the inverse condition numbers of T1, T2 and U, and the largest rod strain. "
+            "reduced Hessian H_r), the singularity measures (inverse condition numbers of T1, T2 and U in "
+            "stiffness-scaled coordinates: about 1e-2 to 1e-1 away from singularities, falling to 0 at Type-1 (T1), "
+            "Type-2 and TL (T2) and TL (U); singular below the robot file's threshold) and the largest rod strain. "
             "The solve is cold-started by continuation from the hanging assembly pose (both motors at -90 deg)."
         ),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
@@ -93,6 +99,7 @@ def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=No
         "inverse_condition": {k: float(v) for k, v in a.inverse_conditions().items()},
         "singular": {"T1": a.type1_singular, "T2": a.type2_singular, "U": a.leg_singular,
                      "threshold": a.threshold},
+        "inverse_condition_meaning": INVERSE_CONDITION_MEANING,
         "max_strain": float(a.max_strain),
         "strain_limit": float(a.strain_limit),
         "strain_ok": bool(a.strain_ok),
@@ -149,6 +156,7 @@ def _print_text(rep: dict) -> None:
     flag = lambda k: " (singular)" if s[k] else ""  # noqa: E731
     print(f"  inverse cond.    T1 {ic['T1']:.3e}{flag('T1')}, T2 {ic['T2']:.3e}{flag('T2')}, "
           f"U {ic['U']:.3e}{flag('U')}  (threshold {s['threshold']:g})")
+    print(f"                   ({INVERSE_CONDITION_MEANING})")
     print(f"  max strain       {rep['max_strain'] * 100:.4g} % (limit {rep['strain_limit'] * 100:.4g} %"
           f"{'' if rep['strain_ok'] else ', EXCEEDED'})")
 

@@ -8,17 +8,65 @@ At a solved :class:`~cpr_sim.energy.statics.Equilibrium`, with L = V + λᵀΦ:
     T1 = [A U] (Type-1),  T2 = [P U] (Type-2),  H_r = Zᵀ ∂²L/∂x² Z  (stable ⟺ H_r ≻ 0)
     J = −T2⁻¹ A,  C = −T2⁻¹ W   (forward kinemato-static maps, Eq. 12)
 
-Everything is computed in the solver's scaled variables (curvatures × L,
-lengths / L, energies / (EI_ref/L)), so the inverse condition numbers are
-those of dimensionless matrices and comparable across robots (the paper
-notes the raw matrices have non-homogeneous units). Stability is invariant
-under this congruence; the reported Hessian eigenvalues are in units of
-EI_ref / L.
+The matrices of :class:`Analysis`, H_r, J, C and the determinant signs are in
+the solver's scaled variables (curvatures × L, lengths / L, energies /
+(EI_ref/L)); stability is invariant under this congruence and the reported
+Hessian eigenvalues are in units of EI_ref / L.
 
-Singularity type: T2 singular ⟺ H_r singular (tested). At a T2 singularity
-the null vector of T2 = [P U] tells which kind: if its q_p part vanishes,
-U itself is rank deficient — the leg singularity TL (both T1 and T2
-singular); otherwise a Type-2 singularity (T2a/T2b).
+**Singularity measures.** The inverse condition numbers σ_min/σ_max of T1,
+T2 and U are those of the same matrices built in *stiffness-scaled*
+coordinates (:func:`measure_scales`): every strain coordinate q_i of q_e is
+measured in the unit in which its own stiffness is EI_ref/L,
+
+    q_i = q̃_i · √(E_0 / k_i),   k_i = max(K_i ∫φ_i² ds, |∂²L/∂q_i²|),   E_0 = EI_ref / L,
+
+i.e. k_i is the larger of the coordinate's material stiffness and the
+magnitude of its total (material + load) stiffness at this state (a Jacobi
+scaling bounded below by the material stiffness); the platform coordinates
+and the closure equations keep the solver's scales (lengths / L, angles in
+rad). The scaling is a congruence with a positive, bounded diagonal, so each
+matrix is singular exactly where it was, and the measure vanishes linearly
+with the matrix's distance to that singularity; but it no longer measures
+the chains' stiffness ratio. In the solver's variables the out-of-plane
+bending rows of the spatial model set σ_max ≈ K_y/K_x = 768 (inner chain,
+default robot), so T1, T2 and U all read 5e-5–8e-5 at every configuration
+(2e-6–3e-4 over n_b = 4–50), 5–10× the threshold. Measured alternatives
+(issue 11): scaling by the material stiffness alone leaves the load
+stiffness of the soft torsion coordinates (up to 18× their material
+stiffness at (σ, δ) = (−90°, 90°)) as a residual ratio: 4.7e-3–6e-3 at
+(−90°, 45°–90°) for n_b = 4; iterative equilibration of the bordered matrix
+[[∂²L/∂x², Λ], [Λᵀ, 0]] is either not unique (Ruiz ∞-norm scaling: the
+measure changed by factors 1e-3–7 with random starting scales in
+[1e-3, 1e3]) or removes a real singularity (Sinkhorn–Knopp: its scales
+diverge where the closure rows of the straightened legs vanish, so T1 stayed
+0.17–0.24 on the stretched line q_a1 = q_a2, where it must vanish). The
+measures do not change with the normalisation (the units) of the strain
+modes (tested; the former ones changed by a factor 5).
+
+Measured on the default robot (tests/energy/test_singularity_measures.py):
+away from every singular curve the three measures are 1e-2–1e-1 in both
+models; they fall linearly to 0 at their own singularity — T1 at Type-1
+(T1a, and the stretched line q_a1 = q_a2, where the aligned straight legs
+make Φ_x rank deficient and T2 vanishes with it: the hanging pose is where
+the T2a folds meet that line), T2 at Type-2 (T2a/T2b folds, as the square
+root of the motor-angle distance, and TL), U at the leg singularity TL.
+
+**Threshold.** As in the paper, a matrix is singular when its measure is
+below the robot file's ``model.singularity_threshold`` (1e-5): σ_min/σ_max
+is the relative 2-norm distance of the scaled matrix to the nearest singular
+matrix, so 1e-5 flags configurations whose matrix is within a relative
+perturbation 1e-5 of a singular one. On the default robot (measured slopes)
+that is within 9e-4° of TL, 0.03° of T1a at σ = −150°, 0.02–0.05° of the
+stretched line, and 2e-6–1e-5° of a T2a fold, in motor angle (the measure
+falls as the square root of the distance to a fold: a fold located to 1e-6
+rad carries 2.6e-5–5e-5). The maps do not use the threshold to find
+curves (:mod:`cpr_sim.maps.boundaries`: sign changes, eigenvalue crossings
+and folds are located on the grid segments); it is stored with them.
+
+Singularity type: T2 singular ⟺ H_r singular (tested; where Φ_x has full
+rank). At a T2 singularity the null vector of T2 = [P U] tells which kind: if
+its q_p part vanishes, U itself is rank deficient — the leg singularity TL
+(both T1 and T2 singular); otherwise a Type-2 singularity (T2a/T2b).
 """
 
 from __future__ import annotations
@@ -30,9 +78,14 @@ import numpy as np
 
 from .assembly import evaluate
 from .rod import max_bending_curvature
+from .robot import CprModel, Layout
 from .statics import Equilibrium
 
-__all__ = ["Analysis", "analyse", "inverse_condition", "Measures", "measures"]
+__all__ = ["Analysis", "analyse", "inverse_condition", "measure_scales", "Measures", "measures", "SINGULARITY_MEASURES"]
+
+#: What the stored inverse condition numbers are (part of the fingerprint of saved maps: files with the former,
+#: solver-scaled values are not resumed as if they were these)
+SINGULARITY_MEASURES = "1/cond of T1, T2, U in stiffness-scaled coordinates (measure_scales, issue 11)"
 
 
 def inverse_condition(M: np.ndarray) -> float:
@@ -46,13 +99,65 @@ def inverse_condition(M: np.ndarray) -> float:
     return float(s[k - 1] / s[0])
 
 
+def material_diagonal(model: CprModel) -> np.ndarray:
+    """Material stiffness K_i ∫φ_i² ds of every strain coordinate q_e, (n_e,) in SI (J per unit of q_i²)."""
+    return np.concatenate([leg.rod.elastic_diagonal() for leg in model.legs])
+
+
+def measure_scales(model: CprModel, hessian: np.ndarray) -> np.ndarray:
+    """Variable scales of the singularity measures' coordinates, (n_z,): SI value = scaled value × scale.
+
+    ``hessian`` is the SI ∂²L/∂z² at the state (:class:`~cpr_sim.energy.assembly.Evaluation`). Strain
+    coordinates get √(E_0 / max(k_material, |∂²L/∂q_i²|)) with E_0 = EI_ref / L; every other coordinate
+    keeps the solver's scale (:attr:`CprModel.scales`). Module docstring for why.
+    """
+    lay = model.layout
+    zs = model.scales.z.copy()
+    e = lay.e
+    energy = model.reference_stiffness_nm2 / model.length_scale_m
+    k = np.maximum(material_diagonal(model), np.abs(np.diagonal(hessian)[e]))
+    zs[e] = np.sqrt(energy / k)
+    return zs
+
+
+def _blocks(Hs: np.ndarray, Gs: np.ndarray, Z: np.ndarray, lay: Layout) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A, U, P of the scaled Hessian ``Hs`` (n_z, n_z) and closure Jacobian ``Gs`` (n_c, n_z) with basis Z."""
+    xi = np.arange(lay.x.start, lay.x.stop)
+
+    def block(cols: slice) -> np.ndarray:
+        return np.vstack([Z.T @ Hs[np.ix_(xi, np.arange(cols.start, cols.stop))], Gs[:, cols]])
+
+    return block(lay.a), block(lay.d), block(lay.p)
+
+
+def _measure_blocks(model: CprModel, hessian: np.ndarray, Hs: np.ndarray, Gs: np.ndarray,
+                    Z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A, U, P in the stiffness-scaled coordinates of :func:`measure_scales` (from the solver-scaled ones).
+
+    The change of scale is a congruence x = diag(r) x̃ with r the ratio of the two scales, so the null space
+    of the scaled Φ_x is diag(1/r) Z; any orthonormal basis of it gives the same singular values.
+    """
+    lay = model.layout
+    r = measure_scales(model, hessian) / model.scales.z
+    Hm = Hs * (r[:, None] * r[None, :])
+    Gm = Gs * r[None, :]
+    Zm = Z / r[lay.x][:, None]
+    if Zm.shape[1]:
+        Zm = np.linalg.qr(Zm)[0]
+    return _blocks(Hm, Gm, Zm, lay)
+
+
 @dataclass(frozen=True, repr=False)
 class Analysis:
     """Singularity, stability and strain assessment of one equilibrium.
 
-    Matrices are in scaled variables (module docstring); ``J_si`` and
-    ``C_si`` are the kinemato-static maps in SI units, rows ordered
-    [Δq_p (x, y); Δq_d (q_e…, q_u…)].
+    Matrices are in the solver's scaled variables (module docstring); ``J_si``
+    and ``C_si`` are the kinemato-static maps in SI units, rows ordered
+    [Δq_p (x, y); Δq_d (q_e…, q_u…)]. ``inverse_condition_T1/T2/U`` are the
+    singularity measures: σ_min/σ_max of T1, T2 and U built in the
+    stiffness-scaled coordinates of :func:`measure_scales` (so they differ
+    from ``inverse_condition(self.T1)``, which is the old, stiffness-ratio
+    value); ``type1_singular`` etc. compare them with ``threshold``.
     """
 
     hessian_eigenvalues: np.ndarray      # of H_r, ascending (units EI_ref / L)
@@ -177,19 +282,13 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     H_r = Z.T @ Hxx @ Z
     H_r = 0.5 * (H_r + H_r.T)
     eig = np.linalg.eigvalsh(H_r)
-    # blocks: rows are the x-equations; split columns
+    A, U, P = _blocks(Hs, Gs, Z, lay)
     xi = np.arange(xs.start, xs.stop)
-
-    def block(cols: slice) -> np.ndarray:
-        top = Z.T @ Hs[np.ix_(xi, np.arange(cols.start, cols.stop))]
-        bottom = Gs[:, cols]
-        return np.vstack([top, bottom])
-
-    A, U, P = block(a_), block(d_), block(p_)
     W = np.vstack([Z.T @ Ws[xi], np.zeros((lay.n_constraints, 3))])
-    T1, T2 = np.hstack([A, U]), np.hstack([P, U])
-    ic1, icu = inverse_condition(T1), inverse_condition(U)
-    ic2 = inverse_condition(T2)
+    T2 = np.hstack([P, U])
+    Am, Um, Pm = _measure_blocks(model, ev.hessian, Hs, Gs, Z)
+    ic1, ic2, icu = (inverse_condition(np.hstack([Am, Um])), inverse_condition(np.hstack([Pm, Um])),
+                     inverse_condition(Um))
     n_p = p_.stop - p_.start
     # out-of-plane share of the lowest H_r mode (spatial): fraction of the mode in out-of-plane coordinates
     oop = 0.0
@@ -288,7 +387,8 @@ def measures(eq: Equilibrium) -> Measures:
     w, ic1, ic2, icu, s1, s2, oop = measures_kernel(
         np.ascontiguousarray(ev.hessian), np.ascontiguousarray(ev.constraint_jacobian), sc.z, sc.con_rows,
         model.reference_stiffness_nm2 / model.length_scale_m, lay.x.start, lay.x.stop, lay.a.start, lay.a.stop,
-        lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, model.out_of_plane_mask)
+        lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, model.out_of_plane_mask, material_diagonal(model),
+        lay.e.stop)
     if not (np.all(np.isfinite(w)) and np.isfinite(ic1) and np.isfinite(ic2)):
         raise np.linalg.LinAlgError("non-finite linearisation")
     strains = _strains(eq)

@@ -40,9 +40,13 @@ WS region (3)). On the default robot the two groups are far apart: T2a at
 0.45–0.564 m, T2b below 0.15 m. (An earlier rule, the side of T1 by the
 sign of det T1, broke down on the JS's multi-valued sheets near q_a1 = q_a2.)
 
-The inverse condition numbers are ~5e-5 everywhere in the spatial model
-(K_y ≫ K_x), so the paper's 1e-5 threshold is not used to find curves; it is
-only stored.
+The inverse condition numbers are the stiffness-scaled singularity measures
+of :mod:`cpr_sim.energy.stability` (1e-2–1e-1 away from singular curves in
+both models, vanishing on their own curve). The curves are found from sign
+changes, eigenvalue crossings and folds located on the grid segments, not
+from the paper's 1e-5 threshold, which flags only states within 1e-3–5e-2° of
+a transversal crossing and 1e-5° of a fold: no grid node would carry it. The
+threshold is stored with the map.
 """
 
 from __future__ import annotations
@@ -257,12 +261,12 @@ def _regula_falsi(seg: _Segment, g, ga: float, gb: float, settings: BoundarySett
             side = 1
     if hi - lo > 2 * settings.t_tol and (best is None or abs(best[2]) > 1e-9):
         return None     # not bracketed to the tolerance (g jumps on this segment): leave it out
-    if best is None or abs(best[0] - 0.5 * (lo + hi)) > settings.t_tol:
-        t = 0.5 * (lo + hi)
-        eq = seg.solve(t)
-        if eq is None:
-            return None if best is None else best[:2]
-        return t, eq
+    if best is None:
+        return None
+    # the last evaluation lies inside the final bracket (within t_tol of every point of it), or it is a root of
+    # g to g's resolution (the loop stopped at |g| < 1e-12, or |g| <= 1e-9 on a wider bracket). (This used to
+    # return the bracket's midpoint in the second case: a point up to half the bracket away from the root,
+    # 0.017 of a segment on a Type-1 crossing where the compiled 1/cond(T1) resolved to exactly 0.)
     return best[:2]
 
 

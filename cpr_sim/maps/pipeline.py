@@ -18,6 +18,7 @@ import numpy as np
 
 from .flood import FloodError, FloodSettings, FloodState, Grid, flood, mark_seams, seed_equilibrium
 from ..energy.robot import CprModel
+from ..energy.stability import SINGULARITY_MEASURES
 from .files import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
                                    save_curves, save_flood, write_json)
 from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, region_areas,
@@ -95,7 +96,8 @@ def map_fingerprint(model: CprModel, grid: Grid, seed, settings: FloodSettings,
     return fingerprint(robot=model.params, grid=grid, variant=model.variant, modes=model.legs[0].rod.modes,
                        settings={"flood": s, "boundaries": boundary_settings,
                                  "strain_limit": model.strain_limit,
-                                 "singularity_threshold": model.singularity_threshold},
+                                 "singularity_threshold": model.singularity_threshold,
+                                 "singularity_measures": SINGULARITY_MEASURES},
                        seed=seed_part)
 
 

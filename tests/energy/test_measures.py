@@ -2,9 +2,10 @@
 
 ``measures`` (one numba call, used by every flood node and boundary
 bisection) must give the same eigenvalues, oriented determinant signs,
-out-of-plane share and strain as ``analyse``, and inverse condition numbers
-to the accuracy of σ² from the eigenvalues of MᵀM (stability_kernel
-docstring: absolute error ~√(n ε) σ_max, relative < 1e-6 above 1e-5).
+out-of-plane share and strain as ``analyse``, and the singularity measures
+(inverse condition numbers in stiffness-scaled coordinates) to the accuracy
+of σ² from the eigenvalues of MᵀM (kernels/stability docstring: measured
+absolute error < 1.2e-9, relative < 1e-6 above 1e-5; hence 1e-6 r + 1e-7).
 """
 
 from __future__ import annotations
