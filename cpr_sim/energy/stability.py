@@ -58,8 +58,9 @@ matrix, so 1e-5 flags configurations whose matrix is within a relative
 perturbation 1e-5 of a singular one. On the default robot (measured slopes)
 that is within 9e-4° of TL, 0.03° of T1a at σ = −150°, 0.02–0.05° of the
 stretched line, and 2e-6–1e-5° of a T2a fold, in motor angle (the measure
-falls as the square root of the distance to a fold: a fold located to 1e-6
-rad carries 2.6e-5–5e-5). The maps do not use the threshold to find
+falls as the square root of the distance to a fold: a fold bracketed to
+1e-6 rad carries up to 5e-5, 1.2e-5 at the end of the reference ramp at
+σ = −150°). The maps do not use the threshold to find
 curves (:mod:`cpr_sim.maps.boundaries`: sign changes, eigenvalue crossings
 and folds are located on the grid segments); it is stored with them.
 

@@ -223,3 +223,34 @@ def test_invariant_to_the_normalisation_of_the_strain_modes(model):
                        rtol=1e-9, atol=0)
     if not model.planar:
         assert np.all(old(a2) / old(a1) < 0.5), old(a2) / old(a1)
+
+
+# --------------------------------------------------------------------------- the reference ramps
+def test_reference_ramps_through_t1a_t2a_and_tl_record_the_measures():
+    """The same singularities seen through the reference ramps' histories (default angle tolerance 1e-6 rad).
+
+    Symmetric opening d = 10 -> 140 deg in 5 deg steps: order one for 45 <= d <= 120 deg, all three below the
+    threshold at the TL event (1e-6 rad from TL: 3.9e-7 measured). Closing at
+    sigma = -150 deg, d = 40 -> 5 deg in 1 deg steps: T1 drops >= 2 orders at the row next to T1a
+    (d = 9 deg, 0.1 deg from it: 3.9e-5 against 8.4e-3 measured), the ramp ends at the fold T2a with T2
+    < 1e-4 (the square-root law: 1.2e-5 measured, the fold bracketed to 1e-6 rad) and U > 3e-3."""
+    from cpr_sim.energy.ramp import run_ramp
+    from cpr_sim.ramps import Ramp
+
+    h = run_ramp(ROBOT, Ramp.from_degrees(sd_to_q(-90, 10), sd_to_q(-90, 140), steps=26), progress=False)
+    ev = h.event("bifurcation")
+    assert ev is not None and ev.detail.startswith("TL")
+    cols = np.stack([h["inverse_condition_T1"], h["inverse_condition_T2"], h["inverse_condition_U"]], axis=1)
+    d = np.degrees(0.5 * (h["q_a_rad"][:, 0] - h["q_a_rad"][:, 1]))
+    mid = (d >= 45 - 1e-9) & (d <= 120 + 1e-9)
+    assert mid.sum() >= 15 and np.all(cols[mid] > AWAY), cols[mid].min(0)
+    assert np.all(cols[ev.index] < THRESHOLD), cols[ev.index]
+
+    h = run_ramp(ROBOT, Ramp.from_degrees(sd_to_q(SIGMA, 40), sd_to_q(SIGMA, 5), steps=35),
+                 approach=approach_waypoints(SIGMA), progress=False)
+    assert h.status == "limit_point"
+    d = np.degrees(0.5 * (h["q_a_rad"][:, 0] - h["q_a_rad"][:, 1]))
+    t1, t2, u = h["inverse_condition_T1"], h["inverse_condition_T2"], h["inverse_condition_U"]
+    near_t1a = int(np.argmin(np.abs(d - 9.0)))
+    assert abs(d[near_t1a] - 9.0) < 1e-9 and t1[near_t1a] < 1e-2 * t1[0], (t1[near_t1a], t1[0])
+    assert t2[-1] < 1e-4 and t2[-1] < 1e-2 * t2[0] and u[-1] > 3e-3, (t2[-1], t2[0], u[-1])
