@@ -85,14 +85,14 @@ def test_symmetric_opening_through_tl(spatial):
     (measured 6 orders; the former measures dropped from 7.3e-5 only). The planar model at the same motor
     angles has no TL: its measures stay order one."""
     eq = solve_fgsp(spatial, sym(45.0))
-    for d in (45.0, 90.0, 120.0):
+    for d in (45.0, 90.0, 120.0, 160.0):
         eq = solve_fgsp(spatial, sym(d), initial=eq)
         a = analyse(eq, maps=False)
         assert a.stable and np.all(new(a) > AWAY), (d, new(a))
     far = new(analyse(solve_fgsp(spatial, sym(90.0)), maps=False))
-    last, _ = locate_stability_loss(spatial, eq, sym(135.0), tol_rad=1e-7)
+    last, _ = locate_stability_loss(spatial, eq, sym(185.0), tol_rad=1e-7)
     d_tl = math.degrees(0.5 * (last.q_a[0] - last.q_a[1]))
-    assert 124.0 < d_tl < 132.0, d_tl
+    assert 170.0 < d_tl < 178.0, d_tl      # the default robot's TL, 173.7 deg (README)
     at = analyse(last, maps=False)
     assert at.type1_singular and at.type2_singular and at.leg_singular, new(at)
     assert at.t2_null_qp_fraction < 1e-3 and np.all(new(at) < 1e-3 * far)
@@ -209,7 +209,7 @@ def test_away_from_singularities_order_one_over_robot_files():
 def test_invariant_to_the_normalisation_of_the_strain_modes(model):
     """Unnormalised Legendre modes (phi_k = P_k instead of sqrt(2k+1) P_k) rescale every strain coordinate:
     the same equilibrium, the same measures (1e-9: both solves converge to 1e-10; measured 1e-14), also in the
-    compiled kernel; the former measures changed (spatial: by a factor ~0.2, measured)."""
+    compiled kernel; the former measures changed (spatial: by 16-25 % on the default robot, measured)."""
     other = dataclasses.replace(model, legs=tuple(
         dataclasses.replace(leg, rod=dataclasses.replace(leg.rod, normalised_modes=False)) for leg in model.legs))
     q = np.radians(sd_to_q(-150.0, 40.0))
@@ -221,15 +221,15 @@ def test_invariant_to_the_normalisation_of_the_strain_modes(model):
     f = measures(e2)
     assert np.allclose([f.inverse_condition_T1, f.inverse_condition_T2, f.inverse_condition_U], new(a1),
                        rtol=1e-9, atol=0)
-    if not model.planar:
-        assert np.all(old(a2) / old(a1) < 0.5), old(a2) / old(a1)
+    if not model.planar:   # the former measures are not invariant: ratios 0.75-0.84 measured (0.2 with Eq. 15)
+        assert np.all(np.abs(old(a2) / old(a1) - 1.0) > 0.1), old(a2) / old(a1)
 
 
 # --------------------------------------------------------------------------- the reference ramps
 def test_reference_ramps_through_t1a_t2a_and_tl_record_the_measures():
     """The same singularities seen through the reference ramps' histories (default angle tolerance 1e-6 rad).
 
-    Symmetric opening d = 10 -> 140 deg in 5 deg steps: order one for 45 <= d <= 120 deg, all three below the
+    Symmetric opening d = 10 -> 185 deg in 5 deg steps: order one for 45 <= d <= 150 deg, all three below the
     threshold at the TL event (1e-6 rad from TL: 3.9e-7 measured). Closing at
     sigma = -150 deg, d = 40 -> 5 deg in 1 deg steps: T1 drops >= 2 orders at the row next to T1a
     (d = 9 deg, 0.1 deg from it: 3.9e-5 against 8.4e-3 measured), the ramp ends at the fold T2a with T2
@@ -237,13 +237,13 @@ def test_reference_ramps_through_t1a_t2a_and_tl_record_the_measures():
     from cpr_sim.energy.ramp import run_ramp
     from cpr_sim.ramps import Ramp
 
-    h = run_ramp(ROBOT, Ramp.from_degrees(sd_to_q(-90, 10), sd_to_q(-90, 140), steps=26), progress=False)
+    h = run_ramp(ROBOT, Ramp.from_degrees(sd_to_q(-90, 10), sd_to_q(-90, 185), steps=35), progress=False)
     ev = h.event("bifurcation")
     assert ev is not None and ev.detail.startswith("TL")
     cols = np.stack([h["inverse_condition_T1"], h["inverse_condition_T2"], h["inverse_condition_U"]], axis=1)
     d = np.degrees(0.5 * (h["q_a_rad"][:, 0] - h["q_a_rad"][:, 1]))
-    mid = (d >= 45 - 1e-9) & (d <= 120 + 1e-9)
-    assert mid.sum() >= 15 and np.all(cols[mid] > AWAY), cols[mid].min(0)
+    mid = (d >= 45 - 1e-9) & (d <= 150 + 1e-9)
+    assert mid.sum() >= 21 and np.all(cols[mid] > AWAY), cols[mid].min(0)
     assert np.all(cols[ev.index] < THRESHOLD), cols[ev.index]
 
     h = run_ramp(ROBOT, Ramp.from_degrees(sd_to_q(SIGMA, 40), sd_to_q(SIGMA, 5), steps=35),
