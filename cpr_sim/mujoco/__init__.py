@@ -8,6 +8,9 @@ Public API::
     run_ramp(robot, ramp, *, approach=None, settings=None, progress=True, checkpoint=None,
              record_state=True) -> History                  # qpos + rod centre-lines per row
     settle(robot, q_a_rad, *, approach=None, settings=None) -> SettledState
+    robot_stability(mujoco_model, data, ...) -> StabilityResult   # linearised, constrained (stability.py)
+    run_quasistatic_ramp(robot, ramp, *, approach=None, settings=None) -> History  # T2a/TL as crossings
+    in_plane_stability(robot, q_a_rad, *, approach=None, settings=None) -> (StabilityResult, EE, message)
     render_ramp(robot, ramp, path, ...) -> RenderResult      # MP4 + PNG stills (MUJOCO_GL=egl)
     render_history(history_or_npz, path, ...) -> RenderResult  # MP4 of a saved run, no simulation
     MujocoSettings                                           # frozen settings
@@ -29,6 +32,9 @@ _EXPORTS = {
     "RodSection": "rod", "build_cantilever": "rod", "node_layout": "rod",
     "MujocoSettings": "settings", "SettingsError": "settings",
     "MujocoRun": "runner", "run_ramp": "runner", "settle": "runner",
+    "StabilityResult": "stability", "stability_eigenvalues": "stability", "robot_stability": "stability",
+    "constrained_tangent": "stability",
+    "InPlaneModel": "quasistatic", "run_quasistatic_ramp": "quasistatic", "in_plane_stability": "quasistatic",
     "RenderResult": "render", "render_ramp": "render", "render_history": "render", "history_frames": "render",
 }
 __all__ = sorted(_EXPORTS)

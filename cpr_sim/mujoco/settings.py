@@ -11,8 +11,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from ..settings import (SettingsError, choice, finite, integer, non_negative, positive, replace_settings, setting,
-                        validate)
+from ..settings import (SettingsError, choice, finite, integer, interval, non_negative, positive, replace_settings,
+                        setting, validate)
 
 __all__ = ["MujocoSettings", "SettingsError"]
 
@@ -67,6 +67,18 @@ class MujocoSettings:
         slow rise of the energy just before a fold does not drag the level
         up with it) and ``out_of_plane_threshold_m`` are
         passed to the shared detectors of ``cpr_sim.ramps``.
+
+    Quasi-static ramps and linearised stability (``quasistatic.py``, ``stability.py``)
+        ``static_settle_kinetic_energy_j``: a step of the in-plane model is at
+        rest below this kinetic energy (tighter than ``settle_kinetic_energy_j``:
+        near a fold the slowest mode creeps, and its steps are cheap);
+        ``stability_fd_step_rad`` and ``stability_rank_tol``: the central
+        difference step and the relative singular value below which a weld row
+        is redundant; ``crossing_tolerance_deg``: a crossing or fold is
+        bisected until its bracket is shorter than this (largest motor);
+        ``branch_tolerance_m``: a step whose state does not come back to the
+        previous EE position within this distance when the motors go back is a
+        jump to another branch (a snap: the branches of a fold are hysteretic).
     """
 
     segments_per_span: int = setting(2, integer(minimum=1))
@@ -99,6 +111,11 @@ class MujocoSettings:
     snap_window_s: float = setting(5.0, positive())
     out_of_plane_threshold_m: float = setting(2e-3, positive())
     checkpoint_interval_s: float = setting(30.0, positive())
+    static_settle_kinetic_energy_j: float = setting(1e-12, positive())
+    stability_fd_step_rad: float = setting(1e-6, positive())
+    stability_rank_tol: float = setting(1e-5, interval(0.0, 1.0))
+    crossing_tolerance_deg: float = setting(0.02, positive())
+    branch_tolerance_m: float = setting(1e-3, positive())
 
     def __post_init__(self) -> None:
         validate(self)

@@ -31,15 +31,18 @@ Waypoints = Sequence[Sequence[float]]
 
 @dataclass(frozen=True)
 class StabilityVerdict:
-    """Does the engine's imperfect robot at rest stay at the in-plane equilibrium?
+    """Is the engine's in-plane equilibrium at given motor angles stable (and does its robot stay in the plane)?
 
     ``stable`` is None when the engine reached no equilibrium; ``delta_pz_m`` is |p_z| of the EE
-    (NaN then).
+    (NaN then). ``observed_stable``: an engine whose ``stable`` comes from a linearised test (MuJoCo)
+    also reports what its dynamic observation saw (the imperfect robot settled and checked against the
+    out-of-plane threshold); None when it has no second verdict.
     """
 
     stable: bool | None
     delta_pz_m: float
     message: str
+    observed_stable: bool | None = None
 
 
 @runtime_checkable
@@ -60,7 +63,8 @@ class Engine(Protocol):
 
     def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
                   threshold_m: float = 2e-3) -> StabilityVerdict:
-        """Stable when the equilibrium at ``q_a_rad`` holds and the EE stays within ``threshold_m`` of the plane."""
+        """Stable when the equilibrium at ``q_a_rad`` is (by the engine's linearised test, where it has one)
+        and the EE stays within ``threshold_m`` of the plane."""
         ...
 
 
@@ -127,15 +131,33 @@ class DetailedEngine:
 
 @dataclass(frozen=True)
 class MujocoEngine(DetailedEngine):
-    """The detailed MuJoCo model: dynamic ramps; stability by settling the imperfect model."""
+    """The detailed MuJoCo model: stability and the T2a/TL crossings from the linearised constrained test on
+    the quasi-static in-plane path (:mod:`cpr_sim.mujoco.quasistatic`); the dynamic ramp and the settled
+    imperfect robot are kept as the dynamic observation."""
 
     name: str = "mujoco"
 
+    def run_ramp(self, robot: RobotParams, ramp: Ramp, *, approach: Waypoints | None = None,
+                 checkpoint: str | Path | None = None) -> History:
+        """The dynamic ramp (snap / out-of-plane departure: the observation) with the quasi-static ramp's
+        rows and linearised events (limit point, bifurcation) appended in the phase ``static``."""
+        from ..mujoco.quasistatic import run_quasistatic_ramp, with_linearised_crossings
+
+        dynamic = super().run_ramp(robot, ramp, approach=approach, checkpoint=checkpoint)
+        static = run_quasistatic_ramp(robot, ramp, approach=approach, settings=self.settings, record_state=False)
+        return with_linearised_crossings(dynamic, static)
+
     def stability(self, robot: RobotParams, q_a_rad: Sequence[float], *, approach: Waypoints | None = None,
                   threshold_m: float = 2e-3) -> StabilityVerdict:
+        from ..mujoco.quasistatic import in_plane_stability
+
+        res, _, msg = in_plane_stability(robot, q_a_rad, approach=approach, settings=self.settings)
         st = self.settle(robot, q_a_rad, approach=approach)
         dz = abs(st.ee_position_m[2])
-        return StabilityVerdict(bool(st.converged and dz < threshold_m), dz, st.message)
+        observed = bool(st.converged and dz < threshold_m)
+        return StabilityVerdict(None if res is None else res.stable, dz,
+                                f"linearised: {msg}; dynamic observation: {st.message}, |dp_z| {dz * 1e3:.3f} mm "
+                                f"({'stays in' if observed else 'leaves'} the plane)", observed)
 
 
 @dataclass(frozen=True)

@@ -454,18 +454,24 @@ def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:
         notes.append(f"{curve}/{eng}: {t.cases - t.events} of {t.cases} ramps produced no "
                      f"{curve} event (see the failures section).")
     if m is not None and m > GOALS["e_q_deg"]:
-        if curve is Curve.T2A and eng == "mujoco":
-            notes.append(f"T2a/mujoco: mean e_q {m:.2f} deg > 1 deg. A dynamic ramp passes a fold late "
-                         "(delayed bifurcation, the lag shrinks roughly as rate^(2/3)); the snap is "
-                         "recorded where the kinetic energy takes off, after the fold.")
-        elif curve is Curve.TL and eng == "mujoco":
-            notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > 1 deg. The out-of-plane threshold is crossed "
-                         "when the imperfection-driven displacement A/(q_c - q) reaches it, i.e. before "
-                         "the critical angle (imperfection size / threshold choice).")
+        if curve is Curve.TL and eng == "mujoco":
+            notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > 1 deg. MuJoCo's linearised TL comes early because 2 "
+                         "nodes per span leave the chains' out-of-plane stiffness low: on the sigma = -90 deg "
+                         "ramp it moves from 82.36 to 82.63 / 83.03 / 83.33 deg with 3 / 4 / 6 nodes per span, "
+                         "towards the reference's 83.70 deg (measured, issue 11).")
         else:
             notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > 1 deg: the equivalent beam of the "
                          "reference model (one beam per chain, N_f = 4, smeared spacer mass) versus "
                          "the detailed rods and spacers.")
+    md, lag = t.errors["e_q_dynamic_deg"].mean, t.errors["dynamic_lag_deg"].mean
+    if md is not None and lag is not None and m is not None and md > GOALS["e_q_deg"]:
+        why = ("a dynamic ramp passes a fold late (delayed bifurcation, the lag shrinks roughly as rate^(2/3)) "
+               "and the snap is recorded where the kinetic energy takes off" if curve is Curve.T2A else
+               "the out-of-plane threshold is crossed where the imperfection-driven displacement reaches it, "
+               "which moves with the imperfection size, the threshold and the ramp rate (slow growth past the "
+               "crossing)")
+        notes.append(f"{curve}/{eng}: the dynamic observation lies {lag:+.2f} deg (mean, along the ramp) from "
+                     f"the linearised crossing (mean e_q {md:.2f} deg against {m:.2f} deg): {why}.")
     mi = t.errors["e_q_identified_deg"].mean
     if curve is Curve.TL and mi is not None and m is not None and mi < m:
         notes.append(f"TL/{eng}: with the chain stiffness identified from the detailed Exudyn chain (section "

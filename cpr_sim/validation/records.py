@@ -121,6 +121,11 @@ class RampCase:
     ``q_t_deg``/``p_t_m``: closest point of the predicted curve to q_exp; ``p_m_m``: the reference
     FGSP at q_exp. Errors are None when undefined (no event, reference FGSP failed). The optional
     fields at the end are absent from the file when None.
+
+    ``event`` is the engine's linearised crossing when it has one (a limit point, an out-of-plane
+    bifurcation); ``dynamic_event`` is then the dynamic observation of the same instability (snap,
+    out-of-plane departure) on the same ramp, ``dynamic_lag_deg`` how far (motor angles, signed along
+    the ramp) it comes after the crossing, and ``e_q_dynamic_deg`` its e_q.
     """
 
     curve: Curve
@@ -144,10 +149,14 @@ class RampCase:
     engine_status: str | None = None
     e_q_identified_deg: float | None = None
     p_m_message: str | None = None
+    dynamic_event: RampEvent | None = None
+    dynamic_lag_deg: float | None = None
+    e_q_dynamic_deg: float | None = None
     file: str | None = field(default=None, compare=False)  # where it was read from (not written)
 
     kind: ClassVar[str] = "curve"
-    ERRORS: ClassVar[tuple[str, ...]] = ("e_q_deg", "e_p_mm", "e_m_mm", "e_q_paper_deg", "e_q_identified_deg")
+    ERRORS: ClassVar[tuple[str, ...]] = ("e_q_deg", "e_p_mm", "e_m_mm", "e_q_paper_deg", "e_q_identified_deg",
+                                         "e_q_dynamic_deg", "dynamic_lag_deg")
 
     def to_json(self) -> dict[str, Any]:
         d: dict[str, Any] = {
@@ -166,9 +175,11 @@ class RampCase:
             d.update(tail)
             d["engine_status"] = self.engine_status
             d.update(head)
-        for k in ("e_q_identified_deg", "p_m_message"):
+        for k in ("e_q_identified_deg", "p_m_message", "dynamic_lag_deg", "e_q_dynamic_deg"):
             if getattr(self, k) is not None:
                 d[k] = getattr(self, k)
+        if self.dynamic_event is not None:
+            d["dynamic_event"] = self.dynamic_event.to_json()
         return d
 
     @classmethod
@@ -180,7 +191,9 @@ class RampCase:
                    e_q_deg=d["e_q_deg"], e_p_mm=d["e_p_mm"], e_m_mm=d["e_m_mm"], e_q_paper_deg=d["e_q_paper_deg"],
                    history=d["history"], ramp=d["ramp"], predicted_q_deg=_vec(d["predicted_q_deg"]),
                    wall_s=d["wall_s"], engine_status=d.get("engine_status"),
-                   e_q_identified_deg=d.get("e_q_identified_deg"), p_m_message=d.get("p_m_message"))
+                   e_q_identified_deg=d.get("e_q_identified_deg"), p_m_message=d.get("p_m_message"),
+                   dynamic_event=None if d.get("dynamic_event") is None else RampEvent.from_json(d["dynamic_event"]),
+                   dynamic_lag_deg=d.get("dynamic_lag_deg"), e_q_dynamic_deg=d.get("e_q_dynamic_deg"))
 
 
 # --------------------------------------------------------------------------------------------- stable points
@@ -224,6 +237,8 @@ class PerturbedConfiguration:
 
     ``reference_stable`` maps each :class:`Variant` to True / False / None (reference FGSP failed);
     ``engine_stable`` is None when the engine reached no equilibrium (status ``failed``).
+    ``engine_stable_dynamic``: for an engine whose verdict is linearised (MuJoCo), what its dynamic
+    observation saw (absent from the file when None).
     """
 
     index: int
@@ -238,6 +253,7 @@ class PerturbedConfiguration:
     status: Status
     message: str
     wall_s: float
+    engine_stable_dynamic: bool | None = None
     file: str | None = field(default=None, compare=False)  # where it was read from (not written)
 
     kind: ClassVar[str] = "confusion"
@@ -252,13 +268,14 @@ class PerturbedConfiguration:
                 "delta_deg": self.delta_deg, "region": self.region,
                 "reference_stable": {v.value: s for v, s in self.reference_stable.items()},
                 "engine_stable": self.engine_stable, "delta_pz_mm": self.delta_pz_mm, "status": self.status.value,
-                "message": self.message, "wall_s": self.wall_s}
+                "message": self.message, "wall_s": self.wall_s,
+                **({} if self.engine_stable_dynamic is None else {"engine_stable_dynamic": self.engine_stable_dynamic})}
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "PerturbedConfiguration":
         return cls(int(d["index"]), d["engine"], _vec(d["q_deg"]), d["sigma_deg"], d["delta_deg"], str(d["region"]),
                    {Variant(k): v for k, v in d["reference_stable"].items()}, d["engine_stable"], d["delta_pz_mm"],
-                   Status(d["status"]), d["message"], d["wall_s"])
+                   Status(d["status"]), d["message"], d["wall_s"], d.get("engine_stable_dynamic"))
 
 
 # ---------------------------------------------------------------------------------------------- stiffness

@@ -135,13 +135,26 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
     return tasks
 
 
-def _event_for(curve: Curve, events: list[Event]) -> Event | None:
-    """The first event that marks ``curve``: a snap or limit point (T2a), an out-of-plane loss (TL)."""
-    if curve is Curve.T2A:
-        evs = [e for e in events if e.kind in ("snap", "limit_point")]
-    else:
-        evs = [e for e in events if e.kind in ("out_of_plane", "bifurcation") and e.out_of_plane]
+#: Events that mark each curve: the linearised criterion (a limit point, an out-of-plane bifurcation) and
+#: the dynamic observation of the same instability (a snap, an out-of-plane departure).
+_LINEARISED_KINDS = {Curve.T2A: ("limit_point",), Curve.TL: ("bifurcation",)}
+_DYNAMIC_KINDS = {Curve.T2A: ("snap",), Curve.TL: ("out_of_plane",)}
+
+
+def _first(curve: Curve, events: list[Event], kinds: tuple[str, ...]) -> Event | None:
+    evs = [e for e in events if e.kind in kinds and (curve is Curve.T2A or e.out_of_plane)]
     return min(evs, key=lambda e: e.time_s) if evs else None
+
+
+def _event_for(curve: Curve, events: list[Event]) -> Event | None:
+    """The event that marks ``curve``: the first linearised one (limit point for T2a, out-of-plane bifurcation
+    for TL), or, when the engine found none, the first dynamic observation (snap, out-of-plane departure)."""
+    return _first(curve, events, _LINEARISED_KINDS[curve]) or _first(curve, events, _DYNAMIC_KINDS[curve])
+
+
+def _dynamic_event_for(curve: Curve, events: list[Event]) -> Event | None:
+    """The dynamic observation of ``curve`` (snap, out-of-plane departure), if the engine made one."""
+    return _first(curve, events, _DYNAMIC_KINDS[curve])
 
 
 def _ramp_for(case: ValidationCase, curve: str, sigma: float, delta_c: float, engine: str):
@@ -170,13 +183,17 @@ def _task_curve(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dic
     hist = engine(eng).run_ramp(robot, ramp, approach=approach, checkpoint=out / "cases" / f"{stem}.npz")
     wall = time.perf_counter() - t0
     hist.save(out / "cases" / f"{stem}.npz")
-    ev = _event_for(curve, hist.events)
+    ev, dyn = _event_for(curve, hist.events), _dynamic_event_for(curve, hist.events)
     res = RampCase(curve, k, eng, s, Status.NO_EVENT, "", ramp=ramp.to_dict(),
                    predicted_q_deg=tuple(sd_to_q(s, delta_c)), wall_s=wall, history=f"cases/{stem}.npz",
                    engine_status=hist.status)
     if ev is None:
         return replace(res, status=Status.FAILED if hist.status == "failed" else Status.NO_EVENT,
                        message=hist.message or f"no {curve} event on this ramp ({hist.status})")
+    if dyn is not None and dyn is not ev:   # the event is the linearised one: keep the observation beside it
+        u = ramp.delta_rad / float(np.linalg.norm(ramp.delta_rad))
+        res = replace(res, dynamic_event=RampEvent.from_event(dyn), dynamic_lag_deg=math.degrees(
+            float(np.dot(np.asarray(dyn.q_exp_rad) - np.asarray(ev.q_exp_rad), u))))
     return _curve_errors(case, curves, replace(res, status=Status.EVENT, message=hist.message,
                                                event=RampEvent.from_event(ev)), robot, ramp, approach)
 
@@ -191,6 +208,10 @@ def _curve_errors(case: ValidationCase, curves: ReferenceCurves, res: RampCase, 
     if cp is not None:
         q_t, p_t, dist = cp
         upd.update(q_t_deg=tuple(q_t), p_t_m=tuple(p_t), e_q_deg=dist, e_p_mm=e_p(p_exp, p_t))
+    if res.dynamic_event is not None:
+        cpd = closest_point(curves.points(case.torsion_reading, res.curve), res.dynamic_event.q_exp_deg)
+        if cpd is not None:
+            upd["e_q_dynamic_deg"] = cpd[2]
     cpp = closest_point(curves.points(case.paper_reading, res.curve), q_exp)
     if cpp is not None:
         upd["e_q_paper_deg"] = cpp[2]
@@ -243,7 +264,7 @@ def _task_confusion(case: ValidationCase, out: Path, curves: ReferenceCurves, a:
     return PerturbedConfiguration(a["index"], a["engine"], tuple(q), a["sigma"], a["delta"], a["region"], labels,
                                   v.stable, 1e3 * dz if math.isfinite(dz) else None,
                                   Status.OK if v.stable is not None else Status.FAILED, v.message,
-                                  time.perf_counter() - t0)
+                                  time.perf_counter() - t0, engine_stable_dynamic=v.observed_stable)
 
 
 def _task_stiffness(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> StiffnessStudy:

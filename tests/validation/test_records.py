@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from cpr_sim.ramps import Event, Mode
+from cpr_sim.ramps import Event, EventKind, Mode
 from cpr_sim.validation.records import (Curve, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase,
-                                        RecordError, ReferenceCurves, StablePoint, Status, StiffnessRow,
+                                        RampEvent, RecordError, ReferenceCurves, StablePoint, Status, StiffnessRow,
                                         StiffnessStudy, TaskFailure, Variant, VideoRender, read_record,
                                         task_record_from_json)
 from cpr_sim.validation.runner import write_json
@@ -87,6 +87,14 @@ def test_every_record_type_round_trips(tmp_path):
     assert _roundtrip(case) == case
     assert "p_m_message" in case.to_json() and "e_q_identified_deg" in case.to_json()
     assert "p_m_message" not in RampCase(Curve.T2A, 0, "exudyn", -40.0, Status.NO_EVENT, "").to_json()
+    dyn = RampEvent(EventKind.SNAP, (-56.25, -63.75), (0.19, -0.53, 0.0), "dynamic observation: snap")
+    case = RampCase(Curve.T2A, 0, "mujoco", -60.0, Status.EVENT, "", dynamic_event=dyn, dynamic_lag_deg=0.7,
+                    e_q_dynamic_deg=0.63, engine_status="limit_point")
+    assert _roundtrip(case) == case and "dynamic_event" in case.to_json()
+    assert "dynamic_event" not in RampCase(Curve.T2A, 0, "exudyn", -40.0, Status.NO_EVENT, "").to_json()
+    conf = PerturbedConfiguration(0, "mujoco", (1.0, 2.0), -60.0, 40.0, "1", {Variant.SPATIAL: True}, True, 0.1,
+                                  Status.OK, "", 1.0, engine_stable_dynamic=False)
+    assert _roundtrip(conf) == conf and conf.to_json()["engine_stable_dynamic"] is False
     ev = Event("bifurcation", 3, 1.5, (0.1, 0.2), (0.0, -0.3, 0.001), "out of plane", Mode.OUT_OF_PLANE)
     video = VideoRender("videos/a.mp4", ("videos/a.png",), 10, (ev,))
     assert _roundtrip(video) == video

@@ -221,3 +221,42 @@ def test_a_case_loads_again_from_its_ref_in_any_directory(tmp_path, tiny_case, m
     c = load_case(tiny_case)
     monkeypatch.chdir(tmp_path)
     assert Path(c.ref).is_absolute() and load_case(c.ref) == c
+
+
+def test_a_curve_case_reports_the_linearised_event_and_keeps_the_dynamic_one(tmp_path, tiny_case, monkeypatch):
+    """An engine whose history holds a dynamic snap and a linearised limit point (MuJoCo since issue 11): the
+    case's event is the limit point; the snap is kept as the dynamic event, with its signed lag along the
+    ramp (1 deg of delta past the fold = sqrt(2) deg of motor angles) and its own e_q against the curve."""
+    import math
+
+    import numpy as np
+
+    from cpr_sim.energy.curves import CurvePoint
+    from cpr_sim.paths import sd_to_q
+    from cpr_sim.ramps import History
+    from cpr_sim.validation.records import ReferenceCurves
+
+    case = load_case(tiny_case)
+    fold = 20.0                                   # the made-up T2a at sigma = -45 deg: delta = 20 deg
+    pts = [CurvePoint(s, fold, sd_to_q(s, fold), (0.3, -0.3, 0.0), "fold") for s in (-45.0, 0.0)]
+    curves = ReferenceCurves.from_traced({r: {"T2a": pts, "TL": []} for r in ("with_rod_torsion", "literal")})
+
+    class Engine:
+        def run_ramp(self, robot, ramp, *, approach=None, checkpoint=None):
+            h = History("mujoco", ramp)
+            for k, d in enumerate((28.0, 20.0, 19.0)):   # rows at delta = 28, 20 (the fold), 19 (the snap)
+                h.append(time_s=float(k), q_a_rad=np.radians(sd_to_q(-45.0, d)), ee_position_m=(0.3, -0.3, 0.0))
+            h.add_event("snap", 2, "kinetic energy took off")
+            h.add_event("limit_point", 1, "fold")
+            return h
+
+    monkeypatch.setattr(runner, "engine", lambda name: Engine())
+    (tmp_path / "cases").mkdir()
+    res = runner._TASKS["curve"](case, tmp_path, curves, {"curve": "T2a", "index": 0, "sigma": -45.0,
+                                                           "engine": "mujoco"})
+    assert res.status is Status.EVENT and res.event.kind == "limit_point"
+    assert res.e_q_deg == pytest.approx(0.0, abs=1e-9)
+    assert res.dynamic_event.kind == "snap" and res.dynamic_lag_deg == pytest.approx(math.sqrt(2))
+    assert res.e_q_dynamic_deg == pytest.approx(math.sqrt(2), rel=1e-6)
+    back = RampCase.from_json(json.loads(json.dumps(res.to_json())))
+    assert back.dynamic_event == res.dynamic_event and back.dynamic_lag_deg == res.dynamic_lag_deg

@@ -166,6 +166,10 @@ def section_tables(doc: Doc, r: Results, ctx: "ReportContext") -> None:
         doc.img("curve_errors", ctx.figures["curve_errors"])
 
 
+#: What a dynamic ramp observes of each curve's instability.
+_DYNAMIC_NAME = {Curve.T2A: "kinetic-energy snap", Curve.TL: "out-of-plane displacement threshold"}
+
+
 def _curve_section(doc: Doc, r: Results, number: int, curve: Curve) -> None:
     doc.h(3, f"Table {number} — {curve} ({'in-plane snap' if curve is Curve.T2A else 'out-of-plane departure'})")
     cases = r.cases_for(curve)
@@ -179,14 +183,20 @@ def _curve_section(doc: Doc, r: Results, number: int, curve: Curve) -> None:
             doc.p(f"{e} on {curve}: {NOT_RUN}.", cls="notrun")
     # e_q against the paper-reading curve, and against the curve the reference model predicts with the
     # chain stiffness identified from the detailed Exudyn chain
-    for key, caption, missing in (
+    # and, for an engine whose event is a linearised crossing, its dynamic observation: e_q and lag
+    for key, caption, missing, unit in (
             ("e_q_paper_deg", f"{curve}: e_q against the paper-reading curve ({r.paper_reading})",
-             f"e_q against the paper-reading {curve} curve: not available in this case."),
+             f"e_q against the paper-reading {curve} curve: not available in this case.", "e_q [deg]"),
             ("e_q_identified_deg", f"{curve}: e_q against the curve the reference model predicts with the "
-                                   "chain stiffness identified from the detailed Exudyn chain (section 7)", None)):
+                                   "chain stiffness identified from the detailed Exudyn chain (section 7)", None,
+             "e_q [deg]"),
+            ("e_q_dynamic_deg", f"{curve}: e_q of the dynamic observation ({_DYNAMIC_NAME[curve]}) on the same "
+                                "ramps, beside the linearised crossing of the table above", None, "e_q [deg]"),
+            ("dynamic_lag_deg", f"{curve}: lag of the dynamic observation past the linearised crossing (motor "
+                                "angles along the ramp; > 0: later)", None, "lag [deg]")):
         have = [e for e in ran if per[e].errors[key].n]
         if have:
-            doc.table(Table([Cell("", "l")] + [f"{e} e_q [deg]" for e in have],
+            doc.table(Table([Cell("", "l")] + [f"{e} {unit}" for e in have],
                             [[Cell(lab, "l", header=True)] + [fmt(getattr(per[e].errors[key], k)) for e in have]
                              for k, lab in STATS]
                             + [[Cell("n", "l", header=True)] + [str(per[e].errors[key].n) for e in have]],
