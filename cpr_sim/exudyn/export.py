@@ -32,12 +32,16 @@ from ..params import RobotParams, robot_to_toml
 from ..paths import ASSEMBLY_Q_RAD
 from .builder import MOTOR_INERTIA_KG_M2, MOTOR_MASS_KG, beam_section_matrices
 from .settings import ExudynSettings
+from .statics import newton_absolute_tolerance
 
 __all__ = ["export_model", "model_data"]
 
 
-def model_data(robot: RobotParams, settings: ExudynSettings) -> dict[str, Any]:
-    """Every number the standalone script needs, as plain Python values (what ``build_model`` computes)."""
+def model_data(robot: RobotParams, settings: ExudynSettings, ode2_coordinates: int) -> dict[str, Any]:
+    """Every number the standalone script needs, as plain Python values (what ``build_model`` computes).
+
+    ``ode2_coordinates`` (of the built model) sets Newton's absolute tolerance as the package's solver does
+    (:func:`cpr_sim.exudyn.statics.newton_absolute_tolerance`)."""
     if robot.geometry.motor_distance_m != 0.0:
         raise NotImplementedError(f"export_model: geometry.motor_distance_m = {robot.geometry.motor_distance_m:g}; "
                                   "only coaxial motors (0) are modelled by the Exudyn backend")
@@ -82,7 +86,8 @@ def model_data(robot: RobotParams, settings: ExudynSettings) -> dict[str, Any]:
         "outer_tip_inertia_kg_m2": box_inertia(ot_mass, ls, w, span_outer),
         "imperfection_force_n": settings.imperfection_force_n,
         "chains": chains,
-        "static_solver": {"newton_abs_tol": settings.newton_abs_tol, "newton_rel_tol": settings.newton_rel_tol,
+        "static_solver": {"newton_abs_tol": newton_absolute_tolerance(robot, settings, ode2_coordinates),
+                          "newton_rel_tol": settings.newton_rel_tol,
                           "newton_max_iterations": settings.newton_max_iterations,
                           "approach_step_deg": settings.approach_step_deg,
                           "min_step_fraction": settings.ramp_min_step_fraction},
@@ -343,7 +348,7 @@ import exudyn.itemInterface as eii
 import numpy as np
 
 # Every number of the model (SI units; angles in rad).
-MODEL = {pprint.pformat(model_data(robot, settings), indent=1, width=110, sort_dicts=False)}
+MODEL = {pprint.pformat(model_data(robot, settings, d["ode2_coordinates"]), indent=1, width=110, sort_dicts=False)}
 '''
 
 

@@ -45,7 +45,7 @@ from .builder import ExudynModel, build_model
 from .settings import ExudynSettings
 from .stability import mass_matrix, stability_eigenvalues, static_residual
 from ..paths import motor_path
-from .statics import StaticSolver
+from .statics import StaticSolver, newton_absolute_tolerance
 from ..continuation import march
 
 __all__ = ["run_ramp", "settle", "run_dynamic", "reach"]
@@ -233,7 +233,7 @@ def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], d
     ti.endTime = s.dynamic_duration_s
     ti.numberOfSteps = int(round(s.dynamic_duration_s / s.time_step_s))
     ti.generalizedAlpha.spectralRadius = s.spectral_radius
-    ti.newton.absoluteTolerance = s.newton_abs_tol
+    ti.newton.absoluteTolerance = newton_absolute_tolerance(model.robot, s, model.n_ode2)
     ti.newton.relativeTolerance = 1e-8
     ti.newton.useModifiedNewton = False
     ti.verboseMode = 0

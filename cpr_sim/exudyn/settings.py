@@ -30,8 +30,11 @@ class ExudynSettings:
         rod's elastica error at 18 elements is already < 0.1 %
         (tests/exudyn/test_rod.py), so 4 is chosen for the chain torsion (TL).
     Statics
-        ``newton_abs_tol`` (Exudyn's default 1e-10 is below round-off with
-        EA ~ 1e5 N), ``newton_rel_tol``, ``newton_max_iterations``;
+        ``newton_abs_tol`` (N; Exudyn's default 1e-10 is below round-off with
+        EA ~ 1e5 N; the solvers raise it to a multiple of the model's own
+        round-off floor, :func:`cpr_sim.exudyn.statics.newton_absolute_tolerance`,
+        which grows with the element count), ``newton_rel_tol``,
+        ``newton_max_iterations``;
         ``ramp_min_step_fraction``: step halving stops below this fraction
         of the nominal ramp step and the point is declared a limit point;
         ``approach_step_deg``: largest motor increment on the way from the
@@ -42,7 +45,10 @@ class ExudynSettings:
         out-of-plane share (z, rot_x, rot_y) exceeds it counts as out of plane.
     Imperfection
         ``imperfection_force_n``: constant z force on the EE, so that a symmetric
-        model can leave its plane (0 gives the perfect, symmetric model).
+        model can leave its plane (0 gives the perfect, symmetric model). Used
+        by ``settle`` and by a ramp's dynamic run after a limit point; a ramp's
+        static continuation runs the perfect model, so that TL is the crossing
+        of the out-of-plane eigenvalue (cpr_sim.exudyn.ramp).
     Dynamics
         ``rayleigh_beta_s``: stiffness-proportional damping of the rods
         (damping matrix = beta * section stiffness); ``time_step_s``,

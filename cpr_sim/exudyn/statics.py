@@ -6,6 +6,14 @@ state), with the full loads applied (``useLoadFactor = False``: Exudyn's
 default would re-ramp the loads from zero inside every call) and no internal
 step adaptation, so that the ramp -- not the solver -- owns the step size.
 A failed solve restores the last accepted state exactly.
+
+Newton's absolute tolerance is :func:`newton_absolute_tolerance`: the
+``newton_abs_tol`` setting, raised to a multiple of the round-off floor of the
+residual (:func:`residual_roundoff_n`). That floor grows with the number of
+elements (stiffer, shorter elements and more coordinates): with a fixed 1e-8 N
+the default robot (n_b = 8, floor 0.7-1.1e-8 N) converged only by luck and
+every robot with n_b >= 12 (floor >= 1.3e-8 N) failed at the assembly pose
+(Newton stagnating at the floor for 30 iterations: "SolverError").
 """
 
 from __future__ import annotations
@@ -20,7 +28,35 @@ from ..continuation import march
 from .lib import exudyn_module
 from ._quiet import hide_statistics, no_solution_file, quiet
 
-__all__ = ["StaticResult", "StaticSolver", "solve_static"]
+__all__ = ["StaticResult", "StaticSolver", "solve_static", "residual_roundoff_n", "newton_absolute_tolerance",
+           "ROUNDOFF_MARGIN"]
+
+#: Newton's absolute tolerance is at least this multiple of :func:`residual_roundoff_n`. The estimate is
+#: already 4-6x the floor measured (0.17-0.26 of it over n_b = 4..64, 2..8 elements per segment, at the
+#: assembly pose and at (30, -150), (-50, -130), (40, -40) deg), so the tolerance is 8-12x the floor.
+ROUNDOFF_MARGIN = 2.0
+
+
+def residual_roundoff_n(robot: Any, settings: Any, n_coordinates: int) -> float:
+    """Estimated round-off floor (N) of the 2-norm of the static residual of a robot model.
+
+    A nodal coordinate x (|x| up to the link length R) carries a rounding error
+    eps |x|; the axial force of an element of length l_e = L / n_el then has
+    an error EA eps R / l_e, and n_coordinates such errors add up in the
+    2-norm: eps EA (R / l_e) sqrt(n_coordinates). Shear (GA < EA) and bending
+    (EI / l_e^2, far smaller) add less.
+    """
+    n_el = (robot.chains.connecting_constraints + 1) * settings.elements_per_segment
+    element_length = robot.geometry.flexible_length_m / n_el
+    ea = robot.rods.youngs_modulus_pa * robot.rods.area_m2
+    return float(np.finfo(float).eps * ea * robot.geometry.link_length_m / element_length
+                 * math.sqrt(n_coordinates))
+
+
+def newton_absolute_tolerance(robot: Any, settings: Any, n_coordinates: int) -> float:
+    """Newton's absolute tolerance (N) for a model of ``n_coordinates`` ODE2 coordinates: the
+    ``newton_abs_tol`` setting, or :data:`ROUNDOFF_MARGIN` x :func:`residual_roundoff_n` if larger."""
+    return max(float(settings.newton_abs_tol), ROUNDOFF_MARGIN * residual_roundoff_n(robot, settings, n_coordinates))
 
 
 @dataclass(frozen=True)
@@ -46,7 +82,8 @@ class StaticSolver:
         st.numberOfLoadSteps = 1
         st.adaptiveStep = False
         st.verboseMode = 0
-        st.newton.absoluteTolerance = s.newton_abs_tol
+        self.absolute_tolerance = newton_absolute_tolerance(model.robot, s, model.n_ode2)
+        st.newton.absoluteTolerance = self.absolute_tolerance
         st.newton.relativeTolerance = s.newton_rel_tol
         st.newton.maxIterations = s.newton_max_iterations
         st.newton.useModifiedNewton = False

@@ -47,12 +47,25 @@ def test_script_rebuilds_the_same_model_and_statics(exported):
     """Same ODE2/AE counts and, at two configurations, the same static EE as build_model + reach.
 
     Tolerance 1e-9 m: the script repeats the builder's arithmetic and the same warm-started march, so
-    the two Newton solutions agree to round-off, far inside the solver's 1e-8 tolerance (measured: bitwise
+    the two Newton solutions agree to round-off, far inside the solver's tolerance (measured: bitwise
     equal, 0.0 m, at both configurations)."""
     _, py = exported
-    for q_deg in CONFIGS_DEG:
+    _check_rebuild(py, ROBOT, CONFIGS_DEG)
+
+
+def test_script_of_a_derived_robot_solves_where_the_package_does(tmp_path):
+    """n_b = 12: the smallest spacer count whose residual round-off floor (1.5e-8 N) exceeded the former
+    fixed 1e-8 N tolerance; the script carries the package's model-scaled tolerance and solves (1e-9 m as
+    above)."""
+    robot = ROBOT.replace({"chains.connecting_constraints": 12})
+    _, py = export_model(robot, tmp_path)
+    _check_rebuild(py, robot, CONFIGS_DEG[:1])
+
+
+def _check_rebuild(py, robot, configs_deg) -> None:
+    for q_deg in configs_deg:
         res = _run(py, *(str(v) for v in q_deg))
-        model = build_model(ROBOT, ExudynSettings())
+        model = build_model(robot, ExudynSettings())
         _, ok, msg = reach(model, np.radians(q_deg))
         assert ok and res["converged"], (msg, res["message"])
         d = model.describe()
