@@ -3,7 +3,8 @@
 :func:`run_ramp` (the entry point the ``cpr-sim ramp --engine exudyn`` command calls):
 
 1. build the model at the assembly pose and reach ``ramp.start`` through the
-   ``approach`` waypoints (static steps <= ``approach_step_deg``);
+   ``approach`` waypoints (static steps <= ``approach_step_deg``); the static
+   part (1-3) runs the perfect model, without the imperfection force (below);
 2. static continuation along ``ramp.static_path()``: each step warm-started
    from the last solution, halved on Newton failure; after every accepted step
    the corrected stability eigenvalues (:mod:`.stability`) are recorded
@@ -24,6 +25,22 @@
    motors keep moving at the ramp rate by ``motor_increment_dynamic_deg``
    and then hold: the jump to the post-snap state is recorded in the same
    history (``phase`` = 1) and ``detect_snap`` marks it.
+
+Why the static part is perfect: TL is a pitchfork bifurcation out of the
+plane. On the perfect, z-symmetric model the in-plane branch continues through
+it and the lowest out-of-plane ω² crosses zero there, linearly in q: an
+eigenvalue crossing that depends on neither an imperfection nor the step. With
+the imperfection force the pitchfork unfolds: the branch Newton follows leans
+out of plane, stays stable (ω² dips to a positive minimum and rises again),
+and its z grows by millimetres over hundredths of a degree near the critical
+angle. The crossing was then seen only when a 0.5° step happened to land on
+the unstable near-plane branch of the unfolded pitchfork (at σ = 81.4° of the
+full validation one step took the EE's z from +2.9 to -0.95 mm);
+at σ = 90° the halved steps stayed on the leaning branch, whose fast
+out-of-plane growth the branch-jump check (:func:`_is_branch_jump`) rejected
+as a jump until the step fell below the minimum: "static solution lost ...
+without a fold signature". The imperfection is applied for the dynamic run
+after a limit point, which must be able to leave the plane.
 
 Static rows carry a pseudo-time (arc length along the ramp / rate), so static
 and dynamic rows share one time axis; their kinetic energy is 0.
@@ -347,12 +364,15 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
         "model": model.describe(), "robot": robot.path, "robot_origin": robot.origin,
         "rods": list(model.rod_nodes),
         "eigenvalue_units": "rad^2/s^2 (omega^2 of the constrained tangent, constraint-force stiffness included)",
-        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])]}, phase_names=PHASE_NAMES)
+        "approach_deg": [[math.degrees(v) for v in w] for w in (approach or [])],
+        "imperfection_force_n": {"static": 0.0, "dynamic": settings.imperfection_force_n}},
+        phase_names=PHASE_NAMES)
 
     def save() -> None:
         if checkpoint is not None:
             h.save(checkpoint)
 
+    model.set_imperfection(0.0)   # the static continuation runs the perfect model (module docstring)
     solver, ok, msg = reach(model, ramp.start_rad, approach)
     if not ok:
         h.status, h.message = "failed", f"could not reach the ramp start: {msg}"
@@ -374,6 +394,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
                      "(dynamic run after it disabled by the settings)")
     elif limit:
         n0 = len(h)
+        model.set_imperfection(settings.imperfection_force_n)
         ok, msg = run_dynamic(model, h, start + f * delta, delta, rate_rad_per_s=ramp.rate_rad_per_s,
                               t0=float(h["time_s"][-1]), record_state=record_state, progress=progress)
         snap = detect_snap(h, start_index=n0 + 2, window=20) if len(h) > n0 + 2 else None

@@ -125,3 +125,42 @@ def test_ramp_across_fold_ends_in_limit_point_and_snap(tmp_path):
     assert np.nanmax(h["kinetic_energy_j"]) > 1e-3
     jump = np.linalg.norm(h["ee_position_m"][-1] - np.asarray(lp.p_exp_m))
     assert jump > 0.01, jump
+
+def test_static_ramp_runs_the_perfect_model_settle_the_imperfect_one():
+    """A ramp's static rows stay in the plane z = 0 (the model is z-symmetric, so only the imperfection
+    force can move the EE out of it) however large the imperfection; ``settle`` applies it (the EE leaves
+    the plane by more than round-off). 0.05 N is 500x the default, chosen to make the settle's z obvious."""
+    heavy = COARSE.replace(imperfection_force_n=0.05)
+    ramp = Ramp.from_degrees((-85.0, -95.0), (-80.0, -100.0), steps=2)
+    h = run_ramp(ROBOT, ramp, settings=heavy, progress=False, record_state=False)
+    assert h.status == "completed", h.message
+    assert np.max(np.abs(h["ee_position_m"][:, 2])) < 1e-10
+    assert h.metadata["imperfection_force_n"] == {"static": 0.0, "dynamic": 0.05}
+    s = settle(ROBOT, (math.radians(-80.0), math.radians(-100.0)), settings=heavy)
+    assert s.converged and s.ee_position_m[2] > 1e-6, s
+
+
+@pytest.mark.slow
+def test_tl_ramp_at_sigma_90_crosses_out_of_plane():
+    """The validation's TL ramp at sigma = 90 deg (full case, the member that lost its static solution).
+
+    The reference model (spatial, with_rod_torsion) puts TL at delta = 129.02 deg; Exudyn's chains are
+    stiffer in torsion (4 elements per span over-stiffen the S-bending by ~6 %, and the identified chain
+    stiffness exceeds the formula; README): measured between delta = 130.52 and 131.02 deg (linear zero
+    130.73 deg). The ramp must complete with
+    an out-of-plane eigenvalue crossing within 3 deg of the reference, and stay in the plane (|z| < 1 um:
+    past the crossing the symmetric branch is unstable and amplifies round-off, measured up to 23 nm on the
+    22 TL ramps of the full case; a buckled state would be millimetres out of it).
+    """
+    from cpr_sim.paths import approach_waypoints, sd_to_q
+
+    dc = 129.02
+    ramp = Ramp.from_degrees(sd_to_q(90.0, dc - 8.0), sd_to_q(90.0, dc + 10.0), 1.0, steps=36)
+    h = run_ramp(ROBOT, ramp, approach=approach_waypoints(90.0),
+                 settings=ExudynSettings(dynamics_after_limit_point=False), progress=False, record_state=False)
+    assert h.status == "completed", h.message
+    ev = [e for e in h.events if e.kind == "bifurcation" and e.out_of_plane]
+    assert len(ev) == 1, h.events
+    delta = 0.5 * (ev[0].q_exp_deg[0] - ev[0].q_exp_deg[1])
+    assert delta == pytest.approx(dc, abs=3.0)
+    assert np.max(np.abs(h["ee_position_m"][:, 2])) < 1e-6
