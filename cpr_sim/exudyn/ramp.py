@@ -37,7 +37,7 @@ angle. The crossing was then seen only when a 0.5° step happened to land on
 the unstable near-plane branch of the unfolded pitchfork (at σ = 81.4° of the
 full validation one step took the EE's z from +2.9 to -0.95 mm);
 at σ = 90° the halved steps stayed on the leaning branch, whose fast
-out-of-plane growth the branch-jump check (:func:`_is_branch_jump`) rejected
+out-of-plane growth the branch-jump check (:class:`cpr_sim.continuation.JumpGuard`) rejected
 as a jump until the step fell below the minimum: "static solution lost ...
 without a fold signature". The imperfection is applied for the dynamic run
 after a limit point, which must be able to leave the plane.
@@ -63,32 +63,11 @@ from .settings import ExudynSettings
 from .stability import mass_matrix, stability_eigenvalues, static_residual
 from ..paths import motor_path, resolve_approach
 from .statics import StaticSolver, newton_absolute_tolerance
-from ..continuation import march
+from ..continuation import JumpGuard, march
 
 __all__ = ["run_ramp", "settle", "run_dynamic", "reach"]
 
 _FOLD_RATIO = 0.25
-
-
-_JUMP_FACTOR = 25.0
-
-
-def _is_branch_jump(h: History, model, arc_m: float, ratios: list[float]) -> bool:
-    """EE displacement of an accepted step / (motor increment x link length), against the running median.
-
-    Near a fold dp/dq grows like 1/sqrt(distance): the ratio rises gradually as the
-    steps halve. A jump to another equilibrium branch moves the EE by centimetres for
-    a tiny increment: more than ``_JUMP_FACTOR`` times the median so far. The ratio
-    of an accepted step is appended to ``ratios``.
-    """
-    if arc_m <= 0 or len(h) == 0:
-        return False
-    d = float(np.linalg.norm(np.asarray(model.ee_position()) - h["ee_position_m"][-1]))
-    r = d / arc_m
-    if len(ratios) >= 3 and r > _JUMP_FACTOR * float(np.median(ratios)) and d > 1e-3:
-        return True
-    ratios.append(r)
-    return False
 
 
 def _fold_extrapolates(h: History, nominal: float) -> bool:
@@ -311,8 +290,7 @@ def _static_ramp(robot: RobotParams, ramp: Ramp, model: ExudynModel, solver: Sta
     start, delta = np.asarray(ramp.start_rad), ramp.delta_rad
     nominal = 1.0 / ramp.steps
     found = {"out": False, "in": False}
-    ratios: list[float] = []
-    link = robot.geometry.link_length_m
+    guard = JumpGuard(robot.geometry.link_length_m)
     last = {"message": ""}
     bar = progress_bar(ramp.steps, "exudyn ramp (static)", "step", enabled=progress)
 
@@ -320,7 +298,9 @@ def _static_ramp(robot: RobotParams, ramp: Ramp, model: ExudynModel, solver: Sta
         q = start + (f + step) * delta
         before = solver.snapshot()
         res = solver.solve(q)
-        if res.success and _is_branch_jump(h, model, step * float(np.max(np.abs(delta))) * link, ratios):
+        if res.success and len(h) and not guard.accept(
+                float(np.linalg.norm(np.asarray(model.ee_position()) - h["ee_position_m"][-1])),
+                step * float(np.max(np.abs(delta)))):
             # Newton converged, but to another branch: the EE moved far more than the motors
             # can explain (a silent snap across a fold); undo and halve the step like a failure
             solver.rollback(before)

@@ -24,7 +24,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..continuation import march
+from ..continuation import JumpGuard, march
 from .lib import exudyn_module
 from ._quiet import hide_statistics, no_solution_file, quiet
 
@@ -147,15 +147,22 @@ class StaticSolver:
     def march(self, q_from: Sequence[float], q_to: Sequence[float], max_step_rad: float,
               min_step_rad: float) -> StaticResult:
         """Reach ``q_to`` from the accepted state at ``q_from`` in straight steps <= ``max_step_rad``,
-        halving on failure down to ``min_step_rad``."""
+        halving on failure, or on a step that converged onto another branch (:class:`JumpGuard`), down to
+        ``min_step_rad``."""
         a, b = np.asarray(q_from, float), np.asarray(q_to, float)
         dist = float(np.max(np.abs(b - a)))
         if dist == 0:
             return self.solve(tuple(b))
         last = [StaticResult(True, tuple(a))]
+        guard = JumpGuard(self.model.robot.geometry.link_length_m)
 
         def attempt(f: float, h: float) -> bool:
+            before, p0 = self.snapshot(), np.asarray(self.model.ee_position(), float)
             last[0] = self.solve(tuple(a + (f + h) * (b - a)))
+            if last[0].success and not guard.accept(
+                    float(np.linalg.norm(np.asarray(self.model.ee_position(), float) - p0)), h * dist):
+                self.rollback(before)   # converged, but to another branch: undo and halve like a failure
+                last[0] = StaticResult(False, last[0].q_a_rad, "Newton converged to another branch (EE jump)", -1)
             return last[0].success
 
         run = march(attempt, first_step=min(1.0, max_step_rad / dist), max_step=max_step_rad / dist,
