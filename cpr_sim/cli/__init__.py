@@ -29,6 +29,7 @@ _COMMAND_MODULES = (
     "cpr_sim.cli.exudyn_cmds",
     "cpr_sim.cli.ramp_cmds",
     "cpr_sim.cli.validate_cmds",
+    "cpr_sim.cli.convergence_cmds",
 )
 
 
