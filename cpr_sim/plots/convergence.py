@@ -92,7 +92,8 @@ def figure_convergence(result: "ConvergenceResult", kind: str = "values") -> Fig
     """The convergence figure of ``result`` (module docstring); None if it holds no study."""
     if kind not in ("values", "errors"):
         raise ValueError(f"kind must be 'values' or 'errors', got {kind!r}")
-    cols = [p for p in COLUMN_ORDER if any(s.parameter == p for s in result.studies)]
+    cols = sorted(dict.fromkeys((s.parameter, tuple(s.fixed.items())) for s in result.studies),
+                  key=lambda c: (COLUMN_ORDER.index(c[0]), c[1]))
     found = list(dict.fromkeys(s.quantity for s in result.studies))
     rows = [q for q in _ROW_ORDER if q in found] + [q for q in found if q not in _ROW_ORDER]
     if not cols or not rows:
@@ -100,9 +101,9 @@ def figure_convergence(result: "ConvergenceResult", kind: str = "values") -> Fig
     fig = Figure(figsize=(3.0 * len(cols), 2.4 * len(rows)), constrained_layout=True)
     axes = fig.subplots(len(rows), len(cols), squeeze=False)
     for i, q in enumerate(rows):
-        for j, p in enumerate(cols):
+        for j, (p, fixed) in enumerate(cols):
             ax = axes[i][j]
-            s = result.study(p, q)
+            s = result.study(p, q, dict(fixed))
             if s is None:
                 ax.set_axis_off()
                 continue
@@ -110,9 +111,10 @@ def figure_convergence(result: "ConvergenceResult", kind: str = "values") -> Fig
             (_values if kind == "values" else _errors)(ax, s, colour)
             _axis(ax, p, s.levels)
             ax.tick_params(labelsize=7)
-            if i == len(rows) - 1 or result.study(p, rows[-1]) is None:
-                ax.set_xlabel(_XLABELS[p], fontsize=8)
-            if j == 0 or result.study(cols[j - 1], q) is None:
+            below = [r for r in rows[i + 1:] if result.study(p, r, dict(fixed)) is not None]
+            if not below:
+                ax.set_xlabel(_XLABELS[p] + "".join(f"\n({k} = {v:g})" for k, v in fixed), fontsize=8)
+            if j == 0 or result.study(cols[j - 1][0], q, dict(cols[j - 1][1])) is None:
                 labels = _YLABELS.get(q, (f"{q} δ (deg)", f"|{q} δ − limit| (deg)"))
                 ax.set_ylabel(labels[0 if kind == "values" else 1], fontsize=8)
             ax.grid(True, lw=0.3, alpha=0.5)

@@ -8,6 +8,7 @@ model          parameter                 levels (full study)                 ext
 =============  ========================  ==================================  ==================
 reference      ``modes`` (N_f)           2 … 10                              geometric (Aitken)
 mujoco         ``segments_per_span``     2 … 6 (nodes per span)              algebraic in 1/n
+mujoco         ``segments_per_span``     2 … 5 at dt = 0.0025 s (TL)         algebraic in 1/n
 mujoco         ``timestep_s``            0.01, 0.005, 0.0025, 0.00125 s      algebraic in dt
 mujoco         ``rate_deg_per_s``        4, 2, 1, 0.5, 0.25 deg/s (ramps)    algebraic in rate
 exudyn         ``elements_per_segment``  2, 3, 4, 5, 6, 8                    algebraic in 1/n
@@ -25,8 +26,9 @@ spacers for the S-shape by which a chain resists torsion.
 
 Each level is an independent task (:class:`~cpr_sim.validation.convergence_measures.LevelTask`),
 run over worker processes with :func:`cpr_sim.parallel.map_tasks` and
-cached in ``<out>/tasks/<key>.json`` with the fingerprint of its inputs, so
-an interrupted study resumes. Levels shared by two studies (MuJoCo's
+cached in ``<out>/tasks/<key>.json`` with the fingerprint of its inputs (the
+robot and the task; not the code: after changing an engine, use a fresh
+folder), so an interrupted study resumes. Levels shared by two studies (MuJoCo's
 default nodes, time step and rate) run once. The results are typed
 (:class:`StudyResult`, :class:`ConvergenceResult`) and written as
 ``convergence.json``, ``convergence_levels.csv``,
@@ -81,24 +83,32 @@ def h_of(parameter: str, level: float) -> float:
 
 @dataclass(frozen=True)
 class StudyPlan:
-    """One refinement study: ``parameter`` over ``levels`` for each of ``quantities``."""
+    """One refinement study: ``parameter`` over ``levels`` for each of ``quantities``.
+
+    ``fixed``: other settings of the same model held at a non-default value in this study, as
+    ``((name, value), ...)`` (e.g. MuJoCo's nodes per span refined at a smaller time step).
+    """
 
     parameter: str
     levels: tuple[float, ...]
     quantities: tuple[str, ...]
+    fixed: tuple[tuple[str, float], ...] = ()
 
     @property
     def model(self) -> str:
         return PARAMETERS[self.parameter][0]
 
     def to_json(self) -> dict[str, Any]:
-        return {"parameter": self.parameter, "levels": list(self.levels), "quantities": list(self.quantities)}
+        return {"parameter": self.parameter, "levels": list(self.levels), "quantities": list(self.quantities),
+                "fixed": dict(self.fixed)}
 
 
 def _full_plans() -> tuple[StudyPlan, ...]:
     q3 = ("stable", "T2a", "TL")
     return (StudyPlan("modes", tuple(range(2, 11)), q3),
             StudyPlan("segments_per_span", (2, 3, 4, 5, 6), q3),
+            # TL at a 4x smaller time step: the welds' stiffness depends on the time step and the pieces' masses
+            StudyPlan("segments_per_span", (2, 3, 4, 5), ("TL",), fixed=(("timestep_s", 0.0025),)),
             StudyPlan("timestep_s", (0.01, 0.005, 0.0025, 0.00125), q3),
             StudyPlan("rate_deg_per_s", (4.0, 2.0, 1.0, 0.5, 0.25), ("T2a", "TL")),
             StudyPlan("elements_per_segment", (2, 3, 4, 5, 6, 8), q3))
@@ -133,6 +143,11 @@ class ConvergenceConfig:
                                  f"{', '.join(COMPONENTS)}")
             if p.parameter == "rate_deg_per_s" and "stable" in p.quantities:
                 raise ValueError("the ramp-rate study measures ramps only (T2a, TL), not the stable point")
+            for name, _ in p.fixed:
+                if name == p.parameter or PARAMETERS.get(name, ("",))[0] != p.model:
+                    own = ", ".join(k for k, v in PARAMETERS.items() if v[0] == p.model)
+                    raise ValueError(f"the {p.parameter} study can hold fixed only other settings of {p.model} "
+                                     f"({own}), got {name!r}")
 
     def to_json(self) -> dict[str, Any]:
         return {"case": self.case, "stable_sigma_deg": self.stable_sigma_deg,
@@ -196,20 +211,23 @@ def _levels(plan: StudyPlan, default: float) -> tuple[float, ...]:
     return tuple(sorted(levels, key=lambda v: h_of(plan.parameter, v), reverse=not reverse))
 
 
+StudyKey = tuple[str, str, tuple[tuple[str, float], ...]]   # (parameter, quantity, fixed)
+
+
 def plan_tasks(config: ConvergenceConfig, robot: RobotParams,
-               targets: Mapping[str, Target]) -> tuple[list[LevelTask], dict[tuple[str, str], list[LevelTask]]]:
-    """(unique tasks, the tasks of each (parameter, quantity) study in level order)."""
+               targets: Mapping[str, Target]) -> tuple[list[LevelTask], dict[StudyKey, list[LevelTask]]]:
+    """(unique tasks, the tasks of each (parameter, quantity, fixed) study in level order)."""
     unique: dict[str, LevelTask] = {}
-    studies: dict[tuple[str, str], list[LevelTask]] = {}
+    studies: dict[StudyKey, list[LevelTask]] = {}
     for plan in config.plans:
         for q in plan.quantities:
             target = targets[q]
-            base = default_settings(robot, target)[plan.model]
+            base = {**default_settings(robot, target)[plan.model], **dict(plan.fixed)}
             row = []
             for level in _levels(plan, base[plan.parameter]):
                 task = LevelTask(plan.model, target, {**base, plan.parameter: level})
                 row.append(unique.setdefault(task.key, task))
-            studies[(plan.parameter, q)] = row
+            studies[(plan.parameter, q, tuple(plan.fixed))] = row
     return list(unique.values()), studies
 
 
@@ -237,6 +255,7 @@ class StudyResult:
     deviations: tuple[float | None, ...] | None
     limit_error: float
     default_error: float | None
+    fixed: Mapping[str, float] = field(default_factory=dict)
 
     @property
     def components(self) -> tuple[str, ...]:
@@ -252,7 +271,7 @@ class StudyResult:
                 "measurements": [m.to_json() for m in self.measurements],
                 "extrapolations": {k: e.to_json() for k, e in self.extrapolations.items()},
                 "errors": list(self.errors), "deviations": None if self.deviations is None else list(self.deviations),
-                "limit_error": self.limit_error, "default_error": self.default_error}
+                "limit_error": self.limit_error, "default_error": self.default_error, "fixed": dict(self.fixed)}
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "StudyResult":
@@ -261,7 +280,8 @@ class StudyResult:
                    float(d["default_level"]), tuple(Measurement.from_json(m) for m in d["measurements"]),
                    {k: Extrapolation.from_json(e) for k, e in d["extrapolations"].items()},
                    tuple(d["errors"]), None if dev is None else tuple(dev), float(d["limit_error"]),
-                   None if d["default_error"] is None else float(d["default_error"]))
+                   None if d["default_error"] is None else float(d["default_error"]),
+                   {k: float(v) for k, v in d.get("fixed", {}).items()})
 
 
 def _resolution(model: str, quantity: str, m: Measurement) -> float:
@@ -273,7 +293,7 @@ def _resolution(model: str, quantity: str, m: Measurement) -> float:
 
 
 def analyse_study(parameter: str, quantity: str, measurements: Sequence[Measurement],
-                  default_level: float) -> StudyResult:
+                  default_level: float, fixed: Mapping[str, float] | None = None) -> StudyResult:
     """Extrapolate each component of ``measurements`` (coarse to fine) and measure every level against the limit."""
     model, kind, unit = PARAMETERS[parameter]
     levels = tuple(float(m.settings[parameter]) for m in measurements)
@@ -295,7 +315,8 @@ def analyse_study(parameter: str, quantity: str, measurements: Sequence[Measurem
     limit_error = float(np.linalg.norm([ex[c].error for c in comps]))
     default_error = errors[levels.index(float(default_level))]
     return StudyResult(model, quantity, parameter, kind, unit, levels, float(default_level), tuple(measurements), ex,
-                       tuple(errors), tuple(devs) if len(comps) == 1 else None, limit_error, default_error)
+                       tuple(errors), tuple(devs) if len(comps) == 1 else None, limit_error, default_error,
+                       dict(fixed or {}))
 
 
 @dataclass(frozen=True)
@@ -310,8 +331,11 @@ class ConvergenceResult:
     command: str
     wall_s: float
 
-    def study(self, parameter: str, quantity: str) -> StudyResult | None:
-        return next((s for s in self.studies if s.parameter == parameter and s.quantity == quantity), None)
+    def study(self, parameter: str, quantity: str, fixed: Mapping[str, float] | None = None) -> StudyResult | None:
+        """The study of ``quantity`` refining ``parameter`` with ``fixed`` other settings (None: all defaults)."""
+        want = dict(fixed or {})
+        return next((s for s in self.studies if s.parameter == parameter and s.quantity == quantity
+                     and dict(s.fixed) == want), None)
 
     def to_json(self) -> dict[str, Any]:
         return {"config": dict(self.config), "robot": dict(self.robot),
@@ -433,9 +457,9 @@ def run_convergence(out_dir: str | Path | None = None, *, config: ConvergenceCon
     tasks, studies = plan_tasks(config, robot, targets)
     done = _execute(robot, tasks, out, jobs, progress)
     results = []
-    for (parameter, q), row in studies.items():
+    for (parameter, q, fixed), row in studies.items():
         default = default_settings(robot, targets[q])[PARAMETERS[parameter][0]][parameter]
-        results.append(analyse_study(parameter, q, [done[t.key] for t in row], default))
+        results.append(analyse_study(parameter, q, [done[t.key] for t in row], default, dict(fixed)))
     result = ConvergenceResult(config.to_json(), {"name": robot.name, "path": str(robot.path),
                                                   "torsion_reading": robot.chains.torsion_reading,
                                                   "changes": dict(robot.changes)},
@@ -447,11 +471,15 @@ def run_convergence(out_dir: str | Path | None = None, *, config: ConvergenceCon
 
 
 # ------------------------------------------------------------------------------------------------ outputs
+def _fixed(s: StudyResult) -> str:
+    return " ".join(f"{k}={v:g}" for k, v in s.fixed.items())
+
+
 def _level_rows(result: ConvergenceResult) -> list[dict[str, Any]]:
     rows = []
     for s in result.studies:
         for m, err, lv in zip(s.measurements, s.errors, s.levels):
-            row = {"model": s.model, "quantity": s.quantity, "parameter": s.parameter, "level": lv,
+            row = {"model": s.model, "quantity": s.quantity, "parameter": s.parameter, "fixed": _fixed(s), "level": lv,
                    "default": lv == s.default_level, "ok": m.ok}
             for c in ("x_mm", "y_mm", "z_mm", "delta_deg", "delta_event_deg"):
                 row[c] = m.values.get(c, "")
@@ -465,7 +493,8 @@ def _summary_rows(result: ConvergenceResult) -> list[dict[str, Any]]:
     rows = []
     for s in result.studies:
         dm = s.default_measurement
-        row = {"model": s.model, "quantity": s.quantity, "parameter": s.parameter, "levels": len(s.levels),
+        row = {"model": s.model, "quantity": s.quantity, "parameter": s.parameter, "fixed": _fixed(s),
+               "levels": len(s.levels),
                "finest": s.levels[-1], "default": s.default_level}
         for c in s.components:
             e = s.extrapolations[c]

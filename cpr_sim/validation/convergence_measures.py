@@ -182,7 +182,8 @@ def _reference_curve(robot: RobotParams, task: LevelTask):
     pts = trace_curves(robot, task.target.variant, [task.target.sigma_deg], model=_reference_model(robot, task))
     pts = pts[CURVES[task.quantity]]
     if not pts:
-        return None, f"the reference model with these settings has no {task.quantity} at sigma = {task.target.sigma_deg}"
+        return None, (f"the reference model with these settings has no {task.quantity} at "
+                      f"sigma = {task.target.sigma_deg}")
     return {"delta_deg": float(pts[0].delta_deg)}, f"{pts[0].kind} traced by bisection to 1e-6 rad"
 
 

@@ -6,12 +6,13 @@ Reads a :class:`~cpr_sim.validation.convergence.ConvergenceResult` only (no phys
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # pragma: no cover
     from .convergence import ConvergenceResult, StudyResult
 
-__all__ = ["markdown", "fmt", "QUANTITY_TITLES", "PARAMETER_TITLES"]
+__all__ = ["markdown", "fmt", "refined", "QUANTITY_TITLES", "PARAMETER_TITLES"]
 
 QUANTITY_TITLES = {"stable": "stable point: EE position", "T2a": "T2a: fold on a closing ramp",
                    "TL": "TL: out-of-plane buckling on an opening ramp"}
@@ -37,6 +38,17 @@ def fmt(v: float | None, digits: int = 4) -> str:
     if v != 0 and abs(v) < 10 ** (-digits + 1):
         return f"{v:.2e}"
     return f"{v:.{digits}f}"
+
+
+_FIXED_TITLES = {"timestep_s": "dt = {:g} s", "segments_per_span": "{:g} nodes per span", "modes": "N_f = {:g}",
+                 "rate_deg_per_s": "{:g} deg/s", "elements_per_segment": "{:g} elements per span"}
+
+
+def refined(s: "StudyResult") -> str:
+    """What a study refines, with the settings it holds fixed at non-default values."""
+    fixed = ", ".join(_FIXED_TITLES.get(k, k + " = {:g}").format(v) for k, v in s.fixed.items()
+                      if k in _FIXED_TITLES)
+    return PARAMETER_TITLES[s.parameter] + (f" at {fixed}" if fixed else "")
 
 
 def _level(parameter: str, v: float) -> str:
@@ -87,7 +99,7 @@ def _summary(result: "ConvergenceResult") -> list[str]:
         lim = ", ".join(fmt(s.extrapolations[c].limit) for c in s.components)
         d, f = s.default_measurement, s.measurements[-1]
         lines.append("| " + " | ".join([
-            s.model, s.quantity, PARAMETER_TITLES[s.parameter], _level(s.parameter, s.default_level),
+            s.model, s.quantity, refined(s), _level(s.parameter, s.default_level),
             f"{lim} ± {fmt(s.limit_error)} {_unit(s.quantity)}", f"{fmt(s.default_error)} {_unit(s.quantity)}",
             f"{d.wall_s:.1f} / {d.cpu_s:.1f}", f"{f.wall_s:.1f} / {f.cpu_s:.1f}"]) + " |")
     return lines
@@ -121,15 +133,22 @@ def _rate_lags(result: "ConvergenceResult") -> list[str]:
     return lines
 
 
+_COLUMN_TITLES = {"modes": "reference", "segments_per_span": "MuJoCo: nodes", "timestep_s": "MuJoCo: time step",
+                  "rate_deg_per_s": "MuJoCo: rate -> 0", "elements_per_segment": "Exudyn"}
+
+
 def _cross_model(result: "ConvergenceResult") -> list[str]:
-    rows = [("reference", "modes"), ("MuJoCo (nodes)", "segments_per_span"), ("MuJoCo (time step)", "timestep_s"),
-            ("MuJoCo (rate -> 0)", "rate_deg_per_s"), ("Exudyn", "elements_per_segment")]
-    head = ["quantity", *[r[0] for r in rows]]
+    order = list(_COLUMN_TITLES)
+    cols = sorted(dict.fromkeys((s.parameter, tuple(s.fixed.items())) for s in result.studies),
+                  key=lambda c: (order.index(c[0]), c[1]))
+    head = ["quantity"]
+    for p, fixed in cols:
+        head.append(_COLUMN_TITLES[p] + ("" if not fixed else " (" + ", ".join(f"{k} = {v:g}" for k, v in fixed) + ")"))
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for q in _quantities(result):
         cells = [q]
-        for _, p in rows:
-            s = result.study(p, q)
+        for p, fixed in cols:
+            s = result.study(p, q, dict(fixed))
             cells.append("–" if s is None else ", ".join(fmt(s.extrapolations[c].limit, 3) for c in s.components)
                          + f" ± {fmt(s.limit_error, 3)}")
         lines.append("| " + " | ".join(cells) + " |")
@@ -139,9 +158,12 @@ def _cross_model(result: "ConvergenceResult") -> list[str]:
 def markdown(result: "ConvergenceResult") -> str:
     """The report section (Markdown) of ``result``."""
     r = result.robot
+    ms = {m.key: m for s in result.studies for m in s.measurements}.values()   # each level once
+    wall, cpu = sum(m.wall_s for m in ms) / 60, sum(m.cpu_s for m in ms) / 60
     out = ["# Convergence of the models", "",
-           f"Robot {r['name']} ({r['path']}), torsion reading `{r['torsion_reading']}`. Command: `{result.command}`; "
-           f"{result.wall_s / 60:.1f} min wall in all. cpr_sim {result.versions.get('cpr_sim', '?')}, "
+           f"Robot {r['name']} ({Path(r['path']).name}), torsion reading `{r['torsion_reading']}`. Command: "
+           f"`{result.command}`. {len(ms)} levels: {wall:.0f} min wall and {cpu:.0f} min CPU summed over the levels "
+           f"(run over worker processes). cpr_sim {result.versions.get('cpr_sim', '?')}, "
            f"mujoco {result.versions.get('mujoco', '?')}, exudyn {result.versions.get('exudyn', '?')}.", "",
            "One parameter is refined at a time, the others at their defaults. The limit is extrapolated from the "
            "last three levels: Richardson extrapolation with the observed order (Q = Q_inf + C h^p, h = 1/n for "
@@ -153,12 +175,15 @@ def markdown(result: "ConvergenceResult") -> str:
            "shared, loaded machine (CPU times are the process's own).", "",
            "Configurations:", ""]
     out += [f"* {q}: {_target_line(result, q)}" for q in _quantities(result) if q in result.targets]
-    out += ["", "## Summary", "", *_summary(result), "", "## Limits of every model", "", *_cross_model(result), ""]
+    out += ["", "## Summary", "", *_summary(result), "",
+            "![quantity against refinement](convergence_values.png)", "",
+            "![error against the limit](convergence_errors.png)", "",
+            "## Limits of every model", "", *_cross_model(result), ""]
     if any(s.parameter == "rate_deg_per_s" for s in result.studies):
         out += ["## MuJoCo's dynamic detection: lag against the ramp rate", "", *_rate_lags(result)]
     out += ["## Every level", ""]
     for s in result.studies:
-        out += [f"### {s.model}, {PARAMETER_TITLES[s.parameter]}: {QUANTITY_TITLES.get(s.quantity, s.quantity)}", "",
+        out += [f"### {s.model}, {refined(s)}: {QUANTITY_TITLES.get(s.quantity, s.quantity)}", "",
                 *_study_table(s), "", f"Limit: {_limit_text(s)}. Error of the default "
                 f"({_level(s.parameter, s.default_level)}): {fmt(s.default_error)} {_unit(s.quantity)}.", ""]
     return "\n".join(out) + "\n"

@@ -96,6 +96,9 @@ def test_config_rejects_unknown_parameters_and_quantities():
         ConvergenceConfig(plans=(StudyPlan("modes", (2, 3), ("T2b",)),))
     with pytest.raises(ValueError, match="ramps only"):
         ConvergenceConfig(plans=(StudyPlan("rate_deg_per_s", (1, 2), ("stable",)),))
+    with pytest.raises(ValueError, match="fixed only other settings of exudyn"):
+        ConvergenceConfig(plans=(StudyPlan("elements_per_segment", (2, 3), ("stable",),
+                                           fixed=(("timestep_s", 0.001),)),))
 
 
 @pytest.mark.parametrize("argv, text", [(["--jobs", "0"], "--jobs must be >= 1"),
