@@ -28,6 +28,12 @@ MINI_CASE = REPO / "tests" / "data" / "mini_case.toml"
 EXIT_WITHIN_S = 5.0
 
 
+def _sigint_default() -> None:
+    """In the child: SIGINT at its default, so that Python installs its handler even when the test run itself
+    was started with SIGINT ignored (a background job of a non-interactive shell inherits SIG_IGN)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _env() -> dict:
     return {**os.environ, "PYTHONPATH": str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", "")}
 
@@ -94,7 +100,7 @@ SCRIPT = textwrap.dedent("""
 def test_process_pool_stops_at_once_and_leaves_no_workers(tmp_path, sig):
     script = tmp_path / "run.py"
     script.write_text(SCRIPT)
-    proc = subprocess.Popen([sys.executable, str(script), str(tmp_path)], env=_env(), start_new_session=True,
+    proc = subprocess.Popen([sys.executable, str(script), str(tmp_path)], env=_env(), start_new_session=True, preexec_fn=_sigint_default,
                             stderr=subprocess.PIPE, text=True)
     _wait_for(lambda: len(list(tmp_path.glob("*.done"))) >= 2, 60, proc)
     rc, dt = _stop(proc, sig)
@@ -123,7 +129,7 @@ def test_validate_with_workers_stops_within_5s_and_resumes_to_the_same_results(t
     """~4 min: an interrupted `cpr-sim validate --jobs 2` of a small real case, its rerun, an uninterrupted run."""
     out = tmp_path / "interrupted"
     cmd = [sys.executable, "-m", "cpr_sim", "validate", "--case", str(MINI_CASE), "--quiet", "--jobs", "2"]
-    proc = subprocess.Popen(cmd + ["--out", str(out)], env=_env(), start_new_session=True, stderr=subprocess.PIPE,
+    proc = subprocess.Popen(cmd + ["--out", str(out)], env=_env(), start_new_session=True, preexec_fn=_sigint_default, stderr=subprocess.PIPE,
                             text=True)
     _wait_for(lambda: any((out / d).is_dir() and any((out / d).glob("*.json")) for d in ("cases", "stable")),
               300, proc)
@@ -146,7 +152,7 @@ def test_validate_with_worker_processes_stops_within_5s_while_tasks_run(tmp_path
     worker processes (the curves are written first); it must exit 130 within 5 s and leave no worker behind."""
     out = tmp_path / "v"
     proc = subprocess.Popen([sys.executable, "-m", "cpr_sim", "validate", "--case", str(MINI_CASE), "--quiet",
-                             "--jobs", "2", "--out", str(out)], env=_env(), start_new_session=True,
+                             "--jobs", "2", "--out", str(out)], env=_env(), start_new_session=True, preexec_fn=_sigint_default,
                             stderr=subprocess.PIPE, text=True)
     _wait_for(lambda: (out / "reference" / "curves.json").is_file(), 300, proc)
     time.sleep(3.0)                       # the two workers have started their ramps
