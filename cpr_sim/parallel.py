@@ -117,14 +117,17 @@ def terminate_pool(pool: Executor) -> None:
 
 
 def map_tasks(fn: Callable[..., Any], items: Iterable[Any], executor: Executor | int | str | None = "serial", *,
-              on_result: Callable[[int, Any], None] | None = None, star: bool = False) -> list[Any]:
+              on_result: Callable[[int, Any], None] | None = None, star: bool = False,
+              initializer: Callable[[], None] | None = None) -> list[Any]:
     """``[fn(item) for item in items]`` in item order, serially or in parallel.
 
     ``executor``: ``"serial"``/``None``/``1`` (this process), an integer > 1
     (a :func:`process_pool` of that size, created and stopped here), or an
     ``Executor`` the caller owns (a pool, ``dask.distributed.Client.get_executor()``).
     ``on_result(index, result)`` is called as each item finishes (in
-    completion order). ``star``: call ``fn(*item)``.
+    completion order). ``star``: call ``fn(*item)``. ``initializer``: run
+    once in each worker of a pool created here, or once in this process
+    when serial (not for a caller-owned executor).
     On KeyboardInterrupt the queued items are cancelled; a pool created
     here is terminated at once (a caller-owned one is the caller's to stop,
     see :func:`terminate_pool`).
@@ -133,6 +136,8 @@ def map_tasks(fn: Callable[..., Any], items: Iterable[Any], executor: Executor |
     call = (lambda it: fn(*it)) if star else fn
     results: list[Any] = [None] * len(items)
     if executor in (None, "serial", 1) or len(items) == 0:
+        if initializer is not None and items:
+            initializer()
         for i, it in enumerate(items):
             results[i] = call(it)
             if on_result is not None:
@@ -140,7 +145,7 @@ def map_tasks(fn: Callable[..., Any], items: Iterable[Any], executor: Executor |
         return results
     own = None
     if isinstance(executor, int):
-        executor = own = process_pool(min(int(executor), len(items)))
+        executor = own = process_pool(min(int(executor), len(items)), initializer)
     futs = {}
     try:
         for i, it in enumerate(items):

@@ -23,30 +23,14 @@ from typing import Any
 
 import numpy as np
 
-FAMILY: dict[str, dict[str, Any]] = {
-    **{f"nb{n}": {"chains.connecting_constraints": n} for n in (4, 8, 12, 16, 24, 32, 50, 64)},
-    "ee_0.10kg": {"end_effector.mass_kg": 0.10},
-    "ee_0.35kg": {"end_effector.mass_kg": 0.35},
-    "spacer_0.5g": {"spacers.mass_kg": 0.0005},
-    "spacer_6g": {"spacers.mass_kg": 0.006},
-    "L_0.45m": {"geometry.flexible_length_m": 0.45},
-    "L_0.65m": {"geometry.flexible_length_m": 0.65},
-    "d_1.6mm": {"rods.diameter_m": 0.0016},
-    "d_2.5mm": {"rods.diameter_m": 0.0025},
-    "inner_2": {"chains.inner_rods": 2},
-    "inner_6": {"chains.inner_rods": 6, "chains.outer_chain_offset_m": 0.035},
-    "outer_1": {"chains.outer_rods": 1},
-    "outer_3": {"chains.outer_rods": 3, "chains.outer_chain_offset_m": 0.03},
-}
+from cpr_sim.validation.robot_family import ROBOT_FAMILY, family_member
+
+FAMILY = ROBOT_FAMILY
 CONFIGURATIONS_DEG = [(30.0, -150.0), (-50.0, -130.0)]
 MODELS = ("reference", "mujoco", "exudyn")
 
 
-def member(name: str):
-    """The robot of family member ``name``."""
-    from cpr_sim.params import load_robot
-
-    return load_robot("rfrfr_prototype").replace({**FAMILY[name], "chains.torsion_reading": "with_rod_torsion"})
+member = family_member
 
 
 def settle_one(name: str, q_deg: tuple[float, float], model: str) -> dict[str, Any]:

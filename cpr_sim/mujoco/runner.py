@@ -344,8 +344,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     wall = time.perf_counter() - t_wall
     history.metadata["wall_time_s"] = wall
     history.metadata["realtime_factor"] = run.time_s / wall if wall > 0 else float("nan")
-    g = robot.geometry
-    snap = snap_on_path(history, g.rigid_base_length_m + g.flexible_length_m + g.rigid_tip_length_m, settings)
+    snap = snap_on_path(history, robot.geometry.link_length_m, settings)
     if snap is not None and history.status == "completed":
         # the ramp would start on another branch than the one every other engine starts on
         history.status, history.message = "failed", f"could not reach the ramp start on its branch: {snap}"
@@ -389,9 +388,7 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     e_m, e_r = run.mr.weld_error(d)
     if ok:
         msg += f"; weld violation {e_m * 1e6:.3g} um / {e_r:.3g} rad"
-    g = robot.geometry
-    reach = g.rigid_base_length_m + g.flexible_length_m + g.rigid_tip_length_m
-    snap = snap_on_path(history, reach, settings) if history.status == "completed" else None
+    snap = snap_on_path(history, robot.geometry.link_length_m, settings) if history.status == "completed" else None
     if snap is not None:
         ok = False
         msg = f"{snap}; it came to rest on another equilibrium branch ({msg})"

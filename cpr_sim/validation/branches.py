@@ -29,7 +29,7 @@ import numpy as np
 
 from ..params import RobotParams
 from ..parallel import map_tasks, one_blas_thread
-from ..paths import default_approach, describe_approach, sd_to_q
+from ..paths import default_approach, sd_to_q
 
 __all__ = ["Outcome", "Landing", "GridPoint", "BranchStudy", "default_grid", "settle_one", "run_branch_study",
            "PAST_FOLD_MARKERS"]
@@ -202,11 +202,6 @@ def run_branch_study(robot: RobotParams, grid: Sequence[tuple[float, float]] | N
     n = len(engines)
     points = tuple(GridPoint(s, d, tuple(results[k * n:(k + 1) * n]), tol_m) for k, (s, d) in enumerate(grid))
     return BranchStudy(str(robot.path), tuple(engines), tol_m, points)
-
-
-def path_text(sigma_deg: float, delta_deg: float) -> str:
-    """The default approach to (σ, δ) in words (for reports)."""
-    return describe_approach(default_approach([math.radians(v) for v in sd_to_q(sigma_deg, delta_deg)]))
 
 
 def write_study(study: BranchStudy, out: Path) -> list[Path]:

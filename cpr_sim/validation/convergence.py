@@ -399,7 +399,7 @@ def _cost(task: LevelTask) -> float:
 
 def _execute(robot: RobotParams, tasks: list[LevelTask], out: Path | None, jobs: int | None,
              progress: bool) -> dict[str, Measurement]:
-    from ..parallel import map_tasks, process_pool, terminate_pool, worker_count
+    from ..parallel import map_tasks, worker_count
     from ..progress import progress_bar
 
     digests = {t.key: fingerprint(robot=robot, task=t.to_json())["digest"] for t in tasks}
@@ -415,19 +415,10 @@ def _execute(robot: RobotParams, tasks: list[LevelTask], out: Path | None, jobs:
     n = min(worker_count(jobs), max(1, len(todo)))
     bar = progress_bar(len(tasks), "convergence", "level", enabled=progress, initial=len(done))
     items = [(robot, t, None if out is None else str(out), digests[t.key]) for t in todo]
-    pool = process_pool(n, initializer=warm_up) if n > 1 else None
-    if pool is None and todo:
-        warm_up()
     try:
-        results = map_tasks(run_task, items, pool or "serial", star=True, on_result=lambda i, r: bar.update(1))
-    except BaseException:
-        if pool is not None:
-            terminate_pool(pool)
-            pool = None
-        raise
+        results = map_tasks(run_task, items, n, star=True, initializer=warm_up,
+                            on_result=lambda i, r: bar.update(1))
     finally:
-        if pool is not None:
-            pool.shutdown(wait=True)
         bar.close()
     done.update({t.key: m for t, m in zip(todo, results)})
     return done

@@ -26,36 +26,20 @@ from cpr_sim.energy import build_model as build_reference, solve_fgsp
 from cpr_sim.exudyn import ExudynSettings, build_model, settle
 from cpr_sim.exudyn.stability import static_residual
 from cpr_sim.exudyn.statics import StaticSolver, newton_absolute_tolerance, residual_roundoff_n
-from cpr_sim.params import load_robot
 from cpr_sim.paths import ASSEMBLY_Q_RAD, approach_waypoints
+from cpr_sim.validation.robot_family import ROBOT_FAMILY, family_member
 
 exu = pytest.importorskip("exudyn")
 
-#: robot files of the family: dotted-key changes of the default robot file
-FAMILY = {
-    **{f"n_b = {n}": {"chains.connecting_constraints": n} for n in (4, 8, 12, 16, 24, 32, 50, 64)},
-    "EE 0.10 kg": {"end_effector.mass_kg": 0.10},
-    "EE 0.35 kg": {"end_effector.mass_kg": 0.35},
-    "spacers 0.5 g": {"spacers.mass_kg": 0.0005},
-    "spacers 6 g": {"spacers.mass_kg": 0.006},
-    "L = 0.45 m": {"geometry.flexible_length_m": 0.45},
-    "L = 0.65 m": {"geometry.flexible_length_m": 0.65},
-    "d = 1.6 mm": {"rods.diameter_m": 0.0016},
-    "d = 2.5 mm": {"rods.diameter_m": 0.0025},
-    "2 inner rods": {"chains.inner_rods": 2},
-    "6 inner rods": {"chains.inner_rods": 6, "chains.outer_chain_offset_m": 0.035},
-    "1 outer rod": {"chains.outer_rods": 1},
-    "3 outer rods": {"chains.outer_rods": 3, "chains.outer_chain_offset_m": 0.03},
-}
+FAMILY = ROBOT_FAMILY
 #: the two configurations settled (deg), each reached along the validation's approach path
 CONFIGURATIONS = [(30.0, -150.0), (-50.0, -130.0)]
 #: the default suite's members: the smallest failing n_b of the former fixed tolerance, and a chain layout
-FAST = [("n_b = 12", (30.0, -150.0)), ("2 inner rods", (30.0, -150.0))]
+FAST = [("nb12", (30.0, -150.0)), ("inner_2", (30.0, -150.0))]
 TOLERANCE_MM = 0.5
 
 
-def _robot(name: str):
-    return load_robot("rfrfr_prototype").replace({**FAMILY[name], "chains.torsion_reading": "with_rod_torsion"})
+_robot = family_member
 
 
 def _residual_floor(model) -> float:
@@ -90,7 +74,7 @@ def test_newton_tolerance_sits_above_the_roundoff_floor(nb, per_segment):
     segment) and the tolerance twice the estimate, so floor / tolerance is about 0.1: the bounds allow
     a factor 5 either way for other states and machines.
     """
-    robot = _robot(f"n_b = {nb}")
+    robot = _robot(f"nb{nb}")
     settings = ExudynSettings(elements_per_segment=per_segment)
     model = build_model(robot, settings)
     res = StaticSolver(model).solve(ASSEMBLY_Q_RAD)
