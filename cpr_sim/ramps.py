@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -211,7 +211,10 @@ class Event:
     converted). ``index`` is the history row of the last state BEFORE the
     event; ``q_exp_rad`` and ``p_exp_m`` are taken there. ``mode``: for a
     bifurcation, the plane of the mode that loses stability (None when the
-    engine does not tell or the kind implies it).
+    engine does not tell or the kind implies it). ``q_crossing_rad``: where an engine brackets the
+    event more finely than its rows (the linear zero crossing of the stability eigenvalue between
+    the last stable and the first unstable state), its estimate of the critical motor angles; None
+    when ``q_exp_rad`` is the estimate (:attr:`q_critical_rad`).
     """
 
     kind: EventKind
@@ -221,15 +224,28 @@ class Event:
     p_exp_m: tuple[float, float, float]
     detail: str = ""
     mode: Mode | None = None
+    q_crossing_rad: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kind", EventKind(self.kind))
         if self.mode is not None:
             object.__setattr__(self, "mode", Mode(self.mode))
+        if self.q_crossing_rad is not None:
+            object.__setattr__(self, "q_crossing_rad", (float(self.q_crossing_rad[0]), float(self.q_crossing_rad[1])))
 
     @property
     def q_exp_deg(self) -> tuple[float, float]:
         return (math.degrees(self.q_exp_rad[0]), math.degrees(self.q_exp_rad[1]))
+
+    @property
+    def q_critical_rad(self) -> tuple[float, float]:
+        """The engine's best estimate of the critical motor angles: the crossing where it has one, else q_exp."""
+        return self.q_exp_rad if self.q_crossing_rad is None else self.q_crossing_rad
+
+    @property
+    def q_critical_deg(self) -> tuple[float, float]:
+        q = self.q_critical_rad
+        return (math.degrees(q[0]), math.degrees(q[1]))
 
     @property
     def out_of_plane(self) -> bool:
@@ -243,8 +259,19 @@ class Event:
             del d["mode"]
         else:
             d["mode"] = self.mode.value
+        if self.q_crossing_rad is None:
+            del d["q_crossing_rad"]
+        else:
+            d["q_crossing_rad"] = list(self.q_crossing_rad)
         d["q_exp_deg"] = list(self.q_exp_deg)
         return d
+
+    @classmethod
+    def from_dict(cls, e: Mapping[str, Any]) -> "Event":
+        """The event of :meth:`to_dict` (histories and result files of older versions lack the optional keys)."""
+        qc = e.get("q_crossing_rad")
+        return cls(e["kind"], int(e["index"]), float(e["time_s"]), tuple(e["q_exp_rad"]), tuple(e["p_exp_m"]),
+                   e.get("detail", ""), e.get("mode"), None if qc is None else tuple(qc))
 
 
 # Columns every engine fills; engines may add their own (``History.extra``).
@@ -330,12 +357,15 @@ class History:
         """The first event of ``kind``, or None."""
         return next((e for e in self.events if e.kind == kind), None)
 
-    def add_event(self, kind: EventKind | str, index: int, detail: str = "", mode: Mode | None = None) -> Event:
-        """Record an event at history row ``index`` (the last state before it)."""
+    def add_event(self, kind: EventKind | str, index: int, detail: str = "", mode: Mode | None = None,
+                  q_crossing_rad: Sequence[float] | None = None) -> Event:
+        """Record an event at history row ``index`` (the last state before it); ``q_crossing_rad``: see
+        :class:`Event`."""
         q = self["q_a_rad"][index]
         p = self["ee_position_m"][index]
         ev = Event(kind, int(index), float(self["time_s"][index]), (float(q[0]), float(q[1])),
-                   (float(p[0]), float(p[1]), float(p[2])), detail, mode)
+                   (float(p[0]), float(p[1]), float(p[2])), detail, mode,
+                   None if q_crossing_rad is None else tuple(q_crossing_rad))
         self.events.append(ev)
         return ev
 
@@ -401,8 +431,7 @@ class History:
                 phase_names=tuple(meta.get("phase_names", ())))
         h._rows = rows
         for e in meta["events"]:
-            h.events.append(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]),
-                                  tuple(e["p_exp_m"]), e.get("detail", ""), e.get("mode")))
+            h.events.append(Event.from_dict(e))
         return h
 
 

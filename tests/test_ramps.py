@@ -94,3 +94,25 @@ def test_event_kind_and_mode_survive_a_save(tmp_path):
     assert [e.out_of_plane for e in back.events] == out_of_plane and back.events == h.events
     with pytest.raises(ValueError):
         h.add_event("explosion", 1)
+
+
+def test_the_crossing_of_an_event_survives_a_save_and_is_its_critical_angle(tmp_path):
+    """An event with an interpolated eigenvalue crossing keeps it through the history file and the validation
+    record; its critical angles are the crossing, and an event without one falls back to q_exp."""
+    from cpr_sim.validation.records import RampEvent
+
+    h = History("synthetic")
+    for k in range(3):
+        h.append(time_s=float(k), q_a_rad=(0.1 * k, -0.1 * k), ee_position_m=(0.0, -0.3, 0.0))
+    ev = h.add_event("bifurcation", 1, "crossing", Mode.OUT_OF_PLANE, q_crossing_rad=(0.13, -0.13))
+    plain = h.add_event("limit_point", 2)
+    assert ev.q_critical_rad == (0.13, -0.13) and plain.q_critical_rad == plain.q_exp_rad
+    assert "q_crossing_rad" not in plain.to_dict()
+    h.save(tmp_path / "h.npz")
+    back = History.load(tmp_path / "h.npz")
+    assert back.events == h.events and back.events[0].q_crossing_rad == (0.13, -0.13)
+    rec = RampEvent.from_json(RampEvent.from_event(ev).to_json())
+    assert rec.q_critical_deg == pytest.approx((math.degrees(0.13), -math.degrees(0.13)))
+    assert rec.q_exp_deg == pytest.approx((math.degrees(0.1), -math.degrees(0.1)))
+    old = RampEvent.from_event(plain).to_json()          # files of earlier versions have no crossing key
+    assert "q_crossing_deg" not in old and RampEvent.from_json(old).q_critical_deg == RampEvent.from_json(old).q_exp_deg

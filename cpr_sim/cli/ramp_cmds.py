@@ -92,6 +92,9 @@ def _ramp(args: argparse.Namespace) -> int:
         for ev in h.events:
             print(f"  {ev.kind:13s} q_exp = ({ev.q_exp_deg[0]:9.4f}, {ev.q_exp_deg[1]:9.4f}) deg   p_exp = "
                   f"({ev.p_exp_m[0] * 1e3:8.2f}, {ev.p_exp_m[1] * 1e3:8.2f}, {ev.p_exp_m[2] * 1e3:6.2f}) mm  {ev.detail}")
+            if ev.q_crossing_rad is not None:
+                print(f"  {'':13s} crossing = ({ev.q_critical_deg[0]:9.4f}, {ev.q_critical_deg[1]:9.4f}) deg "
+                      "(the stability eigenvalue's linear zero crossing between the last stable and the next state)")
         if not h.events:
             print("  no event on this ramp")
         extra = "".join(f", history.{f}" for f in args.figure_formats if f != "png")

@@ -175,13 +175,13 @@ def _record_static(h: History, model: ExudynModel, t: float, q, step: float, st,
              eigen_time_s=st.elapsed_s)
 
 
-def _crossing_detail(h: History, column: str, ev) -> str:
+def _linear_crossing(h: History, column: str, ev) -> np.ndarray:
+    """Motor angles (rad) where ``column`` crosses zero, linearly between the event's row and the next."""
     v = h[column]
     i = ev.index
     a, b = v[i], v[i + 1]
     f = a / (a - b)
-    q = h["q_a_rad"][i] + f * (h["q_a_rad"][i + 1] - h["q_a_rad"][i])
-    return f"; linear zero crossing at q = ({math.degrees(q[0]):.3f}, {math.degrees(q[1]):.3f}) deg"
+    return h["q_a_rad"][i] + f * (h["q_a_rad"][i + 1] - h["q_a_rad"][i])
 
 
 def run_dynamic(model: ExudynModel, history: History, q_from: Sequence[float], direction: Sequence[float],
@@ -260,10 +260,12 @@ def _mark_crossings(h: History, found: dict[str, bool]) -> None:
             ev = detect_sign_change(h, col, kind="bifurcation", start_index=len(h) - 1)
             if ev is not None:
                 found[key] = True
+                q = _linear_crossing(h, col, ev)
                 h.events[-1] = type(ev)(ev.kind, ev.index, ev.time_s, ev.q_exp_rad, ev.p_exp_m,
-                                        ("out of plane: " if key == "out" else "in plane: ")
-                                        + ev.detail + _crossing_detail(h, col, ev),
-                                        Mode.OUT_OF_PLANE if key == "out" else Mode.IN_PLANE)
+                                        ("out of plane: " if key == "out" else "in plane: ") + ev.detail
+                                        + f"; linear zero crossing at q = ({math.degrees(q[0]):.3f}, "
+                                          f"{math.degrees(q[1]):.3f}) deg",
+                                        Mode.OUT_OF_PLANE if key == "out" else Mode.IN_PLANE, tuple(q))
 
 
 def _classify_stall(h: History, q_deg: np.ndarray, step: float, ramp: Ramp, nominal: float, message: str) -> bool:

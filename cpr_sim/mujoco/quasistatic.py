@@ -252,7 +252,8 @@ class _Ramp:
         self.start, self.delta = np.asarray(ramp.start_rad), ramp.delta_rad
         self.span = float(np.max(np.abs(self.delta)))
         self.rows: list[_Row] = []
-        self.events: list[tuple[str, _Row, str, Mode | None]] = []
+        # (kind, the last row before the event, detail, mode, the linear zero crossing (rad) or None)
+        self.events: list[tuple[str, _Row, str, Mode | None, tuple[float, float] | None]] = []
         self.eigen_s = 0.0
         self.failure = ""       # why the path was lost, when it was lost without a fold signature
 
@@ -337,7 +338,7 @@ class _Ramp:
             f"{name}: lowest {name} omega^2 changed sign: {a:.4g} -> {b:.4g} rad^2/s^2 over "
             f"{math.degrees(float(np.max(np.abs(hi.q - lo.q)))):.3g} deg; linear zero crossing at q = "
             f"({math.degrees(q[0]):.3f}, {math.degrees(q[1]):.3f}) deg"),
-            Mode.OUT_OF_PLANE if key == "out" else Mode.IN_PLANE))
+            Mode.OUT_OF_PLANE if key == "out" else Mode.IN_PLANE, tuple(float(x) for x in q)))
 
     def fold(self, good: _Row, f_bad: float) -> bool:
         """The branch ends between ``good`` and ``f_bad``: a limit point (True) or a failure (False)."""
@@ -358,7 +359,7 @@ class _Ramp:
         self.events.append(("limit_point", last, (
             f"the in-plane state jumps to another branch (or does not come to rest) within {bracket:.3g} deg beyond "
             f"q = ({math.degrees(last.q[0]):.3f}, {math.degrees(last.q[1]):.3f}) deg; lowest in-plane omega^2 fell "
-            f"to {lam_last:.4g} (max {top:.4g} on this ramp): fold (T2a-type){where}"), None))
+            f"to {lam_last:.4g} (max {top:.4g} on this ramp): fold (T2a-type){where}"), None, None))
         return True
 
     def run(self) -> tuple[bool, str]:
@@ -414,8 +415,8 @@ def _history(qr: _Ramp, robot: RobotParams, ramp: Ramp, record_state: bool) -> H
                  lowest_in_plane_eigenvalue=st.lowest_in_plane, lowest_out_of_plane_eigenvalue=st.lowest_out_of_plane,
                  load_step=r.f, residual_norm=st.residual_norm, eigen_time_s=st.elapsed_s, settle_time_s=r.held_s,
                  phase=0.0)
-    for kind, r, detail, mode in qr.events:
-        h.add_event(kind, index[id(r)], detail, mode)
+    for kind, r, detail, mode, q_cross in qr.events:
+        h.add_event(kind, index[id(r)], detail, mode, q_cross)
     return h
 
 
@@ -488,9 +489,9 @@ def with_linearised_crossings(dynamic: History, static: History) -> History:
             kind, mode = OBSERVES[e.kind.value]
             ref = next((x for x in lin if x.kind.value == kind and (mode is None or x.mode is mode)), None)
             tail = "" if ref is None or ramp is None else (
-                f"; {_lag_deg(ramp, e.q_exp_rad, ref.q_exp_rad):+.3f} deg past the linearised {kind}")
+                f"; {_lag_deg(ramp, e.q_exp_rad, ref.q_critical_rad):+.3f} deg past the linearised {kind}")
             if ref is not None and ramp is not None:
-                lags[e.kind.value] = _lag_deg(ramp, e.q_exp_rad, ref.q_exp_rad)
+                lags[e.kind.value] = _lag_deg(ramp, e.q_exp_rad, ref.q_critical_rad)
             e = dataclasses.replace(e, detail=f"dynamic observation: {e.detail}{tail}")
         observed.append(e)
     dynamic.events = observed + lin

@@ -133,7 +133,8 @@ def _ramp_cases(res: "Results") -> list[RampCase]:
 
 def _event_points(res: "Results", space: str):
     """Per (curve, engine): arrays of detected points and their predicted partners (q_t / p_t)."""
-    key_exp, key_t, scale = ("q_exp_deg", "q_t_deg", 1.0) if space == "js" else ("p_exp_m", "p_t_m", 1e3)
+    # joint space: the engine's critical angles (its eigenvalue crossing where it has one), as e_q measures them
+    key_exp, key_t, scale = ("q_critical_deg", "q_t_deg", 1.0) if space == "js" else ("p_exp_m", "p_t_m", 1e3)
     out = {}
     for c in _ramp_cases(res):
         e = _vec(getattr(c.event, key_exp), 2) if c.event is not None else None

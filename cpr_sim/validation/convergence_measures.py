@@ -156,8 +156,8 @@ def _event_values(history: History, kinds: tuple[EventKind, ...], out_of_plane: 
     if not evs:
         return None, f"no {'/'.join(k.value for k in kinds)} event on the ramp ({history.status}: {history.message})"
     ev = min(evs, key=lambda e: e.time_s)
-    q = ev.q_exp_deg
-    return {"delta_deg": _delta(q), "delta_event_deg": _delta(q), "sigma_event_deg": 0.5 * (q[0] + q[1])}, ev.detail
+    q, q_row = ev.q_critical_deg, ev.q_exp_deg   # the interpolated crossing where the engine has one
+    return {"delta_deg": _delta(q), "delta_event_deg": _delta(q_row), "sigma_event_deg": 0.5 * (q[0] + q[1])}, ev.detail
 
 
 # ------------------------------------------------------------------------------------------------ reference

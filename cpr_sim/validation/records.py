@@ -94,24 +94,39 @@ def _opt_float(v: Any) -> float | None:
 # --------------------------------------------------------------------------------------------- ramp cases
 @dataclass(frozen=True)
 class RampEvent:
-    """The engine's event that marks the stability limit on one ramp: where it happened (q_exp, p_exp)."""
+    """The engine's event that marks the stability limit on one ramp: where it happened (q_exp, p_exp).
+
+    ``q_crossing_deg``: the engine's interpolated crossing of its stability eigenvalue between the last
+    stable and the first unstable state, where it has one (:class:`cpr_sim.ramps.Event`); the errors
+    e_q are measured from :attr:`q_critical_deg` (the crossing, else q_exp).
+    """
 
     kind: EventKind
     q_exp_deg: tuple[float, float]
     p_exp_m: tuple[float, float, float]
     detail: str
+    q_crossing_deg: tuple[float, float] | None = None
+
+    @property
+    def q_critical_deg(self) -> tuple[float, float]:
+        return self.q_exp_deg if self.q_crossing_deg is None else self.q_crossing_deg
 
     @classmethod
     def from_event(cls, ev: Event) -> "RampEvent":
-        return cls(ev.kind, _vec(ev.q_exp_deg), _vec(ev.p_exp_m), ev.detail)
+        return cls(ev.kind, _vec(ev.q_exp_deg), _vec(ev.p_exp_m), ev.detail,
+                   None if ev.q_crossing_rad is None else _vec(ev.q_critical_deg))
 
     def to_json(self) -> dict[str, Any]:
-        return {"kind": EventKind(self.kind).value, "q_exp_deg": list(self.q_exp_deg), "p_exp_m": list(self.p_exp_m),
-                "detail": self.detail}
+        d = {"kind": EventKind(self.kind).value, "q_exp_deg": list(self.q_exp_deg), "p_exp_m": list(self.p_exp_m),
+             "detail": self.detail}
+        if self.q_crossing_deg is not None:
+            d["q_crossing_deg"] = list(self.q_crossing_deg)
+        return d
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "RampEvent":
-        return cls(EventKind(d["kind"]), _vec(d["q_exp_deg"]), _vec(d["p_exp_m"]), d["detail"])
+        return cls(EventKind(d["kind"]), _vec(d["q_exp_deg"]), _vec(d["p_exp_m"]), d["detail"],
+                   _vec(d.get("q_crossing_deg")))
 
 
 @dataclass(frozen=True)
@@ -338,8 +353,7 @@ class VideoRender:
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "VideoRender":
-        evs = tuple(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]), tuple(e["p_exp_m"]),
-                          e["detail"], e.get("mode")) for e in d["events"])
+        evs = tuple(Event.from_dict(e) for e in d["events"])
         return cls(d["video"], tuple(d["stills"]), int(d["frames"]), evs)
 
 

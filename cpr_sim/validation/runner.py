@@ -193,7 +193,7 @@ def _task_curve(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dic
     if dyn is not None and dyn is not ev:   # the event is the linearised one: keep the observation beside it
         u = ramp.delta_rad / float(np.linalg.norm(ramp.delta_rad))
         res = replace(res, dynamic_event=RampEvent.from_event(dyn), dynamic_lag_deg=math.degrees(
-            float(np.dot(np.asarray(dyn.q_exp_rad) - np.asarray(ev.q_exp_rad), u))))
+            float(np.dot(np.asarray(dyn.q_exp_rad) - np.asarray(ev.q_critical_rad), u))))
     return _curve_errors(case, curves, replace(res, status=Status.EVENT, message=hist.message,
                                                event=RampEvent.from_event(ev)), robot, ramp, approach)
 
@@ -202,7 +202,9 @@ def _curve_errors(case: ValidationCase, curves: ReferenceCurves, res: RampCase, 
     """``res`` with q_t, p_t, e_q, e_p (against each reading's curve) and p_m, e_m (paper Eq. 25-27)."""
     from ..energy import build_model, solve_fgsp
 
-    q_exp, p_exp = res.event.q_exp_deg, res.event.p_exp_m
+    # e_q from the engine's critical angles (its interpolated eigenvalue crossing where it has one: the rows
+    # lie a ramp step apart, and the last stable row alone would put every crossing half a step early)
+    q_exp, p_exp = res.event.q_critical_deg, res.event.p_exp_m
     upd: dict[str, Any] = {}
     cp = closest_point(curves.points(case.torsion_reading, res.curve), q_exp)
     if cp is not None:

@@ -161,6 +161,11 @@ def test_tl_ramp_at_sigma_90_crosses_out_of_plane():
     assert h.status == "completed", h.message
     ev = [e for e in h.events if e.kind == "bifurcation" and e.out_of_plane]
     assert len(ev) == 1, h.events
-    delta = 0.5 * (ev[0].q_exp_deg[0] - ev[0].q_exp_deg[1])
+    delta = 0.5 * (ev[0].q_critical_deg[0] - ev[0].q_critical_deg[1])
     assert delta == pytest.approx(dc, abs=3.0)
+    # the crossing lies between the event's row and the next one, on the ramp's line
+    q0, q1 = h["q_a_rad"][ev[0].index], h["q_a_rad"][ev[0].index + 1]
+    f = np.dot(np.asarray(ev[0].q_crossing_rad) - q0, q1 - q0) / np.dot(q1 - q0, q1 - q0)
+    assert 0.0 <= f <= 1.0
+    assert np.allclose(q0 + f * (q1 - q0), ev[0].q_crossing_rad, atol=1e-12)
     assert np.max(np.abs(h["ee_position_m"][:, 2])) < 1e-6

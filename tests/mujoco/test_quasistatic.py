@@ -67,6 +67,9 @@ def test_a_short_ramp_across_tl_brackets_the_out_of_plane_crossing():
     assert np.all(np.diff(h["load_step"]) > 0)
     step_deg = np.degrees(np.max(np.abs(h["q_a_rad"][i + 1] - h["q_a_rad"][i])))
     assert step_deg <= st.crossing_tolerance_deg
+    qc = np.asarray(h.events[0].q_crossing_rad)   # the linear zero crossing, inside the bisected bracket
+    assert np.all(np.minimum(h["q_a_rad"][i], h["q_a_rad"][i + 1]) - 1e-12 <= qc)
+    assert np.all(qc <= np.maximum(h["q_a_rad"][i], h["q_a_rad"][i + 1]) + 1e-12)
     assert np.all(h["lowest_in_plane_eigenvalue"] > 0)
     assert len(h) == 6 + int(math.ceil(math.log2(1.0 / st.crossing_tolerance_deg)))   # 6 steps + bisections
 

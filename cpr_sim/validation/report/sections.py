@@ -156,7 +156,10 @@ def section_tables(doc: Doc, r: Results, ctx: "ReportContext") -> None:
     doc.h(2, "4. Errors at the stability limits (paper Tables 1 and 2)", "tables")
     gq = GOALS["e_q_deg"]
     doc.p("e_q = ‖q_exp − q_t‖ (motor angles, deg), e_p = ‖p_exp − p_t‖ (EE position, mm), "
-          "e_m = ‖p_exp − p_m‖ (model error, mm; p_m the reference FGSP at q_exp). Std is the sample "
+          "e_m = ‖p_exp − p_m‖ (model error, mm; p_m the reference FGSP at q_exp). q_exp is the engine's "
+          "critical motor angles: for a linearised event, the linear zero crossing of its stability eigenvalue "
+          "between the last stable and the first unstable state (the last stable state alone lies up to a ramp "
+          "step early); for a fold, the last state before it. Std is the sample "
           "standard deviation (ddof = 1). The grey columns are the paper's experiment on the prototype: ",
           ("b", "context, not targets"), " — the simulators have no friction, belt elasticity or backlash."
           + f" Goal of this validation: mean e_q ≤ {gq:g}°.")
@@ -240,13 +243,13 @@ def _case_cells(c: RampCase | TaskFailure) -> list:
     ev = c.event
     return [Cell(str(c.index), "l"), Cell(c.engine, "l"), fmt(c.sigma_deg, 1),
             Cell(str(c.status), "l" if c.status is Status.EVENT else "fail l"), Cell(ev.kind if ev else "—", "l"),
-            fmt_vec(ev.q_exp_deg if ev else None), fmt_vec(c.q_t_deg), fmt_vec(c.predicted_q_deg),
+            fmt_vec(ev.q_critical_deg if ev else None), fmt_vec(c.q_t_deg), fmt_vec(c.predicted_q_deg),
             fmt(c.e_q_deg), fmt(c.e_p_mm), fmt(c.e_m_mm), fmt(c.e_q_paper_deg), fmt(c.wall_s, 1)]
 
 
 def _case_rows_table(cases: list[RampCase | TaskFailure]) -> Table:
     cols = [Cell("#", "l"), Cell("engine", "l"), "σ [deg]", Cell("status", "l"), Cell("event", "l"),
-            "q_exp [deg]", "q_t [deg]", "predicted on ramp [deg]", "e_q [deg]", "e_p [mm]", "e_m [mm]",
+            "q_exp (crossing) [deg]", "q_t [deg]", "predicted on ramp [deg]", "e_q [deg]", "e_p [mm]", "e_m [mm]",
             "e_q paper [deg]", "wall [s]"]
     return Table(cols, [_case_cells(c) for c in cases])
 
