@@ -38,6 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--strict", action="store_true",
                    help="exit with status 1 if a goal of the validation is missed (the verdict lines say which)")
+    _add_convergence_argument(p)
     add_figure_format_argument(p)
     p.set_defaults(func=_validate)
     b = sub.add_parser(
@@ -67,8 +68,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser("report", help="rebuild summary.json and the report of a validation folder from its cache",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     r.add_argument("out", type=Path, metavar="DIR", help="a folder written by cpr-sim validate")
+    _add_convergence_argument(r)
     add_figure_format_argument(r)
     r.set_defaults(func=_report)
+
+
+def _add_convergence_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--convergence", type=Path, default=None, metavar="DIR",
+                   help="a cpr-sim convergence folder (or its convergence.json) for the error budget's discretisation "
+                        "parts (default: the packaged study of the default robot, used where its fingerprints match)")
+
+
+def _check_convergence(path: Path | None) -> None:
+    """A bad --convergence fails in one line before any work."""
+    if path is not None:
+        from ..validation.budget import load_convergence
+
+        try:
+            load_convergence(path)
+        except (OSError, ValueError) as exc:
+            raise CliError(str(exc)) from None
 
 
 def _print_summary(summary: dict) -> None:
@@ -100,14 +119,15 @@ def _print_summary(summary: dict) -> None:
             print("  " + v.line())
 
 
-def _write_report(out: Path, command: str | None, figure_formats=()) -> list[Path]:
+def _write_report(out: Path, command: str | None, figure_formats=(), convergence: Path | None = None) -> list[Path]:
     import importlib.util
 
     if importlib.util.find_spec("cpr_sim.validation.report") is None:
         return []
     from ..validation.report import write_report
 
-    return list(write_report(out, command=command, figure_formats=figure_formats).values())
+    return list(write_report(out, command=command, figure_formats=figure_formats,
+                             convergence=convergence).values())
 
 
 def _validate(args: argparse.Namespace) -> int:
@@ -118,13 +138,14 @@ def _validate(args: argparse.Namespace) -> int:
 
     case = load_case(args.case)  # unknown case / bad robot file: one-line error before any work
     check_writable_dir(args.out)
+    _check_convergence(args.convergence)
     command = "cpr-sim " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("cpr-sim") else None
     try:
         summary = run_validation(case, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet,
                                  command=command, force=args.force, scheduler_timeout_s=args.scheduler_timeout)
     except RuntimeError as exc:
         raise CliError(str(exc)) from None
-    written = _write_report(args.out, command, args.figure_formats)
+    written = _write_report(args.out, command, args.figure_formats, args.convergence)
     print(f"validation case {case.name!r} -> {args.out}")
     js = summary.to_json()
     _print_summary(js)
@@ -148,6 +169,7 @@ def _report(args: argparse.Namespace) -> int:
     from ..validation.report.results import check_result_files
 
     manifest = read_json(args.out / "manifest.json", expect=dict)
+    _check_convergence(args.convergence)
     check_result_files(args.out)      # a truncated or incomplete task file: refuse, name it (validate recomputes it)
     try:    # the case file the run was made from, for the notes that need its settings
         ref = manifest["case"].get("ref") or manifest["case"].get("source")
@@ -161,7 +183,7 @@ def _report(args: argparse.Namespace) -> int:
         summary["wall_time_s_this_run"] = read_json(old).get("wall_time_s_this_run")
     write_json(old, summary)
     _print_summary(summary)
-    for p in _write_report(args.out, manifest.get("command"), args.figure_formats):
+    for p in _write_report(args.out, manifest.get("command"), args.figure_formats, args.convergence):
         print(f"wrote {p}")
     return 0
 

@@ -6,6 +6,8 @@ is installed (a checkout, a wheel in any virtual environment)::
     robots/<name>.toml        robot parameter files (``load_robot()`` loads ``rfrfr_prototype``)
     validation/<name>.toml    validation cases (``quick``, ``full``)
     calibration/<name>.csv    bending-test data (``bending_tests_synthetic``)
+    convergence/<name>.json   a measured convergence study of a packaged robot (``cpr-sim convergence``), read
+                              by the validation's error budget where its fingerprints match
 
 User files are passed as paths instead (``--robot FILE``, ``--case FILE``).
 Nothing writes here: every output of the package goes to the current
@@ -22,7 +24,7 @@ if TYPE_CHECKING:
 
 __all__ = ["packaged", "packaged_names"]
 
-_KINDS = {"robots": ".toml", "validation": ".toml", "calibration": ".csv"}
+_KINDS = {"robots": ".toml", "validation": ".toml", "calibration": ".csv", "convergence": ".json"}
 
 
 def _folder(kind: str) -> Traversable:

@@ -26,14 +26,14 @@ from matplotlib.figure import Figure
 from . import COLORS, ENGINE_COLORS, EXTRA_ENGINE_COLORS
 from .layout import legend_below, legend_entries, panel_title
 from ..validation.metrics import GOALS, agrees
-from ..validation.records import Curve, PerturbedConfiguration, RampCase, StablePoint
+from ..validation.records import Curve, DesignPoint, PerturbedConfiguration, RampCase, StablePoint
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..validation.report.results import Results
 
 __all__ = ["ENGINE_STYLES", "CURVE_COLOURS", "ENGINE_MARKER_SIZES", "engine_style", "engine_marker_size",
            "figure_js_map", "figure_ws_map",
-           "figure_curve_errors", "figure_stable_points", "figure_confusion"]
+           "figure_curve_errors", "figure_stable_points", "figure_confusion", "figure_design_sweep"]
 
 CURVE_COLOURS = {"T2a": COLORS["T2"], "TL": COLORS["TL"]}
 ENGINE_STYLES = {name: dict(color=ENGINE_COLORS[name], marker=m)
@@ -327,4 +327,63 @@ def figure_confusion(res: "Results") -> Figure | None:
                **{lab: colours_seen[lab] for lab in shades if lab in colours_seen}}
     legend_below(fig, entries)
     fig.suptitle("Stability: engine perturbation response vs the reference model", fontsize=10)
+    return fig
+
+
+def figure_design_sweep(res: "Results") -> Figure | None:
+    """TL on the case's opening against the number of spacers n_b (paper Fig. 15's trend), and the stable points.
+
+    (a) delta of TL: the reference model with the case's reading (solid) and the paper's literal Eq. 15
+    (dashed, the trend of the paper's Fig. 15), each engine's eigenvalue crossing (markers); an n_b where a
+    model finds no TL below 179.5 deg is drawn as an open marker on the "none" line above the axis' data.
+    (b) the engines' stable-point EE error against the reference at each n_b (mm).
+    """
+    pts = [d for d in res.design if isinstance(d, DesignPoint)]
+    if not pts:
+        return None
+    order = [e for e in _engine_order(res) if any(d.engine == e for d in pts)]
+    nbs = sorted({d.n_b for d in pts})
+    none_y = 182.0
+    fig = Figure(figsize=(10.5, 4.6), layout="constrained")
+    ax, bx = fig.subplots(1, 2)
+    ref = {d.n_b: d.reference_tl_delta_deg for d in pts}
+    paper = {d.n_b: d.paper_tl_delta_deg for d in pts}
+    for values, style, label in ((ref, "-", f"reference ({res.primary_reading or 'primary reading'})"),
+                                 (paper, "--", f"reference ({res.paper_reading or 'paper reading'}, paper Fig. 15)")):
+        xs = [n for n in nbs if values.get(n) is not None]
+        ax.plot(xs, [values[n] for n in xs], style, color=COLORS["TL"], lw=1.6, label=label)
+        gone = [n for n in nbs if values.get(n) is None]
+        if gone:
+            ax.plot(gone, [none_y] * len(gone), "x" if style == "-" else "+", color=COLORS["TL"], ms=9, mew=1.6,
+                    ls="none", label=f"{label.split(' (')[0]} ({'case' if style == '-' else 'paper'}): no TL")
+    for k, e in enumerate(order):
+        st = engine_style(e, order)
+        got = [d for d in pts if d.engine == e and d.tl_delta_deg is not None]
+        none = [d for d in pts if d.engine == e and d.tl_delta_deg is None and d.status.value == "no_event"]
+        size = engine_marker_size(e, order)
+        ax.scatter([d.n_b for d in got], [d.tl_delta_deg for d in got], s=size, marker=st["marker"],
+                   color=st["color"], zorder=3 + k, label=f"{e}: eigenvalue crossing")
+        if none:
+            ax.scatter([d.n_b for d in none], [none_y] * len(none), s=size, marker=st["marker"], facecolors="none",
+                       edgecolors=st["color"], zorder=3 + k, label=f"{e}: no crossing up to 179.5°")
+        errs = [d for d in pts if d.engine == e and d.stable_error_mm is not None]
+        bx.plot([d.n_b for d in errs], [d.stable_error_mm for d in errs], marker=st["marker"], color=st["color"],
+                ms=6 - k, label=e)
+    ax.axhline(180.0, color="0.6", lw=0.8, ls=":")
+    ax.text(0.01, none_y, "none", transform=ax.get_yaxis_transform(), va="center", fontsize=8, color="0.3")
+    for a in (ax, bx):
+        a.set_xscale("log")
+        a.set_xticks(nbs)
+        a.set_xticklabels([str(n) for n in nbs])
+        a.minorticks_off()
+        a.set_xlabel("spacers per chain n_b")
+        a.grid(alpha=0.3)
+    sig = pts[0].sigma_deg
+    ax.set_ylabel(f"δ of TL at σ = {sig:g}° [deg]")
+    panel_title(ax, 0, f"TL on the opening at σ = {sig:g}° against n_b", fontsize=10)
+    bx.set_ylabel("stable-point |p_engine − p_reference| [mm]")
+    bx.set_ylim(bottom=0.0)
+    q = next((d.stable_q_deg for d in pts if d.stable_q_deg is not None), None)
+    panel_title(bx, 1, "stable point" + ("" if q is None else f" q = ({q[0]:g}, {q[1]:g})°"), fontsize=10)
+    legend_below(fig, legend_entries([ax]), ncol=3)
     return fig

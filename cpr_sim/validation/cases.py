@@ -24,7 +24,7 @@ else:  # pragma: no cover
 from ..data import packaged, packaged_names
 from ..params import ParameterError, RobotParams, load_robot, robot_names
 
-__all__ = ["CaseError", "CurveSpec", "ValidationCase", "load_case", "case_names", "ENGINES"]
+__all__ = ["CaseError", "CurveSpec", "DesignSweepSpec", "ValidationCase", "load_case", "case_names", "ENGINES"]
 
 ENGINES = ("mujoco", "exudyn")
 
@@ -52,6 +52,26 @@ class CurveSpec:
 
 
 @dataclass(frozen=True)
+class DesignSweepSpec:
+    """The design sweep (paper Fig. 15) checked by the engines: TL on an opening at ``sigma_deg`` per n_b.
+
+    Each engine ramps delta from 8 deg before the reference's TL to 10 deg past it (or over
+    ``[no_tl_from_deg, 179.5]`` where the reference predicts none), ``steps_per_deg`` states per degree;
+    ``max_nb`` limits an engine to n_b up to its value (MuJoCo's settling time grows steeply with n_b).
+    """
+
+    nb: tuple[int, ...] = ()
+    sigma_deg: float = -90.0
+    steps_per_deg: float = 1.0
+    no_tl_from_deg: float = 150.0
+    max_nb: dict = field(default_factory=dict)
+
+    def engines_at(self, engines: tuple[str, ...], n_b: int) -> list[str]:
+        """The engines that run at ``n_b``."""
+        return [e for e in engines if n_b <= self.max_nb.get(e, n_b)]
+
+
+@dataclass(frozen=True)
 class ValidationCase:
     name: str
     robot_path: str   # a robot TOML path or a packaged robot's name (load_robot reads both)
@@ -69,6 +89,7 @@ class ValidationCase:
     stiffness_nb: tuple[int, ...]
     out_of_plane_threshold_m: float
     video: bool = True
+    design: DesignSweepSpec = field(default_factory=DesignSweepSpec)
     source: str = ""
     extra: dict = field(default_factory=dict)
     #: what :func:`load_case` takes to load this case again in another process: the packaged case's name, or
@@ -126,6 +147,32 @@ def _curve(d: dict, name: str, path: str) -> CurveSpec:
                      _num(s, "steps_per_deg", w, path))
 
 
+def _design(s: dict, engines: tuple[str, ...], path: str) -> DesignSweepSpec:
+    w = "[design_sweep] "
+    if not s:
+        return DesignSweepSpec()
+    unknown = set(s) - {"nb", "sigma_deg", "steps_per_deg", "no_tl_from_deg", "max_nb"}
+    if unknown:
+        raise CaseError(f"{path}: {w}unknown key(s) {', '.join(sorted(unknown))}; expected nb, sigma_deg, "
+                        "steps_per_deg, no_tl_from_deg, max_nb")
+    nb = tuple(_need(s, "nb", w, list, path))
+    if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in nb):
+        raise CaseError(f"{path}: {w}nb must be a list of integers >= 1, got {list(nb)}")
+    sigma = float(s.get("sigma_deg", -90.0))
+    if not (isinstance(s.get("sigma_deg", -90.0), (int, float)) and -90.0 <= sigma <= 90.0):
+        raise CaseError(f"{path}: {w}sigma_deg must be a number in [-90, 90], got {s.get('sigma_deg')!r}")
+    spd = _num(s, "steps_per_deg", w, path) if "steps_per_deg" in s else 1.0
+    lo = _num(s, "no_tl_from_deg", w, path) if "no_tl_from_deg" in s else 150.0
+    if not 0.0 < lo < 179.5:
+        raise CaseError(f"{path}: {w}no_tl_from_deg must lie in (0, 179.5), got {lo!r}")
+    mx = s.get("max_nb", {})
+    if not isinstance(mx, dict) or any(k not in engines or not isinstance(v, int) or isinstance(v, bool) or v < 1
+                                       for k, v in mx.items()):
+        raise CaseError(f"{path}: {w}max_nb must map engines of the case ({', '.join(engines)}) to integers >= 1, "
+                        f"got {mx!r}")
+    return DesignSweepSpec(nb, sigma, spd, lo, dict(mx))
+
+
 def load_case(name_or_path: str | Path) -> ValidationCase:
     """Load a case by name (``quick``, ``full``) or path; raise :class:`CaseError` with the fix."""
     p = Path(name_or_path)
@@ -148,7 +195,7 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{path}: not valid TOML: {exc}") from None
     known = {"name", "robot", "engines", "reference", "t2a", "tl", "stable_points", "confusion", "stiffness",
-             "thresholds", "video"}
+             "thresholds", "video", "design_sweep"}
     unknown = set(d) - known
     if unknown:
         raise CaseError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}; expected {', '.join(sorted(known))}")
@@ -193,8 +240,9 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
     nb = tuple(st.get("nb", []))
     if not all(isinstance(n, int) and n >= 1 for n in nb):
         raise CaseError(f"{path}: [stiffness] nb must be a list of integers >= 1, got {list(nb)}")
+    design = _design(d.get("design_sweep", {}), engines, path)
     return ValidationCase(
-        name=name, robot_path=robot, engines=engines, variant=variant, torsion_reading=readings[0],
+        design=design, name=name, robot_path=robot, engines=engines, variant=variant, torsion_reading=readings[0],
         paper_reading=readings[1], curve_step_deg=_num(ref, "curve_step_deg", "[reference] ", path),
         t2a=_curve(d, "t2a", path), tl=_curve(d, "tl", path),
         stable_sigma_deg=tuple(float(x) for x in _need(sp, "sigma_deg", "[stable_points] ", list, path)),

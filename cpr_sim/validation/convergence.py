@@ -39,6 +39,7 @@ default nodes, time step and rate) run once. The results are typed
 from __future__ import annotations
 
 import csv
+import json
 import io as _stdio
 import math
 import sys
@@ -55,7 +56,7 @@ from ..params import RobotParams
 from .convergence_measures import COMPONENTS, CURVES, LevelTask, Measurement, Target, measure
 from .extrapolation import Extrapolation, extrapolate
 
-__all__ = ["StudyPlan", "ConvergenceConfig", "StudyResult", "ConvergenceResult", "plan_targets", "plan_tasks",
+__all__ = ["model_fingerprints", "StudyPlan", "ConvergenceConfig", "StudyResult", "ConvergenceResult", "plan_targets", "plan_tasks",
            "analyse_study", "run_convergence", "write_outputs", "PARAMETERS"]
 
 #: Every refinement parameter: (model, how a level maps to the extrapolation variable, kind, unit of the level).
@@ -321,7 +322,12 @@ def analyse_study(parameter: str, quantity: str, measurements: Sequence[Measurem
 
 @dataclass(frozen=True)
 class ConvergenceResult:
-    """The whole study: its configuration, the targets, one :class:`StudyResult` per (parameter, quantity)."""
+    """The whole study: its configuration, the targets, one :class:`StudyResult` per (parameter, quantity).
+
+    ``fingerprints``: per model, the digest of what its default-discretisation errors depend on (the robot's
+    parameters and the model's default settings, :func:`model_fingerprints`), so that a validation's error
+    budget uses them only for the same robot and settings.
+    """
 
     config: Mapping[str, Any]
     robot: Mapping[str, Any]
@@ -330,6 +336,7 @@ class ConvergenceResult:
     versions: Mapping[str, str]
     command: str
     wall_s: float
+    fingerprints: Mapping[str, str] = field(default_factory=dict)
 
     def study(self, parameter: str, quantity: str, fixed: Mapping[str, float] | None = None) -> StudyResult | None:
         """The study of ``quantity`` refining ``parameter`` with ``fixed`` other settings (None: all defaults)."""
@@ -341,13 +348,26 @@ class ConvergenceResult:
         return {"config": dict(self.config), "robot": dict(self.robot),
                 "targets": {k: t.to_json() for k, t in self.targets.items()},
                 "studies": [s.to_json() for s in self.studies], "versions": dict(self.versions),
-                "command": self.command, "wall_s": self.wall_s}
+                "command": self.command, "wall_s": self.wall_s, "fingerprints": dict(self.fingerprints)}
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "ConvergenceResult":
         return cls(d["config"], d["robot"], {k: Target(**t) for k, t in d["targets"].items()},
                    tuple(StudyResult.from_json(s) for s in d["studies"]), d["versions"], d["command"],
-                   float(d["wall_s"]))
+                   float(d["wall_s"]), dict(d.get("fingerprints", {})))
+
+
+def model_fingerprints(robot: RobotParams) -> dict[str, str]:
+    """Per model, the digest of the robot's parameters and the model's default settings (its discretisation)."""
+    from dataclasses import asdict
+
+    from ..exudyn.settings import ExudynSettings
+    from ..mujoco.settings import MujocoSettings
+
+    settings = {"reference": {"modes": robot.model.modes_per_strain},
+                "mujoco": MujocoSettings().to_dict(), "exudyn": asdict(ExudynSettings())}
+    return {m: fingerprint(robot=robot, settings=json.loads(json.dumps(v, default=str)))["digest"]
+            for m, v in settings.items()}
 
 
 # ------------------------------------------------------------------------------------------------ run
@@ -455,7 +475,7 @@ def run_convergence(out_dir: str | Path | None = None, *, config: ConvergenceCon
                                                   "torsion_reading": robot.chains.torsion_reading,
                                                   "changes": dict(robot.changes)},
                                targets, tuple(results), versions(), command or " ".join(sys.argv),
-                               time.perf_counter() - t0)
+                               time.perf_counter() - t0, model_fingerprints(robot))
     if out is not None:
         write_outputs(result, out)
     return result

@@ -22,12 +22,13 @@ from typing import Any
 import numpy as np
 
 from ..energy.curves import CurvePoint
-from .records import Curve, PerturbedConfiguration, RampCase, StablePoint, Status, StrEnum, TaskFailure, Variant
+from .records import (Curve, DesignPoint, PerturbedConfiguration, RampCase, StablePoint, Status, StrEnum, TaskFailure,
+                      Variant)
 
 __all__ = ["e_q", "e_p", "e_m", "closest_point", "stats", "Stats", "CurveTable", "StableStats", "ConfusionCounts",
            "confusion_counts", "agrees", "region_counts", "variants_present", "FailureKind", "Failure", "failures",
            "Summary", "summarize", "summarize_records", "PAPER_TABLES", "PAPER_COUNTS", "PAPER_STABLE_EM_MM",
-           "GOALS", "Verdict", "verdicts", "SMALL_SAMPLE"]
+           "GOALS", "Verdict", "verdicts", "SMALL_SAMPLE", "engine_pairs"]
 
 #: The paper's experimental numbers (Tables 1 and 2; stable points Section 5.4): context, not targets.
 PAPER_TABLES = {
@@ -43,7 +44,12 @@ PAPER_TABLES = {
 PAPER_COUNTS = {"T2a": 38, "TL": 22}
 #: The paper's mean model error at stable points far from singularities (Section 5.4), mm.
 PAPER_STABLE_EM_MM = PAPER_TABLES["stable_e_m_mm_mean"]
-GOALS = {"e_q_deg": 1.0, "stable_mm": 2.0, "confusion_agreement": 0.95}
+#: The goals of the validation (issue 11, full case): e_q mean per curve and engine, the engines' crossings within
+#: ``e_q_engines_deg`` of each other (mean over the same ramps), every ramp finding its event, stable points
+#: (mean and max against the reference; the engines' mean distance from each other) and the agreement of the
+#: perturbed configurations' stability with the spatial reference.
+GOALS = {"e_q_deg": 0.3, "e_q_engines_deg": 0.3, "stable_mm": 0.5, "stable_max_mm": 1.0, "stable_engines_mm": 0.3,
+         "confusion_agreement": 1.0}
 
 
 # ------------------------------------------------------------------------------ the errors of one ramp
@@ -159,6 +165,31 @@ def stable_stats(points: Sequence[StablePoint | TaskFailure]) -> StableStats:
     ok = [p for p in points if isinstance(p, StablePoint)]
     return StableStats(stats(p.error_mm for p in ok), sum(not (isinstance(p, StablePoint) and p.converged)
                                                           for p in points), len(points))
+
+
+# ------------------------------------------------------------------------------------- engine against engine
+def engine_pairs(cases: Sequence[RampCase | TaskFailure], stable: Sequence[StablePoint | TaskFailure]
+                 ) -> dict[str, dict[str, Stats]]:
+    """How far the engines are apart at the same configurations, per pair ``"a–b"``: ``"stable"`` |p_a − p_b|
+    (mm) of the stable points both settled, and per curve ‖q_a − q_b‖ (deg) of the crossings both found."""
+    engines = sorted({r.engine for r in [*cases, *stable] if r.engine is not None})
+    out: dict[str, dict[str, Stats]] = {}
+    for i, a in enumerate(engines):
+        for b in engines[i + 1:]:
+            pa = {p.index: p for p in stable if isinstance(p, StablePoint) and p.engine == a and p.converged}
+            pb = {p.index: p for p in stable if isinstance(p, StablePoint) and p.engine == b and p.converged}
+            d = {"stable": stats(1e3 * float(np.linalg.norm(np.subtract(pa[k].ee_engine_m, pb[k].ee_engine_m)))
+                                 for k in sorted(set(pa) & set(pb)))}
+            for curve in Curve:
+                ca = {c.index: c for c in cases if isinstance(c, RampCase) and c.curve is curve and c.engine == a
+                      and c.event is not None}
+                cb = {c.index: c for c in cases if isinstance(c, RampCase) and c.curve is curve and c.engine == b
+                      and c.event is not None}
+                d[curve.value] = stats(float(np.linalg.norm(np.subtract(ca[k].event.q_critical_deg,
+                                                                        cb[k].event.q_critical_deg)))
+                                       for k in sorted(set(ca) & set(cb)))
+            out[f"{a}–{b}"] = d
+    return out
 
 
 # ------------------------------------------------------------------------------------- confusion counts
@@ -283,6 +314,8 @@ def _failure_of(r: Any) -> Failure | None:
         return Failure(r.file or "", FailureKind.NO_REFERENCE, r.reference_message or r.message, "", _label(r))
     if isinstance(r, PerturbedConfiguration) and r.status is not Status.OK:
         return Failure(r.file or "", FailureKind(r.status.value), r.message, "", _label(r))
+    if isinstance(r, DesignPoint) and r.status is Status.FAILED:
+        return Failure(r.file or "", FailureKind.FAILED, r.message, "", f"n_b = {r.n_b}/{r.engine}")
     return None
 
 
@@ -366,6 +399,18 @@ def verdicts(summary: "Summary") -> tuple[Verdict, ...]:
     for eng, st in summary.stable_points.items():
         out.append(Verdict("stable points EE error mean", eng, st.error.mean, GOALS["stable_mm"], "mm", True,
                            st.error.n))
+        out.append(Verdict("stable points EE error max", eng, st.error.max, GOALS["stable_max_mm"], "mm", True,
+                           st.error.n))
+    for pair, d in summary.engine_pairs.items():
+        for curve in (Curve.T2A, Curve.TL):
+            e = d.get(curve.value)
+            if e is not None and e.n:
+                out.append(Verdict(f"{curve.value} engines apart (mean)", pair, e.mean, GOALS["e_q_engines_deg"],
+                                   "deg", True, e.n))
+        e = d.get("stable")
+        if e is not None and e.n:
+            out.append(Verdict("stable points engines apart (mean)", pair, e.mean, GOALS["stable_engines_mm"], "mm",
+                               True, e.n))
     for eng, per in summary.confusion.items():
         k = per.get(Variant.SPATIAL)
         if k is not None:
@@ -387,6 +432,7 @@ class Summary:
     engines: tuple[str, ...]
     failures: tuple[Failure, ...]     # the tasks that failed (FailureKind.FAILED)
     wall_time_s_this_run: float | None = None
+    engine_pairs: Mapping[str, Mapping[str, Stats]] = field(default_factory=dict)
     paper: Mapping[str, Any] = field(default_factory=lambda: PAPER_TABLES)
     goals: Mapping[str, float] = field(default_factory=lambda: GOALS)
 
@@ -403,6 +449,7 @@ class Summary:
              "confusion": {e: {v.value: k.to_json() for v, k in cs.items()} for e, cs in self.confusion.items()},
              "notes": list(self.notes), "goals": self.goals, "engines": list(self.engines),
              "failures": [{"file": f.label, "message": f.message} for f in self.failures],
+             "engine_pairs": {p: {k: v.to_json() for k, v in d.items()} for p, d in self.engine_pairs.items()},
              "verdict": [v.to_json() for v in verdicts(self)]}
         if self.wall_time_s_this_run is not None:
             d["wall_time_s_this_run"] = self.wall_time_s_this_run
@@ -432,7 +479,8 @@ def summarize_records(cases: Sequence[RampCase | TaskFailure], stable: Sequence[
             per = {v: confusion_counts(cs, v) for v in Variant}
             conf[eng] = {v: k for v, k in per.items() if k.decided}
     failed = tuple(f for f in failures([*cases, *stable, *confusion]) if f.kind is FailureKind.FAILED)
-    return Summary(tables, sp, conf, tuple(_notes(tables, sp, conf)), tuple(engines), failed)
+    return Summary(tables, sp, conf, tuple(_notes(tables, sp, conf)), tuple(engines), failed,
+                   engine_pairs=engine_pairs(cases, stable))
 
 
 def summarize(out: str | Path, case=None) -> Summary:
@@ -454,15 +502,9 @@ def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:
         notes.append(f"{curve}/{eng}: {t.cases - t.events} of {t.cases} ramps produced no "
                      f"{curve} event (see the failures section).")
     if m is not None and m > GOALS["e_q_deg"]:
-        if curve is Curve.TL and eng == "mujoco":
-            notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > 1 deg. MuJoCo's linearised TL comes early because 2 "
-                         "nodes per span leave the chains' out-of-plane stiffness low: on the sigma = -90 deg "
-                         "ramp it moves from 82.36 to 82.63 / 83.03 / 83.33 deg with 3 / 4 / 6 nodes per span, "
-                         "towards the reference's 83.70 deg (measured, issue 11).")
-        else:
-            notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > 1 deg: the equivalent beam of the "
-                         "reference model (one beam per chain, N_f = 4, smeared spacer mass) versus "
-                         "the detailed rods and spacers.")
+        notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > {GOALS['e_q_deg']:g} deg; the error budget (section 9) "
+                     "splits it into the reference's and the engine's discretisation, the equivalent beam and "
+                     "what the engines leave open between themselves.")
     md, lag = t.errors["e_q_dynamic_deg"].mean, t.errors["dynamic_lag_deg"].mean
     if md is not None and lag is not None and m is not None and md > GOALS["e_q_deg"]:
         why = ("a dynamic ramp passes a fold late (delayed bifurcation, the lag shrinks roughly as rate^(2/3)) "
@@ -495,12 +537,11 @@ def _notes(tables, sp, conf) -> list[str]:
             notes += _curve_notes(curve, eng, t)
     for eng, s in sp.items():
         if s.error.mean is not None and s.error.mean > GOALS["stable_mm"]:
-            notes.append(f"stable points/{eng}: mean EE error {s.error.mean:.2f} mm > 2 mm: discretisation "
-                         "(N_f = 4 in the reference, 2 nodes per span in the engine) and the equivalent beam "
-                         "(smeared spacers, Eq. 15 out-of-plane terms).")
+            notes.append(f"stable points/{eng}: mean EE error {s.error.mean:.2f} mm > {GOALS['stable_mm']:g} mm; "
+                         "the error budget (section 9) splits it.")
     for eng, c in conf.items():
         k = c.get(Variant.SPATIAL)
         if k is not None and k.agreement < GOALS["confusion_agreement"]:
             notes.append(f"confusion/{eng}: the spatial reference agrees on {100 * k.agreement:.0f} % "
-                         "of the configurations (< 95 %).")
+                         f"of the configurations (goal {100 * GOALS['confusion_agreement']:.0f} %).")
     return notes

@@ -16,6 +16,7 @@ Files of an output folder and their records:
 ``stable/<k>_<engine>``            :class:`StablePoint`
 ``confusion/<k>_<engine>``         :class:`PerturbedConfiguration`
 ``stiffness.json``                 :class:`StiffnessStudy`
+``design/nb<n_b>_<engine>``        :class:`DesignPoint` (TL against n_b)
 ``videos/*.json``                  :class:`VideoRender`
 any task that raised               :class:`TaskFailure` (its arguments, the message, the traceback)
 =================================  ==========================================
@@ -37,7 +38,7 @@ from ..energy.curves import CurvePoint
 from ..ramps import Event, EventKind
 
 __all__ = ["Status", "Curve", "Variant", "RampEvent", "RampCase", "StablePoint", "PerturbedConfiguration",
-           "StiffnessRow", "StiffnessStudy", "VideoRender", "TaskFailure", "ReferenceCurves", "IdentifiedStiffness",
+           "StiffnessRow", "StiffnessStudy", "VideoRender", "DesignPoint", "TaskFailure", "ReferenceCurves", "IdentifiedStiffness",
            "Manifest", "TaskRecord", "task_record_from_json", "read_record", "RecordError"]
 
 
@@ -228,21 +229,27 @@ class StablePoint:
     reference_message: str
     wall_s: float
     error_mm: float | None
+    #: the reference EE with each chain's stiffness identified from the detailed Exudyn chain instead of the
+    #: equivalent-beam formula (None where no identified stiffness was available or that FGSP failed)
+    ee_reference_identified_m: tuple[float, float, float] | None = None
     file: str | None = field(default=None, compare=False)  # where it was read from (not written)
 
     kind: ClassVar[str] = "stable"
 
     def to_json(self) -> dict[str, Any]:
-        return {"index": self.index, "engine": self.engine, "q_deg": list(self.q_deg), "sigma_deg": self.sigma_deg,
-                "delta_deg": self.delta_deg, "converged": self.converged, "message": self.message,
-                "ee_engine_m": list(self.ee_engine_m), "ee_reference_m": _list(self.ee_reference_m),
-                "reference_message": self.reference_message, "wall_s": self.wall_s, "error_mm": self.error_mm}
+        d = {"index": self.index, "engine": self.engine, "q_deg": list(self.q_deg), "sigma_deg": self.sigma_deg,
+             "delta_deg": self.delta_deg, "converged": self.converged, "message": self.message,
+             "ee_engine_m": list(self.ee_engine_m), "ee_reference_m": _list(self.ee_reference_m),
+             "reference_message": self.reference_message, "wall_s": self.wall_s, "error_mm": self.error_mm}
+        if self.ee_reference_identified_m is not None:
+            d["ee_reference_identified_m"] = list(self.ee_reference_identified_m)
+        return d
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "StablePoint":
         return cls(int(d["index"]), d["engine"], _vec(d["q_deg"]), d["sigma_deg"], d["delta_deg"],
                    bool(d["converged"]), d["message"], _vec(d["ee_engine_m"]), _vec(d["ee_reference_m"]),
-                   d["reference_message"], d["wall_s"], d["error_mm"])
+                   d["reference_message"], d["wall_s"], d["error_mm"], _vec(d.get("ee_reference_identified_m")))
 
 
 # ------------------------------------------------------------------------------------ perturbed configurations
@@ -291,6 +298,66 @@ class PerturbedConfiguration:
         return cls(int(d["index"]), d["engine"], _vec(d["q_deg"]), d["sigma_deg"], d["delta_deg"], str(d["region"]),
                    {Variant(k): v for k, v in d["reference_stable"].items()}, d["engine_stable"], d["delta_pz_mm"],
                    Status(d["status"]), d["message"], d["wall_s"], d.get("engine_stable_dynamic"))
+
+
+# ------------------------------------------------------------------------------------------- design sweep
+@dataclass(frozen=True)
+class DesignPoint:
+    """One engine at one number of spacers n_b (paper Fig. 15): its TL on the symmetric opening and a stable point.
+
+    ``tl_delta_deg``: delta (deg) of the engine's out-of-plane eigenvalue crossing on the opening ramp at
+    ``sigma_deg`` over ``ramp_delta_deg`` (None: no crossing on the ramp); ``reference_tl_delta_deg`` and
+    ``paper_tl_delta_deg``: where the reference model puts TL with the case's primary reading and the
+    paper's (None: it predicts none below 179.5 deg). ``stable_error_mm``: |EE engine - reference| at
+    ``stable_q_deg`` (None if either did not converge). ``status``: ``event`` (a crossing), ``no_event``
+    (the ramp completed without one), ``failed``; ``message`` says why.
+    """
+
+    n_b: int
+    engine: str
+    sigma_deg: float
+    status: Status
+    message: str
+    tl_delta_deg: float | None
+    reference_tl_delta_deg: float | None
+    paper_tl_delta_deg: float | None
+    ramp_delta_deg: tuple[float, float]
+    stable_q_deg: tuple[float, float] | None
+    stable_error_mm: float | None
+    wall_s: float
+    file: str | None = field(default=None, compare=False)  # where it was read from (not written)
+
+    kind: ClassVar[str] = "design"
+    index = property(lambda self: self.n_b, doc="n_b (the design sweep is indexed by it)")
+
+    @property
+    def tl_difference_deg(self) -> float | None:
+        """Engine minus reference TL delta (deg), where both have one."""
+        if self.tl_delta_deg is None or self.reference_tl_delta_deg is None:
+            return None
+        return self.tl_delta_deg - self.reference_tl_delta_deg
+
+    @property
+    def agrees(self) -> bool | None:
+        """Does the engine find TL where the reference predicts it, and none where it predicts none?
+        (None when the engine did not finish.)"""
+        if self.status is Status.FAILED:
+            return None
+        return (self.tl_delta_deg is None) == (self.reference_tl_delta_deg is None)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"n_b": self.n_b, "engine": self.engine, "sigma_deg": self.sigma_deg, "status": self.status.value,
+                "message": self.message, "tl_delta_deg": self.tl_delta_deg,
+                "reference_tl_delta_deg": self.reference_tl_delta_deg, "paper_tl_delta_deg": self.paper_tl_delta_deg,
+                "ramp_delta_deg": list(self.ramp_delta_deg), "stable_q_deg": _list(self.stable_q_deg),
+                "stable_error_mm": self.stable_error_mm, "wall_s": self.wall_s}
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, Any]) -> "DesignPoint":
+        return cls(int(d["n_b"]), d["engine"], float(d["sigma_deg"]), Status(d["status"]), d["message"],
+                   _opt_float(d["tl_delta_deg"]), _opt_float(d["reference_tl_delta_deg"]),
+                   _opt_float(d["paper_tl_delta_deg"]), _vec(d["ramp_delta_deg"]), _vec(d["stable_q_deg"]),
+                   _opt_float(d["stable_error_mm"]), float(d["wall_s"]))
 
 
 # ---------------------------------------------------------------------------------------------- stiffness
@@ -397,13 +464,14 @@ class TaskFailure:
 #: file it writes; the records do not carry it (the runner checks it before reading a record).
 FINGERPRINT = "fingerprint"
 
-TaskRecord = Union[RampCase, StablePoint, PerturbedConfiguration, StiffnessStudy, VideoRender, TaskFailure]
+TaskRecord = Union[RampCase, StablePoint, PerturbedConfiguration, StiffnessStudy, VideoRender, DesignPoint,
+                   TaskFailure]
 _BY_KIND: dict[str, type] = {c.kind: c for c in (RampCase, StablePoint, PerturbedConfiguration, StiffnessStudy,
-                                                 VideoRender)}
+                                                 VideoRender, DesignPoint)}
 
 
 def task_record_from_json(kind: str, d: Mapping[str, Any]) -> TaskRecord:
-    """The record of a task file of ``kind`` ("curve", "stable", "confusion", "stiffness", "video")."""
+    """The record of a task file of ``kind`` ("curve", "stable", "confusion", "stiffness", "video", "design")."""
     if not isinstance(d, Mapping):
         raise RecordError("result file is not a JSON object")
     if TaskFailure.is_failure(d):

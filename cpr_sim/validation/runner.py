@@ -36,9 +36,10 @@ from ..ramps import Event
 from .cases import ValidationCase, load_case
 from ..energy.curves import reference_state, trace_curves
 from ..paths import APPROACH_DELTA_DEG, approach_waypoints, sd_to_q
+from .convergence import model_fingerprints
 from .engines import engine
 from .metrics import Summary, closest_point, e_m, e_p
-from .records import (Curve, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase, RampEvent,
+from .records import (Curve, DesignPoint, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase, RampEvent,
                       ReferenceCurves, StablePoint, Status, StiffnessRow, StiffnessStudy, TaskFailure,
                       Variant, VideoRender)
 
@@ -51,7 +52,8 @@ log = logging.getLogger("cpr_sim")
 __all__ += ["versions", "validation_fingerprint", "RESULT_PATHS"]
 
 #: What a validation run writes into its folder (``--force`` removes exactly these before recomputing).
-RESULT_PATHS = ("cases", "stable", "confusion", "videos", "reference", "stiffness.json", "summary.json",
+RESULT_PATHS = ("cases", "stable", "confusion", "videos", "design", "reference", "stiffness.json", "summary.json",
+                "error_budget.json",
                 "manifest.json", "report.html", "report.md")
 
 
@@ -68,7 +70,7 @@ def validation_fingerprint(case: ValidationCase) -> dict:
 # --------------------------------------------------------------------------- tasks
 @dataclass(frozen=True)
 class Task:
-    kind: str           # "curve" | "stable" | "confusion" | "stiffness" | "video"
+    kind: str           # "curve" | "stable" | "confusion" | "stiffness" | "video" | "design"
     key: str            # output file, relative to the output folder
     args: dict
 
@@ -128,6 +130,9 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
                 tasks.append(Task("confusion", f"confusion/{k:02d}_{eng}.json",
                                   {"index": k, "sigma": s, "delta": d, "region": region, "engine": eng}))
             k += 1
+    for nb in case.design.nb:
+        for eng in case.design.engines_at(case.engines, nb):
+            tasks.append(Task("design", f"design/nb{nb:02d}_{eng}.json", {"index": nb, "n_b": nb, "engine": eng}))
     if case.stiffness_nb:
         tasks.append(Task("stiffness", "stiffness.json", {"nb": list(case.stiffness_nb)}))
     if case.video and "mujoco" in case.engines and case.t2a.count:
@@ -232,18 +237,42 @@ def _curve_errors(case: ValidationCase, curves: ReferenceCurves, res: RampCase, 
     return replace(res, **upd)
 
 
+def _identified_stiffness(out: Path) -> dict | None:
+    """The chains' stiffness identified from the detailed Exudyn chain in this run (None if not identified)."""
+    path = out / "reference" / "identified_stiffness.json"
+    if not path.is_file():
+        return None
+    return dict(IdentifiedStiffness.from_json(read_json(path, expect=dict)).chains_nm2)
+
+
 def _task_stable(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> StablePoint:
     from ..energy import build_model
+    from ..energy.robot import model_with_stiffness
 
     q = sd_to_q(a["sigma"], a["delta"])
     robot = case.robot()
     ref = reference_state(build_model(robot, variant=case.variant), q, a["sigma"])
+    ident = _identified_stiffness(out)
+    ee_ident = None
+    if ident is not None:   # the equivalent beam's share of the difference (the error budget)
+        ri = reference_state(model_with_stiffness(robot, case.variant, ident), q, a["sigma"])
+        ee_ident = tuple(float(x) for x in ri.ee_position) if ri.success else None
     t0 = time.perf_counter()
     st = engine(a["engine"]).settle(robot, np.radians(q), approach=approach_waypoints(a["sigma"]))
     error = e_m(st.ee_position_m, ref.ee_position) if ref.success and st.converged else None
     return StablePoint(a["index"], a["engine"], tuple(q), a["sigma"], a["delta"], bool(st.converged), st.message,
                        tuple(st.ee_position_m), tuple(ref.ee_position) if ref.success else None, ref.message,
-                       time.perf_counter() - t0, error)
+                       time.perf_counter() - t0, error, ee_ident)
+
+
+def _task_design(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> DesignPoint:
+    """TL on the case's opening and one stable point at ``a["n_b"]`` spacers (:mod:`.design_sweep`)."""
+    from .design_sweep import design_point
+
+    stable = (sd_to_q(case.stable_sigma_deg[0], case.stable_delta_deg[0])
+              if case.stable_sigma_deg and case.stable_delta_deg else None)
+    return design_point(case.robot(), case.robot_paper(), case.variant, a["engine"], a["n_b"], case.design,
+                        None if stable is None else tuple(stable))
 
 
 def _task_confusion(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> PerturbedConfiguration:
@@ -318,7 +347,7 @@ def _task_video(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dic
 
 
 _TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
-                               "stiffness": _task_stiffness, "video": _task_video}
+                               "stiffness": _task_stiffness, "video": _task_video, "design": _task_design}
 
 
 def execute(case_source: str, out_dir: str, task: Task, digest: str) -> str:
@@ -449,7 +478,8 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
                             tuple(case.engines), {"name": robot.name, "path": str(case.robot_path),
                                                   "parameters": [list(r) for r in robot.parameter_table()]},
                             versions(), {"variant": case.variant, "torsion_reading": case.torsion_reading,
-                                         "paper_reading": case.paper_reading}, extra={"fingerprint": fp})
+                                         "paper_reading": case.paper_reading},
+                            extra={"fingerprint": fp, "model_fingerprints": model_fingerprints(robot)})
         write_json(out / "manifest.json", manifest.to_json())
         digest = fp["digest"]
         curves = _curves(case, out, progress, digest)

@@ -92,13 +92,13 @@ def test_write_report_files_and_html(results_dir):
     assert "mujoco" not in s6 or "not run" in s6
     s7 = _section(page, 7)
     assert "Eq. 15 literal" in s7 and "0.917" in s7
-    s8 = _section(page, 8)
-    assert FAILED_MESSAGE in s8 and NO_EVENT_MESSAGE in s8 and "cases/T2a_03_mujoco.json" in s8
-    assert STABLE_FAILED_MESSAGE in s8 and "stable/03_mujoco.json" in s8 and "<summary>traceback</summary>" in s8
-    assert 'href="videos/T2a_00_mujoco.mp4"' in _section(page, 9) and "240 frames" in _section(page, 9)
+    s10f = _section(page, 10)
+    assert FAILED_MESSAGE in s10f and NO_EVENT_MESSAGE in s10f and "cases/T2a_03_mujoco.json" in s10f
+    assert STABLE_FAILED_MESSAGE in s10f and "stable/03_mujoco.json" in s10f and "<summary>traceback</summary>" in s10f
+    assert 'href="videos/T2a_00_mujoco.mp4"' in _section(page, 11) and "240 frames" in _section(page, 11)
     # the notes are the summary's (metrics): a TL ramp without event, a failed T2a ramp
-    s10 = _section(page, 10)
-    assert "TL/exudyn: 1 of 2 ramps produced no TL event" in s10 and "T2a/mujoco: 1 of 4 ramps" in s10
+    s12 = _section(page, 12)
+    assert "TL/exudyn: 1 of 2 ramps produced no TL event" in s12 and "T2a/mujoco: 1 of 4 ramps" in s12
 
 
 def test_markdown_report(results_dir):
@@ -145,7 +145,7 @@ def test_missing_parts_say_not_run(tmp_path):
     (d / "manifest.json").write_text(json.dumps(man))
     out = write_report(d)
     page = out["html"].read_text()
-    for k in (5, 6, 7, 9):
+    for k in (5, 6, 7, 8, 11):
         assert "not run in this case" in _section(page, k), k
     s4 = _section(page, 4)
     assert "exudyn on T2a: not run in this case" in s4 and "exudyn on TL: not run in this case" in s4
@@ -167,8 +167,8 @@ def test_empty_and_broken_results(tmp_path):
     d = make_results_dir(tmp_path / "run")
     (d / "cases" / "TL_00_mujoco.json").write_text("{ truncated")
     page = write_report(d)["html"].read_text()
-    s8 = _section(page, 8)
-    assert "cases/TL_00_mujoco.json" in s8 and "unreadable result file" in s8
+    s10f = _section(page, 10)
+    assert "cases/TL_00_mujoco.json" in s10f and "unreadable result file" in s10f
     # a stiffness task that raised (the runner's failure record) and a confusion case without reference label
     (d / "stiffness.json").write_text(json.dumps(TaskFailure(
         {"nb": [8]}, "TEST DATA: ImportError: no identify module", "Traceback ...", 0.1).to_json()))
@@ -177,7 +177,7 @@ def test_empty_and_broken_results(tmp_path):
     (d / "confusion" / "00_exudyn.json").write_text(json.dumps(c))
     page = write_report(d)["html"].read_text()
     assert "TEST DATA: ImportError: no identify module" in _section(page, 7)
-    assert "stiffness.json" in _section(page, 8)
+    assert "stiffness.json" in _section(page, 10)
     assert "agreement 100.0 % (1 of 1); 1 without a reference label" in _section(page, 6)
     with pytest.raises(FileNotFoundError):
         write_report(tmp_path / "nowhere")
@@ -281,7 +281,7 @@ def test_strict_exits_1_when_a_goal_is_missed(results_dir, capsys, monkeypatch):
     import argparse
 
     args = argparse.Namespace(case="quick", out=results_dir, jobs=1, scheduler=None, quiet=True, force=False,
-                              scheduler_timeout=1.0, strict=True, figure_formats=[])
+                              scheduler_timeout=1.0, strict=True, figure_formats=[], convergence=None)
     missed = any(v["verdict"] == "missed" for v in summary.to_json()["verdict"])
     assert validate_cmds._validate(args) == (1 if missed else 0)
     out = capsys.readouterr().out

@@ -36,6 +36,8 @@ from markupsafe import Markup
 
 from ...plots import figure_paths, save_figure
 from ...plots import validation as figures
+from ...io import write_json
+from ..budget import error_budget, load_convergence
 from .csvs import write_csvs
 from .results import Results, load_results
 from .sections import TOC, ReportContext, write_sections
@@ -48,10 +50,12 @@ FIGURE_CAPTIONS = {
     "curve_errors": "Errors per configuration along T2a and TL, per engine.",
     "stable_points": "Stable points in the joint space, coloured by the EE disagreement with the reference model.",
     "confusion": "Perturbed configurations in the joint space, coloured by agreement with each reference variant.",
+    "design_sweep": "TL against the number of spacers n_b (the trend of the paper's Fig. 15) in the reference "
+                    "model (both readings) and each engine, and the engines' stable-point error at each n_b.",
 }
 _FIGURES = {"js_map": figures.figure_js_map, "ws_map": figures.figure_ws_map,
             "curve_errors": figures.figure_curve_errors, "stable_points": figures.figure_stable_points,
-            "confusion": figures.figure_confusion}
+            "confusion": figures.figure_confusion, "design_sweep": figures.figure_design_sweep}
 
 
 def _make_figures(r: Results, fig_dir: Path, formats: Sequence[str] = ()
@@ -99,12 +103,15 @@ def _videos(r) -> dict[str, bytes]:
 
 
 def write_report(out_dir: str | Path, *, command: str | None = None,
-                 figure_formats: Sequence[str] = ()) -> dict[str, Path]:
+                 figure_formats: Sequence[str] = (), convergence: str | Path | None = None) -> dict[str, Path]:
     """Write report.html, report.md, figures/*.png and the CSVs into ``out_dir`` from its records.
 
     ``command`` (optional) is the command line that asked for the report; the run's own command comes
     from manifest.json. ``figure_formats``: also write each figure in these formats ("svg", "pdf")
-    beside its PNG (the page embeds the PNG). Returns the written paths: keys ``html``, ``markdown``,
+    beside its PNG (the page embeds the PNG). ``convergence``: a convergence study (``cpr-sim convergence``
+    folder or its convergence.json) for the error budget's discretisation parts (default: the packaged
+    study whose fingerprints match the run, if any); the budget is also written as ``error_budget.json``.
+    Returns the written paths: keys ``html``, ``markdown``, ``error_budget``,
     ``t2a_cases``, ``tl_cases``, ``stable_points``, ``confusion``, ``figure_<name>`` for each figure and
     ``figure_<name>_<format>`` for each further format.
     """
@@ -113,8 +120,10 @@ def write_report(out_dir: str | Path, *, command: str | None = None,
         raise FileNotFoundError(f"no results directory {out_dir}")
     r = load_results(out_dir)
     figure_paths(out_dir / "figures" / "x.png", figure_formats)     # an unknown format fails before any work
+    conv = None if convergence is None else load_convergence(convergence)
+    budget = error_budget(r, conv, None if convergence is None else f"the convergence study in {convergence}")
     captions, fig_paths, fig_errors = _make_figures(r, out_dir / "figures", figure_formats)
-    doc = write_sections(r, ReportContext(command, captions, fig_errors))
+    doc = write_sections(r, ReportContext(command, captions, fig_errors, budget))
     title = f"cpr_sim cross-model validation — {r.robot_name}"
     images = {n: p.read_bytes() for n, p in fig_paths.items()}
     stills = _stills(r)
@@ -129,7 +138,8 @@ def write_report(out_dir: str | Path, *, command: str | None = None,
     md_path = out_dir / "report.md"
     md_path.write_text(env.get_template("report.md.j2").render(title=title, body=doc.to_md(md_images)),
                        encoding="utf-8")
-    out = {"html": html_path, "markdown": md_path}
+    out = {"html": html_path, "markdown": md_path,
+           "error_budget": write_json(out_dir / "error_budget.json", budget.to_json())}
     out.update(write_csvs(r))
     out.update({f"figure_{n}": p for n, p in fig_paths.items()})
     out.update({f"figure_{n}_{q.suffix[1:]}": q for n, p in fig_paths.items()

@@ -13,7 +13,7 @@ from functools import cached_property
 from pathlib import Path
 
 from ..metrics import Summary, summarize_records, variants_present
-from ..records import (Curve, Manifest, PerturbedConfiguration, RampCase, RecordError, ReferenceCurves, StablePoint,
+from ..records import (Curve, DesignPoint, Manifest, PerturbedConfiguration, RampCase, RecordError, ReferenceCurves, StablePoint,
                        StiffnessStudy, TaskFailure, Variant, VideoRender, read_record, task_record_from_json)
 
 __all__ = ["Results", "load_results", "check_result_files"]
@@ -34,6 +34,7 @@ class Results:
     videos: tuple[str, ...] = ()                      # relative paths of videos/*.mp4
     stills: tuple[str, ...] = ()                      # relative paths of the video stills (PNG)
     video_tasks: tuple[VideoRender | TaskFailure, ...] = ()
+    design: tuple[DesignPoint | TaskFailure, ...] = ()      # the design sweep (TL against n_b), by n_b
     load_errors: tuple[tuple[str, str], ...] = ()     # (relative path, message)
 
     @cached_property
@@ -73,7 +74,8 @@ class Results:
 
 
 #: the task folders of a validation run and the record kind of their files
-TASK_FOLDERS = (("cases", "curve"), ("stable", "stable"), ("confusion", "confusion"), ("videos", "video"))
+TASK_FOLDERS = (("cases", "curve"), ("stable", "stable"), ("confusion", "confusion"), ("videos", "video"),
+                ("design", "design"))
 
 
 def check_result_files(out_dir: str | Path) -> None:
@@ -169,5 +171,6 @@ def load_results(out_dir: str | Path) -> Results:
     stable = sorted(_read_dir(out_dir, "stable", "stable", errors), key=_index_key)
     confusion = sorted(_read_dir(out_dir, "confusion", "confusion", errors), key=_index_key)
     videos, stills, video_tasks = _videos(out_dir, errors)
+    design = sorted(_read_dir(out_dir, "design", "design", errors), key=lambda d: (d.index or 0, str(d.engine)))
     return Results(out_dir, manifest, curves or ReferenceCurves({}), tuple(cases), tuple(stable), tuple(confusion),
-                   stiffness, wall, videos, stills, tuple(video_tasks), tuple(errors))
+                   stiffness, wall, videos, stills, tuple(video_tasks), tuple(design), tuple(errors))

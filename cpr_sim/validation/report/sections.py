@@ -1,4 +1,4 @@
-"""The ten sections of the validation report, each written into a :class:`~.document.Doc` from the records.
+"""The sections of the validation report, each written into a :class:`~.document.Doc` from the records.
 
 Every number shown comes from :mod:`cpr_sim.validation.metrics` (through
 :attr:`Results.summary <cpr_sim.validation.report.results.Results.summary>`)
@@ -15,7 +15,8 @@ from typing import Any
 from ..metrics import GOALS, PAPER_COUNTS, PAPER_STABLE_EM_MM, PAPER_TABLES, Failure, confusion_counts, failures, \
     region_counts
 from ..metrics import verdicts
-from ..records import Curve, RampCase, StablePoint, Status, StiffnessStudy, TaskFailure, VideoRender
+from ..budget import ErrorBudget
+from ..records import Curve, DesignPoint, RampCase, StablePoint, Status, StiffnessStudy, TaskFailure, VideoRender
 from .document import Cell, Doc, Table, fmt, fmt_vec, num, sci
 from .results import Results
 
@@ -27,7 +28,7 @@ STATS = (("mean", "Mean"), ("median", "Median"), ("max", "Max"), ("std", "Std"))
 #: (anchor, text) of the table of contents, in section order.
 TOC = (("provenance", "provenance"), ("parameters", "parameters"), ("maps", "maps"), ("tables", "tables"),
        ("stable", "stable points"), ("confusion", "stability"), ("stiffness", "stiffness"),
-       ("failures", "failures"), ("videos", "videos"), ("notes", "notes"))
+       ("design", "design sweep"), ("budget", "error budget"), ("failures", "failures"), ("videos", "videos"), ("notes", "notes"))
 
 
 def _flatten(d, prefix="") -> list[tuple[str, Any]]:
@@ -373,16 +374,110 @@ def section_stiffness(doc: Doc, r: Results, ctx: "ReportContext") -> None:
         doc.ul(list(st.notes))
 
 
-# -------------------------------------------------------------------------------------------- 8. failures
+# ----------------------------------------------------------------------------------------- 8. design sweep
+def section_design(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "8. Design sweep: TL against the number of spacers (paper Fig. 15)", "design")
+    pts = [d for d in r.design if isinstance(d, DesignPoint)]
+    if not r.design:
+        doc.p("Design sweep (the case's [design_sweep] nb): " + NOT_RUN + ".", cls="notrun")
+        return
+    sig = pts[0].sigma_deg if pts else -90.0
+    doc.p(f"The paper's design conclusion — more spacers per chain remove the out-of-plane buckling TL — checked "
+          f"by the detailed models: for each n_b, δ of TL on the opening at σ = {sig:g}° in the reference model "
+          f"(the case's reading, {r.primary_reading}, and the paper's literal Eq. 15, {r.paper_reading}, whose "
+          "trend is the paper's Fig. 15) and each engine's out-of-plane eigenvalue crossing on a static / "
+          "quasi-static ramp from 8° before the reference's TL to 10° past it (where the reference predicts none: "
+          "150° to 179.5°, where the clamps meet). Last column: the engines' EE error against the reference at "
+          "one stable point with the same n_b.")
+    nbs = sorted({d.n_b for d in pts})
+    engines = [e for e in r.engines if any(d.engine == e for d in pts)]
+    by = {(d.n_b, d.engine): d for d in pts}
+    rows = []
+    for nb in nbs:
+        any_d = next(d for d in pts if d.n_b == nb)
+        cells = [str(nb), fmt(any_d.reference_tl_delta_deg) if any_d.reference_tl_delta_deg is not None else "none",
+                 fmt(any_d.paper_tl_delta_deg) if any_d.paper_tl_delta_deg is not None else "none"]
+        for e in engines:
+            d = by.get((nb, e))
+            if d is None:
+                cells += [Cell("not run", "notrun"), "—", "—"]
+                continue
+            tl = "failed" if d.status is Status.FAILED else (fmt(d.tl_delta_deg) if d.tl_delta_deg is not None
+                                                            else "none")
+            agree = {True: ("agrees", "ok"), False: ("disagrees", "miss"), None: ("—", None)}[d.agrees]
+            diff = d.tl_difference_deg
+            cells += [Cell(tl, None if d.status is not Status.FAILED else "fail"),
+                      Cell([("b", agree[0])] + ([f" ({diff:+.2f}°)"] if diff is not None else []), agree[1]),
+                      fmt(d.stable_error_mm)]
+        rows.append(cells)
+    groups = [("", 3)] + [(e, 3) for e in engines]
+    cols = ["n_b", f"reference TL δ [deg]", f"paper reading TL δ [deg]"] + \
+           ["TL δ [deg]", "with the reference", "stable point [mm]"] * len(engines)
+    doc.table(Table(cols, rows, groups=groups, caption=f"TL on the opening at σ = {sig:g}° against n_b"))
+    agreed = [d for d in pts if d.agrees is True]
+    decided = [d for d in pts if d.agrees is not None]
+    diffs = [abs(d.tl_difference_deg) for d in pts if d.tl_difference_deg is not None]
+    doc.p([("b", f"{len(agreed)} of {len(decided)}"), " engine runs agree with the reference on whether there is TL"
+           + (f"; where both find it, the engines' TL lies within {max(diffs):.2f}° of the reference's "
+              f"(mean {sum(diffs) / len(diffs):.2f}°)" if diffs else "") + "."])
+    skipped = [(nb, e) for nb in nbs for e in r.engines if e in ("mujoco", "exudyn") and (nb, e) not in by
+               and not any(isinstance(x, TaskFailure) and x.args.get("n_b") == nb and x.engine == e
+                           for x in r.design)]
+    if skipped:
+        doc.p("Not run (the case's max_nb): " + ", ".join(f"{e} at n_b = {nb}" for nb, e in skipped) + ".",
+              cls="notrun")
+    if "design_sweep" in ctx.figures:
+        doc.img("design_sweep", ctx.figures["design_sweep"])
+
+
+# ----------------------------------------------------------------------------------------- 9. error budget
+def section_budget(doc: Doc, r: Results, ctx: "ReportContext") -> None:
+    doc.h(2, "9. Error budget: where the reference–engine difference comes from", "budget")
+    b: ErrorBudget | None = ctx.budget
+    if b is None or not b.columns:
+        doc.p("Error budget: " + NOT_RUN + " (no engine results).", cls="notrun")
+        return
+    doc.p("For each engine, the measured mean difference from the reference (stable points: EE position in mm; "
+          "T2a and TL: e_q in deg) beside the parts it splits into, each measured on its own. Parts: the "
+          "reference's and the engine's discretisation (default against the converged limit, from the convergence "
+          "study; δ errors × √2 as motor angles: an upper estimate), and the equivalent beam (the formula against "
+          "each chain's stiffness identified on the detailed Exudyn chain, this run). Beside them: how far the "
+          "engines are apart (what the detailed models leave open between themselves) and, for ramps, the "
+          "dynamic observation's lag past the linearised crossing (context: the goals use the linearised "
+          "criterion). 'Unexplained' is what the parts cannot account for even when they add.",
+          cls=None)
+    doc.p(f"Discretisation errors from {b.convergence_source}.", cls="context")
+    names = ["reference discretisation", "engine discretisation", "equivalent beam", "engine against engine",
+             "detection method (dynamic − linearised)"]
+    cols = [Cell("quantity", "l"), Cell("engine", "l"), "measured mean", "max", "n"] + names + \
+           ["sum of the parts", "unexplained"]
+    rows = []
+    for c in b.columns:
+        unit = f" {c.unit}"
+        cells = [Cell(c.quantity, "l"), Cell(c.engine, "l"), fmt(c.measured_mean) + unit if c.measured_mean is not None
+                 else "—", fmt(c.measured_max), str(c.n)]
+        for n in names:
+            t = c.term(n)
+            cells.append("n/a" if t is None else ("—" if t.value is None else fmt(t.value)))
+        cells += [fmt(c.parts_sum), Cell(fmt(c.unexplained), None if not c.unexplained else "miss")]
+        rows.append(cells)
+    doc.table(Table(cols, rows, caption="Error budget (mm for stable points, deg for T2a and TL)"))
+    sub = Doc()
+    sub.ul([[("b", f"{c.quantity}, {c.engine}, {t.name}: "), ("—" if t.value is None else fmt(t.value)),
+             f" — {t.source}" + (f" (n = {t.n})" if t.n else "")] for c in b.columns for t in c.terms])
+    doc.details("How each part was measured", sub)
+
+
+# -------------------------------------------------------------------------------------------- 10. failures
 def report_failures(r: Results, extra_errors=()) -> list[Failure]:
     """Every result of ``r`` that did not complete (:func:`cpr_sim.validation.metrics.failures`)."""
     stiffness = [r.stiffness] if r.stiffness is not None else []
-    return failures([*r.cases, *r.stable, *r.confusion, *stiffness, *r.video_tasks],
+    return failures([*r.cases, *r.stable, *r.confusion, *stiffness, *r.video_tasks, *r.design],
                     [*r.load_errors, *extra_errors])
 
 
 def section_failures(doc: Doc, r: Results, ctx: "ReportContext") -> None:
-    doc.h(2, "8. Failures", "failures")
+    doc.h(2, "10. Failures", "failures")
     f = report_failures(r, ctx.errors)
     if not f:
         doc.p("None: every case completed (status “completed” or “event”), every stable point converged and "
@@ -417,7 +512,7 @@ def _still_caption(still: str, v: VideoRender) -> str:
 
 
 def section_videos(doc: Doc, r: Results, ctx: "ReportContext") -> None:
-    doc.h(2, "9. Videos", "videos")
+    doc.h(2, "11. Videos", "videos")
     shown: set[str] = set()
     for v in r.video_tasks:
         if isinstance(v, TaskFailure):
@@ -443,7 +538,7 @@ def section_videos(doc: Doc, r: Results, ctx: "ReportContext") -> None:
 
 # ----------------------------------------------------------------------------------------------- 10. notes
 def section_notes(doc: Doc, r: Results, ctx: "ReportContext") -> None:
-    doc.h(2, "10. Why we miss the goal where we do", "notes")
+    doc.h(2, "12. Why we miss the goal where we do", "notes")
     notes = r.summary.notes
     if not notes:
         doc.p("No notes: every goal of this validation is met.", cls="notrun")
@@ -457,15 +552,17 @@ def section_notes(doc: Doc, r: Results, ctx: "ReportContext") -> None:
 class ReportContext:
     """What the sections need besides the records: the report command, figure captions, figure errors."""
 
-    def __init__(self, command: str | None, figures: Mapping[str, str], errors=()):
+    def __init__(self, command: str | None, figures: Mapping[str, str], errors=(), budget: ErrorBudget | None = None):
         self.command = command
         self.figures = dict(figures)
         self.errors = list(errors)
+        self.budget = budget
 
 
 SECTIONS: tuple[Callable[[Doc, Results, ReportContext], None], ...] = (
     section_verdict, section_provenance, section_parameters, section_maps, section_tables, section_stable,
-    section_confusion, section_stiffness, section_failures, section_videos, section_notes)
+    section_confusion, section_stiffness, section_design, section_budget, section_failures, section_videos,
+    section_notes)
 
 #: sections shown collapsed (``<details>``) under their title: long reference material, not results
 COLLAPSED = {section_provenance: "1. How this report was made (command, versions, case settings)",

@@ -1,0 +1,279 @@
+"""The error budget of a validation run: where the reference–engine difference comes from.
+
+For stable points (EE position, mm), T2a and TL (e_q, motor angles, deg)
+and each engine, the measured difference from the reference model is set
+beside the parts it can be split into, each measured on its own:
+
+* **reference discretisation** — the reference model at its default N_f
+  against its converged limit (the convergence study, ``cpr-sim convergence``);
+* **engine discretisation** — the engine at its default nodes / elements per
+  span and time step against its converged limit (the same study);
+* **equivalent beam** — the reference with the equivalent-beam formula
+  (the case's torsion reading) against the reference with each chain's
+  stiffness identified on the detailed Exudyn chain (this run);
+* **engine against engine** — how far MuJoCo and Exudyn are apart at the
+  same configurations (this run): what the detailed models themselves
+  leave open;
+* **detection method** — how far each engine's dynamic observation (snap,
+  out-of-plane departure) lies past its linearised crossing (this run; the
+  goals use the linearised criterion, so this is context, not a part).
+
+The first three are parts of the difference (their sum bounds what they
+explain when they add); the last two are shown beside it. The convergence
+study's δ errors (deg) are converted to motor angles by √2 (a change of δ at
+fixed σ moves q by (+Δδ, −Δδ)): an upper estimate of their effect on e_q.
+A convergence study is used for a model only while its fingerprint (robot
+parameters and the model's default settings) matches the run's
+(:func:`cpr_sim.validation.convergence.model_fingerprints`); otherwise that
+part says "not measured for these inputs" and how to measure it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .metrics import closest_point, stats
+from .records import Curve, RampCase, StablePoint
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .convergence import ConvergenceResult
+    from .report.results import Results
+
+__all__ = ["BudgetTerm", "BudgetColumn", "ErrorBudget", "error_budget", "find_convergence", "load_convergence",
+           "QUANTITIES", "DISCRETISATION_PARAMETERS"]
+
+#: the budget's quantities, their unit and the convergence study's quantity name
+QUANTITIES = (("stable points", "mm", "stable"), ("T2a", "deg", "T2a"), ("TL", "deg", "TL"))
+#: the discretisation parameters of each model in the convergence study (the ramp rate is the dynamic
+#: detection's, not a discretisation of the linearised criterion)
+DISCRETISATION_PARAMETERS = {"reference": ("modes",), "mujoco": ("segments_per_span", "timestep_s"),
+                             "exudyn": ("elements_per_segment",)}
+_NAMES = {"modes": "N_f", "segments_per_span": "nodes per span", "timestep_s": "time step",
+          "elements_per_segment": "elements per span"}
+
+
+@dataclass(frozen=True)
+class BudgetTerm:
+    """One part of the budget: its value (None: not measured, ``source`` says why) and how it was measured."""
+
+    name: str
+    value: float | None
+    source: str
+    part: bool          # a part of the reference–engine difference (else shown beside it)
+    n: int = 0          # cases it rests on (0: a convergence-study value)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"name": self.name, "value": self.value, "source": self.source, "part": self.part, "n": self.n}
+
+
+@dataclass(frozen=True)
+class BudgetColumn:
+    """The budget of one quantity for one engine."""
+
+    quantity: str
+    engine: str
+    unit: str
+    measured_mean: float | None
+    measured_max: float | None
+    n: int
+    terms: tuple[BudgetTerm, ...]
+
+    @property
+    def parts_sum(self) -> float | None:
+        """Sum of the measured parts (None if none is measured)."""
+        v = [t.value for t in self.terms if t.part and t.value is not None]
+        return float(sum(v)) if v else None
+
+    @property
+    def unexplained(self) -> float | None:
+        """How much of the mean difference the measured parts cannot explain even when they add (≥ 0)."""
+        if self.measured_mean is None or self.parts_sum is None:
+            return None
+        return max(0.0, self.measured_mean - self.parts_sum)
+
+    def term(self, name: str) -> BudgetTerm | None:
+        return next((t for t in self.terms if t.name == name), None)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"quantity": self.quantity, "engine": self.engine, "unit": self.unit,
+                "measured_mean": self.measured_mean, "measured_max": self.measured_max, "n": self.n,
+                "parts_sum": self.parts_sum, "unexplained": self.unexplained,
+                "terms": [t.to_json() for t in self.terms]}
+
+
+@dataclass(frozen=True)
+class ErrorBudget:
+    """Every engine's budget for stable points, T2a and TL, and where the discretisation errors came from."""
+
+    columns: tuple[BudgetColumn, ...]
+    convergence_source: str
+
+    def column(self, quantity: str, engine: str) -> BudgetColumn | None:
+        return next((c for c in self.columns if c.quantity == quantity and c.engine == engine), None)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"convergence_source": self.convergence_source, "columns": [c.to_json() for c in self.columns]}
+
+
+# --------------------------------------------------------------------------------------- convergence study
+def load_convergence(path: str | Path) -> "ConvergenceResult":
+    """A convergence study from its ``convergence.json`` (or the folder holding it); one-line errors."""
+    from .convergence import ConvergenceResult
+
+    p = Path(path)
+    if p.is_dir():
+        p = p / "convergence.json"
+    if not p.is_file():
+        raise FileNotFoundError(f"{path}: no convergence study here (expected convergence.json written by "
+                                "cpr-sim convergence --out DIR)")
+    try:
+        return ConvergenceResult.from_json(json.loads(p.read_text()))
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ValueError(f"{p}: not a convergence study of this cpr_sim ({type(exc).__name__}: {exc})") from None
+
+
+def find_convergence(fingerprints: Mapping[str, str]) -> tuple["ConvergenceResult | None", str]:
+    """The packaged convergence study (``cpr_sim/data/convergence``) matching any of the run's model
+    ``fingerprints``, and a description of it (None and why not, if none matches)."""
+    from ..data import packaged, packaged_names
+    from .convergence import ConvergenceResult
+
+    for name in packaged_names("convergence"):
+        res = ConvergenceResult.from_json(json.loads(packaged("convergence", name).read_text()))
+        if any(res.fingerprints.get(m) == fp for m, fp in fingerprints.items()):
+            return res, f"the packaged convergence study {name!r} ({res.command})"
+    return None, "no packaged convergence study matches this robot and these settings"
+
+
+def _discretisation(conv: "ConvergenceResult | None", matches: Mapping[str, bool], model: str, quantity: str,
+                    label: str) -> BudgetTerm:
+    name = "reference discretisation" if model == "reference" else "engine discretisation"
+    if conv is None or not matches.get(model, False):
+        why = ("no convergence study" if conv is None else
+               f"the convergence study was made for other inputs (robot or {model} settings)")
+        return BudgetTerm(name, None, f"not measured for these inputs: {why}; run `cpr-sim convergence --out DIR` "
+                                      f"and `cpr-sim report OUT --convergence DIR`", True)
+    total, bits = 0.0, []
+    scale = 1.0 if quantity == "stable" else math.sqrt(2.0)
+    for par in DISCRETISATION_PARAMETERS[model]:
+        st = conv.study(par, quantity)
+        if st is None or st.default_error is None:
+            continue
+        v = scale * float(st.default_error)
+        total += v
+        bits.append(f"{_NAMES.get(par, par)} {st.default_level:g}: {v:.3g}")
+    if not bits:
+        return BudgetTerm(name, None, f"{label} has no {model} study of {quantity}", True)
+    unit = "mm" if quantity == "stable" else "deg (√2 × the δ error)"
+    return BudgetTerm(name, total, f"default against the converged limit, {label}: " + ", ".join(bits) + f" {unit}",
+                      True)
+
+
+# ------------------------------------------------------------------------------------------------- terms
+def _stable_points(r: "Results", engine: str) -> list[StablePoint]:
+    return [s for s in r.stable if isinstance(s, StablePoint) and s.engine == engine]
+
+
+def _cases(r: "Results", curve: Curve, engine: str) -> list[RampCase]:
+    return [c for c in r.cases if isinstance(c, RampCase) and c.engine == engine and c.curve is curve]
+
+
+def _engine_pair_stable(r: "Results", engine: str) -> BudgetTerm:
+    others = [e for e in r.engines if e != engine]
+    mine = {s.index: s for s in _stable_points(r, engine) if s.converged}
+    d = []
+    for o in others:
+        for s in _stable_points(r, o):
+            if s.converged and s.index in mine:
+                d.append(1e3 * float(np.linalg.norm(np.subtract(mine[s.index].ee_engine_m, s.ee_engine_m))))
+    st = stats(d)
+    return BudgetTerm("engine against engine", st.mean,
+                      f"mean |p_{engine} − p_other| at the same stable points ({', '.join(others) or 'no other engine'})"
+                      + ("" if st.mean is None else f", max {st.max:.3g}"), False, st.n)
+
+
+def _engine_pair_curve(r: "Results", curve: Curve, engine: str) -> BudgetTerm:
+    others = [e for e in r.engines if e != engine]
+    mine = {c.index: c for c in _cases(r, curve, engine) if c.event is not None}
+    d = []
+    for o in others:
+        for c in _cases(r, curve, o):
+            if c.event is not None and c.index in mine:
+                d.append(float(np.linalg.norm(np.subtract(mine[c.index].event.q_critical_deg,
+                                                          c.event.q_critical_deg))))
+    st = stats(d)
+    return BudgetTerm("engine against engine", st.mean,
+                      f"mean ‖q_{engine} − q_other‖ of the same ramps' crossings ({', '.join(others) or 'none'})"
+                      + ("" if st.mean is None else f", max {st.max:.3g}"), False, st.n)
+
+
+def _beam_stable(r: "Results", engine: str) -> BudgetTerm:
+    d = [1e3 * float(np.linalg.norm(np.subtract(s.ee_reference_m, s.ee_reference_identified_m)))
+         for s in _stable_points(r, engine) if s.ee_reference_m is not None and s.ee_reference_identified_m is not None]
+    st = stats(d)
+    src = ("mean |p_ref(formula) − p_ref(identified K)| at the engine's stable points" if d else
+           "not measured: no identified stiffness in this run (it is identified when Exudyn is an engine)")
+    return BudgetTerm("equivalent beam", st.mean, src, True, st.n)
+
+
+def _beam_curve(r: "Results", curve: Curve, engine: str) -> BudgetTerm:
+    ident = r.curves.points("identified", curve)
+    d = []
+    for c in _cases(r, curve, engine):
+        if c.q_t_deg is not None and ident:
+            cp = closest_point(ident, c.q_t_deg)
+            if cp is not None:
+                d.append(cp[2])
+    st = stats(d)
+    src = ("mean distance of q_t (formula curve) from the curve with the identified stiffness" if d else
+           "not measured: no identified-stiffness curve in this run")
+    return BudgetTerm("equivalent beam", st.mean, src, True, st.n)
+
+
+def _detection(r: "Results", curve: Curve, engine: str) -> BudgetTerm:
+    lags = [abs(c.dynamic_lag_deg) for c in _cases(r, curve, engine) if c.dynamic_lag_deg is not None]
+    st = stats(lags)
+    src = ("mean |lag| of the dynamic observation past the linearised crossing along the ramp"
+           + ("" if st.mean is None else f", max {st.max:.3g}") if lags else
+           "no dynamic observation beside a linearised crossing on these ramps")
+    return BudgetTerm("detection method (dynamic − linearised)", st.mean, src, False, st.n)
+
+
+def error_budget(r: "Results", convergence: "ConvergenceResult | None" = None,
+                 convergence_label: str = "") -> ErrorBudget:
+    """The budget of the run ``r``; ``convergence``: a study to take the discretisation errors from (None: the
+    packaged one matching the run's fingerprints, if any)."""
+    run_fp = dict(r.manifest.extra.get("model_fingerprints", {})) if r.manifest else {}
+    if convergence is None:
+        convergence, label = find_convergence(run_fp) if run_fp else (None, "the run recorded no model fingerprints")
+    else:
+        label = convergence_label or f"the convergence study ({convergence.command})"
+    matches = {m: convergence is not None and convergence.fingerprints.get(m) == fp for m, fp in run_fp.items()}
+    cols = []
+    engines = [e for e in r.engines if e != "reference"]
+    for quantity, unit, cq in QUANTITIES:
+        for eng in engines:
+            if cq == "stable":
+                pts = _stable_points(r, eng)
+                st = stats([s.error_mm for s in pts])
+                terms = [_discretisation(convergence, matches, "reference", cq, label),
+                         _discretisation(convergence, matches, eng, cq, label), _beam_stable(r, eng),
+                         _engine_pair_stable(r, eng)]
+            else:
+                curve = Curve(cq)
+                st = stats([c.e_q_deg for c in _cases(r, curve, eng)])
+                terms = [_discretisation(convergence, matches, "reference", cq, label),
+                         _discretisation(convergence, matches, eng, cq, label), _beam_curve(r, curve, eng),
+                         _engine_pair_curve(r, curve, eng), _detection(r, curve, eng)]
+            if st.n == 0 and not any(t.value is not None for t in terms[2:]):
+                continue
+            cols.append(BudgetColumn(quantity, eng, unit, st.mean, st.max, st.n, tuple(terms)))
+    return ErrorBudget(tuple(cols), label)
+
