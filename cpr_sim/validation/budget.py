@@ -253,9 +253,14 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | None" = None,
     run_fp = dict(r.manifest.extra.get("model_fingerprints", {})) if r.manifest else {}
     if convergence is None:
         convergence, label = find_convergence(run_fp) if run_fp else (None, "the run recorded no model fingerprints")
+        matches = {m: convergence is not None and convergence.fingerprints.get(m) == fp for m, fp in run_fp.items()}
     else:
         label = convergence_label or f"the convergence study ({convergence.command})"
-    matches = {m: convergence is not None and convergence.fingerprints.get(m) == fp for m, fp in run_fp.items()}
+        if run_fp:
+            matches = {m: convergence.fingerprints.get(m) == fp for m, fp in run_fp.items()}
+        else:   # a run of an earlier version: the study the user named is taken as given
+            label += " (not checked against the run: it recorded no model fingerprints)"
+            matches = dict.fromkeys(DISCRETISATION_PARAMETERS, True)
     cols = []
     engines = [e for e in r.engines if e != "reference"]
     for quantity, unit, cq in QUANTITIES:

@@ -1,0 +1,101 @@
+"""The error budget from a results folder of known numbers (TEST DATA) and the packaged convergence study."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+
+import pytest
+
+from cpr_sim.data import packaged
+from cpr_sim.validation.budget import error_budget, find_convergence, load_convergence
+from cpr_sim.validation.records import Manifest, ReferenceCurves, StablePoint
+from cpr_sim.validation.report import write_report
+from cpr_sim.validation.report.results import load_results
+
+from .conftest import make_results_dir
+
+PACKAGED = json.loads(packaged("convergence", "rfrfr_prototype").read_text())
+
+
+def _study(model: str, quantity: str, parameter: str) -> float:
+    return next(s["default_error"] for s in PACKAGED["studies"] if s["model"] == model and s["quantity"] == quantity
+                and s["parameter"] == parameter and not s["fixed"])
+
+
+def _budget_dir(tmp_path, fingerprints=None):
+    """The test results folder plus what the budget reads: model fingerprints in the manifest, an identified-
+    stiffness reference 0.7 mm from the formula's at every stable point, identified curves 1 deg of delta off."""
+    d = make_results_dir(tmp_path / "run")
+    man = Manifest.from_json(json.loads((d / "manifest.json").read_text()))
+    extra = {**man.extra, "model_fingerprints": dict(PACKAGED["fingerprints"] if fingerprints is None else fingerprints)}
+    (d / "manifest.json").write_text(json.dumps(replace(man, extra=extra).to_json()))
+    for p in sorted((d / "stable").glob("*.json")):
+        rec = json.loads(p.read_text())
+        if "ee_reference_m" in rec:
+            x, y, z = rec["ee_reference_m"]
+            rec["ee_reference_identified_m"] = [x, y + 0.7e-3, z]
+            p.write_text(json.dumps(rec))
+    curves = ReferenceCurves.from_json(json.loads((d / "reference" / "curves.json").read_text()))
+    ident = {c: tuple(replace(pt, q_deg=(pt.q_deg[0] + 1.0, pt.q_deg[1] - 1.0))
+                      for pt in curves.points("with_rod_torsion", c)) for c in ("T2a", "TL")}
+    (d / "reference" / "curves.json").write_text(json.dumps(ReferenceCurves(
+        {**curves.readings, "identified": {k: v for k, v in ReferenceCurves.from_traced(
+            {"x": ident}).readings["x"].items()}}).to_json()))
+    return d
+
+
+def test_each_part_is_the_number_it_says(tmp_path):
+    b = error_budget(load_results(_budget_dir(tmp_path)))
+    assert "packaged convergence study 'rfrfr_prototype'" in b.convergence_source
+    st = b.column("stable points", "mujoco")
+    # mujoco's stable errors 0.5 / 0.9 / 1.3 mm (index 3 raised), exudyn's 0.2 mm more at the same EE y offsets
+    assert st.measured_mean == pytest.approx(0.9) and st.n == 3
+    assert st.term("engine against engine").value == pytest.approx(0.2)
+    assert st.term("equivalent beam").value == pytest.approx(0.7)
+    assert st.term("reference discretisation").value == pytest.approx(_study("reference", "stable", "modes"))
+    assert st.term("engine discretisation").value == pytest.approx(
+        _study("mujoco", "stable", "segments_per_span") + _study("mujoco", "stable", "timestep_s"))
+    assert st.parts_sum == pytest.approx(sum(t.value for t in st.terms if t.part))
+    assert st.unexplained == pytest.approx(max(0.0, st.measured_mean - st.parts_sum))
+    t2a = b.column("T2a", "exudyn")
+    # crossings apart by (0.3, -0.15)(1 + k) deg on the ramps both engines found (k = 0, 1, 2)
+    assert t2a.term("engine against engine").value == pytest.approx(math.hypot(0.3, 0.15) * 2.0)
+    # delta errors count sqrt(2) times as motor angles
+    assert t2a.term("engine discretisation").value == pytest.approx(
+        math.sqrt(2) * _study("exudyn", "T2a", "elements_per_segment"))
+    # the identified curve lies (1, -1) deg off the formula's: q_t is sqrt(2) deg from it
+    assert t2a.term("equivalent beam").value == pytest.approx(math.sqrt(2.0), rel=0.05)
+    assert t2a.term("detection method (dynamic − linearised)").value is None
+
+
+def test_a_study_of_other_inputs_is_not_used(tmp_path):
+    fp = {m: "0" * 16 for m in PACKAGED["fingerprints"]}
+    r = load_results(_budget_dir(tmp_path, fp))
+    assert find_convergence(fp)[0] is None
+    b = error_budget(r)
+    t = b.column("TL", "mujoco").term("engine discretisation")
+    assert t.value is None and "cpr-sim convergence" in t.source
+    # named explicitly, a study of other inputs is still refused, model by model
+    (tmp_path / "conv.json").write_text(json.dumps(PACKAGED))
+    b = error_budget(r, load_convergence(tmp_path / "conv.json"), "named")
+    assert all(t.value is None for c in b.columns for t in c.terms if t.name.endswith("discretisation"))
+
+
+def test_an_explicit_study_and_the_report(tmp_path):
+    d = _budget_dir(tmp_path)
+    conv = tmp_path / "conv"
+    conv.mkdir()
+    (conv / "convergence.json").write_text(json.dumps(PACKAGED))
+    out = write_report(d, convergence=conv)
+    page = out["html"].read_text()
+    assert 'id="budget"' in page and "the convergence study in" in page
+    data = json.loads(out["error_budget"].read_text())
+    col = next(c for c in data["columns"] if c["quantity"] == "stable points" and c["engine"] == "exudyn")
+    assert col["terms"][2]["name"] == "equivalent beam" and col["terms"][2]["value"] == pytest.approx(0.7)
+    with pytest.raises(FileNotFoundError, match="no convergence study"):
+        load_convergence(tmp_path / "nowhere")
+    (tmp_path / "bad.json").write_text("{}")
+    with pytest.raises(ValueError, match="not a convergence study"):
+        load_convergence(tmp_path / "bad.json")
