@@ -43,7 +43,7 @@ from .records import (Curve, DesignPoint, IdentifiedStiffness, Manifest, Perturb
                       ReferenceCurves, StablePoint, Status, StiffnessRow, StiffnessStudy, TaskFailure,
                       Variant, VideoRender)
 
-__all__ = ["Task", "plan_tasks", "run_validation", "write_json", "read_json"]
+__all__ = ["Task", "plan_tasks", "run_validation", "estimated_cost_s", "write_json", "read_json"]
 
 
 log = logging.getLogger("cpr_sim")
@@ -138,6 +138,31 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
     if case.video and "mujoco" in case.engines and case.t2a.count:
         tasks.append(Task("video", "videos/snap_t2a.json", {"sigma": case.t2a.sigmas_deg()[0]}))
     return tasks
+
+
+#: Rough wall time of one unit of each task (s per ramp state, per state and spacer, per task), measured on the
+#: quick case on this 2-core machine at load ~5 (benchmarks/NOTES.md); only their ranking matters: the tasks
+#: are handed to the workers longest first, so that no long task starts last and leaves a core idle.
+_COST_S = {"curve_state": {"mujoco": 4.0, "exudyn": 2.3}, "design_state_per_nb": {"mujoco": 0.3, "exudyn": 0.15},
+           "stable": {"mujoco": 10.0, "exudyn": 4.5}, "confusion": {"mujoco": 25.0, "exudyn": 10.0},
+           "stiffness_per_nb": 60.0, "video": 60.0}
+
+
+def estimated_cost_s(case: ValidationCase, task: Task) -> float:
+    """A rough estimate of ``task``'s wall time (s), for ordering the tasks longest first."""
+    a, eng = task.args, task.args.get("engine", "")
+    if task.kind == "curve":
+        spec = case.t2a if a["curve"] == "T2a" else case.tl
+        states = (spec.start_offset_deg + spec.end_offset_deg) * spec.steps_per_deg
+        return states * _COST_S["curve_state"].get(eng, 1.0)
+    if task.kind == "design":
+        states = 25.0 * case.design.steps_per_deg     # 18 deg around the reference's TL, 29.5 where it has none
+        return states * a["n_b"] * _COST_S["design_state_per_nb"].get(eng, 0.2)
+    if task.kind == "stiffness":
+        return _COST_S["stiffness_per_nb"] * len(a["nb"])
+    if task.kind == "video":
+        return _COST_S["video"]
+    return _COST_S.get(task.kind, {}).get(eng, 5.0)
 
 
 #: Events that mark each curve: the linearised criterion (a limit point, an out-of-plane bifurcation) and
@@ -484,7 +509,9 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
         digest = fp["digest"]
         curves = _curves(case, out, progress, digest)
         tasks = plan_tasks(case, curves)
-        todo = [t for t in tasks if not t.done(out, digest, force=force)]
+        # longest first (each task writes its own file: the order changes no result)
+        todo = sorted((t for t in tasks if not t.done(out, digest, force=force)),
+                      key=lambda t: -estimated_cost_s(case, t))
         bar = progress_bar(len(tasks), f"validation ({case.name})", "task", enabled=progress,
                            initial=len(tasks) - len(todo))
         src = case.ref or case.source

@@ -20,7 +20,7 @@ def test_the_packaged_cases_sweep_n_b():
     quick, full = load_case("quick"), load_case("full")
     assert quick.design.nb == (4, 8, 16) and quick.design.engines_at(quick.engines, 16) == ["mujoco", "exudyn"]
     assert full.design.nb == (4, 8, 16, 32, 50, 64)
-    assert full.design.engines_at(full.engines, 32) == ["exudyn"]     # max_nb: mujoco up to 16
+    assert full.design.engines_at(full.engines, 50) == ["exudyn"]     # max_nb: mujoco up to 32
 
 
 @pytest.mark.parametrize("section, msg", [

@@ -260,3 +260,23 @@ def test_a_curve_case_reports_the_linearised_event_and_keeps_the_dynamic_one(tmp
     assert res.e_q_dynamic_deg == pytest.approx(math.sqrt(2), rel=1e-6)
     back = RampCase.from_json(json.loads(json.dumps(res.to_json())))
     assert back.dynamic_event == res.dynamic_event and back.dynamic_lag_deg == res.dynamic_lag_deg
+
+
+def test_tasks_are_handed_out_longest_first():
+    """The full case's plan sorted by the cost estimate: the design sweep's big n_b and the stiffness study come
+    first, the MuJoCo ramps before Exudyn's, the stable points last (a long task started last idles a core)."""
+    from cpr_sim.validation.records import ReferenceCurves
+    from cpr_sim.energy.curves import CurvePoint
+
+    case = load_case("full")
+    tl = {Curve.TL: tuple(CurvePoint(s, 150.0, (s + 150.0, s - 150.0), (0.0, 0.0, 0.0), "TL")
+                          for s in case.confusion_sigma_deg)}
+    tasks = runner.plan_tasks(case, ReferenceCurves({case.torsion_reading: tl, case.paper_reading: tl}))
+    order = sorted(tasks, key=lambda t: -runner.estimated_cost_s(case, t))
+    head = [(t.kind, t.args.get("n_b")) for t in order[:3]]
+    assert ("design", 64) in head and ("stiffness", None) in head
+    kinds = [t.kind for t in order]
+    assert kinds.index("stiffness") < kinds.index("curve") and kinds[-1] == "stable"
+    curve = [t for t in order if t.kind == "curve"]
+    assert curve[0].args["engine"] == "mujoco" and curve[0].args["curve"] == "TL"
+    assert len(order) == len(tasks) and {t.key for t in order} == {t.key for t in tasks}
