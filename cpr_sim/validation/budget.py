@@ -168,7 +168,10 @@ def _discretisation(conv: "ConvergenceResult | None", matches: Mapping[str, bool
             continue
         v = scale * float(st.default_error)
         total += v
-        bits.append(f"{_NAMES.get(par, par)} {st.default_level:g}: {v:.3g}")
+        diverging = any("not converging" in (e.method or "") for e in st.extrapolations.values())
+        bits.append(f"{_NAMES.get(par, par)} {st.default_level:g}: {v:.3g}"
+                    + (" (NOT converging over the levels studied: the spread of the levels, not an error bound)"
+                       if diverging else ""))
     if not bits:
         return BudgetTerm(name, None, f"{label} has no {model} study of {quantity}", True)
     unit = "mm" if quantity == "stable" else "deg (√2 × the δ error)"
