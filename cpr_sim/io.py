@@ -24,6 +24,7 @@ nothing worth keeping and are recomputed.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -223,21 +224,41 @@ def _digest(value: Any) -> str:
     return hashlib.sha256(json.dumps(_canonical(value), sort_keys=True).encode()).hexdigest()[:16]
 
 
+@functools.lru_cache(maxsize=1)
+def source_digest() -> str:
+    """Digest of the package's own code (every ``.py`` file of ``cpr_sim``, by relative path and content).
+
+    Part of every result's fingerprint, so that a result computed by other code — another release, an
+    edited checkout — is never taken for one of this code: a cache folder of results of other code is
+    refused (or recomputed with ``--force``) instead of silently mixed with new results.
+    """
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for p in sorted(root.rglob("*.py")):
+        h.update(p.relative_to(root).as_posix().encode() + b"\0" + p.read_bytes() + b"\0")
+    return h.hexdigest()[:12]
+
+
 def fingerprint(*, robot: Any = None, grid: Any = None, variant: str | None = None, modes: int | None = None,
-                settings: Any = None, case: Any = None, **extra: Any) -> dict[str, Any]:
+                settings: Any = None, case: Any = None, code: bool = True, **extra: Any) -> dict[str, Any]:
     """The fingerprint of a result's inputs: ``{"parts": {name: digest}, "digest": ..., "labels": {...}}``.
 
     ``robot``: a :class:`~cpr_sim.params.RobotParams` (its parameter values,
     not its path), ``grid``: a :class:`~cpr_sim.maps.flood.Grid` or any
     JSON-able description, ``settings``: a dataclass or mapping, ``case``: a
     mapping; ``extra``: further named inputs (seed, n_b, ...). The package
-    version is always part of it. ``labels`` keeps a readable description
-    of each part for messages.
+    version and the digest of its code (:func:`source_digest`) are part of it
+    unless ``code`` is False (for a fingerprint of the inputs alone, e.g. the
+    one a packaged study is matched by). ``labels`` keeps a readable
+    description of each part for messages.
     """
     from . import __version__
 
-    parts: dict[str, Any] = {"cpr_sim": __version__}
-    labels: dict[str, str] = {"cpr_sim": f"cpr_sim {__version__}"}
+    parts: dict[str, Any] = {}
+    labels: dict[str, str] = {}
+    if code:
+        parts["cpr_sim"] = f"{__version__}+{source_digest()}"
+        labels["cpr_sim"] = f"cpr_sim {__version__} (code {source_digest()})"
     if robot is not None:
         d = robot.as_dict()
         parts["robot"] = d
@@ -272,7 +293,7 @@ def fingerprint(*, robot: Any = None, grid: Any = None, variant: str | None = No
 
 
 _PART_NAMES = {"robot": "robot parameters", "grid": "grid", "variant": "model variant", "modes": "number of modes",
-               "settings": "engine settings", "case": "validation case", "cpr_sim": "cpr_sim version"}
+               "settings": "engine settings", "case": "validation case", "cpr_sim": "cpr_sim version and code"}
 
 
 def fingerprint_differences(stored: Mapping[str, Any] | None, expected: Mapping[str, Any]) -> list[str]:

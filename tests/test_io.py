@@ -73,6 +73,22 @@ def test_fingerprint_names_what_differs():
         check_fingerprint(None, a, "D")
 
 
+def test_results_of_other_code_are_stale(monkeypatch):
+    """The package's code is part of every fingerprint: an edited checkout or another release refuses the results
+    of the old code (named in the message); a fingerprint of the inputs alone (code=False) does not change."""
+    import cpr_sim.io as io
+
+    a = fingerprint(modes=4)
+    inputs = fingerprint(modes=4, code=False)
+    assert io.source_digest() in a["labels"]["cpr_sim"]
+    monkeypatch.setattr(io, "source_digest", lambda: "0123456789ab")
+    b = fingerprint(modes=4)
+    assert b["digest"] != a["digest"] and fingerprint(modes=4, code=False) == inputs
+    with pytest.raises(StaleResultError, match=r"cpr_sim version and code: cpr_sim .* \(code .*\) there, "
+                                               r"cpr_sim .* \(code 0123456789ab\) now"):
+        check_fingerprint(a, b, "D")
+
+
 def test_worker_count_rule():
     assert worker_count(None) >= 1 and worker_count(3) == 3
     for bad in (0, -2, 1.5, True):

@@ -366,7 +366,9 @@ def model_fingerprints(robot: RobotParams) -> dict[str, str]:
 
     settings = {"reference": {"modes": robot.model.modes_per_strain},
                 "mujoco": MujocoSettings().to_dict(), "exudyn": asdict(ExudynSettings())}
-    return {m: fingerprint(robot=robot, settings=json.loads(json.dumps(v, default=str)))["digest"]
+    # the inputs alone (code=False): a study stays usable across code changes that leave these settings alone;
+    # the study records the code it was measured with (versions, command) for the report to show
+    return {m: fingerprint(robot=robot, settings=json.loads(json.dumps(v, default=str)), code=False)["digest"]
             for m, v in settings.items()}
 
 
