@@ -21,8 +21,11 @@ def register(sub: argparse._SubParsersAction) -> None:
             "Reproduce the paper's experimental section with the simulators standing in for the prototype: "
             "trace the reference model's T2a and TL curves, ramp each engine across them at configurations "
             "spread along the curves, compare settled stable points, perturb configurations the reference calls "
-            "stable or unstable, and write report.html / report.md / CSVs / summary.json to --out. Every task's "
-            "result is cached in --out as it finishes: rerunning resumes and recomputes nothing finished."
+            "stable or unstable, check the design sweep (TL against the number of spacers n_b, paper Fig. 15) in "
+            "each engine, split the reference-engine differences into an error budget, and write report.html / "
+            "report.md / CSVs / summary.json / error_budget.json to --out, the verdict first. Every task's "
+            "result is cached in --out as it finishes (keyed by the inputs and the code that made it): rerunning "
+            "resumes and recomputes nothing finished."
         ),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
@@ -108,6 +111,10 @@ def _print_summary(summary: dict) -> None:
     for eng, c in summary["confusion"].items():
         parts = [f"{v} {100 * d['agreement']:.0f} %" for v, d in c.items()]
         print(f"  confusion {eng:7s} agreement: {', '.join(parts)}")
+    for eng, d in summary.get("design_sweep", {}).items():
+        diff = d["tl_difference_deg"]
+        txt = "" if not diff["n"] else f"; TL engine - reference {diff['mean']:+.2f} deg mean (n = {diff['n']})"
+        print(f"  design sweep {eng:7s} {d['agree']}/{d['decided']} n_b agree on TL with the reference{txt}")
     for f in summary.get("failures", []):
         print(f"  FAILED {f['file']}: {f['message'][:160]}")
     verdict = [Verdict.from_json(v) for v in summary.get("verdict", [])]

@@ -28,7 +28,7 @@ from .records import (Curve, DesignPoint, PerturbedConfiguration, RampCase, Stab
 __all__ = ["e_q", "e_p", "e_m", "closest_point", "stats", "Stats", "CurveTable", "StableStats", "ConfusionCounts",
            "confusion_counts", "agrees", "region_counts", "variants_present", "FailureKind", "Failure", "failures",
            "Summary", "summarize", "summarize_records", "PAPER_TABLES", "PAPER_COUNTS", "PAPER_STABLE_EM_MM",
-           "GOALS", "Verdict", "verdicts", "SMALL_SAMPLE", "engine_pairs"]
+           "GOALS", "Verdict", "verdicts", "SMALL_SAMPLE", "engine_pairs", "DesignStats", "design_stats"]
 
 #: The paper's experimental numbers (Tables 1 and 2; stable points Section 5.4): context, not targets.
 PAPER_TABLES = {
@@ -411,6 +411,10 @@ def verdicts(summary: "Summary") -> tuple[Verdict, ...]:
         if e is not None and e.n:
             out.append(Verdict("stable points engines apart (mean)", pair, e.mean, GOALS["stable_engines_mm"], "mm",
                                True, e.n))
+    for eng, d in summary.design.items():
+        if d.decided:
+            out.append(Verdict("design sweep: TL where the reference predicts it, none where none", eng,
+                               100.0 * d.agree / d.decided, 100.0, "%", False, d.decided))
     for eng, per in summary.confusion.items():
         k = per.get(Variant.SPATIAL)
         if k is not None:
@@ -433,6 +437,7 @@ class Summary:
     failures: tuple[Failure, ...]     # the tasks that failed (FailureKind.FAILED)
     wall_time_s_this_run: float | None = None
     engine_pairs: Mapping[str, Mapping[str, Stats]] = field(default_factory=dict)
+    design: Mapping[str, DesignStats] = field(default_factory=dict)
     paper: Mapping[str, Any] = field(default_factory=lambda: PAPER_TABLES)
     goals: Mapping[str, float] = field(default_factory=lambda: GOALS)
 
@@ -450,14 +455,42 @@ class Summary:
              "notes": list(self.notes), "goals": self.goals, "engines": list(self.engines),
              "failures": [{"file": f.label, "message": f.message} for f in self.failures],
              "engine_pairs": {p: {k: v.to_json() for k, v in d.items()} for p, d in self.engine_pairs.items()},
+             "design_sweep": {e: d.to_json() for e, d in self.design.items()},
              "verdict": [v.to_json() for v in verdicts(self)]}
         if self.wall_time_s_this_run is not None:
             d["wall_time_s_this_run"] = self.wall_time_s_this_run
         return d
 
 
+@dataclass(frozen=True)
+class DesignStats:
+    """One engine's design sweep: runs decided, how many agree with the reference on whether there is TL, and
+    the engine-minus-reference TL delta where both have one (deg)."""
+
+    decided: int
+    agree: int
+    failed: int
+    tl_difference: Stats
+
+    def to_json(self) -> dict[str, Any]:
+        return {"decided": self.decided, "agree": self.agree, "failed": self.failed,
+                "tl_difference_deg": self.tl_difference.to_json()}
+
+
+def design_stats(design: Sequence[DesignPoint | TaskFailure]) -> dict[str, DesignStats]:
+    """Per engine, the :class:`DesignStats` of its design-sweep records."""
+    out = {}
+    for eng in sorted({d.engine for d in design if d.engine is not None}):
+        ds = [d for d in design if d.engine == eng]
+        ok = [d for d in ds if isinstance(d, DesignPoint) and d.agrees is not None]
+        out[eng] = DesignStats(len(ok), sum(d.agrees for d in ok), len(ds) - len(ok),
+                               stats(d.tl_difference_deg for d in ok))
+    return out
+
+
 def summarize_records(cases: Sequence[RampCase | TaskFailure], stable: Sequence[StablePoint | TaskFailure],
-                      confusion: Sequence[PerturbedConfiguration | TaskFailure]) -> Summary:
+                      confusion: Sequence[PerturbedConfiguration | TaskFailure],
+                      design: Sequence[DesignPoint | TaskFailure] = ()) -> Summary:
     """The :class:`Summary` of the task records of one run (in file order)."""
     engines = sorted({r.engine for r in [*cases, *stable, *confusion] if r.engine is not None})
     tables: dict[Curve, dict[str, CurveTable]] = {}
@@ -479,8 +512,9 @@ def summarize_records(cases: Sequence[RampCase | TaskFailure], stable: Sequence[
             per = {v: confusion_counts(cs, v) for v in Variant}
             conf[eng] = {v: k for v, k in per.items() if k.decided}
     failed = tuple(f for f in failures([*cases, *stable, *confusion]) if f.kind is FailureKind.FAILED)
+    failed += tuple(f for f in failures(design) if f.kind is FailureKind.FAILED)
     return Summary(tables, sp, conf, tuple(_notes(tables, sp, conf)), tuple(engines), failed,
-                   engine_pairs=engine_pairs(cases, stable))
+                   engine_pairs=engine_pairs(cases, stable), design=design_stats(design))
 
 
 def summarize(out: str | Path, case=None) -> Summary:
@@ -492,7 +526,7 @@ def summarize(out: str | Path, case=None) -> Summary:
     def by_file(records):
         return sorted(records, key=lambda x: x.file or "")
 
-    return summarize_records(by_file(r.cases), by_file(r.stable), by_file(r.confusion))
+    return summarize_records(by_file(r.cases), by_file(r.stable), by_file(r.confusion), by_file(r.design))
 
 
 def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:

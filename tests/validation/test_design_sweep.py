@@ -82,6 +82,13 @@ def test_the_report_section_and_figure(tmp_path):
     drawn = {c.get_label(): c.get_offsets().tolist() for c in ax.collections}
     assert drawn["exudyn: eigenvalue crossing"] == [[4.0, 161.6], [16.0, 175.0]]
     assert drawn["mujoco: no crossing up to 179.5°"][0][0] == 16.0
+    from cpr_sim.validation.metrics import verdicts
+
+    s = r.summary
+    assert s.design["exudyn"].decided == 3 and s.design["exudyn"].agree == 2
+    assert s.design["mujoco"].agree == 2 and s.design["exudyn"].tl_difference.mean == pytest.approx(-4.2)
+    v = {x.engine: x for x in verdicts(s) if x.goal.startswith("design sweep")}
+    assert v["exudyn"].met is False and v["exudyn"].measured == pytest.approx(200.0 / 3.0) and v["mujoco"].met
     page = write_report(d)["html"].read_text()
     sec = page[page.index('id="design"'):page.index('id="budget"')]
     assert "4 of 5" in sec and "disagrees" in sec and "mujoco at n_b = 32" in sec and "none" in sec

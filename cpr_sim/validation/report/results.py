@@ -40,7 +40,7 @@ class Results:
     @cached_property
     def summary(self) -> Summary:
         """The statistics of these records (:func:`cpr_sim.validation.metrics.summarize_records`)."""
-        return summarize_records(self.cases, self.stable, self.confusion)
+        return summarize_records(self.cases, self.stable, self.confusion, self.design)
 
     @property
     def robot_name(self) -> str:
