@@ -262,6 +262,41 @@ def test_a_curve_case_reports_the_linearised_event_and_keeps_the_dynamic_one(tmp
     assert back.dynamic_event == res.dynamic_event and back.dynamic_lag_deg == res.dynamic_lag_deg
 
 
+def test_e_q_is_measured_from_the_engines_interpolated_crossing(tmp_path, tiny_case, monkeypatch):
+    """A bifurcation whose eigenvalue crosses zero between rows at delta = 19 and 21 deg, linearly at 20 deg
+    (the predicted TL): e_q is 0 from the crossing, where the last stable row alone would give sqrt(2) deg."""
+    import math
+
+    import numpy as np
+
+    from cpr_sim.energy.curves import CurvePoint
+    from cpr_sim.paths import sd_to_q
+    from cpr_sim.ramps import History, Mode
+    from cpr_sim.validation.records import ReferenceCurves
+
+    case = load_case(tiny_case)
+    tl = 150.0
+    pts = [CurvePoint(s, tl, sd_to_q(s, tl), (0.3, -0.3, 0.0), "TL") for s in (-90.0, -45.0)]
+    curves = ReferenceCurves.from_traced({r: {"T2a": [], "TL": pts} for r in ("with_rod_torsion", "literal")})
+
+    class Engine:
+        def run_ramp(self, robot, ramp, *, approach=None, checkpoint=None):
+            h = History("exudyn", ramp)
+            for k, d in enumerate((140.0, tl - 1.0, tl + 1.0)):
+                h.append(time_s=float(k), q_a_rad=np.radians(sd_to_q(-90.0, d)), ee_position_m=(0.3, -0.3, 0.0))
+            h.add_event("bifurcation", 1, "out of plane", Mode.OUT_OF_PLANE,
+                        q_crossing_rad=tuple(np.radians(sd_to_q(-90.0, tl))))
+            return h
+
+    monkeypatch.setattr(runner, "engine", lambda name: Engine())
+    (tmp_path / "cases").mkdir()
+    res = runner._TASKS["curve"](case, tmp_path, curves, {"curve": "TL", "index": 0, "sigma": -90.0,
+                                                           "engine": "exudyn"})
+    assert res.status is Status.EVENT and res.event.q_crossing_deg == pytest.approx(sd_to_q(-90.0, tl))
+    assert res.e_q_deg == pytest.approx(0.0, abs=1e-9)
+    assert math.dist(res.event.q_exp_deg, sd_to_q(-90.0, tl)) == pytest.approx(math.sqrt(2.0))
+
+
 def test_tasks_are_handed_out_longest_first():
     """The full case's plan sorted by the cost estimate: the design sweep's big n_b and the stiffness study come
     first, the MuJoCo ramps before Exudyn's, the stable points last (a long task started last idles a core)."""
