@@ -1,7 +1,8 @@
 """``cpr-sim export-mjcf``, ``cpr-sim render`` and ``cpr-sim mujoco-settle`` (MuJoCo backend).
 
 MuJoCo is imported inside the handlers only. ``cpr-sim ramp --engine mujoco``
-lives in ``ramp_cmds.py`` and calls :func:`cpr_sim.mujoco.run_ramp`.
+lives in ``ramp_cmds.py`` and calls :func:`cpr_sim.mujoco.run_ramp`. ``render --history``
+also draws other engines' saved histories (:func:`cpr_sim.video.render_history`, no MuJoCo).
 """
 
 from __future__ import annotations
@@ -46,34 +47,89 @@ def _export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _history_robot(h, args: argparse.Namespace):
+    """The robot whose predicted curves a composite of history ``h`` shows: --robot, else the one the history
+    records (MuJoCo: its parameters; Exudyn: its file or name), else the default robot."""
+    from ..params import load_robot, robot_from_dict
+
+    md = h.metadata
+    if args.robot is not None:
+        return robot_from_args(args)
+    if isinstance(md.get("robot"), dict) and "robot_sources" in md:
+        return robot_from_dict({**md["robot"], "sources": md["robot_sources"]}, label=md.get("robot_origin", "history"))
+    if isinstance(md.get("robot"), str):
+        try:
+            return load_robot(md["robot"])
+        except (OSError, ValueError):
+            pass
+    return robot_from_args(args)
+
+
+def _curves(robot, ramp_sigmas, args: argparse.Namespace):
+    import time
+
+    from ..video import predicted_curves
+
+    t0 = time.perf_counter()
+    curves = predicted_curves(robot, step_deg=args.curve_step, extra_sigmas_deg=ramp_sigmas, progress=not args.quiet)
+    print(f"predicted curves: reference model (spatial) of {robot.name}, sigma every {args.curve_step:g} deg, "
+          f"traced in {time.perf_counter() - t0:.1f} s")
+    return curves
+
+
+def _report_video(res, source: str) -> None:
+    print(f"wrote {res.video_path} ({res.n_frames} frames{source}, {res.wall_time_s:.1f} s wall)")
+    for w in res.windows:
+        print(f"  {w.label}: t = {w.start_s:.2f} .. {w.end_s:.2f} s at {w.playback:g}x real time")
+    for st in res.stills:
+        print(f"wrote {st.path}  ({st.caption})")
+
+
 def _render(args: argparse.Namespace) -> int:
-    from ..mujoco import render_history, render_ramp
-    from ..ramps import History, Ramp
-
     from ..io import check_writable_file
+    from ..paths import q_to_sd
+    from ..ramps import History, Ramp
+    from ..video import VideoOptions
 
+    opt = VideoOptions(width=args.width, height=args.height, fps=args.fps, playback=args.playback,
+                       event_video_s=args.event_seconds, views=tuple(args.views), stills=not args.no_stills,
+                       composite=args.composite)
     if args.history is not None:
         if args.from_deg is not None or args.to_deg is not None:
             raise ValueError("render: give either --history FILE (a saved run) or --from/--to (a new run), not both")
         if not Path(args.history).with_suffix(".npz").is_file():
             raise ValueError(f"render: {args.history}: no such history (.npz); save one with "
-                             "`cpr-sim ramp --engine mujoco --out DIR` or `render ... --save-history FILE`")
+                             "`cpr-sim ramp --engine ENGINE --out DIR` or `render ... --save-history FILE`")
         check_writable_file(args.output, "-o")
-        res = render_history(History.load(args.history), args.output, width=args.width, height=args.height,
-                             fps=args.fps, playback=args.playback, camera=args.camera)
-        print(f"wrote {res.video_path} ({res.n_frames} frames from {args.history}, {res.wall_time_s:.1f} s wall)")
+        h = History.load(args.history)
+        curves = None
+        if args.composite:
+            ends = [h.ramp.to_dict()[k] for k in ("start_deg", "end_deg")] if h.ramp is not None else []
+            curves = _curves(_history_robot(h, args), [q_to_sd(*q)[0] for q in ends], args)
+        if h.engine == "mujoco" and "engine_state" in h.columns and not args.lines:
+            from ..mujoco import render_history
+
+            res = render_history(h, args.output, opt, curves)
+        else:
+            from ..video import render_history
+
+            res = render_history(h, args.output, opt, curves)
+        _report_video(res, f" from {args.history}")
         return 0
     if args.from_deg is None or args.to_deg is None:
         raise ValueError("render: give --from Q1 Q2 and --to Q1 Q2 (a new run) or --history FILE (a saved run)")
+    if args.lines:
+        raise ValueError("render: --lines draws a saved history (--history FILE); a new run renders with MuJoCo")
+    from ..mujoco import render_ramp
+
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, hold_s=args.hold, dwell_s=args.dwell)
     check_writable_file(args.output, "-o")
-    res = render_ramp(robot_from_args(args), ramp, args.output, approach=waypoints_from_degrees(args.via),
-                      settings=_settings(args), width=args.width, height=args.height, fps=args.fps,
-                      playback=args.playback, camera=args.camera, progress=not args.quiet)
+    robot = robot_from_args(args)
+    curves = _curves(robot, [q_to_sd(*args.from_deg)[0], q_to_sd(*args.to_deg)[0]], args) if args.composite else None
+    res = render_ramp(robot, ramp, args.output, approach=waypoints_from_degrees(args.via), settings=_settings(args),
+                      options=opt, curves=curves, progress=not args.quiet)
     h = res.history
-    print(f"wrote {res.video_path} ({res.n_frames} frames, {res.wall_time_s:.1f} s wall)")
-    for still in res.stills:
-        print(f"wrote {still}")
+    _report_video(res, "")
     for ev in h.events:
         print(f"{ev.kind}: q_exp = ({ev.q_exp_deg[0]:.2f}, {ev.q_exp_deg[1]:.2f}) deg, "
               f"p_exp = ({ev.p_exp_m[0] * 1e3:.1f}, {ev.p_exp_m[1] * 1e3:.1f}, {ev.p_exp_m[2] * 1e3:.2f}) mm  "
@@ -110,29 +166,52 @@ def register(subparsers) -> None:
     _settings_args(p, export=True)
     p.set_defaults(func=_export)
 
-    p = subparsers.add_parser("render", help="MP4 video (off-screen, MUJOCO_GL=egl) of a MuJoCo ramp",
-                              description="Simulate a motor ramp in MuJoCo and write an MP4 with the time and "
-                                          "motor angles overlaid, plus PNG stills before/after a detected event; "
-                                          "or, with --history FILE, render a saved MuJoCo history without "
-                                          "simulating again.")
+    p = subparsers.add_parser("render", help="MP4 video of a ramp (MuJoCo, off-screen), or of any engine's saved "
+                                             "history",
+                              description="Simulate a motor ramp in MuJoCo (--from/--to) and write an MP4: a front "
+                                          "and a side view side by side, each framed to the robot over the whole "
+                                          "ramp, under a band with the time, motor angles and EE; around each "
+                                          "detected event (T2a snap, TL buckling, limit point, bifurcation) the "
+                                          "video slows down and a banner names the event and the rate; PNG "
+                                          "stills before the event, at the EE's fastest motion and after it. "
+                                          "With --history FILE, render a saved history without simulating: a "
+                                          "MuJoCo history with MuJoCo, any other engine's (ramp --engine "
+                                          "exudyn|reference --out DIR) drawn from its rod centre-lines. "
+                                          "--composite adds the joint-space map with the reference model's "
+                                          "predicted T2a/TL curves and the moving operating point, over the "
+                                          "lowest stability eigenvalue (or the EE's out-of-plane displacement "
+                                          "where the engine has none) against the motor angle.",
+                              formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_robot_argument(p)
     p.add_argument("--history", type=Path, default=None, metavar="FILE",
-                   help="render this saved MuJoCo history (.npz from `ramp --engine mujoco` or --save-history) "
+                   help="render this saved history (.npz from `ramp --engine ENGINE --out DIR` or --save-history) "
                         "instead of simulating")
     p.add_argument("--from", dest="from_deg", type=float, nargs=2, default=None, metavar=("Q1", "Q2"),
                    help="ramp start motor angles (deg)")
     p.add_argument("--to", dest="to_deg", type=float, nargs=2, default=None, metavar=("Q1", "Q2"),
                    help="ramp end motor angles (deg)")
-    p.add_argument("--rate", type=float, default=2.0, metavar="DEG_PER_S", help="ramp rate (default 2 deg/s)")
+    p.add_argument("--rate", type=float, default=2.0, metavar="DEG_PER_S", help="ramp rate")
     add_via_argument(p, "--from")
     p.add_argument("--hold", type=float, default=1.0, help="settling time at the start (s)")
     p.add_argument("--dwell", type=float, default=2.0, help="time at the end (s)")
-    p.add_argument("-o", "--output", type=Path, default=Path("snap.mp4"), help="MP4 file")
-    p.add_argument("--width", type=int, default=640)
-    p.add_argument("--height", type=int, default=480)
+    p.add_argument("-o", "--output", type=Path, default=Path("snap.mp4"), help="MP4 file (stills beside it)")
+    p.add_argument("--composite", action="store_true",
+                   help="add the joint-space map (predicted T2a/TL, operating point) and the stability trace")
+    p.add_argument("--views", nargs="+", choices=("front", "side", "oblique"), default=["front", "side"],
+                   metavar="VIEW", help="views side by side: front (motion plane), side (out-of-plane axis to "
+                                        "the right), oblique")
+    p.add_argument("--width", type=int, default=None,
+                   help="frame width in pixels (default 960, 1440 with --composite; rounded down to a multiple of 8)")
+    p.add_argument("--height", type=int, default=540, help="frame height in pixels")
     p.add_argument("--fps", type=int, default=30)
-    p.add_argument("--playback", type=float, default=4.0, help="video speed / real time (default 4x)")
-    p.add_argument("--camera", choices=("front", "oblique"), default="front")
+    p.add_argument("--playback", type=float, default=4.0, help="video speed / real time away from events")
+    p.add_argument("--event-seconds", type=float, default=6.0, metavar="S",
+                   help="video seconds each event window takes (slow motion); 0: no slow motion")
+    p.add_argument("--curve-step", type=float, default=10.0, metavar="DEG",
+                   help="--composite: sigma spacing of the predicted curves the reference model traces")
+    p.add_argument("--lines", action="store_true",
+                   help="--history: draw the rods' centre-lines (no OpenGL) even for a MuJoCo history")
+    p.add_argument("--no-stills", action="store_true", help="no PNG stills")
     p.add_argument("--save-history", type=Path, default=None, metavar="FILE",
                    help="also save the simulated ramp's history (.npz + .csv)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")

@@ -21,7 +21,10 @@ Events (``q_exp``/``p_exp`` at the last state before them, like the engines):
   follow, so the ramp stops there with status ``"limit_point"``.
 
 Columns: ``lowest_eigenvalue`` (units EI_ref/L), ``inverse_condition_T1``,
-``inverse_condition_T2``, ``inverse_condition_U``, ``max_strain``, ``ramp_fraction``.
+``inverse_condition_T2``, ``inverse_condition_U``, ``max_strain``, ``ramp_fraction``, and
+``rod_centrelines_m`` (every leg's centre-line, motor axis to attachment point, legs in
+``metadata["rods"]``; :data:`CENTRELINE_POINTS` points each, 0.4 ms a row) so that a saved
+history can be drawn (``cpr-sim render --history``).
 """
 
 from __future__ import annotations
@@ -42,7 +45,7 @@ from ..settings import choice, positive, setting, validate
 from .assembly import evaluate
 from ..continuation import last_good
 from .stability import analyse, measures
-from .statics import Equilibrium, SolverSettings, solve_fgsp
+from .statics import Equilibrium, SolverSettings, leg_centerlines, solve_fgsp
 
 __all__ = ["ReferenceRampSettings", "run_ramp", "locate_stability_loss"]
 
@@ -59,14 +62,21 @@ class ReferenceRampSettings:
         validate(self)
 
 
+#: Points of each leg's centre-line in a history row (the flexible part sampled at CENTRELINE_POINTS - 2).
+CENTRELINE_POINTS = 23
+
+
 def _record(h: History, eq: Equilibrium, t: float, frac: float) -> None:
     a = analyse(eq)
+    lines = leg_centerlines(eq, CENTRELINE_POINTS - 2)
+    h.metadata.setdefault("rods", list(lines))
     h.append(time_s=t, q_a_rad=eq.q_a, ee_position_m=eq.ee_position, ee_rotation=eq.ee_rotation,
              kinetic_energy_j=0.0, constraint_violation_m=float(np.max(np.abs(_closure(eq)))),
              constraint_violation_rad=0.0, lowest_eigenvalue=a.lowest_eigenvalue,
              inverse_condition_T1=a.inverse_condition_T1, inverse_condition_T2=a.inverse_condition_T2,
              inverse_condition_U=a.inverse_condition_U, max_strain=a.max_strain, ramp_fraction=frac,
-             t2_null_qp_fraction=a.t2_null_qp_fraction, lowest_mode_out_of_plane=a.lowest_mode_out_of_plane)
+             t2_null_qp_fraction=a.t2_null_qp_fraction, lowest_mode_out_of_plane=a.lowest_mode_out_of_plane,
+             rod_centrelines_m=np.stack(list(lines.values())))
 
 
 def _closure(eq: Equilibrium) -> np.ndarray:

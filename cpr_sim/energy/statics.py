@@ -36,9 +36,10 @@ from ..continuation import JumpGuard, march
 from ..paths import ASSEMBLY_ANGLE_RAD, resolve_approach
 from ..settings import flag, integer, positive, setting, validate
 from .robot import CprModel, Scales
+from .rod import centerline
 
 __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp",
-           "equilibrium_from_state", "newton"]
+           "equilibrium_from_state", "newton", "leg_centerlines"]
 
 _IGSP_SEED_OPENING = np.radians([20.0, -20.0])
 
@@ -154,6 +155,19 @@ class Equilibrium:
     def ee_angle(self) -> float:
         """In-plane platform angle φ [rad]."""
         return float(self.z[self.model.layout.pose_index[2 if self.model.planar else 3]])
+
+
+def leg_centerlines(eq: Equilibrium, num_points: int = 101) -> dict[str, np.ndarray]:
+    """Centre-line points (num_points + 2, 3) of every leg of ``eq``: motor axis, flexible part, attachment point."""
+    m = eq.model
+    out = {}
+    for j, leg in enumerate(m.legs):
+        qa = eq.z[leg.motor]
+        _, p, R = centerline(leg.rod, eq.q_e(j), qa, leg.clamp_position_m, None, num_points)
+        axis_pt = np.array([0.0, 0.0, leg.clamp_position_m[2]])
+        tip = p[-1] + R[-1] @ np.asarray(leg.tip_offset_m)
+        out[leg.name] = np.vstack([axis_pt, p, tip])
+    return out
 
 
 # --------------------------------------------------------------------------- #

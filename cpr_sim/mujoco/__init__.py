@@ -36,6 +36,7 @@ _EXPORTS = {
     "constrained_tangent": "stability",
     "InPlaneModel": "quasistatic", "run_quasistatic_ramp": "quasistatic", "in_plane_stability": "quasistatic",
     "RenderResult": "render", "render_ramp": "render", "render_history": "render", "history_frames": "render",
+    "MujocoScene": "render", "history_model": "render",
 }
 __all__ = sorted(_EXPORTS)
 

@@ -57,6 +57,7 @@ from ..chains import outer_tip_mass_kg, rod_z_offsets, spacer_arclengths
 from ..io import write_text
 from ..params import ParameterError, RobotParams, require_coaxial
 from ..paths import ASSEMBLY_Q_RAD
+from ..plots import CHAIN_COLORS
 from .rod import RodHandles, RodSection, add_rod
 from .settings import MujocoSettings
 
@@ -83,8 +84,7 @@ _CARRIER = 0
 #: (joint-space maps span -330..150 deg); a command outside it is refused by the runner, not clamped.
 MOTOR_CTRL_RANGE_RAD = (-2 * math.pi, 2 * math.pi)
 
-_COLOURS = {"inner": (0.75, 0.35, 0.05, 1.0), "outer_pos": (0.1, 0.25, 0.7, 1.0),
-            "outer_neg": (0.05, 0.45, 0.3, 1.0)}
+_COLOURS = {chain: (*rgb, 1.0) for chain, rgb in CHAIN_COLORS.items()}
 
 
 def _quat_z(angle: float) -> list[float]:

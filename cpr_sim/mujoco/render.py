@@ -1,141 +1,144 @@
-"""Off-screen video of a ramp (MP4 via imageio-ffmpeg) with PNG stills around the snap.
+"""Off-screen MuJoCo videos of ramps: framed orthographic views, slow motion and a banner at events, stills.
 
-:func:`render_ramp` runs :func:`~cpr_sim.mujoco.runner.run_ramp`'s machinery, renders a frame
-every ``1 / (fps * playback)`` simulated seconds from the model's ``front``
-camera (or ``oblique``) with the time and motor angles overlaid, and, if a
-snap (or out-of-plane departure) is detected, writes PNG stills of the frame
-just before the event and one ``after_s`` later. Needs an OpenGL context:
-``MUJOCO_GL=egl`` headless (Mesa on CPU is enough at 640x480, ~30 fps).
+:func:`render_ramp` runs the ramp (:func:`~cpr_sim.mujoco.runner.run_ramp`,
+every row's ``qpos`` recorded) and then renders it; :func:`render_history`
+renders a saved MuJoCo history without simulating again (the model is rebuilt
+from the robot and settings stored in it, :func:`history_model`). Both go
+through :func:`cpr_sim.video.render_video` (framing, timeline, bands, stills,
+the composite panel); this module only draws the views, with
+:class:`MujocoScene`:
 
-:func:`render_history` renders a saved MuJoCo history (``engine_state``
-recorded, the default of ``run_ramp``) without simulating again: the model is
-rebuilt from the robot and settings stored in the history, and each frame
-shows the last recorded ``qpos`` at or before its time.
+* every view is an orthographic camera framed to the robot's extent over the
+  whole clip (:func:`cpr_sim.video.fit_framing` on the recorded rod
+  centre-lines), by default the front (motion plane) and the side (the
+  out-of-plane axis to the right, where TL shows);
+* the rods are drawn at least ``rod_width_px`` wide (their cylinders are
+  widened in a copy of the model used for drawing only: the simulation's
+  masses come from the compiled model and are not touched);
+* the backdrop plane is put behind the robot in each view; the scene is lit by the headlight only, so that
+  every view is lit alike;
+* no multisampling (on Mesa's CPU renderer it costs 4x the time of a frame);
+* states between two recorded rows (10 ms apart by default) are
+  interpolated: every joint of the generated model is a hinge.
+
+Needs an OpenGL context: ``MUJOCO_GL=egl`` headless (Mesa on CPU is enough).
 """
 
 from __future__ import annotations
 
-import math
-import time
-from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, field
+import copy
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from ..params import RobotParams, robot_from_dict
-from ..paths import resolve_approach
 from ..ramps import History, Ramp
+from ..video import HistoryClip, Sample, VideoOptions, VideoResult, iter_frames, render_video
+from ..video.framing import Framing
 from .generator import MujocoModel, build_model
-from .runner import PHASES, MujocoRun, drive, motion_legs, run_metadata, detect_events
+from .runner import run_ramp
 from .settings import MujocoSettings
 
-__all__ = ["RenderResult", "render_ramp", "render_history", "history_frames", "history_model"]
+__all__ = ["MujocoScene", "RenderResult", "render_ramp", "render_history", "history_frames", "history_model"]
+
+#: The result of a render (the video's, see :class:`cpr_sim.video.VideoResult`).
+RenderResult = VideoResult
+
+_SLOT_CAMERA = "front"        # the world camera each view is drawn through (re-posed per view)
+_BACKDROP = "backdrop"
+_BACKDROP_RGB = (0.86, 0.87, 0.9)
+_CAMERA_DISTANCE_M = 2.0      # in front of the framed points (orthographic: sets only the clipping depth)
 
 
-@dataclass(frozen=True)
-class RenderResult:
-    video_path: Path
-    history: History
-    n_frames: int
-    stills: tuple[Path, ...] = field(default_factory=tuple)
-    wall_time_s: float = float("nan")
+def _camera_quat(fr: Framing) -> np.ndarray:
+    """Orientation of a MuJoCo camera (looking along its -z, y up) with ``fr``'s view."""
+    v = fr.view
+    mat = np.column_stack([v.right, v.up, -np.asarray(v.forward)])
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, mat.ravel())
+    return q
 
 
-def _overlay(frame: np.ndarray, lines: Sequence[str]) -> np.ndarray:
-    from PIL import Image, ImageDraw
+class MujocoScene:
+    """MuJoCo renderer of a clip's states in each framing (a context manager: it holds the GL context)."""
 
-    img = Image.fromarray(frame)
-    draw = ImageDraw.Draw(img)
-    y = 6
-    for line in lines:
-        draw.rectangle([4, y - 2, 8 + 7 * len(line), y + 12], fill=(0, 0, 0))
-        draw.text((6, y), line, fill=(255, 255, 255))
-        y += 16
-    return np.asarray(img)
+    def __init__(self, mr: MujocoModel, framings: Sequence[Framing], rod_width_px: float) -> None:
+        self.framings = tuple(framings)
+        m = self.model = copy.deepcopy(mr.model)        # drawing-only edits below
+        self.data = mujoco.MjData(m)
+        self.interpolate_state = bool(np.all(m.jnt_type == mujoco.mjtJoint.mjJNT_HINGE))
+        w, h = self.framings[0].width_px, self.framings[0].height_px
+        m.vis.global_.offwidth = max(int(m.vis.global_.offwidth), w)
+        m.vis.global_.offheight = max(int(m.vis.global_.offheight), h)
+        # no multisampling: on Mesa's CPU renderer 4x MSAA made a 432 x 440 view 4x slower (112 ms against 28 ms,
+        # measured under a load of 4 on 2 cores); the widened rods stay legible without it
+        m.vis.quality.offsamples = 0
+        # lit by the headlight only (it moves with the camera): every view is lit alike, the backdrop too
+        m.light_active[:] = 0
+        m.vis.headlight.ambient[:] = 0.35
+        m.vis.headlight.diffuse[:] = 0.65
+        m.vis.headlight.specular[:] = 0.1
+        # rods at least rod_width_px wide in every view (cylinder radius; inertias stay as compiled)
+        r_min = 0.5 * rod_width_px * max(f.metres_per_pixel for f in self.framings)
+        ids = [m.geom(f"{p}/geom").id for rh in mr.handles.rods.values() for p in rh.pieces]
+        ids += [m.geom(f"{name}/clamped").id for name in mr.handles.rods]
+        m.geom_size[ids, 0] = np.maximum(m.geom_size[ids, 0], r_min)
+        self._cam = m.camera(_SLOT_CAMERA).id
+        m.cam_projection[self._cam] = mujoco.mjtProjection.mjPROJ_ORTHOGRAPHIC
+        m.cam_ipd[self._cam] = 0.0
+        self._backdrop = m.geom(_BACKDROP).id
+        self._poses = [(np.asarray(f.centre_m) - np.asarray(f.view.forward) * (_CAMERA_DISTANCE_M + f.depth_far_m),
+                        _camera_quat(f)) for f in self.framings]
+        self._opt = mujoco.MjvOption()
+        self._renderer = mujoco.Renderer(m, height=h, width=w)
+
+    def __enter__(self) -> "MujocoScene":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._renderer.close()
+
+    def _place_backdrop(self, fr: Framing) -> None:
+        scn = self._renderer.scene
+        for i in range(scn.ngeom):
+            g = scn.geoms[i]
+            if g.objtype == mujoco.mjtObj.mjOBJ_GEOM and g.objid == self._backdrop:
+                v = fr.view
+                g.pos[:] = np.asarray(fr.centre_m) + np.asarray(v.forward) * (fr.depth_far_m + 0.05)
+                g.mat[:] = np.column_stack([v.right, v.up, -np.asarray(v.forward)])
+                g.size[:2] = [fr.width_m, fr.height_m]
+                g.rgba[:3] = _BACKDROP_RGB
+                return
+
+    def render(self, clip: HistoryClip, s: Sample) -> list[np.ndarray]:
+        """One image per framing of the model at ``s`` (the clip's engine states, interpolated)."""
+        m, d = self.model, self.data
+        d.qpos[:] = clip.state_at(s, interpolate=self.interpolate_state)
+        d.time = s.time_s
+        mujoco.mj_kinematics(m, d)
+        out = []
+        for fr, (pos, quat) in zip(self.framings, self._poses):
+            m.cam_pos[self._cam] = pos
+            m.cam_quat[self._cam] = quat
+            m.cam_fovy[self._cam] = fr.height_m       # orthographic: the image height in metres
+            mujoco.mj_camlight(m, d)
+            self._renderer.update_scene(d, camera=self._cam, scene_option=self._opt)
+            self._place_backdrop(fr)
+            out.append(self._renderer.render().copy())
+        return out
 
 
-def _frame(renderer: mujoco.Renderer, mr: MujocoModel, data: mujoco.MjData, camera: str, opt: mujoco.MjvOption,
-           playback: float) -> np.ndarray:
-    """One video frame of ``data`` with the time, motor angles and EE position overlaid."""
-    renderer.update_scene(data, camera=camera, scene_option=opt)
-    q = np.degrees(data.qpos[mr.motor_qpos])
-    p = data.site_xpos[mr.ee_site_id]
-    return _overlay(renderer.render(), [
-        f"t = {data.time:7.2f} s  ({playback:g}x)",
-        f"q1 = {q[0]:7.2f} deg  q2 = {q[1]:7.2f} deg",
-        f"EE = ({p[0] * 1e3:6.1f}, {p[1] * 1e3:6.1f}, {p[2] * 1e3:5.2f}) mm"])
+def _factory(mr: MujocoModel):
+    def make(framings: Sequence[Framing], width: float) -> MujocoScene:
+        return MujocoScene(mr, framings, width)
 
-
-def render_ramp(robot: RobotParams, ramp: Ramp, video_path: str | Path, *,
-                approach: Sequence[Sequence[float]] | None = None, settings: MujocoSettings | None = None,
-                width: int = 640, height: int = 480, fps: int = 30, playback: float = 4.0,
-                camera: str = "front", from_ramp_start: bool = True, after_s: float = 1.0,
-                progress: bool = True) -> RenderResult:
-    """Simulate ``ramp`` and write an MP4 of it (``playback`` x real time) plus PNG stills at the event.
-
-    ``approach``: waypoints (rad) to ``ramp.start``; None takes :func:`cpr_sim.paths.default_approach`,
-    ``()`` the straight path. ``from_ramp_start``: skip the approach and hold phases in the video (they
-    are still simulated). Stills are written beside the video as
-    ``<stem>_before.png`` / ``<stem>_after.png``.
-    """
-    import imageio.v2 as imageio
-
-    if width <= 0 or height <= 0 or fps <= 0 or playback <= 0:
-        raise ValueError("render_ramp: width, height, fps and playback must be > 0")
-    settings = settings or MujocoSettings()
-    video_path = Path(video_path).with_suffix(".mp4")
-    video_path.parent.mkdir(parents=True, exist_ok=True)
-    run = MujocoRun(robot, settings)
-    if camera not in ("front", "oblique"):
-        raise ValueError(f"render_ramp: camera must be 'front' or 'oblique', got {camera!r}")
-    history = History("mujoco", ramp, plane_z_m=0.0, metadata=run_metadata(robot, run))
-    legs = motion_legs(ramp, resolve_approach(ramp.start_rad, approach), ramp.start_rad, settings, ramp.hold_s)
-    frame_dt = playback / fps
-    t_wall = time.perf_counter()
-    frames_t: list[float] = []
-    n = 0
-    with mujoco.Renderer(run.model, height=height, width=width) as renderer:
-        opt = mujoco.MjvOption()
-        writer = imageio.get_writer(video_path, fps=fps, codec="libx264", quality=7, macro_block_size=8)
-        next_t = None
-        try:
-            for phase in drive(run, legs, history, progress=progress, checkpoint=None, record_state=True):
-                if from_ramp_start and phase in ("approach", "hold"):
-                    continue
-                if next_t is None:
-                    next_t = run.time_s
-                if run.time_s + 1e-9 < next_t:
-                    continue
-                next_t += frame_dt
-                writer.append_data(_frame(renderer, run.mr, run.data, camera, opt, playback))
-                frames_t.append(run.time_s)
-                n += 1
-        finally:
-            writer.close()
-    detect_events(history, settings)
-    stills: list[Path] = []
-    ev = history.event("snap") or history.event("out_of_plane")
-    if ev is not None and frames_t:
-        ft = np.asarray(frames_t)
-        reader = imageio.get_reader(video_path)
-        try:
-            for tag, t in (("before", ev.time_s), ("after", ev.time_s + after_s)):
-                k = int(np.argmin(np.abs(ft - t)))
-                path = video_path.with_name(f"{video_path.stem}_{tag}.png")
-                imageio.imwrite(path, reader.get_data(k))
-                stills.append(path)
-        finally:
-            reader.close()
-    history.metadata["video"] = str(video_path)
-    return RenderResult(video_path, history, n, tuple(stills), time.perf_counter() - t_wall)
+    return make
 
 
 def history_model(history: History) -> MujocoModel:
     """The compiled model a saved MuJoCo history was recorded with (robot and settings from its metadata)."""
-    from .settings import MujocoSettings
-
     md = history.metadata
     if history.engine != "mujoco" or "engine_state" not in history.columns:
         raise ValueError(f"history of engine {history.engine!r} has no MuJoCo states (engine_state); record one "
@@ -154,55 +157,52 @@ def history_model(history: History) -> MujocoModel:
     return mr
 
 
-def _frame_rows(history: History, fps: int, playback: float, from_ramp_start: bool) -> list[int]:
-    """Row index shown in each frame: the last row at or before each frame time."""
-    t = history["time_s"]
-    start = 0
-    if from_ramp_start and "phase" in history.columns:
-        ramp_rows = np.nonzero(history["phase"] >= PHASES["ramp"])[0]
-        start = int(ramp_rows[0]) if ramp_rows.size else 0
-    frame_dt = playback / fps
-    times = np.arange(t[start], t[-1] + 1e-9, frame_dt)
-    return [int(np.searchsorted(t, ft + 1e-9, side="right") - 1) for ft in times]
+def _clip(history: History, options: VideoOptions) -> HistoryClip:
+    clip = HistoryClip(history, from_ramp_start=options.from_ramp_start)
+    if clip.lines is None:
+        raise ValueError("the MuJoCo history has no rod centre-lines (rod_centrelines_m) to frame the views on; "
+                         "re-record it with this version of cpr_sim")
+    return clip
 
 
-def history_frames(history: History, *, width: int = 640, height: int = 480, fps: int = 30, playback: float = 4.0,
-                   camera: str = "front", from_ramp_start: bool = True,
-                   model: MujocoModel | None = None) -> Iterator[tuple[int, np.ndarray]]:
-    """Yield (row index, RGB frame) of a saved MuJoCo history, frame by frame, without simulating."""
-    if width <= 0 or height <= 0 or fps <= 0 or playback <= 0:
-        raise ValueError("history_frames: width, height, fps and playback must be > 0")
-    if camera not in ("front", "oblique"):
-        raise ValueError(f"history_frames: camera must be 'front' or 'oblique', got {camera!r}")
+def history_frames(history: History, options: VideoOptions | None = None, *, model: MujocoModel | None = None,
+                   curves: Mapping[str, np.ndarray] | None = None) -> Iterator[tuple]:
+    """Yield (:class:`~cpr_sim.video.FrameInfo`, RGB frame) of a saved MuJoCo history, without simulating."""
+    opt = options or VideoOptions()
     mr = model or history_model(history)
-    data = mujoco.MjData(mr.model)
-    states, times = history["engine_state"], history["time_s"]
-    with mujoco.Renderer(mr.model, height=height, width=width) as renderer:
-        opt = mujoco.MjvOption()
-        for i in _frame_rows(history, fps, playback, from_ramp_start):
-            data.qpos[:] = states[i]
-            data.time = float(times[i])
-            mujoco.mj_forward(mr.model, data)
-            yield i, _frame(renderer, mr, data, camera, opt, playback)
+    yield from iter_frames(_clip(history, opt), _factory(mr), opt, curves)
 
 
-def render_history(history: History | str | Path, video_path: str | Path, *, width: int = 640, height: int = 480,
-                   fps: int = 30, playback: float = 4.0, camera: str = "front",
-                   from_ramp_start: bool = True) -> RenderResult:
-    """Write an MP4 of a saved MuJoCo history (``History`` or its ``.npz``) without re-simulating it."""
-    import imageio.v2 as imageio
+def render_history(history: History | str | Path, video_path: str | Path, options: VideoOptions | None = None,
+                   curves: Mapping[str, np.ndarray] | None = None) -> VideoResult:
+    """Write an MP4 (and stills) of a saved MuJoCo history (``History`` or its ``.npz``) without re-simulating.
 
+    ``curves``: the composite panel's predicted curves (:func:`cpr_sim.video.predicted_curves`), with
+    ``options.composite``.
+    """
     h = history if isinstance(history, History) else History.load(history)
-    video_path = Path(video_path).with_suffix(".mp4")
-    video_path.parent.mkdir(parents=True, exist_ok=True)
-    t_wall = time.perf_counter()
-    n = 0
-    writer = imageio.get_writer(video_path, fps=fps, codec="libx264", quality=7, macro_block_size=8)
-    try:
-        for _, img in history_frames(h, width=width, height=height, fps=fps, playback=playback, camera=camera,
-                                     from_ramp_start=from_ramp_start):
-            writer.append_data(img)
-            n += 1
-    finally:
-        writer.close()
-    return RenderResult(video_path, h, n, (), time.perf_counter() - t_wall)
+    opt = options or VideoOptions()
+    mr = history_model(h)
+    return render_video(_clip(h, opt), _factory(mr), video_path, opt, curves)
+
+
+def render_ramp(robot: RobotParams, ramp: Ramp, video_path: str | Path, *,
+                approach: Sequence[Sequence[float]] | None = None, settings: MujocoSettings | None = None,
+                options: VideoOptions | None = None, curves: Mapping[str, np.ndarray] | None = None,
+                progress: bool = True) -> VideoResult:
+    """Simulate ``ramp`` (:func:`~cpr_sim.mujoco.run_ramp`) and write its MP4 and stills.
+
+    ``approach``: waypoints (rad) to ``ramp.start``; None takes :func:`cpr_sim.paths.default_approach`,
+    ``()`` the straight path. The result's ``history`` is the simulated run (with its events);
+    ``wall_time_s`` covers simulating and rendering.
+    """
+    import time
+
+    opt = options or VideoOptions()
+    settings = settings or MujocoSettings()
+    t0 = time.perf_counter()
+    history = run_ramp(robot, ramp, approach=approach, settings=settings, progress=progress, record_state=True)
+    res = render_video(_clip(history, opt), _factory(build_model(robot, settings)), video_path, opt, curves)
+    history.metadata["video"] = str(res.video_path)
+    return VideoResult(res.video_path, history, res.n_frames, res.stills, res.windows, res.frames, res.framings,
+                       time.perf_counter() - t0)

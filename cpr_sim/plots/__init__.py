@@ -33,6 +33,9 @@ COLORS = {
 ENGINE_COLORS = {"mujoco": "#d95f02", "exudyn": "#7570b3", "reference": "#1b9e77"}
 EXTRA_ENGINE_COLORS = ("#e7298a", "#66a61e", "#a6761d")
 
+#: One colour per chain (RGB in [0, 1]): the MuJoCo model's rods and every video's centre-line drawing.
+CHAIN_COLORS = {"inner": (0.75, 0.35, 0.05), "outer_pos": (0.1, 0.25, 0.7), "outer_neg": (0.05, 0.45, 0.3)}
+
 
 #: The formats :func:`save_figure` writes (matplotlib's own writers, no backend needed).
 FIGURE_FORMATS = ("png", "svg", "pdf")

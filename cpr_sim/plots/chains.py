@@ -8,27 +8,12 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..energy.rod import centerline
-from ..energy.statics import Equilibrium
+from ..energy.statics import Equilibrium, leg_centerlines
 from . import save_figure
 
 __all__ = ["leg_centerlines", "plot_equilibrium", "draw_chains"]
 
 _LEG_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
-
-
-def leg_centerlines(eq: Equilibrium, num_points: int = 101) -> dict[str, np.ndarray]:
-    """Centreline points (num_points + 2, 3) of every leg: motor axis, flexible part, attachment point."""
-    m = eq.model
-    out = {}
-    for j, leg in enumerate(m.legs):
-        qa = eq.z[leg.motor]
-        _, p, R = centerline(leg.rod, eq.q_e(j), qa, leg.clamp_position_m, None, num_points)
-        c, s = np.cos(qa), np.sin(qa)
-        axis_pt = np.array([0.0, 0.0, leg.clamp_position_m[2]])
-        tip = p[-1] + R[-1] @ np.asarray(leg.tip_offset_m)
-        out[leg.name] = np.vstack([axis_pt, p, tip])
-    return out
 
 
 def draw_chains(ax, eq: Equilibrium, *, label: bool = True, alpha: float = 1.0, three_d: bool = False) -> None:

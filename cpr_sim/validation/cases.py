@@ -69,6 +69,9 @@ class ValidationCase:
     stiffness_nb: tuple[int, ...]
     out_of_plane_threshold_m: float
     video: bool = True
+    #: sigma of the video ramps (None: the T2a ramp of the case with the widest predicted fold, TL at -90 deg)
+    video_t2a_sigma_deg: float | None = None
+    video_tl_sigma_deg: float | None = None
     source: str = ""
     extra: dict = field(default_factory=dict)
     #: what :func:`load_case` takes to load this case again in another process: the packaged case's name, or
@@ -124,6 +127,30 @@ def _curve(d: dict, name: str, path: str) -> CurveSpec:
     return CurveSpec(count, (float(rng[0]), float(rng[1])), _num(s, "start_offset_deg", w, path),
                      _num(s, "end_offset_deg", w, path), _num(s, "rate_deg_per_s", w, path),
                      _num(s, "steps_per_deg", w, path))
+
+
+def _video(d: dict, path: str) -> tuple[bool, tuple[float | None, float | None]]:
+    """``video = true|false``, or a ``[video]`` table with ``t2a_sigma_deg`` and/or ``tl_sigma_deg``."""
+    v = d.get("video", True)
+    if isinstance(v, bool):
+        return v, (None, None)
+    if not isinstance(v, dict):
+        raise CaseError(f"{path}: video must be true, false or a [video] table (t2a_sigma_deg, tl_sigma_deg), "
+                        f"got {v!r}")
+    unknown = set(v) - {"t2a_sigma_deg", "tl_sigma_deg"}
+    if unknown:
+        raise CaseError(f"{path}: [video] unknown key(s) {', '.join(sorted(unknown))}; expected t2a_sigma_deg, "
+                        "tl_sigma_deg")
+    out = []
+    for key in ("t2a_sigma_deg", "tl_sigma_deg"):
+        if key not in v:
+            out.append(None)
+            continue
+        x = _num(v, key, "[video] ", path, positive=False)
+        if not -90.0 <= x <= 90.0:
+            raise CaseError(f"{path}: [video] {key} must be in [-90, 90] deg, got {x!r}")
+        out.append(x)
+    return True, (out[0], out[1])
 
 
 def load_case(name_or_path: str | Path) -> ValidationCase:
@@ -190,6 +217,7 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
     cf = d.get("confusion", {})
     st = d.get("stiffness", {})
     th = d.get("thresholds", {})
+    video, video_sigmas = _video(d, path)
     nb = tuple(st.get("nb", []))
     if not all(isinstance(n, int) and n >= 1 for n in nb):
         raise CaseError(f"{path}: [stiffness] nb must be a list of integers >= 1, got {list(nb)}")
@@ -202,4 +230,5 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
         confusion_sigma_deg=tuple(float(x) for x in _need(cf, "sigma_deg", "[confusion] ", list, path)),
         confusion_margin_deg=_num(cf, "margin_deg", "[confusion] ", path),
         stiffness_nb=nb, out_of_plane_threshold_m=_num(th, "out_of_plane_m", "[thresholds] ", path),
-        video=bool(_need(d, "video", "", bool, path)) if "video" in d else True, source=path, ref=case_ref)
+        video=video, video_t2a_sigma_deg=video_sigmas[0], video_tl_sigma_deg=video_sigmas[1], source=path,
+        ref=case_ref)

@@ -322,25 +322,47 @@ class StiffnessStudy:
 # ------------------------------------------------------------------------------------------------- videos
 @dataclass(frozen=True)
 class VideoRender:
-    """The MuJoCo video of one T2a ramp: file, stills, frame count and the events of the rendered ramp."""
+    """The MuJoCo video of one ramp through a predicted curve: file, stills (in time order, with captions),
+    frame count, the events of the rendered ramp, and what it shows.
+
+    ``curve``: the curve the ramp crosses (T2a: the snap, TL: the buckling); ``title``: one line saying which
+    ramp; ``slow_motion``: one line per event window (its span and rate); ``wall_s``: simulating and rendering.
+    """
 
     video: str
     stills: tuple[str, ...]
     frames: int
     events: tuple[Event, ...]
+    still_captions: tuple[str, ...] = ()
+    curve: Curve | None = None
+    title: str = ""
+    slow_motion: tuple[str, ...] = ()
+    wall_s: float | None = None
     file: str | None = field(default=None, compare=False)  # where it was read from (not written)
 
     kind: ClassVar[str] = "video"
 
+    def __post_init__(self) -> None:
+        if self.curve is not None:
+            object.__setattr__(self, "curve", Curve(self.curve))
+        if self.still_captions and len(self.still_captions) != len(self.stills):
+            raise RecordError(f"VideoRender: {len(self.stills)} stills but {len(self.still_captions)} captions")
+
     def to_json(self) -> dict[str, Any]:
-        return {"video": self.video, "stills": list(self.stills), "frames": self.frames,
-                "events": [e.to_dict() for e in self.events]}
+        d: dict[str, Any] = {"video": self.video, "stills": list(self.stills), "frames": self.frames,
+                             "events": [e.to_dict() for e in self.events]}
+        # the fields added later only when set, so that a record of an older run writes back unchanged
+        extra = {"still_captions": list(self.still_captions), "curve": None if self.curve is None else
+                 self.curve.value, "title": self.title, "slow_motion": list(self.slow_motion), "wall_s": self.wall_s}
+        d.update({k: v for k, v in extra.items() if v not in (None, "", [])})
+        return d
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "VideoRender":
         evs = tuple(Event(e["kind"], e["index"], e["time_s"], tuple(e["q_exp_rad"]), tuple(e["p_exp_m"]),
                           e["detail"], e.get("mode")) for e in d["events"])
-        return cls(d["video"], tuple(d["stills"]), int(d["frames"]), evs)
+        return cls(d["video"], tuple(d["stills"]), int(d["frames"]), evs, tuple(d.get("still_captions", ())),
+                   d.get("curve"), str(d.get("title", "")), tuple(d.get("slow_motion", ())), d.get("wall_s"))
 
 
 # ------------------------------------------------------------------------------------------------ failures

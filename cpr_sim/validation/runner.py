@@ -36,6 +36,7 @@ from ..ramps import Event
 from .cases import ValidationCase, load_case
 from ..energy.curves import reference_state, trace_curves
 from ..paths import APPROACH_DELTA_DEG, approach_waypoints, sd_to_q
+from ..video import VideoOptions
 from .engines import engine
 from .metrics import Summary, closest_point, e_m, e_p
 from .records import (Curve, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase, RampEvent,
@@ -130,9 +131,38 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
             k += 1
     if case.stiffness_nb:
         tasks.append(Task("stiffness", "stiffness.json", {"nb": list(case.stiffness_nb)}))
-    if case.video and "mujoco" in case.engines and case.t2a.count:
-        tasks.append(Task("video", "videos/snap_t2a.json", {"sigma": case.t2a.sigmas_deg()[0]}))
+    if case.video and "mujoco" in case.engines:
+        for curve, stem, sigma in ((Curve.T2A, VIDEO_STEMS[Curve.T2A], video_sigma(case, curves, Curve.T2A)),
+                                   (Curve.TL, VIDEO_STEMS[Curve.TL], video_sigma(case, curves, Curve.TL))):
+            if sigma is not None:
+                tasks.append(Task("video", f"videos/{stem}.json", {"curve": curve.value, "sigma": sigma}))
     return tasks
+
+
+#: How the validation's videos are made: composite (views, map, trace), 1280 x 480, an event in ~5 s of video.
+VIDEO_OPTIONS = VideoOptions(width=1280, height=480, event_video_s=5.0, composite=True)
+#: File stems of the two videos of a validation: a T2a snap and a TL buckling.
+VIDEO_STEMS = {Curve.T2A: "snap_t2a", Curve.TL: "buckle_tl"}
+#: The TL video ramp dwells this long at its end: MuJoCo's buckle grows for ~5 s after the 2 mm detection
+#: (measured on the quick case's ramp at sigma = -90 deg) and is still moving 2 s later.
+TL_VIDEO_DWELL_S = 10.0
+
+
+def video_sigma(case: ValidationCase, curves: ReferenceCurves, curve: Curve) -> float | None:
+    """sigma of the video ramp through ``curve``: the case's ``[video]`` choice, else for T2a the case's T2a
+    sigma whose predicted fold is widest (largest delta: the biggest snap on the prototype, 194 mm at
+    sigma = 30 deg against 46 mm at -60 deg) and for TL the symmetric opening (-90 deg); None when the
+    case has no ramps of that curve."""
+    given = case.video_t2a_sigma_deg if curve is Curve.T2A else case.video_tl_sigma_deg
+    if given is not None:
+        return given
+    if curve is Curve.TL:
+        return -90.0 if case.tl.count else None
+    if not case.t2a.count:
+        return None
+    found = [(d, s) for s in case.t2a.sigmas_deg()
+             if (d := curves.delta_at(case.torsion_reading, Curve.T2A, s)) is not None]
+    return max(found)[1] if found else case.t2a.sigmas_deg()[0]
 
 
 #: Events that mark each curve: the linearised criterion (a limit point, an out-of-plane bifurcation) and
@@ -303,16 +333,36 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: ReferenceCurves, a:
     return StiffnessStudy(tuple(rows), tl, tuple(notes))
 
 
+def video_curves(curves: ReferenceCurves, reading: str) -> dict[str, np.ndarray]:
+    """The predicted curves of ``reading`` as (sigma, delta) arrays in degrees (a composite video's map)."""
+    return {c.value: np.array([(p.sigma_deg, p.delta_deg) for p in curves.points(reading, c)], float).reshape(-1, 2)
+            for c in Curve}
+
+
 def _task_video(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> VideoRender:
+    """The composite MuJoCo video of one ramp through the predicted ``curve`` at ``sigma`` (its own ramp, like
+    the curve tasks', a TL ramp dwelling longer so that the buckle grows in view)."""
     from ..mujoco import render_ramp
 
-    s = a["sigma"]
-    d = curves.delta_at(case.torsion_reading, Curve.T2A, s)
-    ramp = _ramp_for(case, "T2a", s, d, "mujoco")
-    res = render_ramp(case.robot(), ramp, out / "videos" / "snap_t2a.mp4", approach=approach_waypoints(s),
-                      progress=False)
-    return VideoRender("videos/snap_t2a.mp4", tuple(str(Path(p).relative_to(out)) for p in res.stills),
-                       res.n_frames, tuple(res.history.events))
+    curve, s = Curve(a.get("curve", "T2a")), a["sigma"]
+    d = curves.delta_at(case.torsion_reading, curve, s)
+    if d is None:
+        raise ValueError(f"the reference model predicts no {curve} at sigma = {s} deg: no {curve} video")
+    ramp = _ramp_for(case, curve.value, s, d, "mujoco")
+    if curve is Curve.TL:
+        ramp = replace(ramp, dwell_s=TL_VIDEO_DWELL_S)
+    stem = VIDEO_STEMS[curve]
+    t0 = time.perf_counter()
+    res = render_ramp(case.robot(), ramp, out / "videos" / f"{stem}.mp4", approach=approach_waypoints(s),
+                      options=VIDEO_OPTIONS, curves=video_curves(curves, case.torsion_reading), progress=False)
+    q0, q1 = ramp.to_dict()["start_deg"], ramp.to_dict()["end_deg"]
+    title = (f"MuJoCo ramp through the predicted {curve} at sigma = {s:g} deg: delta {0.5 * (q0[0] - q0[1]):.2f} -> "
+             f"{0.5 * (q1[0] - q1[1]):.2f} deg at {ramp.to_dict()['rate_deg_per_s']:g} deg/s (predicted delta = {d:.2f} deg)")
+    slow = tuple(f"{w.label}: t = {w.start_s:.2f} .. {w.end_s:.2f} s shown at {w.playback:g}x real time "
+                 f"(elsewhere {VIDEO_OPTIONS.playback:g}x)" for w in res.windows)
+    return VideoRender(f"videos/{stem}.mp4", tuple(str(st.path.relative_to(out)) for st in res.stills),
+                       res.n_frames, tuple(res.history.events), tuple(st.caption for st in res.stills), curve,
+                       title, slow, time.perf_counter() - t0)
 
 
 _TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
@@ -358,6 +408,7 @@ def _curves(case: ValidationCase, out: Path, progress: bool, digest: str) -> Ref
             log.warning("%s: reference curves of other inputs or incomplete; recomputing them", path)
     sig = set(np.round(np.arange(-90.0, 90.0 + 1e-9, case.curve_step_deg), 9).tolist())
     sig |= set(case.t2a.sigmas_deg()) | set(case.tl.sigmas_deg()) | set(case.confusion_sigma_deg)
+    sig |= {x for x in (case.video_t2a_sigma_deg, case.video_tl_sigma_deg) if x is not None}
     sig = sorted(s for s in sig if -90.0 <= s <= 90.0)
     curves = {}
     for reading, robot in ((case.torsion_reading, case.robot()), (case.paper_reading, case.robot_paper())):

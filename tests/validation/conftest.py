@@ -145,11 +145,19 @@ def _tiny_mp4(path: Path) -> None:
 
 
 def _videos(root: Path) -> None:
-    (root / "videos" / "T2a_00_mujoco.png").write_bytes(_tiny_png())
-    _tiny_mp4(root / "videos" / "T2a_00_mujoco.mp4")
-    snap = Event("snap", 40, 3.2, (0.1, -1.2), (0.2, -0.3, 0.0), "TEST DATA: snap")
-    _write(root / "videos" / "snap_t2a.json",
-           VideoRender("videos/T2a_00_mujoco.mp4", ("videos/T2a_00_mujoco.png",), 240, (snap,)))
+    """The two videos of a validation (a T2a snap, a TL buckling), each with three stills and their captions."""
+    specs = (("snap_t2a", Curve.T2A, Event("snap", 40, 3.2, (0.1, -1.2), (0.2, -0.3, 0.0), "TEST DATA: snap")),
+             ("buckle_tl", Curve.TL, Event("out_of_plane", 60, 5.1, (1.5, -4.6), (0.0, -0.25, 0.002),
+                                           "TEST DATA: out of plane")))
+    for stem, curve, ev in specs:
+        stills = tuple(f"videos/{stem}_still{k}_{tag}.png" for k, tag in enumerate(("before", "peak", "after"), 1))
+        for still in stills:
+            (root / still).write_bytes(_tiny_png())
+        _tiny_mp4(root / "videos" / f"{stem}.mp4")
+        caps = tuple(f"TEST DATA: {tag} the {curve} event" for tag in ("before", "at", "after"))
+        _write(root / "videos" / f"{stem}.json",
+               VideoRender(f"videos/{stem}.mp4", stills, 240, (ev,), caps, curve, f"TEST DATA: {curve} ramp",
+                           (f"TEST DATA: {curve} window at 0.5x real time",), 12.5))
 
 
 def make_results_dir(root: Path, *, engines=ENGINES, stiffness: bool = True, confusion: bool = True,

@@ -97,7 +97,13 @@ def test_every_record_type_round_trips(tmp_path):
     assert _roundtrip(conf) == conf and conf.to_json()["engine_stable_dynamic"] is False
     ev = Event("bifurcation", 3, 1.5, (0.1, 0.2), (0.0, -0.3, 0.001), "out of plane", Mode.OUT_OF_PLANE)
     video = VideoRender("videos/a.mp4", ("videos/a.png",), 10, (ev,))
-    assert _roundtrip(video) == video
+    assert _roundtrip(video) == video and "curve" not in video.to_json()
+    full = VideoRender("videos/b.mp4", ("videos/b_still1_before.png", "videos/b_still2_peak.png"), 10, (ev,),
+                       ("before the TL buckling: t = 1.0 s", "TL buckling, the EE at its fastest"), "TL",
+                       "TL ramp at sigma = -90 deg", ("TL buckling: t = 1.0 .. 4.0 s at 1.5x real time",), 12.3)
+    assert _roundtrip(full) == full and full.curve is Curve.TL
+    with pytest.raises(RecordError, match="2 stills but 1 captions"):
+        VideoRender("videos/b.mp4", full.stills, 10, (ev,), full.still_captions[:1])
 
 
 def test_a_failure_written_by_9778d20_is_a_task_failure():

@@ -42,7 +42,7 @@ def test_load_results(results_dir):
     assert len(r.stable) == 7 and len(r.confusion) == 2 and r.stiffness is not None
     assert r.confusion_variants() == ["planar", "spatial", "spatial_paper"]
     assert isinstance(r.stiffness, StiffnessStudy) and sum(isinstance(s, TaskFailure) for s in r.stable) == 1
-    assert r.videos == ("videos/T2a_00_mujoco.mp4",) and r.stills == ("videos/T2a_00_mujoco.png",)
+    assert r.videos == ("videos/buckle_tl.mp4", "videos/snap_t2a.mp4") and len(r.stills) == 6
     assert r.load_errors == ()
 
 
@@ -58,7 +58,7 @@ def test_write_report_files_and_html(results_dir):
     assert "<script" not in page and "<link" not in page
     assert not re.search(r'src="(?!data:)', page)
     n_img = page.count('<img src="data:image/png;base64,')
-    assert n_img == len(list((results_dir / "figures").glob("*.png"))) + 1  # + the video still
+    assert n_img == len(list((results_dir / "figures").glob("*.png"))) + 6  # + the videos' stills
     # provenance
     s1 = _section(page, 1)
     for text in ("cpr-sim validate --case quick", "cpr-sim validate --report-only (test)", "2025-01-01",
@@ -95,7 +95,14 @@ def test_write_report_files_and_html(results_dir):
     s8 = _section(page, 8)
     assert FAILED_MESSAGE in s8 and NO_EVENT_MESSAGE in s8 and "cases/T2a_03_mujoco.json" in s8
     assert STABLE_FAILED_MESSAGE in s8 and "stable/03_mujoco.json" in s8 and "<summary>traceback</summary>" in s8
-    assert 'href="videos/T2a_00_mujoco.mp4"' in _section(page, 9) and "240 frames" in _section(page, 9)
+    s9 = _section(page, 9)
+    assert 'href="videos/snap_t2a.mp4"' in s9 and 'href="videos/buckle_tl.mp4"' in s9 and "240 frames" in s9
+    # the T2a video first, then TL; each video's stills in the order they were taken, with their captions
+    assert s9.index("snap_t2a.mp4") < s9.index("buckle_tl.mp4")
+    for curve in ("T2a", "TL"):
+        caps = [s9.index(f"TEST DATA: {tag} the {curve} event") for tag in ("before", "at", "after")]
+        assert caps == sorted(caps), curve
+    assert "TEST DATA: TL window at 0.5x real time" in s9 and "Simulated and rendered in 12 s" in s9
     # the notes are the summary's (metrics): a TL ramp without event, a failed T2a ramp
     s10 = _section(page, 10)
     assert "TL/exudyn: 1 of 2 ramps produced no TL event" in s10 and "T2a/mujoco: 1 of 4 ramps" in s10
@@ -111,7 +118,7 @@ def test_markdown_report(results_dir):
         assert not link.startswith(("http", "/", "data:")) and (results_dir / link).is_file(), link
     assert "| paper, experiment (n = 38) — context e_q [deg] |" in md or "paper, experiment (n = 38)" in md
     assert "67.53" in md and "44.77" in md and FAILED_MESSAGE in md and "**ASSUMED**" in md
-    assert "[videos/T2a_00_mujoco.mp4](videos/T2a_00_mujoco.mp4)" in md
+    assert "[videos/snap_t2a.mp4](videos/snap_t2a.mp4)" in md and "[videos/buckle_tl.mp4](videos/buckle_tl.mp4)" in md
     # every table row has as many cells as the header
     for block in re.findall(r"(?:^\|.*\|\n)+", md, re.M):
         lines = block.strip().split("\n")
@@ -230,7 +237,7 @@ def test_chromium_renders_report(results_dir, chromium, tmp_path):
     assert m.group(4) == TITLE and f"<title>{TITLE}</title>" in dom
     # the embedded video (a data URI: the page works when shared alone) loads in the browser
     v = re.search(r'id="video-check">videos=(\d+) durations=([^<]*)<', dom)
-    assert v and int(v.group(1)) >= 1, dom[-2000:]
+    assert v and int(v.group(1)) == 2, dom[-2000:]      # the T2a snap and the TL buckling
     assert all(float(x) > 0 for x in v.group(2).split(",")), v.group(0)
     assert 'src="data:video/mp4;base64,' in page
     # the page itself (no probe) renders to a non-blank screenshot

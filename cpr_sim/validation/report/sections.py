@@ -401,8 +401,10 @@ def _event_text(e) -> str:
     return f"{e.kind} at t = {e.time_s:.2f} s, q = ({e.q_exp_deg[0]:.2f}, {e.q_exp_deg[1]:.2f}) deg"
 
 
-def _still_caption(still: str, v: VideoRender) -> str:
-    """Caption of a still of ``v`` (``<stem>_before.png`` at the event, ``<stem>_after.png`` after it)."""
+def _still_caption(k: int, still: str, v: VideoRender) -> str:
+    """Caption of still ``k`` of ``v``: the one recorded with it (time, motor angles, event), else from its name."""
+    if k < len(v.still_captions):
+        return v.still_captions[k]
     ev = v.events[0] if v.events else None
     if ev is None:
         return f"still {still}"
@@ -413,19 +415,38 @@ def _still_caption(still: str, v: VideoRender) -> str:
     return f"still {still} ({_event_text(ev)})"
 
 
+def _video_order(v) -> tuple[int, str]:
+    curve = getattr(v, "curve", None)
+    return (0 if curve is Curve.T2A else 1 if curve is Curve.TL else 2, str(v.file))
+
+
 def section_videos(doc: Doc, r: Results, ctx: "ReportContext") -> None:
     doc.h(2, "9. Videos", "videos")
     shown: set[str] = set()
-    for v in r.video_tasks:
+    if any(isinstance(v, VideoRender) for v in r.video_tasks):
+        doc.p("Each video shows MuJoCo's robot from the front (the motion plane) and from the side (the "
+              "out-of-plane axis to the right, where TL's buckling shows), both framed to what the robot "
+              "occupies over the whole ramp, beside the joint-space map (the reference model's predicted T2a "
+              "and TL curves, the ramp, the moving operating point) and the EE's out-of-plane displacement "
+              "against the motor angle. Around each detected event the video slows down and a banner names "
+              "it; the stills are taken before the event, at the EE's fastest motion and after it.")
+    for v in sorted(r.video_tasks, key=_video_order):
         if isinstance(v, TaskFailure):
             doc.p(f"Rendering {v.file} failed (see Failures): {v.message}", cls="notrun")
         elif isinstance(v, VideoRender):
             events = "; ".join(_event_text(e) for e in v.events) or "no event detected"
-            doc.video(v.video, f"MuJoCo ramp ({v.frames} frames): {events}")
-            doc.p("The video is embedded in this page; the file beside it: ", ("a", v.video, v.video))
+            name = f"{v.curve} video" if v.curve is not None else "MuJoCo ramp"
+            doc.h(3, f"{name}: " + (v.title or v.video))
+            doc.video(v.video, f"{name} ({v.frames} frames): {events}")
+            text = ["The video is embedded in this page; the file beside it: ", ("a", v.video, v.video), "."]
+            if v.slow_motion:
+                text.append(" Slow motion: " + "; ".join(v.slow_motion) + ".")
+            if v.wall_s is not None:
+                text.append(f" Simulated and rendered in {v.wall_s:.0f} s.")
+            doc.p(*text)
             shown.add(v.video)
-            for still in v.stills:          # in the order they were taken: before, then after the event
-                doc.img(still, _still_caption(still, v))
+            for k, still in enumerate(v.stills):          # in the order they were taken
+                doc.img(still, _still_caption(k, still, v))
                 shown.add(still)
     if not r.videos and not r.stills:
         doc.p("Videos: " + NOT_RUN + ".", cls="notrun")
