@@ -318,6 +318,12 @@ CASES = [
                                              c.under_file("f.png")], 2, "is not a folder"),
     ("os-render-out-is-dir", lambda c: ["render", "--from", "44", "-44", "--to", "56", "-56", "-o", str(c.tmp)], 2,
      "is a folder; give a file name"),
+    ("render-negative-event-seconds", lambda c: ["render", "--from", "44", "-44", "--to", "56", "-56",
+                                                 "--event-seconds", "-1", "-o", str(c.tmp / "v.mp4")], 2,
+     "--event-seconds must be >= 0"),
+    ("render-unknown-view", lambda c: ["render", "--history", "h.npz", "--views", "top"], 2, "invalid choice: 'top'"),
+    ("render-lines-without-history", lambda c: ["render", "--from", "44", "-44", "--to", "56", "-56", "--lines",
+                                                "-o", str(c.tmp / "v.mp4")], 2, "--lines draws a saved history"),
     ("os-demo-out-is-file", lambda c: ["demo", "--out", c.file()], 2, "exists and is not a folder"),
 ]
 # fmt: on

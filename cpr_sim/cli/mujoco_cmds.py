@@ -91,6 +91,10 @@ def _render(args: argparse.Namespace) -> int:
     from ..ramps import History, Ramp
     from ..video import VideoOptions
 
+    if not args.event_seconds >= 0:
+        raise ValueError(f"render: --event-seconds must be >= 0 (0: no slow motion), got {args.event_seconds:g}")
+    if not args.curve_step > 0:
+        raise ValueError(f"render: --curve-step must be > 0 deg, got {args.curve_step:g}")
     opt = VideoOptions(width=args.width, height=args.height, fps=args.fps, playback=args.playback,
                        event_video_s=args.event_seconds, views=tuple(args.views), stills=not args.no_stills,
                        composite=args.composite)

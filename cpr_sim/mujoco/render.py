@@ -112,6 +112,37 @@ class MujocoScene:
                 g.rgba[:3] = _BACKDROP_RGB
                 return
 
+    def _set_camera(self, k: int) -> None:
+        m, d = self.model, self.data
+        fr = self.framings[k]
+        pos, quat = self._poses[k]
+        m.cam_pos[self._cam] = pos
+        m.cam_quat[self._cam] = quat
+        m.cam_fovy[self._cam] = fr.height_m       # orthographic: the image height in metres
+        mujoco.mj_camlight(m, d)
+        self._renderer.update_scene(d, camera=self._cam, scene_option=self._opt)
+
+    def camera_projection(self, k: int, qpos: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Pixel coordinates (x right, y down) of world ``points`` (N, 3) in view ``k`` with the model at ``qpos``,
+        computed from the camera MuJoCo renders with (the scene's GL camera: position, axes, orthographic
+        frustum), not from the framing: a check that the view shows what the framing promised."""
+        d = self.data
+        d.qpos[:] = qpos
+        mujoco.mj_kinematics(self.model, d)
+        self._set_camera(k)
+        cams = self._renderer.scene.camera
+        pos = 0.5 * (np.asarray(cams[0].pos) + np.asarray(cams[1].pos))
+        fwd, up = np.asarray(cams[0].forward), np.asarray(cams[0].up)
+        top, bottom, centre = cams[0].frustum_top, cams[0].frustum_bottom, cams[0].frustum_center
+        if not cams[0].orthographic:
+            raise RuntimeError("camera_projection: the view's camera is not orthographic")
+        fr = self.framings[k]
+        height = top - bottom
+        width = height * fr.width_px / fr.height_px
+        rel = np.asarray(points, float) - pos
+        u, v = rel @ np.cross(fwd, up) - centre, rel @ up - 0.5 * (top + bottom)
+        return np.column_stack([(0.5 + u / width) * fr.width_px, (0.5 - v / height) * fr.height_px])
+
     def render(self, clip: HistoryClip, s: Sample) -> list[np.ndarray]:
         """One image per framing of the model at ``s`` (the clip's engine states, interpolated)."""
         m, d = self.model, self.data
@@ -119,12 +150,8 @@ class MujocoScene:
         d.time = s.time_s
         mujoco.mj_kinematics(m, d)
         out = []
-        for fr, (pos, quat) in zip(self.framings, self._poses):
-            m.cam_pos[self._cam] = pos
-            m.cam_quat[self._cam] = quat
-            m.cam_fovy[self._cam] = fr.height_m       # orthographic: the image height in metres
-            mujoco.mj_camlight(m, d)
-            self._renderer.update_scene(d, camera=self._cam, scene_option=self._opt)
+        for k, fr in enumerate(self.framings):
+            self._set_camera(k)
             self._place_backdrop(fr)
             out.append(self._renderer.render().copy())
         return out

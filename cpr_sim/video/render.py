@@ -217,10 +217,13 @@ class VideoPlan:
         return cls(layout, framings, windows, frame_times(clip, windows, fps=options.fps, playback=options.playback))
 
     def still_times(self) -> list[tuple[str, int, float]]:
-        """(tag, window, time) of every still, in time order: each window's start, fastest motion and end."""
+        """(tag, window, time) of every still, in time order: each window's start, fastest motion and end (a
+        time already taken by the previous still is not repeated)."""
         out: list[tuple[str, int, float]] = []
         for k, w in enumerate(self.windows):
-            for tag, t in (("before", w.start_s), ("peak", w.peak_s), ("after", w.end_s)):
+            # the fastest motion gets its own still only between the window's ends (a static engine's may be at one)
+            peak = [("peak", w.peak_s)] if w.start_s + 1e-9 < w.peak_s < w.end_s - 1e-9 else []
+            for tag, t in [("before", w.start_s), *peak, ("after", w.end_s)]:
                 if not out or t > out[-1][2] + 1e-9:
                     out.append((tag, k, t))
         return out

@@ -138,7 +138,7 @@ def frame_times(clip: HistoryClip, windows: tuple[EventWindow, ...], *, fps: int
                 playback: float) -> tuple[FrameTime, ...]:
     """The clip time of every frame: ``playback / fps`` apart, ``window.playback / fps`` inside a window.
 
-    A frame lands on each window's start (the normal pace never steps over it).
+    A frame lands on each window's start (the normal pace never steps over it) and on the clip's end.
     """
     if fps <= 0 or playback <= 0:
         raise ValueError("frame_times: fps and playback must be > 0")
@@ -155,4 +155,6 @@ def frame_times(clip: HistoryClip, windows: tuple[EventWindow, ...], *, fps: int
             if ahead:
                 nxt = ahead[0]
         t = nxt
+    if out[-1].time_s < end - 1e-6:         # the last frame shows the clip's end
+        out.append(FrameTime(end, next((i for i, w in enumerate(windows) if w.contains(end)), None)))
     return tuple(out)

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from cpr_sim.cli import main
-from cpr_sim.mujoco import history_frames, run_ramp
-from cpr_sim.mujoco.render import _frame, history_model
+from cpr_sim.mujoco import MujocoScene, history_frames, history_model, run_ramp
+from cpr_sim.video import HistoryClip, VideoOptions, VideoPlan, rod_width_px
 from cpr_sim.params import load_robot
 from cpr_sim.ramps import History, Ramp
 
@@ -72,10 +72,14 @@ def test_render_history_replays_without_simulating(saved, tmp_path, capsys, monk
 
     h, path = saved
     fps, playback = 10, 2.0
-    # frames from the ramp start to the last row, one per playback / fps simulated seconds
-    t = h["time_s"]
-    t0 = t[np.nonzero(h["phase"] >= 2)[0][0]]
-    expected = len(np.arange(t0, t[-1] + 1e-9, playback / fps))
+    opt = VideoOptions(width=160, height=120, fps=fps, playback=playback)
+    g = History.load(path)
+    # frames from the ramp start to the last row (the plan: playback / fps apart, slower in event windows)
+    plan = VideoPlan.of(HistoryClip(g), opt)
+    t = g["time_s"]
+    t0 = t[np.nonzero(g["phase"] >= 2)[0][0]]
+    assert plan.times[0].time_s == t0 and plan.times[-1].time_s == t[-1]
+    expected = len(plan.times)
 
     def no_stepping(*a, **k):
         raise AssertionError("render --history must not simulate")
@@ -91,18 +95,16 @@ def test_render_history_replays_without_simulating(saved, tmp_path, capsys, monk
     finally:
         reader.close()
 
-    # the first frame is a direct render of the same qpos (the frame before video encoding)
-    g = History.load(path)
-    i, first = next(history_frames(g, width=160, height=120, fps=fps, playback=playback))
-    assert g["phase"][i] == 2 and g["time_s"][i] <= t0 + 1e-9
-    mr = history_model(g)
-    d = mujoco.MjData(mr.model)
-    d.qpos[:] = g["engine_state"][i]
-    d.time = float(g["time_s"][i])
-    mujoco.mj_forward(mr.model, d)
-    with mujoco.Renderer(mr.model, height=120, width=160) as r:
-        direct = _frame(r, mr, d, "front", mujoco.MjvOption(), playback)
-    assert np.array_equal(first, direct)
+    # the first frame holds a direct render of the first ramp row's qpos in each view
+    info, first = next(history_frames(g, opt))
+    assert g["phase"][info.row] == 2 and info.time_s == t0
+    clip = HistoryClip(g)
+    with MujocoScene(history_model(g), plan.framings, rod_width_px(plan.layout.view_size[1])) as scene:
+        views = scene.render(clip, clip.sample(t0))
+    for k, img in enumerate(views):
+        x, y = plan.layout.view_origin(k)
+        vw, vh = plan.layout.view_size
+        assert np.array_equal(first[y:y + vh, x + (k > 0):x + vw], img[:, (k > 0):])   # (a 1 px rule at k > 0)
 
 
 def test_render_history_rejects_a_file_without_states(tmp_path):

@@ -9,6 +9,7 @@ the replacement is visible), against the real reference curves.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -17,7 +18,8 @@ from cpr_sim.cli import main
 from cpr_sim.data import packaged
 from cpr_sim.validation import runner
 from cpr_sim.validation.cases import CaseError, load_case
-from cpr_sim.validation.records import Curve, PerturbedConfiguration, RampCase, StablePoint, Status, Variant
+from cpr_sim.validation.records import (Curve, PerturbedConfiguration, RampCase, ReferenceCurves, StablePoint, Status,
+                                        Variant)
 
 TINY = """
 name = "tiny"
@@ -92,6 +94,8 @@ def test_cases_ship_and_validate():
     quick, full = load_case("quick"), load_case("full")
     assert (full.t2a.count, full.tl.count) == (38, 22)  # the paper's experiment
     assert quick.engines == ("mujoco", "exudyn") and quick.t2a.count * 2 + quick.tl.count * 2 < 15
+    for c in (quick, full):   # the report's videos: the big snap at sigma = 30 deg, TL on the symmetric opening
+        assert (c.video, c.video_t2a_sigma_deg, c.video_tl_sigma_deg) == (True, 30.0, -90.0)
     with pytest.raises(CaseError, match="unknown validation case 'nope'; available: full, quick"):
         load_case("nope")
 
@@ -260,3 +264,53 @@ def test_a_curve_case_reports_the_linearised_event_and_keeps_the_dynamic_one(tmp
     assert res.e_q_dynamic_deg == pytest.approx(math.sqrt(2), rel=1e-6)
     back = RampCase.from_json(json.loads(json.dumps(res.to_json())))
     assert back.dynamic_event == res.dynamic_event and back.dynamic_lag_deg == res.dynamic_lag_deg
+
+
+def _with_video(case_text: str, table: str) -> str:
+    return case_text.replace("video = false\n", "").replace("[thresholds]", table + "[thresholds]")
+
+
+def test_video_tasks_follow_the_case(tmp_path, tiny_case, fake_tasks, monkeypatch):
+    """A T2a and a TL video task at the [video] sigmas (traced with the curves); without the table, T2a at the
+    case's widest predicted fold and TL at -90 deg; `video = false` plans none."""
+    from cpr_sim.ramps import Event
+    from cpr_sim.validation.records import VideoRender
+
+    calls = []
+
+    def fake_video(case, out, curves, a):
+        calls.append(dict(a))
+        assert curves.delta_at(case.torsion_reading, Curve(a["curve"]), a["sigma"]) is not None
+        ev = Event("snap", 1, 1.0, (0.0, 0.0), (0.0, 0.0, 0.0), "fake")
+        return VideoRender(f"videos/{a['curve']}.mp4", (), 1, (ev,), curve=a["curve"])
+
+    monkeypatch.setitem(runner._TASKS, "video", fake_video)
+    p = tmp_path / "v.toml"
+    p.write_text(_with_video(tiny_case.read_text(), "[video]\nt2a_sigma_deg = 10.0\n"))
+    case = load_case(p)
+    assert (case.video, case.video_t2a_sigma_deg, case.video_tl_sigma_deg) == (True, 10.0, None)
+    runner.run_validation(case, tmp_path / "a", jobs=1, progress=False)
+    assert sorted(calls, key=lambda a: a["curve"]) == [{"curve": "T2a", "sigma": 10.0},
+                                                       {"curve": "TL", "sigma": -90.0}]
+    assert {p.name for p in (tmp_path / "a" / "videos").glob("*.json")} == {"snap_t2a.json", "buckle_tl.json"}
+    # no table: the T2a sigma of the case (-45, 0) whose predicted fold is widest
+    calls.clear()
+    p.write_text(_with_video(tiny_case.read_text(), ""))
+    case = load_case(p)
+    curves = ReferenceCurves.from_json(json.loads((tmp_path / "a" / "reference" / "curves.json").read_text()))
+    widest = max((curves.delta_at("with_rod_torsion", Curve.T2A, s), s) for s in case.t2a.sigmas_deg())[1]
+    assert widest == 0.0 and runner.video_sigma(case, curves, Curve.T2A) == widest
+    assert runner.video_sigma(case, curves, Curve.TL) == -90.0
+    assert not [t for t in runner.plan_tasks(load_case(tiny_case), curves) if t.kind == "video"]
+
+
+@pytest.mark.parametrize("table, message", [
+    ("[video]\nt2a_sigmas = 1.0\n", "[video] unknown key(s) t2a_sigmas"),
+    ("[video]\ntl_sigma_deg = 120.0\n", "tl_sigma_deg must be in [-90, 90] deg"),
+    ("[video]\nt2a_sigma_deg = \"x\"\n", "t2a_sigma_deg must be"),
+])
+def test_bad_video_table_is_refused(tmp_path, tiny_case, table, message):
+    p = tmp_path / "v.toml"
+    p.write_text(_with_video(tiny_case.read_text(), table))
+    with pytest.raises(CaseError, match=re.escape(message)):
+        load_case(p)
