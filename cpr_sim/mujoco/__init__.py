@@ -11,8 +11,10 @@ Public API::
     robot_stability(mujoco_model, data, ...) -> StabilityResult   # linearised, constrained (stability.py)
     run_quasistatic_ramp(robot, ramp, *, approach=None, settings=None) -> History  # T2a/TL as crossings
     in_plane_stability(robot, q_a_rad, *, approach=None, settings=None) -> (StabilityResult, EE, message)
-    render_ramp(robot, ramp, path, ...) -> RenderResult      # MP4 + PNG stills (MUJOCO_GL=egl)
-    render_history(history_or_npz, path, ...) -> RenderResult  # MP4 of a saved run, no simulation
+    render_ramp(robot, ramp, path, *, approach=None, settings=None, options=None, curves=None)
+        -> RenderResult                                      # MP4 + PNG stills (MUJOCO_GL=egl; cpr_sim.video)
+    render_history(history_or_npz, path, options=None, curves=None) -> RenderResult  # a saved run, no simulation
+    MujocoScene(mujoco_model, framings, rod_width_px)        # the views' renderer (framed orthographic cameras)
     MujocoSettings                                           # frozen settings
 """
 
@@ -57,6 +59,6 @@ def __dir__() -> list[str]:
 
 # Commands that reproduce the measured events (see the module docs of runner.py):
 #   snap (T2a, in-plane fold, EE sideways, clamps spread apart):
-#     MUJOCO_GL=egl cpr-sim render --from 44 -44 --to 56 -56 --rate 1 --via 0 0 --playback 2 -o snap_t2a.mp4
+#     MUJOCO_GL=egl cpr-sim render --from 44 -44 --to 56 -56 --rate 1 --via 0 0 --composite -o snap_t2a.mp4
 #   out-of-plane departure (TL, clamps far apart, EE pulled toward the axis):
 #     cpr-sim ramp --engine mujoco --from 30 -210 --to 87 -267 --rate 2 --via -50 -130

@@ -17,7 +17,8 @@ the composite panel); this module only draws the views, with
   masses come from the compiled model and are not touched);
 * the backdrop plane is put behind the robot in each view; the scene is lit by the headlight only, so that
   every view is lit alike;
-* no multisampling (on Mesa's CPU renderer it costs 4x the time of a frame);
+* coarse cylinder meshes and no multisampling (on Mesa's CPU renderer the defaults cost 7x and 3-4x the
+  time of a view);
 * states between two recorded rows (10 ms apart by default) are
   interpolated: every joint of the generated model is a hinge.
 
@@ -62,19 +63,25 @@ def _camera_quat(fr: Framing) -> np.ndarray:
 
 
 class MujocoScene:
-    """MuJoCo renderer of a clip's states in each framing (a context manager: it holds the GL context)."""
+    """MuJoCo renderer of a clip's states in each framing (a context manager: it holds the GL context).
+
+    The views are drawn side by side into one off-screen buffer (a viewport each) and read back at once: the
+    read-back, not the drawing, is what costs on Mesa's CPU renderer.
+    """
 
     def __init__(self, mr: MujocoModel, framings: Sequence[Framing], rod_width_px: float) -> None:
         self.framings = tuple(framings)
         m = self.model = copy.deepcopy(mr.model)        # drawing-only edits below
         self.data = mujoco.MjData(m)
         self.interpolate_state = bool(np.all(m.jnt_type == mujoco.mjtJoint.mjJNT_HINGE))
-        w, h = self.framings[0].width_px, self.framings[0].height_px
-        m.vis.global_.offwidth = max(int(m.vis.global_.offwidth), w)
-        m.vis.global_.offheight = max(int(m.vis.global_.offheight), h)
-        # no multisampling: on Mesa's CPU renderer 4x MSAA made a 432 x 440 view 4x slower (112 ms against 28 ms,
-        # measured under a load of 4 on 2 cores); the widened rods stay legible without it
+        self._w, self._h = self.framings[0].width_px, self.framings[0].height_px
+        total_w = self._w * len(self.framings)
+        m.vis.global_.offwidth = max(int(m.vis.global_.offwidth), total_w)
+        m.vis.global_.offheight = max(int(m.vis.global_.offheight), self._h)
+        # coarse cylinder meshes and no multisampling: on Mesa's CPU renderer the default meshes (28 slices, 16
+        # stacks) made a view 7x slower and 4x MSAA 3-4x (benchmarks/NOTES.md); rods a few pixels wide look the same
         m.vis.quality.offsamples = 0
+        m.vis.quality.numslices, m.vis.quality.numstacks, m.vis.quality.numquads = 12, 2, 1
         # lit by the headlight only (it moves with the camera): every view is lit alike, the backdrop too
         m.light_active[:] = 0
         m.vis.headlight.ambient[:] = 0.35
@@ -85,23 +92,40 @@ class MujocoScene:
         ids = [m.geom(f"{p}/geom").id for rh in mr.handles.rods.values() for p in rh.pieces]
         ids += [m.geom(f"{name}/clamped").id for name in mr.handles.rods]
         m.geom_size[ids, 0] = np.maximum(m.geom_size[ids, 0], r_min)
-        self._cam = m.camera(_SLOT_CAMERA).id
-        m.cam_projection[self._cam] = mujoco.mjtProjection.mjPROJ_ORTHOGRAPHIC
-        m.cam_ipd[self._cam] = 0.0
+        slot = m.camera(_SLOT_CAMERA).id
+        m.cam_projection[slot] = mujoco.mjtProjection.mjPROJ_ORTHOGRAPHIC
+        m.cam_ipd[slot] = 0.0
+        self._slot = slot
+        self._cam = mujoco.MjvCamera()
+        self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._cam.fixedcamid = slot
         self._backdrop = m.geom(_BACKDROP).id
         self._poses = [(np.asarray(f.centre_m) - np.asarray(f.view.forward) * (_CAMERA_DISTANCE_M + f.depth_far_m),
                         _camera_quat(f)) for f in self.framings]
-        self._opt = mujoco.MjvOption()
-        self._renderer = mujoco.Renderer(m, height=h, width=w)
+        self._opt, self._pert = mujoco.MjvOption(), mujoco.MjvPerturb()
+        self._scene = mujoco.MjvScene(m, maxgeom=max(1000, 4 * m.ngeom))
+        self._gl = mujoco.GLContext(total_w, self._h)
+        self._gl.make_current()
+        self._ctx = mujoco.MjrContext(m, mujoco.mjtFontScale.mjFONTSCALE_100)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._ctx)
+        self._rgb = np.empty((self._h, total_w, 3), np.uint8)
 
     def __enter__(self) -> "MujocoScene":
         return self
 
     def __exit__(self, *exc) -> None:
-        self._renderer.close()
+        self.close()
+
+    def close(self) -> None:
+        """Free the GL context (idempotent)."""
+        if self._ctx is not None:
+            self._gl.make_current()
+            self._ctx.free()
+            self._gl.free()
+            self._ctx = None
 
     def _place_backdrop(self, fr: Framing) -> None:
-        scn = self._renderer.scene
+        scn = self._scene
         for i in range(scn.ngeom):
             g = scn.geoms[i]
             if g.objtype == mujoco.mjtObj.mjOBJ_GEOM and g.objid == self._backdrop:
@@ -116,11 +140,11 @@ class MujocoScene:
         m, d = self.model, self.data
         fr = self.framings[k]
         pos, quat = self._poses[k]
-        m.cam_pos[self._cam] = pos
-        m.cam_quat[self._cam] = quat
-        m.cam_fovy[self._cam] = fr.height_m       # orthographic: the image height in metres
+        m.cam_pos[self._slot] = pos
+        m.cam_quat[self._slot] = quat
+        m.cam_fovy[self._slot] = fr.height_m       # orthographic: the image height in metres
         mujoco.mj_camlight(m, d)
-        self._renderer.update_scene(d, camera=self._cam, scene_option=self._opt)
+        mujoco.mjv_updateScene(m, d, self._opt, self._pert, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
 
     def camera_projection(self, k: int, qpos: np.ndarray, points: np.ndarray) -> np.ndarray:
         """Pixel coordinates (x right, y down) of world ``points`` (N, 3) in view ``k`` with the model at ``qpos``,
@@ -130,7 +154,7 @@ class MujocoScene:
         d.qpos[:] = qpos
         mujoco.mj_kinematics(self.model, d)
         self._set_camera(k)
-        cams = self._renderer.scene.camera
+        cams = self._scene.camera
         pos = 0.5 * (np.asarray(cams[0].pos) + np.asarray(cams[1].pos))
         fwd, up = np.asarray(cams[0].forward), np.asarray(cams[0].up)
         top, bottom, centre = cams[0].frustum_top, cams[0].frustum_bottom, cams[0].frustum_center
@@ -145,16 +169,20 @@ class MujocoScene:
 
     def render(self, clip: HistoryClip, s: Sample) -> list[np.ndarray]:
         """One image per framing of the model at ``s`` (the clip's engine states, interpolated)."""
+        if self._ctx is None:
+            raise RuntimeError("MujocoScene.render after close()")
         m, d = self.model, self.data
         d.qpos[:] = clip.state_at(s, interpolate=self.interpolate_state)
         d.time = s.time_s
         mujoco.mj_kinematics(m, d)
-        out = []
+        self._gl.make_current()
         for k, fr in enumerate(self.framings):
             self._set_camera(k)
             self._place_backdrop(fr)
-            out.append(self._renderer.render().copy())
-        return out
+            mujoco.mjr_render(mujoco.MjrRect(k * self._w, 0, self._w, self._h), self._scene, self._ctx)
+        mujoco.mjr_readPixels(self._rgb, None, mujoco.MjrRect(0, 0, self._rgb.shape[1], self._h), self._ctx)
+        img = np.flipud(self._rgb)                  # OpenGL's rows run bottom-up
+        return [np.ascontiguousarray(img[:, k * self._w:(k + 1) * self._w]) for k in range(len(self.framings))]
 
 
 def _factory(mr: MujocoModel):

@@ -139,8 +139,9 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
     return tasks
 
 
-#: How the validation's videos are made: composite (views, map, trace), 1280 x 480, an event in ~5 s of video.
-VIDEO_OPTIONS = VideoOptions(width=1280, height=480, event_video_s=5.0, composite=True)
+#: How the validation's videos are made: composite (views, map, trace), 1280 x 480 at 25 fps, an event in ~4 s of
+#: video (a smaller video task: see the README's "Videos").
+VIDEO_OPTIONS = VideoOptions(width=1280, height=480, fps=25, event_video_s=4.0, composite=True)
 #: File stems of the two videos of a validation: a T2a snap and a TL buckling.
 VIDEO_STEMS = {Curve.T2A: "snap_t2a", Curve.TL: "buckle_tl"}
 #: The TL video ramp dwells this long at its end: MuJoCo's buckle grows for ~5 s after the 2 mm detection

@@ -118,6 +118,24 @@ class FrameLayout:
         return (0, self.height - self.footer_px)
 
 
+@lru_cache(maxsize=8)
+def _label_row(layout: FrameLayout, labels: tuple[str, ...]) -> np.ndarray:
+    """The header's second row, the view labels (the same in every frame: drawn once)."""
+    from PIL import Image, ImageDraw
+
+    r, f = layout.row_px, layout.font_px
+    pad = max(3, r // 4)
+    img = Image.new("RGB", (layout.width, layout.header_px - r), BACKGROUND)
+    draw = ImageDraw.Draw(img)
+    for k, label in enumerate(labels):
+        x, _ = layout.view_origin(k)
+        draw_text(draw, (x + pad, (r - f) // 2), label, max(8, int(0.85 * f)), layout.view_size[0] - 2 * pad,
+                  fill=_MUTED)
+    row = np.asarray(img)
+    row.setflags(write=False)
+    return row
+
+
 def compose_frame(layout: FrameLayout, views: Sequence[np.ndarray], info: str, view_labels: Sequence[str],
                   banner: str | None = None, banner_colour: tuple[int, int, int] = (0, 0, 0),
                   panel: np.ndarray | None = None) -> np.ndarray:
@@ -147,13 +165,10 @@ def compose_frame(layout: FrameLayout, views: Sequence[np.ndarray], info: str, v
     r, f = layout.row_px, layout.font_px
     pad = max(3, r // 4)
     # text is drawn on the bands only (a PIL image of the whole frame costs more than the text)
-    head = Image.new("RGB", (layout.width, layout.header_px), BACKGROUND)
-    draw = ImageDraw.Draw(head)
-    draw_text(draw, (pad, (r - f) // 2), info, f, layout.width - 2 * pad)
-    for k, label in enumerate(view_labels):
-        x, _ = layout.view_origin(k)
-        draw_text(draw, (x + pad, r + (r - f) // 2), label, max(8, int(0.85 * f)), vw - 2 * pad, fill=_MUTED)
-    frame[:layout.header_px] = np.asarray(head)
+    head = Image.new("RGB", (layout.width, r), BACKGROUND)
+    draw_text(ImageDraw.Draw(head), (pad, (r - f) // 2), info, f, layout.width - 2 * pad)
+    frame[:r] = np.asarray(head)
+    frame[r:layout.header_px] = _label_row(layout, tuple(view_labels))
     if banner:
         fx, fy = layout.footer_origin
         foot = Image.new("RGB", (layout.width, layout.footer_px), banner_colour)
