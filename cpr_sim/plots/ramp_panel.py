@@ -61,7 +61,7 @@ class RampPanel:
         self.canvas = FigureCanvasAgg(fig)
         self.width_px, self.height_px = int(width_px), int(height_px)
         top, bot = fig.subplots(2, 1, gridspec_kw=dict(height_ratios=(1.25, 1.0)))
-        fig.subplots_adjust(left=0.17, right=0.96, top=0.93, bottom=0.1, hspace=0.62)
+        fig.subplots_adjust(left=0.17, right=0.96, top=0.93, bottom=0.1, hspace=0.75)
         self.ax_map, self.ax_trace = top, bot
         path = np.asarray(path_sd_deg, float)
         colours = {"T2a": COLORS["T2"], "TL": COLORS["TL"]}
