@@ -37,8 +37,6 @@ def rod_colour(name: str) -> tuple[int, int, int]:
 class CentrelineScene:
     """Draws a clip's centre-lines in each framing; ``rod_width_px`` is the rods' width in the image."""
 
-    interpolate_state = False
-
     def __init__(self, framings: Sequence[Framing], rod_names: Sequence[str], rod_width_px: float,
                  background: tuple[int, int, int] = (236, 236, 240)) -> None:
         self.framings = tuple(framings)

@@ -117,6 +117,9 @@ class Still:
 
 @dataclass(frozen=True)
 class VideoResult:
+    """A written video: its file, the history it shows, the frames (one :class:`FrameInfo` each), the stills (in
+    time order), the event windows, each view's framing and the wall time (MuJoCo: simulating included)."""
+
     video_path: Path
     history: History
     n_frames: int
@@ -125,10 +128,6 @@ class VideoResult:
     frames: tuple[FrameInfo, ...] = field(default=(), repr=False)
     framings: tuple[Framing, ...] = field(default=(), repr=False)
     wall_time_s: float = float("nan")
-
-    @property
-    def still_paths(self) -> tuple[Path, ...]:
-        return tuple(s.path for s in self.stills)
 
 
 class Scene(Protocol):
