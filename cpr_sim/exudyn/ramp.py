@@ -65,9 +65,14 @@ from ..paths import motor_path, resolve_approach
 from .statics import StaticSolver, newton_absolute_tolerance
 from ..continuation import JumpGuard, march
 
-__all__ = ["run_ramp", "settle", "run_dynamic", "reach"]
+__all__ = ["run_ramp", "settle", "run_dynamic", "reach", "RAMP_MODES"]
 
 _FOLD_RATIO = 0.25
+
+#: Eigenpairs per stability evaluation of a ramp row. A row records the lowest, the lowest in-plane and the
+#: lowest out-of-plane ω²; the sparse path widens the set until it holds both kinds (the k lowest of all
+#: then contain the lowest of each), so 4 give the same three values as 12 at a third of the cost.
+RAMP_MODES = 4
 
 
 def _fold_extrapolates(h: History, nominal: float) -> bool:
@@ -366,7 +371,7 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
 
     def eig():
         return stability_eigenvalues(model.mbs, out_of_plane_mask=mask, fd_step=settings.fd_step,
-                                     out_of_plane_fraction=settings.out_of_plane_fraction)
+                                     out_of_plane_fraction=settings.out_of_plane_fraction, n_modes=RAMP_MODES)
 
     start, delta = np.asarray(ramp.start_rad), ramp.delta_rad
     _record_static(h, model, ramp.hold_s, ramp.start_rad, 0.0, eig(), record_state)

@@ -17,9 +17,17 @@ second term, the stiffness of the constraint forces, is missing, so a loaded
 closed loop gets wrong eigenvalues (a pendulum gives the same value hanging
 and inverted); by default it also returns absolute values, which hides signs.
 
-Here ∂r/∂q is taken by central finite differences of Exudyn's own static
-residual (``MainSolverStatic.ComputeNewtonResidual``), column by column, with
-λ held fixed; C_q is Exudyn's analytic constraint Jacobian; M its mass matrix.
+How K_t is obtained: on systems whose items :mod:`cpr_sim.exudyn.tangent`
+covers (the robot, beams, rigid bodies, generic joints, coordinate
+constraints) it is assembled analytically from Exudyn's item Jacobians plus
+the constraint-force stiffness (:func:`analytic_tangent`, the default of the
+sparse path); otherwise, and always on the dense path, ∂r/∂q is taken by
+central finite differences of Exudyn's own static residual
+(``MainSolverStatic.ComputeNewtonResidual``), column by column, with λ held
+fixed (:func:`constrained_tangent`, :func:`sparse_tangent`). The two agree to
+the differences' accuracy (7e-11 of the largest entry on the default robot,
+tests/exudyn/test_tangent.py). C_q is Exudyn's analytic constraint Jacobian; M
+its mass matrix.
 The generalised problem with M_r makes the eigenvalues ω² (rad²/s²)
 independent of how translations and rotations are scaled, and comparable with
 a free-vibration frequency from a dynamic run. The out-of-plane share of each
@@ -44,9 +52,10 @@ import scipy.sparse.linalg as spla
 
 from .lib import exudyn_module
 from ._quiet import no_solution_file, quiet
+from .tangent import analytic_stiffness, constraint_jacobian, sparse_mass, tangent_plan
 
 __all__ = ["StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
-           "stability_eigenvalues", "builtin_eigenvalues", "static_residual", "mass_matrix"]
+           "analytic_tangent", "stability_eigenvalues", "builtin_eigenvalues", "static_residual", "mass_matrix"]
 
 #: ``method="auto"`` uses the sparse path from this many ODE2 coordinates up.
 SPARSE_MIN_COORDINATES = 200
@@ -88,6 +97,7 @@ class StabilityResult:
     out_of_plane_fraction: float = 0.5
     method: str = "dense"            # the path that ran: "dense" or "sparse" (module docstring)
     note: str = ""                   # why the sparse path fell back to the dense one, if it did
+    tangent_method: str = "finite differences"  # how K_t was obtained: "analytic" or "finite differences"
 
     @property
     def lowest(self) -> float:
@@ -313,6 +323,48 @@ def sparse_tangent(mbs: Any, *, fd_step: float = 1e-6) -> SparseTangent:
     return SparseTangent(stiffness=k, constraint_jacobian=cq, mass=mass, residual_norm=float(np.linalg.norm(r_full)))
 
 
+def analytic_tangent(mbs: Any) -> SparseTangent:
+    """K_t, C_q and M at the current state, sparse, without finite differences (:mod:`.tangent`).
+
+    Raises ValueError for a system the analytic tangent does not cover (the reason is in the message);
+    :func:`sparse_tangent` gives the same matrices by finite differences for any system."""
+    plan = tangent_plan(mbs)
+    if not plan.supported:
+        raise ValueError(f"analytic_tangent: {plan.reason}; use sparse_tangent (finite differences)")
+    k = analytic_stiffness(mbs, plan)
+    cq = constraint_jacobian(mbs, plan)
+    mass = sparse_mass(mbs, plan)
+    return SparseTangent(stiffness=k, constraint_jacobian=cq, mass=mass,
+                         residual_norm=_residual_norm(mbs, plan.cache))
+
+
+def _residual_norm(mbs: Any, cache: dict) -> float:
+    """|r| (ODE2 and AE parts) of the static equations at the current state; the state is left unchanged.
+
+    The static solver that evaluates it is initialised once per system and kept in ``cache`` (its
+    initialisation cost as much as the evaluation)."""
+    exu = exudyn_module()
+    sd = mbs.systemData
+    state = sd.GetSystemState(exu.ConfigurationType.Current)
+    held = cache.get("residual_solver")
+    if held is None:
+        ss = _static_settings()
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        solver = exu.MainSolverStatic()
+        try:
+            solver.InitializeSolver(mbs, ss)  # copies the initial state into the current one
+        finally:
+            sd.SetSystemState(state, exu.ConfigurationType.Current)
+        held = cache["residual_solver"] = (solver, ss)
+    solver, ss = held
+    try:
+        solver.ComputeNewtonResidual(mbs, ss)
+        r = np.array(solver.GetSystemResidual(), dtype=float)
+    finally:
+        sd.SetSystemState(state, exu.ConfigurationType.Current)
+    return float(np.linalg.norm(r))
+
+
 def _coupling(mbs: Any, n: int) -> list[np.ndarray]:
     """For each ODE2 coordinate, the coordinates it shares an item (element, body, joint, load) with."""
     sd = mbs.systemData
@@ -411,7 +463,7 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
                           tangent: TangentMatrices | SparseTangent | None = None,
                           use_constraint_stiffness: bool = True, colored: bool = True,
                           n_modes: int | None = 12, stiffness_signs: bool = False,
-                          method: str = "auto") -> StabilityResult:
+                          method: str = "auto", tangent_method: str = "auto") -> StabilityResult:
     """Stability eigenvalues ω² of ``mbs`` at its current (equilibrium) state, ascending.
 
     ``out_of_plane_mask``: boolean (n,) marking out-of-plane coordinates (e.g.
@@ -430,9 +482,17 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
     set holds at least one in-plane and one out-of-plane mode (so that both
     ``lowest_in_plane`` and ``lowest_out_of_plane`` are defined, as with the
     dense path's 12 of all).
+
+    ``tangent_method`` (sparse path, when no ``tangent`` is given): ``"analytic"``
+    (:func:`analytic_tangent`), ``"fd"`` (:func:`sparse_tangent`, coloured central
+    differences) or ``"auto"``: analytic where :mod:`.tangent` covers the system,
+    else finite differences. The dense path always uses finite differences.
     """
     if method not in ("auto", "dense", "sparse"):
         raise ValueError(f"stability_eigenvalues: method must be 'auto', 'dense' or 'sparse', got {method!r}")
+    if tangent_method not in ("auto", "analytic", "fd"):
+        raise ValueError(f"stability_eigenvalues: tangent_method must be 'auto', 'analytic' or 'fd', "
+                         f"got {tangent_method!r}")
     dense_only = n_modes is None or stiffness_signs or not use_constraint_stiffness or not colored
     if method == "sparse" and dense_only:
         raise ValueError("stability_eigenvalues: method='sparse' computes a few of the lowest eigenvalues of the "
@@ -449,7 +509,7 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
         t0 = time.perf_counter()
         try:
             return _sparse_eigenvalues(mbs, t0, out_of_plane_mask, fd_step, out_of_plane_fraction, tangent,
-                                       int(n_modes))
+                                       int(n_modes), tangent_method)
         except _NeedDense as exc:
             if isinstance(tangent, SparseTangent):
                 raise RuntimeError(f"stability_eigenvalues: the sparse path failed on the given SparseTangent "
@@ -511,12 +571,31 @@ def _to_sparse(tm: TangentMatrices) -> SparseTangent:
     return SparseTangent(sps.csr_matrix(tm.stiffness), sps.csr_matrix(c), sps.csr_matrix(tm.mass), tm.residual_norm)
 
 
-def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, n_modes) -> StabilityResult:
+class _WarmStart:
+    """The previous evaluation's lowest ω² (chooses the shift) and modes (start block), per system."""
+
+    def __init__(self) -> None:
+        self.last_lowest: float | None = None
+        self.last_vectors: np.ndarray | None = None
+
+
+def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, n_modes,
+                        tangent_method="auto") -> StabilityResult:
     if isinstance(tangent, TangentMatrices):
         tangent = _to_sparse(tangent)
-    stg = tangent or sparse_tangent(mbs, fd_step=fd_step)
+    how = "finite differences"
+    if tangent is not None:
+        stg, cache = tangent, None
+    else:
+        plan = tangent_plan(mbs)
+        if tangent_method == "analytic" or (tangent_method == "auto" and plan.supported):
+            stg = analytic_tangent(mbs)
+            cache = plan.cache.setdefault("eigen_warm_start", _WarmStart())
+            how = "analytic"
+        else:
+            stg = sparse_tangent(mbs, fd_step=fd_step)
+            cache = _structure(mbs, stg.stiffness.shape[0])
     n = stg.stiffness.shape[0]
-    cache = _structure(mbs, n) if tangent is None else None
     k_full = stg.stiffness
     ks = (0.5 * (k_full + k_full.T)).tocsc()
     ka = 0.5 * (k_full - k_full.T)
@@ -559,19 +638,24 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
     return StabilityResult(omega2=w, out_of_plane_share=share, stiffness_eigenvalues=np.full(0, np.nan),
                            n_free=n_free, asymmetry=asym, residual_norm=stg.residual_norm,
                            elapsed_s=time.perf_counter() - t0, out_of_plane_fraction=out_of_plane_fraction,
-                           method="sparse")
+                           method="sparse", tangent_method=how)
 
 
 def _shift_invert(ks, mass, c, sigma):
     """X -> Z (Zᵀ(K_s - σM)Z)⁻¹ Zᵀ M X for a block X, by one sparse LU of the bordered matrix.
 
-    One step of iterative refinement: the bordered matrix mixes N/m (1e7) with kg (1e-11) entries,
-    and the refined solve satisfies C_q y = 0 to round-off (1e-14 instead of 1e-9)."""
+    The constraint rows are scaled to the largest diagonal entry of K_s: unscaled, the bordered matrix mixes
+    N/m (1e7) with kg (1e-11) and O(1) entries and its solves satisfy C_q y = 0 only to 1e-9 (an iterative
+    refinement step, a second solve, restored 1e-14); scaled, one solve gives 1e-16 (measured on the default
+    robot)."""
     n, m = ks.shape[0], c.shape[0]
-    lu = kkt = None
+    scale = float(np.max(np.abs(ks.diagonal()))) if n else 1.0
+    scale = scale if np.isfinite(scale) and scale > 0 else 1.0
+    cs = c * scale
+    lu = None
     for trial in (sigma, sigma - 1e-3 * _pencil_scale(ks, mass)):
         try:
-            kkt = sps.bmat([[ks - trial * mass, c.T], [c, None]], format="csc")
+            kkt = sps.bmat([[ks - trial * mass, cs.T], [cs, None]], format="csc")
             lu = spla.splu(kkt)
             break
         except RuntimeError:  # exactly singular: the shift is an eigenvalue, or redundant constraints
@@ -584,9 +668,7 @@ def _shift_invert(ks, mass, c, sigma):
     def op(x: np.ndarray) -> np.ndarray:
         r = np.zeros((n + m, x.shape[1]))
         r[:n] = mass @ x
-        y = lu.solve(r)
-        y += lu.solve(r - kkt @ y)
-        return y[:n]
+        return lu.solve(r)[:n]
     return op, trial
 
 

@@ -14,6 +14,23 @@ elements (stiffer, shorter elements and more coordinates): with a fixed 1e-8 N
 the default robot (n_b = 8, floor 0.7-1.1e-8 N) converged only by luck and
 every robot with n_b >= 12 (floor >= 1.3e-8 N) failed at the assembly pose
 (Newton stagnating at the floor for 30 iterations: "SolverError").
+
+Speed (benchmarks/bench_exudyn.py, same results to Newton's tolerance):
+
+* Newton starts from a polynomial extrapolation of the last accepted states on
+  the same straight motor path (up to :data:`PREDICTOR_ORDER`, Lagrange in the
+  arc length) instead of the last state: on the default robot a 1 deg step
+  then takes 1-2 Newton iterations instead of 4 (Exudyn restarts λ from zero
+  in every solve, so the first iteration rebuilds the constraint forces and
+  the error left in q decides how many follow). A start is trusted only if
+  Newton converges within :data:`PREDICTED_MAX_ITERATIONS` and lands within
+  half the predicted increment of it; otherwise the step is solved again from
+  the last accepted state, exactly as before, so a poor extrapolation (near
+  a fold) costs time, never a different branch.
+* ``computeLoadsJacobian`` is off when every load is constant (mass-proportional
+  loads on rigid bodies and beams, force vectors on node markers): Exudyn
+  would otherwise differentiate all 315 loads numerically in every Jacobian,
+  for an exact zero.
 """
 
 from __future__ import annotations
@@ -27,14 +44,28 @@ import numpy as np
 from ..continuation import JumpGuard, march
 from .lib import exudyn_module
 from ._quiet import hide_statistics, no_solution_file, quiet
+from .tangent import loads_are_constant
 
 __all__ = ["StaticResult", "StaticSolver", "solve_static", "residual_roundoff_n", "newton_absolute_tolerance",
-           "ROUNDOFF_MARGIN"]
+           "ROUNDOFF_MARGIN", "PREDICTOR_ORDER", "PREDICTED_MAX_ITERATIONS"]
 
 #: Newton's absolute tolerance is at least this multiple of :func:`residual_roundoff_n`. The estimate is
 #: already 4-6x the floor measured (0.17-0.26 of it over n_b = 4..64, 2..8 elements per segment, at the
 #: assembly pose and at (30, -150), (-50, -130), (40, -40) deg), so the tolerance is 8-12x the floor.
 ROUNDOFF_MARGIN = 2.0
+
+#: Highest polynomial order of the Newton start predicted from the accepted states on the current straight
+#: motor path (0: start from the last accepted state). Measured on the default robot from (-60, -120) deg,
+#: Newton iterations per 1 deg step with order 0/1/2/3: 4/3/2/1; per 0.5 deg step: 4/3/1/1.
+PREDICTOR_ORDER = 3
+
+#: Newton iterations allowed from a predicted start before the step is solved again from the last accepted
+#: state (a good prediction converges in 1-3).
+PREDICTED_MAX_ITERATIONS = 6
+
+#: A predicted start is trusted if Newton converges within this fraction of the predicted increment of it
+#: (max-norm over the coordinates); a solution farther away is solved again from the last accepted state.
+PREDICTION_TRUST = 0.5
 
 
 def residual_roundoff_n(robot: Any, settings: Any, n_coordinates: int) -> float:
@@ -87,24 +118,33 @@ class StaticSolver:
         st.newton.relativeTolerance = s.newton_rel_tol
         st.newton.maxIterations = s.newton_max_iterations
         st.newton.useModifiedNewton = False
+        st.computeLoadsJacobian = 0 if loads_are_constant(model.mbs) else 1
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         no_solution_file(ss)
         hide_statistics(ss)
         self.simulation_settings = ss
+        self._predicted_settings = exu.SimulationSettings()
+        self._predicted_settings.SetDictionary(ss.GetDictionary())
+        self._predicted_settings.staticSolver.newton.maxIterations = min(PREDICTED_MAX_ITERATIONS,
+                                                                         int(s.newton_max_iterations))
+        self.predictor_order = PREDICTOR_ORDER
         self._accepted = self._state()
         self._accepted_q = model.motor_angles()
+        # accepted states, most recent last: (motor angles (2,), ODE2 coordinates (n,)), for the predictor
+        self._history: list[tuple[np.ndarray, np.ndarray]] = []
 
     def _state(self):
         exu = exudyn_module()
         return self.model.mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
 
-    def snapshot(self) -> tuple[Any, Any]:
-        """The last accepted state and motor angles, for :meth:`rollback`."""
-        return self._accepted, self._accepted_q
+    def snapshot(self) -> tuple[Any, Any, list]:
+        """The last accepted state, motor angles and predictor history, for :meth:`rollback`."""
+        return self._accepted, self._accepted_q, list(self._history)
 
-    def rollback(self, snapshot: tuple[Any, Any]) -> None:
+    def rollback(self, snapshot: tuple[Any, Any, list]) -> None:
         """Make ``snapshot`` (from :meth:`snapshot`) the accepted state again and restore it."""
-        self._accepted, self._accepted_q = snapshot
+        self._accepted, self._accepted_q, history = snapshot
+        self._history = list(history)
         self.restore()
 
     def restore(self) -> None:
@@ -114,18 +154,38 @@ class StaticSolver:
         self.model.mbs.systemData.SetSystemState(self._accepted, exu.ConfigurationType.Current)
 
     def solve(self, q_a_rad: Sequence[float]) -> StaticResult:
-        """Solve at motor angles ``q_a_rad`` from the last accepted state; restore it on failure."""
+        """Solve at motor angles ``q_a_rad`` from the last accepted state; restore it on failure.
+
+        Newton starts from the predicted state (module docstring) when there is one and it is trusted,
+        else from the last accepted state."""
+        q = (float(q_a_rad[0]), float(q_a_rad[1]))
+        start = self._predict(np.asarray(q))
+        if start is not None:
+            res = self._newton(q, start, self._predicted_settings)
+            if res.success:
+                x = np.asarray(self.model.mbs.systemData.GetODE2Coordinates(), dtype=float)
+                increment = float(np.max(np.abs(start - self._history[-1][1])))
+                if float(np.max(np.abs(x - start))) <= PREDICTION_TRUST * increment:
+                    return self._accept(q, res)
+                self.restore()
+        res = self._newton(q, None, self.simulation_settings)
+        return self._accept(q, res) if res.success else res
+
+    def _newton(self, q: tuple[float, float], start: np.ndarray | None, settings: Any) -> StaticResult:
+        """One Exudyn static solve at motor angles ``q`` from the accepted state, or from its coordinates
+        replaced by ``start``; the state is restored on failure."""
         exu = exudyn_module()
         mbs = self.model.mbs
-        q = (float(q_a_rad[0]), float(q_a_rad[1]))
         self.model.set_motor_angles(q)
         sd = mbs.systemData
         sd.SetSystemState(self._accepted, exu.ConfigurationType.Current)
         sd.SetSystemState(self._accepted, exu.ConfigurationType.Initial)
+        if start is not None:
+            sd.SetODE2Coordinates(start, exu.ConfigurationType.Initial)
         msg = ""
         try:
             with quiet():       # a failure is handled here (step halving); Exudyn's banner only adds noise
-                ok = bool(mbs.SolveStatic(self.simulation_settings))
+                ok = bool(mbs.SolveStatic(settings))
         except Exception as exc:  # Exudyn raises SolverError (and RuntimeError on singular systems)
             ok, msg = False, f"{type(exc).__name__}: {str(exc).strip().splitlines()[0] if str(exc).strip() else ''}"
         its = -1
@@ -140,9 +200,45 @@ class StaticSolver:
         if not ok:
             self.restore()
             return StaticResult(False, q, msg or "Newton did not converge", its)
+        return StaticResult(True, q, "converged", its)
+
+    def _accept(self, q: tuple[float, float], res: StaticResult) -> StaticResult:
+        """Make the converged current state the accepted one."""
         self._accepted = self._state()
         self._accepted_q = q
-        return StaticResult(True, q, "converged", its)
+        x = np.asarray(self.model.mbs.systemData.GetODE2Coordinates(), dtype=float)
+        self._history = (self._history + [(np.asarray(q, dtype=float), x)])[-(PREDICTOR_ORDER + 1):]
+        return res
+
+    def _predict(self, q_new: np.ndarray) -> np.ndarray | None:
+        """Lagrange extrapolation, in the arc length along the motor path, of the accepted states that lie
+        on the straight line from the last one to ``q_new`` (behind it); None if there is no such state."""
+        if self.predictor_order < 1 or len(self._history) < 2:
+            return None
+        q_last, x_last = self._history[-1]
+        d = q_new - q_last
+        dist = float(np.linalg.norm(d))
+        if dist == 0.0 or not np.allclose(q_last, np.asarray(self._accepted_q, dtype=float), rtol=0.0, atol=1e-15):
+            return None
+        u = d / dist
+        s_pts, x_pts = [0.0], [x_last]
+        for q_i, x_i in reversed(self._history[:-1]):
+            v = q_i - q_last
+            s_i = float(v @ u)
+            # on the line (perpendicular offset round-off only), behind the last point, farther than the last one
+            if s_i >= -1e-12 or float(np.linalg.norm(v - s_i * u)) > 1e-9 * max(1.0, abs(s_i)) \
+                    or s_i >= s_pts[-1] - 1e-12:
+                break
+            s_pts.append(s_i)
+            x_pts.append(x_i)
+            if len(s_pts) > self.predictor_order:
+                break
+        if len(s_pts) < 2:
+            return None
+        s = np.asarray(s_pts)
+        weights = np.array([np.prod([(dist - s[m]) / (s[j] - s[m]) for m in range(s.size) if m != j])
+                            for j in range(s.size)])
+        return np.einsum("j,jk->k", weights, np.asarray(x_pts))
 
     def march(self, q_from: Sequence[float], q_to: Sequence[float], max_step_rad: float,
               min_step_rad: float) -> StaticResult:

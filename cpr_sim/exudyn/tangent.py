@@ -1,0 +1,507 @@
+"""Analytic tangent of the static equations of an Exudyn system: no finite differences.
+
+At a state (q, λ) Exudyn's static residual is r(q, λ) = f(q) + C_q(q)ᵀλ
+(f: loads minus the items' internal forces, ``ComputeODE2RHS``; C_qᵀλ: the
+constraints' reaction forces, ``ComputeItem(..., ReactionForces)``). The
+tangent stiffness at fixed λ is
+
+    K_t = -∂r/∂q = Σ_items ∂(ODE2LHS)/∂q - ∂(loads)/∂q - ∂(C_qᵀλ)/∂q,
+
+assembled here item by item from what Exudyn computes analytically
+(``mbs.ComputeItem``, Exudyn >= 1.13.6):
+
+* beams and connectors: ``JacobianODE2`` (the analytic Jacobian the solver
+  uses); rigid bodies and mass points contribute nothing at rest;
+* loads: a force or torque vector on a marker adds
+  ``JacobianTTimesVectorDerivative`` of its marker; mass-proportional loads
+  on rigid bodies and beams are constant;
+* the constraint-force stiffness ∂(C_qᵀλ)/∂q, which Exudyn's own Newton
+  Jacobian leaves out (cpr_sim.exudyn.stability): for an
+  ``ObjectJointGeneric`` with its three positions constrained, C_qᵀλ =
+  J_p1ᵀλ_p - J_p0ᵀλ_p + (J_r0 - J_r1)ᵀτ with τ = Σ_k λ_k a_k × b_k over its
+  rotation equations g_k = a_k · b_k (a_k a column of marker 0's rotation,
+  b_k of marker 1's). With δa = δθ₀ × a, δb = δθ₁ × b its derivative is the
+  markers' ``JacobianTTimesVectorDerivative`` with the vectors [∓λ_p, ±τ]
+  plus (J_r0 - J_r1)ᵀ (P₀ J_r0 + P₁ J_r1), P₀ = Σ λ_k (a_k b_kᵀ - (a_k·b_k) I),
+  P₁ = Σ λ_k ((a_k·b_k) I - b_k a_kᵀ). Coordinate constraints are linear.
+
+Items outside this list (other joints, user functions, Euler-parameter nodes,
+body-fixed loads) make :func:`tangent_plan` return a plan whose ``reason`` says
+why: the caller then uses finite differences. The result equals central
+differences of the residual to their own accuracy (7e-8 of the largest entry
+on the default robot, tests/exudyn/test_tangent.py).
+
+The per-system data (item lists, the sparsity pattern and where each item's
+block lands in it) is built once and kept in ``mbs.sys``, keyed by the
+system's sizes and item counts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sps
+
+from .lib import exudyn_module
+
+__all__ = ["TangentPlan", "tangent_plan", "analytic_stiffness", "constraint_force_stiffness", "sparse_mass",
+           "constraint_jacobian", "loads_are_constant"]
+
+_SYS_KEY = "cpr_sim.tangent_plan"
+
+#: Bodies whose internal forces vanish at rest (no stiffness of their own).
+_RIGID_TYPES = ("RigidBody", "RigidBody2D", "MassPoint", "MassPoint2D", "Ground", "PointGround")
+
+#: Bodies whose mass-proportional load does not depend on the coordinates.
+_CONSTANT_MASS_LOAD_BODIES = ("RigidBody", "RigidBody2D", "MassPoint", "MassPoint2D", "BeamGeometricallyExact3D",
+                              "BeamGeometricallyExact2D")
+
+
+class _Assembler:
+    """Sum of dense item blocks scattered into one fixed CSR pattern (positions computed once)."""
+
+    def __init__(self, n_rows: int, n_cols: int, blocks: list[tuple[np.ndarray, np.ndarray]]) -> None:
+        self.shape = (n_rows, n_cols)
+        rows, cols, keep = [], [], []
+        for r, c in blocks:
+            rr, cc = np.meshgrid(r, c, indexing="ij")
+            ok = (rr >= 0) & (cc >= 0)
+            rows.append(rr[ok])
+            cols.append(cc[ok])
+            keep.append(ok.ravel())
+        self.keep = np.concatenate(keep) if keep else np.zeros(0, dtype=bool)
+        r = np.concatenate(rows) if rows else np.zeros(0, dtype=int)
+        c = np.concatenate(cols) if cols else np.zeros(0, dtype=int)
+        key = r.astype(np.int64) * n_cols + c
+        uniq, self.position = np.unique(key, return_inverse=True)
+        self.indices = (uniq % n_cols).astype(np.int32)
+        counts = np.bincount((uniq // n_cols).astype(np.int64), minlength=n_rows)
+        self.indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+        self.nnz = uniq.size
+
+    def assemble(self, values: np.ndarray) -> sps.csr_matrix:
+        """CSR matrix from the concatenated, flattened blocks (in the order given at construction)."""
+        data = np.bincount(self.position, weights=values[self.keep], minlength=self.nnz)
+        return sps.csr_matrix((data, self.indices.copy(), self.indptr.copy()), shape=self.shape)
+
+
+@dataclass
+class _Joints:
+    """Generic joints of one marker layout (n0 marker-0 and n1 marker-1 coordinates), vectorised."""
+
+    objects: list[int]
+    markers: list[tuple[Any, Any]]
+    n0: int
+    n1: int
+    ae: np.ndarray                 # (J, 6) AE indices of each joint's equations
+    pair_eq: np.ndarray            # (J, 3) equation of each rotation pair g = A0[:, c0] . A1[:, c1] (0 if unused)
+    pair_col0: np.ndarray          # (J, 3) c0
+    pair_col1: np.ndarray          # (J, 3) c1
+    pair_mask: np.ndarray          # (J, 3) 1.0 for the joint's pairs, 0.0 for padding
+    rot0: np.ndarray               # (J, 3, 3) rotationMarker0
+    rot1: np.ndarray
+    ltg: np.ndarray                # (J, n0 + n1) ODE2 indices
+    nodes: list[tuple[int | None, int | None]] = field(default_factory=list)  # node giving each marker's rotation
+
+
+@dataclass
+class TangentPlan:
+    """What the analytic tangent of one system needs, built once (``reason`` is empty if it applies)."""
+
+    n: int
+    n_ae: int
+    key: tuple
+    reason: str = ""
+    stiff_objects: list[int] = field(default_factory=list)
+    mass_objects: list[int] = field(default_factory=list)
+    #: typed indices (exudyn.ObjectIndex) of the lists above and of ``constraints``: building one costs
+    #: as much as a ComputeItem call
+    stiff_index: list = field(default_factory=list)
+    mass_index: list = field(default_factory=list)
+    constraint_index: list = field(default_factory=list)
+    joints: list[_Joints] = field(default_factory=list)
+    vector_loads: list[tuple[int, Any, bool]] = field(default_factory=list)   # (load, marker, is_torque)
+    constraints: list[tuple[int, np.ndarray, np.ndarray]] = field(default_factory=list)  # (object, AE, ODE2)
+    stiffness_assembler: _Assembler | None = None
+    mass_assembler: _Assembler | None = None
+    joint_slices: list[slice] = field(default_factory=list)
+    load_slices: list[slice] = field(default_factory=list)
+    stiff_size: int = 0
+    load_blocks: int = 0
+    constraint_rows: np.ndarray | None = None    # AE row / ODE2 column of every entry of the stacked C_q blocks
+    constraint_cols: np.ndarray | None = None
+    constraint_size: int = 0
+    #: free space for callers that keep per-system state next to the plan (e.g. an eigen-solver warm start)
+    cache: dict = field(default_factory=dict)
+
+    @property
+    def supported(self) -> bool:
+        return not self.reason
+
+
+def _system_key(mbs: Any) -> tuple:
+    sd = mbs.systemData
+    return (int(sd.ODE2Size()), int(sd.AEsize()), int(sd.NumberOfNodes()), int(sd.NumberOfObjects()),
+            int(sd.NumberOfMarkers()), int(sd.NumberOfLoads()))
+
+
+def tangent_plan(mbs: Any) -> TangentPlan:
+    """The analytic-tangent plan of ``mbs`` (from ``mbs.sys`` if its sizes and item counts are unchanged)."""
+    key = _system_key(mbs)
+    plan = mbs.sys.get(_SYS_KEY)
+    if isinstance(plan, TangentPlan) and plan.key == key:
+        return plan
+    plan = _build_plan(mbs, key)
+    mbs.sys[_SYS_KEY] = plan
+    return plan
+
+
+def _as_index(x) -> np.ndarray:
+    return np.asarray(x, dtype=np.int64).reshape(-1)
+
+
+def _joint_pairs(axes: list[int]) -> list[tuple[int, int, int]]:
+    """(equation index, column of A0, column of A1) of each rotation equation g = A0[:, i] . A1[:, j]
+    of an ObjectJointGeneric, as CObjectJointGeneric::ComputeAlgebraicEquations writes them."""
+    rot = [int(a) for a in axes[3:]]
+    n = sum(rot)
+    if n == 3:
+        return [(3, 2, 1), (4, 2, 0), (5, 0, 1)]
+    if n == 2:
+        free = rot.index(0)
+        locked = [a for a in range(3) if a != free]
+        return [(locked[0] + 3, free, locked[0]), (locked[1] + 3, free, locked[1])]
+    if n == 1:
+        locked = rot.index(1)
+        free = [a for a in range(3) if a != locked]
+        return [(locked + 3, free[0], free[1])]
+    return []
+
+
+def _build_plan(mbs: Any, key: tuple) -> TangentPlan:
+    exu = exudyn_module()
+    ct = exu.ComputeItemType
+    sd = mbs.systemData
+    n, n_ae = key[0], key[1]
+    plan = TangentPlan(n=n, n_ae=n_ae, key=key)
+    ae_total = 0
+    joint_groups: dict[tuple[int, int], dict[str, list]] = {}
+    for i in range(sd.NumberOfObjects()):
+        obj = mbs.GetObject(i)
+        kind = obj["objectType"]
+        ltg = _as_index(sd.GetObjectLTGODE2(i))
+        ae = _as_index(sd.GetObjectLTGAE(i))
+        ae_total += ae.size
+        what = list(mbs.ComputeItem(exu.ObjectIndex(i)))
+        if ct.MassMatrix in what and ltg.size:
+            plan.mass_objects.append(i)
+        if ae.size:
+            plan.constraints.append((i, ae, ltg))
+            if kind == "ConnectorCoordinate":
+                if obj.get("offsetUserFunction", 0) or obj.get("offsetUserFunction_t", 0) or obj.get("velocityLevel",
+                                                                                                       False):
+                    plan.reason = f"object {i} ({kind}): user function or velocity level"
+                    return plan
+                continue    # linear in the coordinates: no constraint-force stiffness
+            if kind != "JointGeneric":
+                plan.reason = f"object {i}: constraint type {kind} has no analytic constraint-force stiffness here"
+                return plan
+            axes = [int(a) for a in obj["constrainedAxes"]]
+            if (not obj.get("activeConnector", True) or obj.get("offsetUserFunction", 0)
+                    or obj.get("alternativeConstraints", False) or axes[:3] != [1, 1, 1]):
+                plan.reason = (f"object {i} (JointGeneric): inactive, offset user function, alternative constraints "
+                               "or free translations")
+                return plan
+            m0, m1 = (exu.MarkerIndex(int(m)) for m in obj["markerNumbers"])
+            need = {ct.RotationJacobian, ct.JacobianTTimesVectorDerivative, ct.Kinematics}
+            if not all(need <= set(mbs.ComputeItem(m)) for m in (m0, m1)):
+                plan.reason = f"object {i} (JointGeneric): a marker without rotation (not a rigid marker)"
+                return plan
+            n0 = int(np.asarray(mbs.ComputeItem(m0, ct.RotationJacobian)).shape[1])
+            n1 = int(np.asarray(mbs.ComputeItem(m1, ct.RotationJacobian)).shape[1])
+            if n0 + n1 != ltg.size or ae.size != 6:
+                plan.reason = f"object {i} (JointGeneric): unexpected coordinate layout"
+                return plan
+            g = joint_groups.setdefault((n0, n1), {k: [] for k in ("objects", "markers", "ae", "pairs", "rot0",
+                                                                   "rot1", "ltg")})
+            g["objects"].append(i)
+            g["markers"].append((m0, m1))
+            g["ae"].append(ae)
+            g["pairs"].append(_joint_pairs(axes))
+            g["rot0"].append(np.asarray(obj["rotationMarker0"], dtype=float).reshape(3, 3))
+            g["rot1"].append(np.asarray(obj["rotationMarker1"], dtype=float).reshape(3, 3))
+            g["ltg"].append(ltg)
+            continue
+        if ct.JacobianODE2 in what:
+            plan.stiff_objects.append(i)
+        elif kind not in _RIGID_TYPES:
+            plan.reason = f"object {i}: {kind} has neither an analytic Jacobian nor is it a rigid body"
+            return plan
+    if ae_total != n_ae:
+        plan.reason = "nodes with algebraic equations (Euler parameters)"
+        return plan
+    plan.stiff_index = [exu.ObjectIndex(i) for i in plan.stiff_objects]
+    plan.mass_index = [exu.ObjectIndex(i) for i in plan.mass_objects]
+    plan.constraint_index = [exu.ObjectIndex(i) for i, _, _ in plan.constraints]
+    for (n0, n1), g in joint_groups.items():
+        pad = [p + [(0, 0, 0)] * (3 - len(p)) for p in g["pairs"]]
+        pairs = np.array(pad, dtype=np.int64).reshape(len(pad), 3, 3)
+        mask = np.array([[1.0] * len(p) + [0.0] * (3 - len(p)) for p in g["pairs"]])
+        plan.joints.append(_Joints(g["objects"], g["markers"], n0, n1, np.array(g["ae"]), pairs[:, :, 0],
+                                   pairs[:, :, 1], pairs[:, :, 2], mask, np.array(g["rot0"]), np.array(g["rot1"]),
+                                   np.array(g["ltg"]),
+                                   [(_orientation_node(mbs, m0), _orientation_node(mbs, m1)) for m0, m1 in g["markers"]]))
+    for j in range(sd.NumberOfLoads()):
+        load = mbs.GetLoad(j)
+        kind = load["loadType"]
+        marker = exu.MarkerIndex(int(load["markerNumber"]))
+        if load.get("loadVectorUserFunction", 0):
+            plan.reason = f"load {j}: user function"
+            return plan
+        if kind == "MassProportional":
+            mk = mbs.GetMarker(marker)
+            body = mk.get("bodyNumber", None)
+            if body is None or mbs.GetObject(int(body))["objectType"] not in _CONSTANT_MASS_LOAD_BODIES:
+                plan.reason = f"load {j}: mass-proportional load on a body it is not known to be constant on"
+                return plan
+            continue
+        if kind in ("ForceVector", "TorqueVector"):
+            if load.get("bodyFixed", False):
+                plan.reason = f"load {j}: body-fixed {kind}"
+                return plan
+            if ct.JacobianTTimesVectorDerivative not in set(mbs.ComputeItem(marker)):
+                plan.reason = f"load {j}: its marker has no Jacobian derivative"
+                return plan
+            plan.vector_loads.append((j, marker, kind == "TorqueVector"))
+            continue
+        plan.reason = f"load {j}: load type {kind} not supported by the analytic tangent"
+        return plan
+    _build_assemblers(mbs, plan)
+    return plan
+
+
+def _orientation_node(mbs: Any, marker: Any) -> int | None:
+    """The node whose rotation matrix is the marker's orientation (a node marker, or a marker on a rigid
+    body), checked against the marker's own kinematics; None where it is not (then asked per call)."""
+    exu = exudyn_module()
+    mk = mbs.GetMarker(marker)
+    node = None
+    if mk["markerType"] == "NodeRigid":
+        node = int(mk["nodeNumber"])
+    elif mk["markerType"] == "BodyRigid":
+        body = mbs.GetObject(int(mk["bodyNumber"]))
+        if body["objectType"] in ("RigidBody", "RigidBody2D") and "nodeNumber" in body:
+            node = int(body["nodeNumber"])
+    if node is None:
+        return None
+    a_node = np.asarray(mbs.GetNodeOutput(node, exu.OutputVariableType.RotationMatrix), dtype=float).reshape(3, 3)
+    a_marker = np.asarray(mbs.ComputeItem(marker, exu.ComputeItemType.Kinematics)["rotationMatrix"], dtype=float)
+    return node if np.array_equal(a_node, a_marker) else None
+
+
+def _build_assemblers(mbs: Any, plan: TangentPlan) -> None:
+    sd = mbs.systemData
+    blocks = [(ltg := _as_index(sd.GetObjectLTGODE2(i)), ltg) for i in plan.stiff_objects]
+    plan.stiff_size = sum(b[0].size ** 2 for b in blocks)
+    start = plan.stiff_size
+    for jg in plan.joints:
+        size = (jg.n0 + jg.n1) ** 2
+        for ltg in jg.ltg:
+            blocks.append((ltg, ltg))
+        plan.joint_slices.append(slice(start, start + size * len(jg.objects)))
+        start += size * len(jg.objects)
+    for _, marker, _ in plan.vector_loads:
+        ltg = _marker_ltg(mbs, marker)
+        blocks.append((ltg, ltg))
+        plan.load_slices.append(slice(start, start + ltg.size ** 2))
+        start += ltg.size ** 2
+    plan.stiffness_assembler = _Assembler(plan.n, plan.n, blocks)
+    mblocks = [(ltg := _as_index(sd.GetObjectLTGODE2(i)), ltg) for i in plan.mass_objects]
+    plan.mass_assembler = _Assembler(plan.n, plan.n, mblocks)
+
+
+def _marker_ltg(mbs: Any, marker: Any) -> np.ndarray:
+    """ODE2 indices of the coordinates a marker acts on (its body's or node's)."""
+    sd = mbs.systemData
+    mk = mbs.GetMarker(marker)
+    if "bodyNumber" in mk:
+        return _as_index(sd.GetObjectLTGODE2(int(mk["bodyNumber"])))
+    node = int(mk["nodeNumber"])
+    start = int(mbs.GetNodeODE2Index(node))
+    size = int(np.asarray(mbs.ComputeItem(marker, exudyn_module().ComputeItemType.PositionJacobian)).shape[1])
+    return np.arange(start, start + size, dtype=np.int64)
+
+
+def loads_are_constant(mbs: Any) -> bool:
+    """Whether no load of ``mbs`` depends on the coordinates: mass-proportional loads on rigid bodies and
+    beams and force vectors on node markers only (False when the tangent plan does not apply)."""
+    plan = tangent_plan(mbs)
+    if not plan.supported:
+        return False
+    for _, marker, is_torque in plan.vector_loads:
+        if is_torque or "nodeNumber" not in mbs.GetMarker(marker):
+            return False
+    return True
+
+
+def _require(plan: TangentPlan) -> None:
+    if not plan.supported:
+        raise ValueError(f"analytic tangent not available for this system: {plan.reason}")
+
+
+def _joint_blocks(mbs: Any, jg: _Joints, lam: np.ndarray) -> np.ndarray:
+    """∂(C_qᵀλ)/∂q of every joint of a group: (J, n0 + n1, n0 + n1)."""
+    exu = exudyn_module()
+    ct = exu.ComputeItemType
+    ci = mbs.ComputeItem
+    n_j = len(jg.objects)
+    a_rot = np.empty((n_j, 2, 3, 3))
+    jr0 = np.empty((n_j, 3, jg.n0))
+    jr1 = np.empty((n_j, 3, jg.n1))
+    rotation = exu.OutputVariableType.RotationMatrix
+    for k, ((m0, m1), (nd0, nd1)) in enumerate(zip(jg.markers, jg.nodes)):
+        a_rot[k, 0] = (ci(m0, ct.Kinematics)["rotationMatrix"] if nd0 is None
+                       else np.reshape(mbs.GetNodeOutput(nd0, rotation), (3, 3)))
+        a_rot[k, 1] = (ci(m1, ct.Kinematics)["rotationMatrix"] if nd1 is None
+                       else np.reshape(mbs.GetNodeOutput(nd1, rotation), (3, 3)))
+        jr0[k] = ci(m0, ct.RotationJacobian)
+        jr1[k] = ci(m1, ct.RotationJacobian)
+    a0 = np.swapaxes(a_rot[:, 0] @ jg.rot0, 1, 2)    # (J, 3, 3): row c = column c of the joint frame 0
+    a1 = np.swapaxes(a_rot[:, 1] @ jg.rot1, 1, 2)
+    lj = lam[jg.ae]                                  # (J, 6)
+    rows = np.arange(n_j)[:, None]
+    a = a0[rows, jg.pair_col0]                       # (J, 3 pairs, 3)
+    b = a1[rows, jg.pair_col1]
+    lk = lj[rows, jg.pair_eq] * jg.pair_mask         # (J, 3); 0 for the missing pairs
+    ab = np.einsum("kpi,kpi->kp", a, b)
+    tau = np.einsum("kp,kpi->ki", lk, np.cross(a, b))
+    outer_ab = np.einsum("kp,kpi,kpj->kij", lk, a, b)
+    lab = np.einsum("kp,kp->k", lk, ab)[:, None, None] * np.eye(3)
+    p0 = outer_ab - lab
+    p1 = lab - np.swapaxes(outer_ab, 1, 2)
+    jr = np.concatenate([jr0, -jr1], axis=2)         # (J, 3, n0 + n1)
+    right = np.concatenate([p0 @ jr0, p1 @ jr1], axis=2)
+    out = np.einsum("kai,kaj->kij", jr, right)
+    lp = lj[:, :3]
+    for k, (m0, m1) in enumerate(jg.markers):
+        if jg.n0:
+            d0 = np.asarray(ci(m0, ct.JacobianTTimesVectorDerivative, vector=[*(-lp[k]), *tau[k]]))
+            if d0.size:
+                out[k, :jg.n0, :jg.n0] += d0
+        if jg.n1:
+            d1 = np.asarray(ci(m1, ct.JacobianTTimesVectorDerivative, vector=[*lp[k], *(-tau[k])]))
+            if d1.size:
+                out[k, jg.n0:, jg.n0:] += d1
+    return out
+
+
+def _load_blocks(mbs: Any, plan: TangentPlan) -> list[np.ndarray]:
+    """∂(generalised load)/∂q of each force / torque vector load."""
+    exu = exudyn_module()
+    out = []
+    for j, marker, is_torque in plan.vector_loads:
+        v = np.asarray(mbs.GetLoadParameter(j, "loadVector"), dtype=float)
+        size = plan.load_slices[len(out)].stop - plan.load_slices[len(out)].start
+        m = int(round(np.sqrt(size)))
+        if not np.any(v):
+            out.append(np.zeros((m, m)))
+            continue
+        vec = [0.0, 0.0, 0.0, *v] if is_torque else [*v, 0.0, 0.0, 0.0]
+        d = np.asarray(mbs.ComputeItem(marker, exu.ComputeItemType.JacobianTTimesVectorDerivative, vector=vec))
+        out.append(d.reshape(m, m) if d.size else np.zeros((m, m)))
+    return out
+
+
+def constraint_force_stiffness(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_matrix:
+    """∂(C_qᵀλ)/∂q + ∂(loads)/∂q at the current state: the part of -K_t Exudyn's Newton Jacobian lacks
+    (loads: when its ``computeLoadsJacobian`` is off). Sparse (n, n), in the assembled pattern."""
+    plan = plan or tangent_plan(mbs)
+    _require(plan)
+    lam = np.asarray(mbs.systemData.GetAECoordinates(), dtype=float)
+    values = np.zeros(plan.stiffness_assembler.keep.size)
+    for jg, sl in zip(plan.joints, plan.joint_slices):
+        values[sl] = _joint_blocks(mbs, jg, lam).ravel()
+    for d, sl in zip(_load_blocks(mbs, plan), plan.load_slices):
+        values[sl] = d.ravel()
+    return plan.stiffness_assembler.assemble(values)
+
+
+def analytic_stiffness(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_matrix:
+    """K_t = -∂r/∂q at the current state and λ (module docstring), sparse (n, n), unsymmetrised."""
+    plan = plan or tangent_plan(mbs)
+    _require(plan)
+    exu = exudyn_module()
+    jac = exu.ComputeItemType.JacobianODE2
+    ci = mbs.ComputeItem
+    lam = np.asarray(mbs.systemData.GetAECoordinates(), dtype=float)
+    values = np.zeros(plan.stiffness_assembler.keep.size)
+    if plan.stiff_objects:
+        values[:plan.stiff_size] = np.concatenate([np.ravel(ci(i, jac)) for i in plan.stiff_index])
+    for jg, sl in zip(plan.joints, plan.joint_slices):
+        values[sl] = -_joint_blocks(mbs, jg, lam).ravel()
+    for d, sl in zip(_load_blocks(mbs, plan), plan.load_slices):
+        values[sl] = -d.ravel()
+    return plan.stiffness_assembler.assemble(values)
+
+
+def sparse_mass(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_matrix:
+    """The ODE2 mass matrix at the current state from the bodies' own mass matrices, sparse (n, n)."""
+    plan = plan or tangent_plan(mbs)
+    _require(plan)
+    exu = exudyn_module()
+    mm = exu.ComputeItemType.MassMatrix
+    ci = mbs.ComputeItem
+    if not plan.mass_objects:
+        return sps.csr_matrix((plan.n, plan.n))
+    values = np.concatenate([np.ravel(ci(i, mm)) for i in plan.mass_index])
+    return plan.mass_assembler.assemble(values)
+
+
+def constraint_jacobian(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_matrix:
+    """Sparse C_q from each constraint's analytic Jacobian; rows that are identically zero at this state
+    (equations g = λ of free joint axes) dropped."""
+    plan = plan or tangent_plan(mbs)
+    _require(plan)
+    exu = exudyn_module()
+    what = exu.ComputeItemType.ConstraintJacobian
+    ci = mbs.ComputeItem
+    if not plan.constraints:
+        return sps.csr_matrix((0, plan.n))
+    if plan.constraint_rows is None:
+        plan.constraint_rows = np.concatenate([np.repeat(ae, ltg.size) for _, ae, ltg in plan.constraints])
+        plan.constraint_cols = np.concatenate([np.tile(ltg, ae.size) for _, ae, ltg in plan.constraints])
+        plan.constraint_size = int(plan.constraint_rows.size)
+    vals = np.concatenate([np.ravel(ci(i, what)) for i in plan.constraint_index])
+    if vals.size != plan.constraint_size:   # a constraint returned no (or another) Jacobian: block by block
+        return _constraint_jacobian_blocks(mbs, plan)
+    ok = (vals != 0) & (plan.constraint_cols >= 0)
+    rows, cols, vals = plan.constraint_rows[ok], plan.constraint_cols[ok], vals[ok]
+    used = np.unique(rows)
+    remap = np.full(plan.n_ae, -1)
+    remap[used] = np.arange(used.size)
+    return sps.csr_matrix((vals, (remap[rows], cols)), shape=(used.size, plan.n))
+
+
+def _constraint_jacobian_blocks(mbs: Any, plan: TangentPlan) -> sps.csr_matrix:
+    exu = exudyn_module()
+    what = exu.ComputeItemType.ConstraintJacobian
+    rows, cols, vals = [], [], []
+    for oi, (i, ae, ltg) in zip(plan.constraint_index, plan.constraints):
+        j = np.asarray(mbs.ComputeItem(oi, what), dtype=float)
+        if j.size == 0:
+            continue
+        j = j.reshape(ae.size, ltg.size)
+        r, c = np.nonzero(j)
+        ok = ltg[c] >= 0
+        rows.append(ae[r[ok]])
+        cols.append(ltg[c[ok]])
+        vals.append(j[r[ok], c[ok]])
+    if not rows:
+        return sps.csr_matrix((0, plan.n))
+    rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+    used = np.unique(rows)
+    remap = np.full(plan.n_ae, -1)
+    remap[used] = np.arange(used.size)
+    return sps.csr_matrix((vals, (remap[rows], cols)), shape=(used.size, plan.n))
