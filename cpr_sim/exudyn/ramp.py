@@ -71,7 +71,7 @@ _FOLD_RATIO = 0.25
 
 #: Eigenpairs per stability evaluation of a ramp row. A row records the lowest, the lowest in-plane and the
 #: lowest out-of-plane ω²; the sparse path widens the set until it holds both kinds (the k lowest of all
-#: then contain the lowest of each), so 4 give the same three values as 12 at a third of the cost.
+#: then contain the lowest of each), so 4 give the same three values as 12 (cost: benchmarks/NOTES.md).
 RAMP_MODES = 4
 
 

@@ -355,21 +355,22 @@ def _joint_blocks(mbs: Any, jg: _Joints, lam: np.ndarray) -> np.ndarray:
     """∂(C_qᵀλ)/∂q of every joint of a group: (J, n0 + n1, n0 + n1)."""
     exu = exudyn_module()
     ct = exu.ComputeItemType
-    ci = mbs.ComputeItem
+    ci, node_out = mbs.ComputeItem, mbs.GetNodeOutput
+    rotation, kin, rot_jac = exu.OutputVariableType.RotationMatrix, ct.Kinematics, ct.RotationJacobian
     n_j = len(jg.objects)
-    a_rot = np.empty((n_j, 2, 3, 3))
-    jr0 = np.empty((n_j, 3, jg.n0))
-    jr1 = np.empty((n_j, 3, jg.n1))
-    rotation = exu.OutputVariableType.RotationMatrix
-    for k, ((m0, m1), (nd0, nd1)) in enumerate(zip(jg.markers, jg.nodes)):
-        a_rot[k, 0] = (ci(m0, ct.Kinematics)["rotationMatrix"] if nd0 is None
-                       else np.reshape(mbs.GetNodeOutput(nd0, rotation), (3, 3)))
-        a_rot[k, 1] = (ci(m1, ct.Kinematics)["rotationMatrix"] if nd1 is None
-                       else np.reshape(mbs.GetNodeOutput(nd1, rotation), (3, 3)))
-        jr0[k] = ci(m0, ct.RotationJacobian)
-        jr1[k] = ci(m1, ct.RotationJacobian)
-    a0 = np.swapaxes(a_rot[:, 0] @ jg.rot0, 1, 2)    # (J, 3, 3): row c = column c of the joint frame 0
-    a1 = np.swapaxes(a_rot[:, 1] @ jg.rot1, 1, 2)
+
+    def orientation(marker, node):
+        return ci(marker, kin)["rotationMatrix"] if node is None else node_out(node, rotation)
+
+    a_rot0 = np.reshape([orientation(m0, nd0) for (m0, _), (nd0, _) in zip(jg.markers, jg.nodes)], (n_j, 3, 3))
+    a_rot1 = np.reshape([orientation(m1, nd1) for (_, m1), (_, nd1) in zip(jg.markers, jg.nodes)], (n_j, 3, 3))
+    # a marker on the ground has no coordinates (its Jacobian is 0 x 0)
+    jr0 = (np.reshape([ci(m0, rot_jac) for m0, _ in jg.markers], (n_j, 3, jg.n0)) if jg.n0
+           else np.zeros((n_j, 3, 0)))
+    jr1 = (np.reshape([ci(m1, rot_jac) for _, m1 in jg.markers], (n_j, 3, jg.n1)) if jg.n1
+           else np.zeros((n_j, 3, 0)))
+    a0 = np.swapaxes(a_rot0 @ jg.rot0, 1, 2)         # (J, 3, 3): row c = column c of the joint frame 0
+    a1 = np.swapaxes(a_rot1 @ jg.rot1, 1, 2)
     lj = lam[jg.ae]                                  # (J, 6)
     rows = np.arange(n_j)[:, None]
     a = a0[rows, jg.pair_col0]                       # (J, 3 pairs, 3)
@@ -385,14 +386,18 @@ def _joint_blocks(mbs: Any, jg: _Joints, lam: np.ndarray) -> np.ndarray:
     right = np.concatenate([p0 @ jr0, p1 @ jr1], axis=2)
     out = np.einsum("kai,kaj->kij", jr, right)
     lp = lj[:, :3]
-    for k, (m0, m1) in enumerate(jg.markers):
-        if jg.n0:
-            d0 = np.asarray(ci(m0, ct.JacobianTTimesVectorDerivative, vector=[*(-lp[k]), *tau[k]]))
-            if d0.size:
+    d_vec = ct.JacobianTTimesVectorDerivative
+    if jg.n0:
+        v0 = np.concatenate([-lp, tau], axis=1).tolist()
+        for k, ((m0, _), v) in enumerate(zip(jg.markers, v0)):
+            d0 = ci(m0, d_vec, vector=v)
+            if np.size(d0):
                 out[k, :jg.n0, :jg.n0] += d0
-        if jg.n1:
-            d1 = np.asarray(ci(m1, ct.JacobianTTimesVectorDerivative, vector=[*lp[k], *(-tau[k])]))
-            if d1.size:
+    if jg.n1:
+        v1 = np.concatenate([lp, -tau], axis=1).tolist()
+        for k, ((_, m1), v) in enumerate(zip(jg.markers, v1)):
+            d1 = ci(m1, d_vec, vector=v)
+            if np.size(d1):
                 out[k, jg.n0:, jg.n0:] += d1
     return out
 

@@ -16,11 +16,12 @@
   lateral-torsional buckling at P_cr = 4.0126 sqrt(EI_weak GJ) / L^2 within 2 %
   (stiffness ratio EI_strong / EI_weak = 1000, so pre-buckling deflection
   changes P_cr by < 0.1 %).
-* The sparse path (bordered shift-invert, no null space formed) against the
-  dense one: the Euler column and the lateral-torsional buckling load again
-  with ``method="sparse"``, and the robot at one configuration, lowest 12
-  eigenvalues to 1e-6 relative (measured ~1e-8) with the same in-plane /
-  out-of-plane shares.
+* The sparse path (bordered shift-invert, no null space formed, analytic
+  tangent) against the dense one (finite differences): the Euler column and
+  the lateral-torsional buckling load again with ``method="sparse"``, and the
+  robot at one configuration, lowest 12 eigenvalues to 1e-6 relative
+  (measured ~1e-8) with the same in-plane / out-of-plane shares; a ramp row's
+  4 modes give the same lowest, in-plane and out-of-plane values.
 """
 
 from __future__ import annotations
@@ -177,7 +178,7 @@ def test_lateral_torsional_buckling_of_narrow_cantilever(method):
 
 def test_sparse_path_equals_dense_path_on_the_robot():
     from cpr_sim.exudyn import build_model, sparse_tangent
-    from cpr_sim.exudyn.ramp import reach
+    from cpr_sim.exudyn.ramp import RAMP_MODES, reach
     from cpr_sim.params import load_robot
 
     model = build_model(load_robot())
@@ -187,6 +188,7 @@ def test_sparse_path_equals_dense_path_on_the_robot():
     dense = stability_eigenvalues(model.mbs, out_of_plane_mask=mask, method="dense")
     fast = stability_eigenvalues(model.mbs, out_of_plane_mask=mask, method="sparse")
     assert dense.method == "dense" and fast.method == "sparse" and not fast.note
+    assert fast.tangent_method == "analytic" and dense.tangent_method == "finite differences"
     assert fast.n_free == dense.n_free
     np.testing.assert_allclose(fast.omega2[:6], dense.omega2[:6], rtol=1e-6)
     np.testing.assert_allclose(fast.omega2, dense.omega2[:fast.omega2.size], rtol=1e-6)
@@ -201,3 +203,8 @@ def test_sparse_path_equals_dense_path_on_the_robot():
     # the sparse K_t holds exactly the dense entries (same residual evaluations)
     st = sparse_tangent(model.mbs)
     assert np.array_equal(st.stiffness.toarray(), constrained_tangent(model.mbs).stiffness)
+    # a ramp row's 4 modes give the three recorded values of the 12 (the lowest of each kind is among them)
+    few = stability_eigenvalues(model.mbs, out_of_plane_mask=mask, n_modes=RAMP_MODES)
+    assert few.lowest == pytest.approx(fast.lowest, rel=1e-6)
+    assert few.lowest_in_plane == pytest.approx(fast.lowest_in_plane, rel=1e-6)
+    assert few.lowest_out_of_plane == pytest.approx(fast.lowest_out_of_plane, rel=1e-6)
