@@ -12,7 +12,8 @@ case's static step count per degree of delta unless ``--steps-per-deg`` is given
 runs every ramp in its own process. Compared: the T2a limit point (last accepted static state),
 the linear zero crossing of the lowest out-of-plane ω² (TL) and of the lowest in-plane ω², in
 degrees of delta, and the lowest / in-plane / out-of-plane ω² of the rows both versions share
-(same path fraction): largest relative difference and sign agreement. Also the wall time of each
+(same path fraction): largest relative and absolute difference, the latter also over the largest
+|ω²| of the ramp (the relative one is large only where ω² crosses zero), and sign agreement. Also the wall time of each
 ramp. One JSON record to stdout and ``--out``.
 """
 
@@ -122,14 +123,17 @@ def compare(old: dict, new: dict) -> dict:
     idx_o = {round(x, 12): i for i, x in enumerate(old["load_step"])}
     idx_n = {round(x, 12): i for i, x in enumerate(new["load_step"])}
     for key in ("lowest", "lowest_in_plane", "lowest_out_of_plane"):
-        rel, same = 0.0, True
+        rel, dif, same = 0.0, 0.0, True
+        scale = max((abs(v) for v in old[key] if math.isfinite(v)), default=1.0)
         for f in common:
             x, y = old[key][idx_o[f]], new[key][idx_n[f]]
             if not (math.isfinite(x) and math.isfinite(y)):
                 continue
             rel = max(rel, abs(y - x) / abs(x))
+            dif = max(dif, abs(y - x))
             same &= (x > 0) == (y > 0)
-        res[key] = {"max_rel_diff": rel, "same_sign": same, "common_rows": len(common)}
+        res[key] = {"max_rel_diff": rel, "max_abs_diff": dif, "max_diff_over_ramp_max": dif / scale,
+                    "same_sign": same, "common_rows": len(common)}
     return res
 
 
@@ -155,8 +159,9 @@ def main(argv=None) -> int:
         results.append({"ramp": spec, **compare(old, new)})
     worst = {k: max((r[k]["abs_diff"] or 0.0) for r in results)
              for k in ("limit_point_delta_deg", "tl_crossing_delta_deg", "in_plane_crossing_delta_deg")}
-    worst.update({k: max(r[k]["max_rel_diff"] for r in results) for k in ("lowest", "lowest_in_plane",
-                                                                          "lowest_out_of_plane")})
+    for k in ("lowest", "lowest_in_plane", "lowest_out_of_plane"):
+        worst[k] = {m: max(r[k][m] for r in results) for m in ("max_rel_diff", "max_abs_diff",
+                                                                 "max_diff_over_ramp_max")}
     worst["same_sign"] = all(r[k]["same_sign"] for r in results for k in ("lowest", "lowest_in_plane",
                                                                           "lowest_out_of_plane"))
     wall = [sum(r["wall_s"][i] for r in results) for i in (0, 1)]

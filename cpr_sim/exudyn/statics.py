@@ -123,10 +123,7 @@ class StaticSolver:
         no_solution_file(ss)
         hide_statistics(ss)
         self.simulation_settings = ss
-        self._predicted_settings = exu.SimulationSettings()
-        self._predicted_settings.SetDictionary(ss.GetDictionary())
-        self._predicted_settings.staticSolver.newton.maxIterations = min(PREDICTED_MAX_ITERATIONS,
-                                                                         int(s.newton_max_iterations))
+        #: polynomial order of the predicted Newton start (0: from the last accepted state, as before)
         self.predictor_order = PREDICTOR_ORDER
         self._accepted = self._state()
         self._accepted_q = model.motor_angles()
@@ -161,17 +158,23 @@ class StaticSolver:
         q = (float(q_a_rad[0]), float(q_a_rad[1]))
         start = self._predict(np.asarray(q))
         if start is not None:
-            res = self._newton(q, start, self._predicted_settings)
+            newton = self.simulation_settings.staticSolver.newton
+            max_iterations = newton.maxIterations
+            newton.maxIterations = min(PREDICTED_MAX_ITERATIONS, max_iterations)
+            try:
+                res = self._newton(q, start)
+            finally:
+                newton.maxIterations = max_iterations
             if res.success:
                 x = np.asarray(self.model.mbs.systemData.GetODE2Coordinates(), dtype=float)
                 increment = float(np.max(np.abs(start - self._history[-1][1])))
                 if float(np.max(np.abs(x - start))) <= PREDICTION_TRUST * increment:
                     return self._accept(q, res)
                 self.restore()
-        res = self._newton(q, None, self.simulation_settings)
+        res = self._newton(q, None)
         return self._accept(q, res) if res.success else res
 
-    def _newton(self, q: tuple[float, float], start: np.ndarray | None, settings: Any) -> StaticResult:
+    def _newton(self, q: tuple[float, float], start: np.ndarray | None) -> StaticResult:
         """One Exudyn static solve at motor angles ``q`` from the accepted state, or from its coordinates
         replaced by ``start``; the state is restored on failure."""
         exu = exudyn_module()
@@ -185,7 +188,7 @@ class StaticSolver:
         msg = ""
         try:
             with quiet():       # a failure is handled here (step halving); Exudyn's banner only adds noise
-                ok = bool(mbs.SolveStatic(settings))
+                ok = bool(mbs.SolveStatic(self.simulation_settings))
         except Exception as exc:  # Exudyn raises SolverError (and RuntimeError on singular systems)
             ok, msg = False, f"{type(exc).__name__}: {str(exc).strip().splitlines()[0] if str(exc).strip() else ''}"
         its = -1
@@ -207,7 +210,7 @@ class StaticSolver:
         self._accepted = self._state()
         self._accepted_q = q
         x = np.asarray(self.model.mbs.systemData.GetODE2Coordinates(), dtype=float)
-        self._history = (self._history + [(np.asarray(q, dtype=float), x)])[-(PREDICTOR_ORDER + 1):]
+        self._history = (self._history + [(np.asarray(q, dtype=float), x)])[-(max(self.predictor_order, 1) + 1):]
         return res
 
     def _predict(self, q_new: np.ndarray) -> np.ndarray | None:
@@ -225,9 +228,8 @@ class StaticSolver:
         for q_i, x_i in reversed(self._history[:-1]):
             v = q_i - q_last
             s_i = float(v @ u)
-            # on the line (perpendicular offset round-off only), behind the last point, farther than the last one
-            if s_i >= -1e-12 or float(np.linalg.norm(v - s_i * u)) > 1e-9 * max(1.0, abs(s_i)) \
-                    or s_i >= s_pts[-1] - 1e-12:
+            # on the line (perpendicular offset: round-off only) and behind the points taken so far
+            if s_i >= s_pts[-1] - 1e-12 or float(np.linalg.norm(v - s_i * u)) > 1e-9 * max(1.0, abs(s_i)):
                 break
             s_pts.append(s_i)
             x_pts.append(x_i)

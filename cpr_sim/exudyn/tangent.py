@@ -28,7 +28,7 @@ assembled here item by item from what Exudyn computes analytically
 Items outside this list (other joints, user functions, Euler-parameter nodes,
 body-fixed loads) make :func:`tangent_plan` return a plan whose ``reason`` says
 why: the caller then uses finite differences. The result equals central
-differences of the residual to their own accuracy (7e-8 of the largest entry
+differences of the residual to their own accuracy (7e-11 of the largest entry
 on the default robot, tests/exudyn/test_tangent.py).
 
 The per-system data (item lists, the sparsity pattern and where each item's
@@ -129,7 +129,6 @@ class TangentPlan:
     joint_slices: list[slice] = field(default_factory=list)
     load_slices: list[slice] = field(default_factory=list)
     stiff_size: int = 0
-    load_blocks: int = 0
     constraint_rows: np.ndarray | None = None    # AE row / ODE2 column of every entry of the stacked C_q blocks
     constraint_cols: np.ndarray | None = None
     constraint_size: int = 0
