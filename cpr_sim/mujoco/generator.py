@@ -321,7 +321,8 @@ def _add_chain(b: _Build, chain: str, parent, section: RodSection) -> tuple:
     carrier = (nr - 1 - _CARRIER % nr) if chain == "outer_neg" else _CARRIER % nr
     for k, z in enumerate(zs):
         rh = add_rod(parent, name=f"{chain}/rod{k}", origin_m=np.array([x0, 0.0, z]), length_m=L,
-                     n_spans=n_spans, nodes_per_span=settings.segments_per_span, section=section,
+                     n_spans=n_spans, nodes_per_span=settings.segments_per_span, layout=settings.node_layout,
+                     section=section,
                      damping_time_s=settings.rod_damping_time_s,
                      twist_armature_kg_m2=settings.twist_armature_kg_m2, rgba=_COLOURS[chain])
         rod_handles.append(rh)

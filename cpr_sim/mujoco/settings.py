@@ -14,7 +14,10 @@ from typing import Any
 from ..settings import (SettingsError, choice, finite, integer, interval, non_negative, positive, replace_settings,
                         setting, validate)
 
-__all__ = ["MujocoSettings", "SettingsError"]
+__all__ = ["MujocoSettings", "SettingsError", "NODE_LAYOUTS"]
+
+#: Node layouts of a rod span (``rod.node_layout``): the default first.
+NODE_LAYOUTS = ("centred", "gauss_legendre")
 
 _INTEGRATORS = ("discrete", "implicitfast", "implicit", "euler")
 _SOLVERS = ("newton", "cg", "pgs")
@@ -25,11 +28,15 @@ class MujocoSettings:
     """How the detailed model is discretised and run.
 
     Rod discretisation
-        ``segments_per_span``: rigid rod segments between two consecutive
+        ``segments_per_span``: rod nodes (hinge triples) between two consecutive
         fixed points of a chain (clamp, spacers, tip clamp). Each rod has
-        ``segments_per_span * (n_b + 1)`` segments; the joints sit at
-        ``(i + 1/2) l`` so that every spacer and both clamps fall on a segment
-        centre (midpoint rule, second-order accurate: see ``rod.py``).
+        ``segments_per_span * (n_b + 1)`` nodes, laid out in each span by the
+        rule ``node_layout`` (``rod.py``): ``"centred"`` (default) puts every
+        rigid piece centred on the boundary between its nodes' cells and the
+        piece across a spacer centred on it, with a quadrature exact for the
+        S-shape between spacers, for every node count; ``"gauss_legendre"``
+        (the earlier layout, for comparison) is the same rule for 2 nodes and
+        has its pieces off centre from 3 on.
         ``twist_armature_kg_m2`` is added to every twist hinge: a rod's own
         polar inertia (~6e-11 kg m^2 per segment) would make twist the
         stiffest mode by far; the armature slows it without changing statics.
@@ -82,6 +89,7 @@ class MujocoSettings:
     """
 
     segments_per_span: int = setting(2, integer(minimum=1))
+    node_layout: str = setting(NODE_LAYOUTS[0], choice(NODE_LAYOUTS))
     twist_armature_kg_m2: float = setting(1e-7, positive())
     rod_twist_stiffness_scale: float = setting(1.0, positive())
     rod_damping_time_s: float = setting(0.2, non_negative())
