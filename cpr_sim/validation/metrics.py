@@ -456,9 +456,11 @@ def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:
     if m is not None and m > GOALS["e_q_deg"]:
         if curve is Curve.TL and eng == "mujoco":
             notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > 1 deg. MuJoCo's linearised TL comes early because 2 "
-                         "nodes per span leave the chains' out-of-plane stiffness low: on the sigma = -90 deg "
-                         "ramp it moves from 82.36 to 82.63 / 83.03 / 83.33 deg with 3 / 4 / 6 nodes per span, "
-                         "towards the reference's 83.70 deg (measured, issue 11).")
+                         "nodes per span leave the chains' out-of-plane stiffness low (second-order discretisation "
+                         "error, largest in the first span at the motor clamps): on the sigma = -90 deg ramp it "
+                         "moves from 82.36 to 83.05 / 83.30 / 83.47 deg with 3 / 4 / 6 nodes per span (limit "
+                         "83.60 deg), towards the reference's converged 83.66 deg (measured, issue 11; "
+                         "docs/convergence/findings.md).")
         else:
             notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > 1 deg: the equivalent beam of the "
                          "reference model (one beam per chain, N_f = 4, smeared spacer mass) versus "
