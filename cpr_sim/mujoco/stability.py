@@ -49,12 +49,16 @@ How it is computed (:func:`constrained_tangent`):
   fold (T2a) from the out-of-plane mode (TL).
 
 What it linearises: the robot with rigid welds. MuJoCo's welds are soft
-(their solref time constant is raised to two time steps), which adds
-compliance where a weld carries torsion between rods: the simulated robot's
+(their compliance depends on the time step and on the welded bodies' masses;
+in MuJoCo 4.2 the solref time constant 2e-4 s is *not* raised to two time
+steps: ``efc_KBIP`` holds 1/(2e-4 s)^2), which adds compliance where a weld carries torsion between rods: the simulated robot's
 static out-of-plane compliance near TL exceeds this rigid-weld value by ~20 %
 at the default 10 ms step and ~4 % at 2 ms, converging to it as the step
 shrinks (``benchmarks/NOTES.md``). In-plane, where the welds carry almost no
-load, the two agree to 0.1–0.3 %.
+load, the two agree to 0.1–0.3 %. The linearised crossings do not depend on
+the welds' softness: TL on the sigma = -90 deg opening moves by <= 0.003 deg
+from dt = 0.01 to 0.0025 s and not at all from solref (2e-4, 1) to the direct
+stiffness (-1e9, -1e3) (``docs/convergence/findings.md``).
 
 Cost: one evaluation is 2·dim(Z) evaluations of MuJoCo's position and velocity
 stages plus an SVD and a dense eigenproblem; on the default robot about as

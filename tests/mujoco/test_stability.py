@@ -151,7 +151,7 @@ def settled_in_plane() -> InPlaneModel:
 def test_lowest_eigenvalue_is_the_free_vibration_of_the_simulated_model(settled_in_plane):
     """The in-plane model's lowest omega^2 against the period of its own undamped free vibration in that mode
     (1 ms steps, 1 mm EE amplitude, rod damping off): measured 0.1 % apart at (-60, 40) deg (MuJoCo's welds
-    are soft springs whose time constant is clamped to 2 time steps); bound 1 %."""
+    are soft springs); bound 1 %."""
     ipm = settled_in_plane
     m0, d0 = ipm.model, ipm.data
     res = stability_eigenvalues(m0, d0, fixed_dofs=ipm.motor_dof)
