@@ -124,7 +124,8 @@ def test_tl_crossing_is_independent_of_the_imperfection():
     (to the last digit: the imperfection does not enter by construction; see
     test_imperfect_settled_states_have_the_in_plane_eigenvalue for the imperfect robot). Against the
     reference model's TL on the same ramp: 1.9 deg apart (measured; MuJoCo's 2 nodes per span leave the
-    chains' out-of-plane stiffness low: 3 / 4 nodes move the crossing by +0.27 / +0.66 deg); bound 2.5 deg."""
+    chains' out-of-plane stiffness low: 3 / 4 nodes move the crossing by +0.68 / +0.93 deg, see
+    test_tl_crossing_converges_to_the_reference_tl); bound 2.5 deg."""
     ramp = Ramp.from_degrees((75.702, -255.702), (89.5, -269.5), 2.0, steps=14)
     base = MujocoSettings()
     qs = []
@@ -138,6 +139,47 @@ def test_tl_crossing_is_independent_of_the_imperfection():
     ref = _reference_event(ramp, -90.0, "bifurcation")
     assert ref.out_of_plane
     assert np.linalg.norm(np.subtract(qs[0], ref.q_exp_deg)) < 2.5
+
+
+def _tl_crossing_delta(nodes_per_span: int, layout: str = "centred") -> float:
+    """delta (deg) of MuJoCo's linearised TL crossing on the opening sigma = -90 deg, delta 171 -> 175 deg."""
+    st = MujocoSettings(segments_per_span=nodes_per_span, node_layout=layout)
+    ramp = Ramp.from_degrees(sd_to_q(-90.0, 171.0), sd_to_q(-90.0, 175.0), 2.0, steps=4)
+    h = run_quasistatic_ramp(ROBOT, ramp, approach=approach_waypoints(-90.0), settings=st, record_state=False)
+    ev = [e for e in h.events if e.out_of_plane]
+    assert h.status == "completed" and len(ev) == 1, h.message
+    q = [float(v) for v in ev[0].detail.rsplit("linear zero crossing at q = (", 1)[1].rstrip(") deg").split(",")]
+    return 0.5 * (q[0] - q[1])
+
+
+@pytest.mark.slow
+def test_tl_crossing_converges_to_the_reference_tl():
+    """MuJoCo's linearised TL on the symmetric opening converges at second order in the nodes per span to the
+    reference model's TL. Measured (``scripts/mujoco_tl_convergence.py``): 172.364 / 173.045 / 173.296 deg at
+    2 / 3 / 4 nodes (observed order 1.86 in h = 1/n), Richardson limit (3, 4 nodes, order 2) 173.619 deg; 5 and 6 nodes
+    give 173.408 / 173.465 and the same limit to 0.03 deg. The reference (N_f = 8, converged to 1e-3 deg)
+    has 173.656 deg. With the former Gauss-Legendre nodes the crossings were 172.364 / 172.630 / 173.026 deg:
+    the step 3 -> 4 larger than 2 -> 3, no convergence order. Bounds: monotone, order 1.5-3.5, limit within 0.15 deg of
+    the reference (the spread of MuJoCo's limit over the level pairs is 0.03 deg, the time step moves it by
+    < 0.01 deg)."""
+    from cpr_sim.energy.curves import trace_curves
+
+    d2, d3, d4 = (_tl_crossing_delta(n) for n in (2, 3, 4))
+    assert d2 < d3 < d4
+    # equal steps in n are unequal in h = 1/n: solve (h2^p - h3^p) / (h3^p - h4^p) = (d3 - d2) / (d4 - d3)
+    ratio = (d3 - d2) / (d4 - d3)
+    lo, hi = 0.1, 8.0
+    for _ in range(100):
+        p = 0.5 * (lo + hi)
+        if (2.0 ** -p - 3.0 ** -p) / (3.0 ** -p - 4.0 ** -p) < ratio:
+            lo = p
+        else:
+            hi = p
+    order = 0.5 * (lo + hi)
+    assert 1.5 < order < 3.5, (order, d2, d3, d4)
+    limit = d4 + (d4 - d3) * 4.0 ** -2 / (3.0 ** -2 - 4.0 ** -2)
+    ref = trace_curves(ROBOT.replace({"model.modes_per_strain": 8}), "spatial", [-90.0])["TL"][0].delta_deg
+    assert abs(limit - ref) < 0.15, (limit, ref, d2, d3, d4)
 
 
 @pytest.mark.slow
