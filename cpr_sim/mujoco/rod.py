@@ -104,17 +104,23 @@ def _centred_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
     """Nodes and cell widths of the ``"centred"`` rule on the unit span (module docstring).
 
     Nodes ``d + i h`` (``h = (1 - 2 d) / (n - 1)``), cell boundaries at the midpoints between nodes; ``d``
-    solves ``sum w s^2 = 1/3``. That moment falls monotonically in ``d`` from ``1/3 + h^2/6`` at ``d = 0``
-    (the trapezoid rule) to ``1/3 - 1/(12 n^2)`` at ``d = 1/(2n)`` (the midpoint rule), so bisection finds
-    the one root; the rule is symmetric, so constants and ``s`` are exact too.
+    solves ``sum w s^2 = 1/3``. That moment falls monotonically in ``d`` (checked numerically for n <= 50)
+    from ``1/3 + h^2/6`` at ``d = 0`` (the trapezoid rule) to ``1/3 - 1/(12 n^2)`` at ``d = 1/(2n)`` (the
+    midpoint rule), so bisection finds the one root; the rule is symmetric, so constants and ``s`` are exact
+    too. The arrays are read-only (cached).
     """
-    if n == 1:
-        return np.array([0.5]), np.array([1.0])
-
     def rule(d: float) -> tuple[np.ndarray, np.ndarray]:
         s = d + (1.0 - 2.0 * d) / (n - 1) * np.arange(n)
         b = np.concatenate(([0.0], 0.5 * (s[:-1] + s[1:]), [1.0]))
         return s, np.diff(b)
+
+    def frozen(s: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        s.setflags(write=False)    # cached: callers share these arrays
+        w.setflags(write=False)
+        return s, w
+
+    if n == 1:
+        return frozen(np.array([0.5]), np.array([1.0]))
 
     lo, hi = 0.0, 0.5 / n
     for _ in range(200):
@@ -126,7 +132,7 @@ def _centred_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
             hi = mid
         if hi - lo < 1e-16:
             break
-    return rule(0.5 * (lo + hi))
+    return frozen(*rule(0.5 * (lo + hi)))
 
 
 def node_layout(length_m: float, n_spans: int, nodes_per_span: int,
