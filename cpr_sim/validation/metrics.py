@@ -536,9 +536,17 @@ def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:
         notes.append(f"{curve}/{eng}: {t.cases - t.events} of {t.cases} ramps produced no "
                      f"{curve} event (see the failures section).")
     if m is not None and m > GOALS["e_q_deg"]:
-        notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > {GOALS['e_q_deg']:g} deg; the error budget (section 9) "
-                     "splits it into the reference's and the engine's discretisation, the equivalent beam and "
-                     "what the engines leave open between themselves.")
+        if curve is Curve.TL and eng == "mujoco":
+            notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > {GOALS['e_q_deg']:g} deg. MuJoCo's linearised TL comes "
+                         "early because 2 nodes per span leave the chains' out-of-plane stiffness low (second-order "
+                         "discretisation error, largest in the first span at the motor clamps): on the sigma = -90 "
+                         "deg ramp it moves from 82.36 to 83.05 / 83.30 / 83.47 deg with 3 / 4 / 6 nodes per span "
+                         "(limit 83.60 deg), towards the reference's converged 83.66 deg (measured, issue 11; "
+                         "docs/convergence/findings.md). The error budget (section 9) gives the other parts.")
+        else:
+            notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > {GOALS['e_q_deg']:g} deg; the error budget (section 9) "
+                         "splits it into the reference's and the engine's discretisation, the equivalent beam and "
+                         "what the engines leave open between themselves.")
     md, lag = t.errors["e_q_dynamic_deg"].mean, t.errors["dynamic_lag_deg"].mean
     if md is not None and lag is not None and m is not None and md > GOALS["e_q_deg"]:
         why = ("a dynamic ramp passes a fold late (delayed bifurcation, the lag shrinks roughly as rate^(2/3)) "
