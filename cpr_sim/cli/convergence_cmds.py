@@ -21,8 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             "the symmetric opening (sigma = -90 deg). Writes convergence.json, convergence_levels.csv, "
             "convergence_summary.csv, convergence.md (tables: values, extrapolated limits with error estimates, "
             "the defaults' errors, times) and convergence_values.png / convergence_errors.png to --out. Every "
-            "level is cached in --out/tasks as it finishes: rerunning resumes (the cache checks the robot and the "
-            "task, not the code: after changing an engine, use a fresh --out)."),
+            "level is cached in --out/tasks as it finishes: rerunning resumes (the cache is keyed by the robot, "
+            "the task and the code: a level measured by other code is measured again). The validation's error "
+            "budget reads convergence.json (cpr-sim report DIR --convergence OUT)."),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--out", type=Path, default=Path("out/convergence"), help="output folder (also the cache)")
     p.add_argument("--quick", action="store_true",
