@@ -175,6 +175,13 @@ def _discretisation(conv: "ConvergenceResult | None", matches: Mapping[str, bool
     if not bits:
         return BudgetTerm(name, None, f"{label} has no {model} study of {quantity}", True)
     unit = "mm" if quantity == "stable" else "deg (√2 × the δ error)"
+    if model == "mujoco" and quantity != "stable":
+        # the convergence study ramps MuJoCo dynamically: its T2a/TL are the snap and the out-of-plane departure,
+        # not the linearised crossing e_q is measured from, so this is context, not a part of the difference
+        return BudgetTerm(name, total, "of MuJoCo's DYNAMIC detection (the convergence study's MuJoCo ramps are "
+                                       "dynamic), not of the linearised crossing e_q uses, so not counted as a part; "
+                                       f"default against the converged limit, {label}: " + ", ".join(bits) + f" {unit}",
+                          False)
     return BudgetTerm(name, total, f"default against the converged limit, {label}: " + ", ".join(bits) + f" {unit}",
                       True)
 
