@@ -275,6 +275,13 @@ class CprModel:
 
         return build_stacked_assembly_data(self)
 
+    @cached_property
+    def measure_data(self):
+        """The per-node measures' constant inputs (:func:`cpr_sim.energy.stability.build_measure_data`)."""
+        from .stability import build_measure_data  # stability imports this module
+
+        return build_measure_data(self)
+
     def variable_names(self) -> list[str]:
         lay = self.layout
         names = [f"q_a{i + 1}" for i in range(self.n_motors)]

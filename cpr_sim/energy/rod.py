@@ -43,7 +43,7 @@ from .kernels.spatial import GAUSS_C, spatial_frames, spatial_kernel
 __all__ = ["Rod", "RodLoads", "RodKinematics", "RodEnergy", "BLOCK_COMPONENT",
            "evaluate_kinematics", "elastic_energy", "gravity_energy", "tip_load_energy",
            "point_force_energy", "point_moment_energy",
-           "rod_energy", "centerline", "max_bending_curvature", "rot_z",
+           "rod_energy", "centerline", "max_bending_curvature", "bending_curvature_table", "rot_z",
            "DEFAULT_PLANAR_STEPS", "DEFAULT_SPATIAL_STEPS", "PLANAR_GAUSS_POINTS"]
 
 #: local strain component (0 = u_1 twist, 1 = u_2 out-of-plane, 2 = u_3 in-plane)
@@ -496,6 +496,12 @@ def _curvature_table(length, modes, normalised, samples):
     phi = np.ascontiguousarray(basis.mode_values(s, length, modes, normalised))
     phi.setflags(write=False)
     return phi
+
+
+def bending_curvature_table(rod: Rod, samples: int = 201) -> np.ndarray:
+    """The mode values φ_k(s) at ``samples`` equally spaced points of the rod, (samples, N_f), read only:
+    the curvature components there are φ @ (a block of q_e) (:func:`max_bending_curvature`)."""
+    return _curvature_table(rod.length_m, rod.modes, rod.normalised_modes, int(samples))
 
 
 def max_bending_curvature(rod: Rod, q_e, samples: int = 201) -> float:

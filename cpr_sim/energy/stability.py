@@ -74,15 +74,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
 from .assembly import evaluate
-from .rod import max_bending_curvature
+from .rod import bending_curvature_table, max_bending_curvature
 from .robot import CprModel, Layout
-from .statics import Equilibrium
+from .statics import Equilibrium, SolverSettings, Status, problem_indices
 
-__all__ = ["Analysis", "analyse", "inverse_condition", "measure_scales", "Measures", "measures", "SINGULARITY_MEASURES"]
+__all__ = ["Analysis", "analyse", "inverse_condition", "measure_scales", "Measures", "measures", "SINGULARITY_MEASURES",
+           "MeasureData", "build_measure_data", "MeasuredSolve", "measured_newton"]
 
 #: What the stored inverse condition numbers are (part of the fingerprint of saved maps: files with the former,
 #: solver-scaled values are not resumed as if they were these)
@@ -328,10 +330,48 @@ def _evaluation(eq: Equilibrium):
     return evaluate(eq.model, eq.z, eq.lam, order=2)
 
 
+class MeasureData(NamedTuple):
+    """Constant inputs of the compiled measures of a model (:attr:`CprModel.measure_data`).
+
+    ``curvature_tables`` (n_legs, 201, N_f) are the legs' mode values at the strain sample points
+    (:func:`~cpr_sim.energy.rod.bending_curvature_table`), None when the legs have different N_f (the
+    strains are then computed per leg in Python); ``leg_starts`` the first q_e index of each leg in z.
+    """
+
+    material: np.ndarray
+    energy_scale: float
+    curvature_tables: np.ndarray | None
+    leg_starts: np.ndarray
+    radii: np.ndarray
+
+
+def build_measure_data(model: CprModel) -> MeasureData:
+    """The :class:`MeasureData` of ``model`` (built once per model by :attr:`CprModel.measure_data`)."""
+    tables = [bending_curvature_table(leg.rod) for leg in model.legs]
+    same = all(t.shape == tables[0].shape for t in tables)
+    return MeasureData(np.ascontiguousarray(material_diagonal(model)),
+                       float(model.reference_stiffness_nm2 / model.length_scale_m),
+                       np.ascontiguousarray(np.stack(tables)) if same else None,
+                       np.array([sl.start for sl in model.layout.leg_slices], dtype=np.int64),
+                       np.array([leg.rod_radius_m for leg in model.legs], dtype=float))
+
+
+def _leg_strain_values(model: CprModel, z: np.ndarray) -> np.ndarray:
+    """r · max |κ| per leg (the compiled :func:`~cpr_sim.energy.kernels.stability.leg_strains_kernel`)."""
+    md = model.measure_data
+    if md.curvature_tables is None:
+        lay = model.layout
+        return np.array([leg.rod_radius_m * max_bending_curvature(leg.rod, z[lay.leg_slices[j]])
+                         for j, leg in enumerate(model.legs)])
+    from .kernels.stability import leg_strains_kernel
+
+    return leg_strains_kernel(np.ascontiguousarray(z, dtype=float), md.curvature_tables, md.leg_starts,
+                              model.planar, md.radii)
+
+
 def _strains(eq: Equilibrium) -> dict[str, float]:
-    model, lay = eq.model, eq.model.layout
-    return {leg.name: leg.rod_radius_m * max_bending_curvature(leg.rod, eq.z[lay.leg_slices[j]])
-            for j, leg in enumerate(model.legs)}
+    values = _leg_strain_values(eq.model, eq.z)
+    return {leg.name: float(v) for leg, v in zip(eq.model.legs, values)}
 
 
 @dataclass(frozen=True)
@@ -385,13 +425,64 @@ def measures(eq: Equilibrium) -> Measures:
     lay = model.layout
     ev = _evaluation(eq)
     sc = model.scales
+    md = model.measure_data
     w, ic1, ic2, icu, s1, s2, oop = measures_kernel(
         np.ascontiguousarray(ev.hessian), np.ascontiguousarray(ev.constraint_jacobian), sc.z, sc.con_rows,
-        model.reference_stiffness_nm2 / model.length_scale_m, lay.x.start, lay.x.stop, lay.a.start, lay.a.stop,
-        lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, model.out_of_plane_mask, material_diagonal(model),
-        lay.e.stop)
+        md.energy_scale, lay.x.start, lay.x.stop, lay.a.start, lay.a.stop,
+        lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, model.out_of_plane_mask, md.material, lay.e.stop)
     if not (np.all(np.isfinite(w)) and np.isfinite(ic1) and np.isfinite(ic2)):
         raise np.linalg.LinAlgError("non-finite linearisation")
-    strains = _strains(eq)
+    strains = _leg_strain_values(model, eq.z)
     return Measures(w, float(ic1), float(ic2), float(icu), int(s1), int(s2), float(oop),
-                    max(strains.values()) if strains else 0.0, model.strain_limit)
+                    float(np.max(strains)) if strains.size else 0.0, model.strain_limit)
+
+
+class MeasuredSolve(NamedTuple):
+    """What :func:`measured_newton` returns.
+
+    ``tangent``: d[z; λ]/dp at the solution, (n_z + n_c, 2) in SI (p = motor angles for the FGSP, EE x, y
+    for the IGSP; :func:`~cpr_sim.energy.statics.state_tangent`), None if the solve failed or the Jacobian
+    is singular; ``measures``: the :func:`measures` of the solution, None if the solve or the linearisation
+    failed (``analysis_ok`` False after a successful solve).
+    """
+
+    z: np.ndarray
+    lam: np.ndarray
+    status: Status
+    iterations: int
+    tangent: np.ndarray | None
+    measures: Measures | None
+    analysis_ok: bool
+
+
+def measured_newton(model: CprModel, problem: str, z0: np.ndarray, lam0: np.ndarray,
+                    settings: SolverSettings) -> MeasuredSolve | None:
+    """Newton from (z0, λ0) (the imposed parameters already set in z0), then the tangent and :func:`measures`
+    at the solution, in one compiled call (:mod:`~cpr_sim.energy.kernels.node`): a flood node.
+
+    The same iterates as :func:`~cpr_sim.energy.statics.newton` and the same measures as
+    :func:`measures` of the result. None when the model has no compiled path (legs of different shapes).
+    """
+    stacked = model.stacked_assembly_data
+    md = model.measure_data
+    if stacked is None or md.curvature_tables is None:
+        return None
+    from .kernels.node import measured_newton_kernel
+
+    lay = model.layout
+    sc = model.scales
+    param, unknown = problem_indices(model, problem)
+    xs = lay.x
+    (z, lam, st, it, tangent, tangent_ok, ok, w, ic1, ic2, icu, s1, s2, oop, max_strain) = measured_newton_kernel(
+        model.planar, *stacked, np.zeros(3), np.ascontiguousarray(z0, dtype=float),
+        np.ascontiguousarray(lam0, dtype=float), unknown, sc.z, sc.lam, sc.grad_rows, sc.con_rows, xs.start, xs.stop,
+        float(settings.tol), int(settings.max_iterations), bool(settings.line_search), param, md.energy_scale,
+        lay.a.start, lay.a.stop, lay.d.start, lay.d.stop, lay.p.start, lay.p.stop, model.out_of_plane_mask,
+        md.material, lay.e.stop, md.curvature_tables, md.leg_starts, md.radii)
+    status = Status(int(st))
+    meas = None
+    if status == Status.SUCCESS and ok:
+        meas = Measures(w, float(ic1), float(ic2), float(icu), int(s1), int(s2), float(oop), float(max_strain),
+                        model.strain_limit)
+    return MeasuredSolve(z, lam, status, int(it), tangent if tangent_ok else None, meas,
+                         bool(status == Status.SUCCESS and ok))

@@ -38,7 +38,7 @@ from ..settings import flag, integer, positive, setting, validate
 from .robot import CprModel, Scales
 
 __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp",
-           "equilibrium_from_state", "newton"]
+           "equilibrium_from_state", "newton", "problem_indices", "state_tangent"]
 
 _IGSP_SEED_OPENING = np.radians([20.0, -20.0])
 
@@ -300,6 +300,28 @@ def _newton_compiled(model: CprModel, stacked, z0, lam0, unknown_z, settings: So
     return _result(z, lam, Status(int(st)), int(it), hist[:nh].tolist(), ev, platform_force_n)
 
 
+def state_tangent(model: CprModel, problem: str, z: np.ndarray, lam: np.ndarray) -> np.ndarray | None:
+    """d[z; λ]/dp at a solution (z, λ) of the FGSP (p = motor angles) or IGSP (p = EE x, y): (n_z + n_c, 2), SI.
+
+    The tangent of the solution set: J̃ X = −∂F̃/∂p with the Newton Jacobian at (z, λ)
+    (:func:`~cpr_sim.energy.kernels.newton.tangent_kernel`; the flood's first-order predictor). The
+    rows of the imposed parameters are the identity. None if the Jacobian is singular there or the legs
+    are not homogeneous (no compiled kernel).
+    """
+    from .kernels.newton import tangent_kernel
+
+    stacked = model.stacked_assembly_data
+    if stacked is None:
+        return None
+    param, unknown = problem_indices(model, problem)
+    sc = model.scales
+    xs = model.layout.x
+    tan, ok = tangent_kernel(model.planar, *stacked, np.zeros(3), np.ascontiguousarray(z, dtype=float),
+                             np.ascontiguousarray(lam, dtype=float), unknown, sc.z, sc.lam, sc.grad_rows, sc.con_rows,
+                             xs.start, xs.stop, param)
+    return tan if ok else None
+
+
 def _initial_multipliers(model: CprModel, z: np.ndarray) -> np.ndarray:
     """Least-squares λ with ∇_x V + Φ_xᵀ λ = 0 at ``z`` (exact at an equilibrium)."""
     ev = evaluate(model, z, None, order=1)
@@ -359,7 +381,7 @@ def _fail(model, z, lam, status, message, it, hist, problem, settings) -> Equili
 def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | None = None,
                waypoints: Sequence[Sequence[float]] | None = None,
                settings: SolverSettings = SolverSettings(), platform_force_n=None,
-               continuation: bool = True) -> Equilibrium:
+               continuation: bool = True, warm_newton: bool = True) -> Equilibrium:
     """Forward geometrico-static problem: the equilibrium at motor angles ``q_a`` (rad).
 
     ``initial``: warm start (a nearby solved equilibrium); if Newton from it
@@ -369,7 +391,10 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     joint-space segments through ``waypoints`` (rad) to ``q_a``: None takes
     :func:`cpr_sim.paths.default_approach`, the path the MuJoCo and Exudyn
     engines take too (so all land on the same branch), ``()`` the straight
-    segment.
+    segment. ``warm_newton=False``: the caller has already tried Newton from
+    ``initial`` at ``q_a`` (or from a predictor) and it failed; go straight
+    to the continuation from ``initial``, starting at half a step, as after a
+    failed warm start.
     """
     q_a, bad = _real_vector(q_a, model.n_motors)
     if bad:
@@ -379,7 +404,8 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
                      settings)
     first_step = 1.0
     if initial is not None:
-        done, first_step = _warm_start(model, initial, q_a, "fgsp", settings, platform_force_n, continuation)
+        done, first_step = _warm_start(model, initial, q_a, "fgsp", settings, platform_force_n, continuation,
+                                       warm_newton)
         if done is not None:
             return done
         start = initial
@@ -404,14 +430,24 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     return replace(eq, iterations=total_it, message="converged (continuation)")
 
 
-def _problem(model: CprModel, problem: str, settings: SolverSettings) -> tuple[np.ndarray, np.ndarray, float]:
-    """(indices of the imposed parameter in z, indices of the unknowns in z, continuation step) of a problem:
-    FGSP — motor angles imposed, shape and platform unknown; IGSP — EE x, y imposed, motors and shape unknown."""
+def problem_indices(model: CprModel, problem: str) -> tuple[np.ndarray, np.ndarray]:
+    """(indices in z of the imposed parameters, of the unknowns) of ``problem`` (int64 arrays):
+    ``"fgsp"`` — motor angles imposed, shape and platform unknown; ``"igsp"`` — EE x, y imposed, motors and
+    shape unknown."""
     lay = model.layout
     if problem == "fgsp":
-        return np.arange(0, lay.n_a), np.arange(lay.n_a, lay.n_z), settings.max_step_rad
-    return (np.arange(lay.p.start, lay.p.stop), np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)],
-            settings.max_step_m)
+        return np.arange(0, lay.n_a, dtype=np.int64), np.arange(lay.n_a, lay.n_z, dtype=np.int64)
+    if problem == "igsp":
+        return (np.arange(lay.p.start, lay.p.stop, dtype=np.int64),
+                np.r_[np.arange(0, lay.n_a), np.arange(lay.d.start, lay.d.stop)].astype(np.int64))
+    raise ValueError(f"problem must be 'fgsp' or 'igsp', got {problem!r}")
+
+
+def _problem(model: CprModel, problem: str, settings: SolverSettings) -> tuple[np.ndarray, np.ndarray, float]:
+    """(indices of the imposed parameter in z, indices of the unknowns in z, continuation step) of a problem
+    (:func:`problem_indices`)."""
+    param, unknown = problem_indices(model, problem)
+    return param, unknown, settings.max_step_rad if problem == "fgsp" else settings.max_step_m
 
 
 def _distance(problem: str, delta: np.ndarray) -> float:
@@ -420,18 +456,20 @@ def _distance(problem: str, delta: np.ndarray) -> float:
 
 
 def _warm_start(model: CprModel, initial: Equilibrium, target: np.ndarray, problem: str, settings: SolverSettings,
-                platform_force_n, continuation: bool) -> tuple[Equilibrium | None, float]:
+                platform_force_n, continuation: bool, warm_newton: bool = True) -> tuple[Equilibrium | None, float]:
     """One Newton solve from ``initial`` if ``target`` is within one continuation step of it.
 
     (A long jump can converge to another equilibrium branch, so farther
     targets go to the continuation at once.) Returns (the result if it is
     final — converged, or failed with no continuation allowed — else None;
     the continuation's first step: half of one if the full step was just
-    tried).
+    tried, here or by the caller: ``warm_newton=False``).
     """
     param, unknown, max_step = _problem(model, problem, settings)
     if _distance(problem, target - initial.z[param]) > max_step:
         return None, 1.0
+    if not warm_newton:
+        return None, 0.5
     z0 = initial.z.copy()
     z0[param] = target
     z, lam, st, it, hist, ev = newton(model, z0, initial.lam, unknown, settings, platform_force_n)
@@ -501,12 +539,14 @@ def _continue(model: CprModel, start: Equilibrium, target: np.ndarray, *, proble
 # IGSP
 # --------------------------------------------------------------------------- #
 def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium | None = None,
-               settings: SolverSettings = SolverSettings(), platform_force_n=None) -> Equilibrium:
+               settings: SolverSettings = SolverSettings(), platform_force_n=None,
+               warm_newton: bool = True) -> Equilibrium:
     """Inverse geometrico-static problem: motor angles and shape for the EE at ``ee_xy`` (m).
 
     ``initial``: warm start; without it, continuation along the straight EE
     line from the assembly pose's EE position. An unreachable target (outside
     the workspace, beyond a Type-1 singularity) gives ``success=False``.
+    ``warm_newton``: as for :func:`solve_fgsp`.
     """
     target, bad = _real_vector(ee_xy, 2)
     lay = model.layout
@@ -516,7 +556,7 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
     pi = np.arange(lay.p.start, lay.p.stop)
     first_step = 1.0
     if initial is not None:
-        done, first_step = _warm_start(model, initial, target, "igsp", settings, platform_force_n, True)
+        done, first_step = _warm_start(model, initial, target, "igsp", settings, platform_force_n, True, warm_newton)
         if done is not None:
             return done
         start = initial

@@ -12,8 +12,8 @@ the kernel modules are imported (:func:`kernel_cache_dir`), so other numba
 code in the same process keeps numba's own default.
 
 **Consistency.** numba's ``cache=True`` keys a compiled function on its own
-source file only. ``assembly`` and ``newton`` compile the rod
-kernels (``planar``, ``spatial``) into themselves, so
+source file only. ``assembly``, ``newton`` and ``node`` compile the rod
+kernels (``planar``, ``spatial``) and each other into themselves, so
 after an edit of a rod kernel their cached machine code would silently keep
 the old one. :func:`invalidate_if_changed` stores a hash of all kernel
 sources beside the cache and deletes the dependent cache entries when it
@@ -40,10 +40,10 @@ __all__ = ["cache_root", "module_cache_dir", "kernel_cache_dir", "invalidate_if_
 
 _HERE = Path(__file__).resolve().parent
 _SOURCES = (_HERE.parent / "basis.py", _HERE / "planar.py", _HERE / "spatial.py", _HERE / "assembly.py",
-            _HERE / "newton.py", _HERE / "stability.py")
-_DEPENDENT = ("assembly", "newton")
+            _HERE / "newton.py", _HERE / "stability.py", _HERE / "node.py")
+_DEPENDENT = ("assembly", "newton", "node")
 #: Kernel modules with cached functions; every one must have an index for the cache to be warm.
-_CACHED = ("planar", "spatial", "assembly", "newton", "stability")
+_CACHED = ("planar", "spatial", "assembly", "newton", "stability", "node")
 _NOTICED = False
 
 

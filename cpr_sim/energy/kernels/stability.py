@@ -117,6 +117,28 @@ def _measures(top, Gs, Z, r, x0, x1, a0, a1, d0, d1, p0, p1):
 
 
 @njit(cache=True)
+def leg_strains_kernel(z, curvature_tables, leg_starts, planar, radii):
+    """r · max_s |bending curvature| of every leg, (n_legs,) (:func:`~cpr_sim.energy.rod.max_bending_curvature`).
+
+    ``curvature_tables`` (n_legs, samples, N_f): the mode values at the sample points; leg j's q_e starts at
+    z[leg_starts[j]] (in-plane block, then for a spatial rod the second block u_2). The same products
+    (φ @ q, a BLAS matrix-vector product) and ``hypot`` as the numpy function: the same numbers.
+    """
+    n_legs, _, n = curvature_tables.shape
+    out = np.empty(n_legs)
+    for j in range(n_legs):
+        s0 = leg_starts[j]
+        phi = curvature_tables[j]
+        u3 = phi @ np.ascontiguousarray(z[s0:s0 + n])
+        if planar:
+            u2 = np.zeros_like(u3)
+        else:
+            u2 = phi @ np.ascontiguousarray(z[s0 + n:s0 + 2 * n])
+        out[j] = radii[j] * np.max(np.hypot(u2, u3))
+    return out
+
+
+@njit(cache=True)
 def measures_kernel(hessian, constraint_jacobian, zs, con_rows, energy_scale, x0, x1, a0, a1, d0, d1, p0, p1,
                     oop_mask, material, e1):
     """Returns (eigenvalues of H_r ascending, ic_T1, ic_T2, ic_U, sign_T1, sign_T2, oop).
