@@ -18,23 +18,33 @@
   queued items, terminates the pool's processes at once and re-raises:
   what finished is kept (tasks write their results atomically), nothing
   waits for a running task.
+* :class:`WorkerPool`: workers kept for several rounds of :func:`map_tasks`
+  (the levels of a flood, then its boundaries), local processes or a Dask
+  cluster, with read-only objects (a model, a flooded map) sent to each
+  worker once (:meth:`WorkerPool.share`, read back in the task by
+  :func:`shared`) rather than with every task.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 import multiprocessing
 import numbers
 import os
+import pickle
+import shutil
 import signal
+import tempfile
 from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
 from concurrent.futures import Executor, FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 __all__ = ["START_METHOD", "available_cores", "worker_count", "one_blas_thread", "worker_init", "process_pool",
            "terminate_pool",
-           "map_tasks", "WorkerDied", "SchedulerError", "connect_scheduler"]
+           "map_tasks", "WorkerDied", "SchedulerError", "connect_scheduler", "WorkerPool", "shared"]
 
 START_METHOD = "spawn"
 
@@ -194,3 +204,132 @@ def connect_scheduler(scheduler: str, timeout_s: float = 10.0):
         raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler} within {timeout_s:g} s "
                            f"({type(exc).__name__}); start it (dask scheduler) or check --scheduler "
                            "and --scheduler-timeout") from None
+
+
+# --------------------------------------------------------------------------- #
+# Pools kept for several rounds, with objects shared once per worker
+# --------------------------------------------------------------------------- #
+@dataclass(frozen=True)
+class _SharedFile:
+    """A shared object pickled to a file: each worker process loads it once (by ``token``)."""
+
+    path: str
+    token: str
+
+
+_SHARED_CACHE: dict[str, Any] = {}
+_SHARED_KEEP = 4          # objects kept per worker process (a map needs two: the model and the flooded state)
+_SHARED_TOKENS = itertools.count()
+
+
+def shared(ref: Any) -> Any:
+    """Inside a task: the object :meth:`WorkerPool.share` returned ``ref`` for (``ref`` itself otherwise).
+
+    A local pool's objects are read from their file once per process and kept; a Dask cluster has already
+    put the scattered object in the argument. The first call in a process that no :func:`worker_init` ran in
+    (a Dask worker) also limits BLAS to one thread there, for good.
+    """
+    global _BLAS_LIMIT
+    if _BLAS_LIMIT is None and multiprocessing.parent_process() is not None:
+        _BLAS_LIMIT = one_blas_thread()
+    if not isinstance(ref, _SharedFile):
+        return ref
+    if ref.token in _SHARED_CACHE:
+        return _SHARED_CACHE[ref.token]
+    with open(ref.path, "rb") as f:
+        obj = pickle.load(f)
+    while len(_SHARED_CACHE) >= _SHARED_KEEP:      # the oldest first (dicts keep insertion order)
+        del _SHARED_CACHE[next(iter(_SHARED_CACHE))]
+    _SHARED_CACHE[ref.token] = obj
+    return obj
+
+
+def _warm(fn: Callable[[], Any] | None) -> None:
+    if fn is not None:
+        fn()
+
+
+class WorkerPool:
+    """Workers kept for several rounds of :func:`map_tasks`: local processes, or a Dask cluster.
+
+    ``WorkerPool(n)``: ``n`` local processes (:func:`process_pool`; ``n = 1``: this process, no pool).
+    ``WorkerPool(client=c)``: the workers of the ``dask.distributed.Client`` ``c``. ``warm``: a function
+    (picklable, no arguments) every local worker runs at once, e.g. to load compiled kernels while the
+    caller still works alone. :meth:`share` sends a read-only object to every worker once; tasks take the
+    returned reference as an argument and read the object with :func:`shared`. A context manager (closes,
+    or on an exception terminates, the local processes).
+    """
+
+    def __init__(self, workers: int = 1, *, client: Any = None, warm: Callable[[], Any] | None = None) -> None:
+        self.client = client
+        self._dir: str | None = None
+        self._warming: list = []
+        if client is not None:
+            self.size = max(1, len(client.scheduler_info().get("workers", {})))
+            self.executor: Executor | str = client.get_executor(pure=False)
+            self._local = None
+        elif int(workers) > 1:
+            self.size = int(workers)
+            self._local = process_pool(self.size)
+            self.executor = self._local
+            # spawn every process now (they start on demand otherwise) and let each run ``warm``
+            self._warming = [self._local.submit(_warm, warm) for _ in range(self.size)]
+        else:
+            self.size = 1
+            self._local = None
+            self.executor = "serial"
+
+    @property
+    def parallel(self) -> bool:
+        """True unless the tasks run in this process."""
+        return self.executor != "serial"
+
+    def ready(self) -> bool:
+        """True once every local worker has started and run ``warm`` (always for a Dask cluster): until then
+        a caller with small tasks may rather do them itself than wait (the start takes seconds: imports and
+        loading the compiled kernels)."""
+        if self._warming and all(f.done() for f in self._warming):
+            self._warming = []
+        return not self._warming
+
+    def share(self, obj: Any) -> Any:
+        """A reference to ``obj`` for the tasks of this pool (:func:`shared` reads it in the task)."""
+        if self.client is not None:
+            return self.client.scatter(obj, broadcast=True, hash=False)
+        if not self.parallel:
+            return obj
+        if self._dir is None:
+            self._dir = tempfile.mkdtemp(prefix="cpr_sim_shared_")
+        token = f"{os.getpid()}-{id(self)}-{next(_SHARED_TOKENS)}"
+        path = os.path.join(self._dir, token + ".pkl")
+        with open(path, "wb") as f:
+            pickle.dump(obj, f, protocol=pickle.HIGHEST_PROTOCOL)
+        return _SharedFile(path, token)
+
+    def terminate(self) -> None:
+        """Stop the local processes now (an interrupt); a Dask cluster is the caller's."""
+        if self._local is not None:
+            terminate_pool(self._local)
+            self._local = None
+        self._cleanup()
+
+    def close(self) -> None:
+        """Shut the local processes down (waiting for them) and delete the shared files."""
+        if self._local is not None:
+            self._local.shutdown(wait=True)
+            self._local = None
+        self._cleanup()
+
+    def _cleanup(self) -> None:
+        if self._dir is not None:
+            shutil.rmtree(self._dir, ignore_errors=True)
+            self._dir = None
+
+    def __enter__(self) -> "WorkerPool":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is not None:
+            self.terminate()
+        else:
+            self.close()

@@ -95,9 +95,31 @@ def test_sweep_on_a_real_cluster_with_relative_paths_equals_the_local_run(cluste
     assert json.loads((tmp_path / "on_dask" / "sweep.json").read_text())["ran_on"].startswith("dask tcp://127.0.0.1")
 
 
+def test_workspace_map_on_a_real_cluster_equals_the_local_run(cluster, tmp_path, monkeypatch):
+    """The flood's levels and the boundary chunks go to the Dask worker (the model and the flooded state
+    scattered to it once): the same map, bit for bit, as one local process."""
+    import numpy as np
+
+    addr, worker_cwd = cluster
+    monkeypatch.chdir(tmp_path)
+    common = ["workspace", "--space", "js", "--model", "planar", "--grid", "23", "--no-plot", "--quiet"]
+    assert main(common + ["--out", "on_dask", "--scheduler", addr]) == 0
+    assert main(common + ["--out", "local", "--workers", "1"]) == 0
+    assert not any(worker_cwd.iterdir())
+    summary = json.loads((tmp_path / "on_dask" / "summary.json").read_text())
+    assert summary["timings_s"]["scheduler"] == addr
+    for name in ("flood.npz", "curves.npz"):
+        a, b = np.load(tmp_path / "on_dask" / name), np.load(tmp_path / "local" / name)
+        keys = sorted(k for k in a.files if k != "meta_json")
+        assert keys == sorted(k for k in b.files if k != "meta_json") and keys
+        for k in keys:
+            assert np.array_equal(a[k], b[k], equal_nan=True), (name, k)
+
+
 def test_unreachable_scheduler_fails_in_seconds_before_any_work(tmp_path, capsys):
     port = _free_port()     # nothing listens there
-    for cmd in (["sweep", "--nb", "8", "--grid", "9"], ["validate", "--case", "quick"]):
+    for cmd in (["sweep", "--nb", "8", "--grid", "9"], ["validate", "--case", "quick"],
+                ["workspace", "--space", "js", "--grid", "9", "--no-plot"]):
         t0 = time.monotonic()
         code = main(cmd + ["--out", str(tmp_path / cmd[0]), "--quiet", "--scheduler", f"tcp://127.0.0.1:{port}",
                            "--scheduler-timeout", "1"])

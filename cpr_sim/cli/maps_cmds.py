@@ -34,6 +34,11 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=float, nargs=2, metavar=("A", "B"), default=None,
                    help="seed node: JS motor angles in deg (default -70 -110), WS EE position in m (default 0 -0.45)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="flood and locate the boundaries on this Dask cluster instead (e.g. tcp://10.0.0.5:8786; "
+                        "the map is the same)")
+    p.add_argument("--scheduler-timeout", type=float, default=10.0, metavar="S",
+                   help="give up connecting to --scheduler after S seconds, before any work (default 10)")
     p.add_argument("--modes", type=int, default=None, help="assumed modes per strain component (default: robot file)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR",
                    help="output folder (with --redraw: the figure file to write, .png, .svg or .pdf)")
@@ -77,7 +82,7 @@ def register(subparsers) -> None:
 # options that only matter when computing (with their defaults): given with --redraw they are an error
 _WORKSPACE_COMPUTE_DEFAULTS = {"space": None, "model": "spatial", "grid": 101, "range": None, "seed": None,
                                "workers": None, "modes": None, "zoom_sigma": None, "force": False,
-                               "robot": None}
+                               "robot": None, "scheduler": None}
 
 
 def _workspace(args: argparse.Namespace) -> int:
@@ -133,7 +138,8 @@ def _workspace(args: argparse.Namespace) -> int:
         grid = default_grid("ws", args.grid, half_size_m=args.range[1]) if args.range else default_grid("ws", args.grid)
         seed = None if args.seed is None else np.asarray(args.seed, float)
     m = compute_map(model, grid, seed=seed, out_dir=args.out, workers=args.workers,
-                    settings=FloodSettings(progress=not args.quiet), force=args.force)
+                    settings=FloodSettings(progress=not args.quiet), force=args.force, scheduler=args.scheduler,
+                    scheduler_timeout_s=args.scheduler_timeout)
     areas = m.areas()
     unit = "m^2" if args.space == "ws" else "deg^2"
     scale = 1.0 if args.space == "ws" else (180 / math.pi) ** 2

@@ -53,16 +53,19 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from typing import NamedTuple
+
 from ..progress import progress_bar
 from ..energy.robot import CprModel
-from ..parallel import map_tasks, terminate_pool
+from ..parallel import WorkerPool, map_tasks, shared
 from ..settings import integer, positive, setting, validate
 from ..energy.stability import measures
-from ..energy.statics import Equilibrium, SolverSettings, Status, solve_fgsp, solve_igsp
+from ..energy.statics import (Equilibrium, SolverSettings, Status, newton, problem_indices, solve_fgsp, solve_igsp,
+                              state_tangent)
 
-__all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "flood",
-           "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",
-           "same_branch", "fold_sheet_jump", "mark_seams", "flood_pool"]
+__all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", "NODE_FIELDS", "VALUE_FIELDS",
+           "flood", "solve_node", "node_values", "seed_equilibrium", "FloodError", "NEIGHBOURS",
+           "same_branch", "fold_sheet_jump", "mark_seams", "flood_pool", "warm_worker"]
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
 
@@ -232,17 +235,24 @@ class FloodSettings:
     ``solver`` is used for the node solves, with its continuation step set
     to one grid step (the neighbour is one step away: Newton first, then
     step halving down to ``min_step_fraction``), which keeps failed nodes
-    cheap. ``predictor``: start Newton from the secant extrapolation of the
-    two previous nodes on the grid line, falling back to the neighbour's own
-    state (fewer Newton iterations per node; measured in
-    ``benchmarks/NOTES.md``). ``None`` (default): on for the JS, where it
-    gives the same map (every node's state within 1e-6, same seams) on the
-    default 100 x 100 planar and spatial grids, off for the WS, where near
-    the motor axis it can land on another IGSP solution.
+    cheap: on the 200 x 200 and 60 x 60 spatial JS maps the continuation
+    reached its node 2 (1) times in 716 (199) tries, never with a step
+    below 1/4 of a grid step, and the failing tries were a quarter of the
+    flood's time with the former 1/16 (``benchmarks/NOTES.md``). ``predictor``: start Newton (``solver`` without its continuation)
+    from an extrapolation along the grid line with the tangents of the
+    solution set (d[z; λ]/dp, from the Jacobian each node's Newton solve
+    ends with): the cubic Hermite extrapolation from the neighbour and the
+    node behind it (their states and tangents) where that node is solved on
+    the same branch, else the neighbour's first-order tangent step; if that
+    fails, the continuation from the neighbour's own state. Most nodes then
+    converge in one Newton iteration (``benchmarks/NOTES.md``). ``None``
+    (default): on for the JS, off for the WS, where near the motor axis an
+    extrapolation (measured with the former secant predictor) can land on
+    another IGSP solution.
     """
 
     solver: SolverSettings = field(default_factory=lambda: SolverSettings(max_iterations=20,
-                                                                          min_step_fraction=1.0 / 16))
+                                                                          min_step_fraction=1.0 / 4))
     max_jump: float = setting(4.0, positive())
     first_jump: float = setting(1.0, positive())
     save_every: int = setting(5000, integer(minimum=1))
@@ -258,7 +268,11 @@ class FloodState:
     """Grid-shaped node arrays (see :data:`NODE_FIELDS`) plus ``z`` (n0, n1, n_z) and ``lam`` (n0, n1, n_c).
 
     Mutable on purpose: :func:`flood` fills it in place, so an interrupted
-    run keeps what it solved.
+    run keeps what it solved. ``tangent`` (n0, n1, n_z + n_c, 2), NaN where
+    not known: d[z; λ]/dp of the solved nodes (p = the grid coordinates;
+    :func:`~cpr_sim.energy.statics.state_tangent`), kept in memory for the
+    flood's predictor and not saved (a resumed flood recomputes the few it
+    needs from ``z`` and ``lam``: the same numbers).
     """
 
     grid: Grid
@@ -267,6 +281,7 @@ class FloodState:
     lam: np.ndarray
     seed_index: tuple[int, int]
     meta: dict = field(default_factory=dict)
+    tangent: np.ndarray | None = field(default=None, repr=False)
 
     @classmethod
     def empty(cls, grid: Grid, model: CprModel, seed_index: tuple[int, int]) -> "FloodState":
@@ -309,11 +324,15 @@ class FloodState:
 # One node
 # --------------------------------------------------------------------------- #
 def solve_node(model: CprModel, space: str, point: np.ndarray, initial: Equilibrium | None,
-               settings: SolverSettings) -> Equilibrium:
-    """FGSP (JS: ``point`` = motor angles, rad) or IGSP (WS: ``point`` = EE x, y in m)."""
+               settings: SolverSettings, *, warm_newton: bool = True) -> Equilibrium:
+    """FGSP (JS: ``point`` = motor angles, rad) or IGSP (WS: ``point`` = EE x, y in m).
+
+    ``warm_newton=False``: Newton from ``initial`` was already tried; continue from it at once
+    (:func:`~cpr_sim.energy.statics.solve_fgsp`).
+    """
     if space == "js":
-        return solve_fgsp(model, point, initial=initial, settings=settings)
-    return solve_igsp(model, point, initial=initial, settings=settings)
+        return solve_fgsp(model, point, initial=initial, settings=settings, warm_newton=warm_newton)
+    return solve_igsp(model, point, initial=initial, settings=settings, warm_newton=warm_newton)
 
 
 def node_values(eq: Equilibrium, space: str) -> dict:
@@ -447,47 +466,38 @@ class _RecentJumps:
         return (s[n // 2 - 1] + s[n // 2]) / 2.0
 
 
+#: per-node scalars a solve produces, in the order of the value rows of :class:`_Results` (keys of NODE_FIELDS)
+VALUE_FIELDS = ("stable", "lowest_eigenvalue", "negative_eigenvalues", "inverse_condition_T1",
+                "inverse_condition_T2", "inverse_condition_U", "sign_T1", "sign_T2", "max_strain",
+                "lowest_mode_out_of_plane", "other_0", "other_1", "ee_z", "iterations")
+_FILL_ROW = np.array([float(NODE_FIELDS[k][1]) for k in VALUE_FIELDS])
+_V = {k: n for n, k in enumerate(VALUE_FIELDS)}
+
+
+def _values_row(vals: dict) -> tuple[np.ndarray, int]:
+    """(the :data:`VALUE_FIELDS` row of a :func:`node_values` dict (fill values where it has none), stop reason)."""
+    row = _FILL_ROW.copy()
+    for k, n in _V.items():
+        if k in vals:
+            row[n] = float(vals[k])
+    if not vals.get("analysis_ok", True):
+        reason = StopReason.ANALYSIS_FAILED
+    elif not vals["strain_ok"]:
+        reason = StopReason.STRAIN_LIMIT
+    else:
+        reason = StopReason.EXPANDED
+    return row, int(reason)
+
+
 def _store(state: FloodState, i: int, j: int, eq: Equilibrium, vals: dict) -> None:
     a = state.arrays
-    for k in NODE_FIELDS:
-        if k in vals:
-            a[k][i, j] = vals[k]
+    row, reason = _values_row(vals)
+    for k, n in _V.items():
+        a[k][i, j] = row[n]
     state.z[i, j] = eq.z
     state.lam[i, j] = eq.lam
-    if not vals.get("analysis_ok", True):
-        a["reason"][i, j] = StopReason.ANALYSIS_FAILED
-    elif not vals["strain_ok"]:
-        a["reason"][i, j] = StopReason.STRAIN_LIMIT
-    else:
-        a["reason"][i, j] = StopReason.EXPANDED
+    a["reason"][i, j] = reason
     a["solved"][i, j] = True       # last: an interrupted store leaves the node unsolved
-
-
-@dataclass(frozen=True)
-class _Candidate:
-    """A solved neighbour (i, j) offered to warm-start node (i, j) + NEIGHBOURS[k]."""
-
-    i: int
-    j: int
-    k: int
-    point: np.ndarray              # the neighbour's grid point
-    z: np.ndarray
-    lam: np.ndarray
-    z_pred: np.ndarray | None      # secant predictor 2 z(i, j) - z(i - di, j - dj), if that node is solved
-    lam_pred: np.ndarray | None
-    n_neg: int                     # the neighbour's number of negative H_r eigenvalues
-
-
-@dataclass(frozen=True)
-class _Outcome:
-    failed_from: tuple[int, ...]   # positions of the candidates whose attempt failed
-    reason: int                    # StopReason of the node if none succeeded
-    used: int = -1                 # position of the candidate it was solved from
-    z: np.ndarray | None = None
-    lam: np.ndarray | None = None
-    iterations: int = 0
-    vals: dict | None = None
-    jump: float | None = None      # its shape change, if within the limit (it then joins the running median)
 
 
 @dataclass(frozen=True)
@@ -500,67 +510,203 @@ class _LevelRules:
     limit: float
 
 
-def _solve_target(model: CprModel, point: np.ndarray, cands: list[_Candidate], rules: _LevelRules,
-                  inv_scale: np.ndarray) -> _Outcome:
-    """Solve one node from its candidate neighbours in order (module docstring: the node rules)."""
+class _Tasks(NamedTuple):
+    """The targets of one chunk of a level and their candidate neighbours, as arrays (cheap to pickle).
+
+    Target t has the candidates ``start[t]:start[t + 1]`` (in claim order); a candidate's ``pred_z`` row is
+    NaN where it has no predictor.
+    """
+
+    points: np.ndarray          # (T, 2) target grid points
+    start: np.ndarray           # (T + 1,) candidate offsets
+    cand_points: np.ndarray     # (C, 2)
+    cand_z: np.ndarray          # (C, n_z)
+    cand_lam: np.ndarray        # (C, n_c)
+    pred_z: np.ndarray          # (C, n_z)
+    pred_lam: np.ndarray        # (C, n_c)
+    cand_n_neg: np.ndarray      # (C,) the candidates' numbers of negative H_r eigenvalues
+
+
+class _Results(NamedTuple):
+    """What a chunk's targets came to (arrays in target order) and the seconds the chunk took to solve."""
+
+    used: np.ndarray            # (T,) position of the candidate a target was solved from, -1 if none
+    reason: np.ndarray          # (T,) StopReason of the target (solved: expanded / strain / analysis failed)
+    failed: np.ndarray          # (C,) the candidate's attempt failed
+    z: np.ndarray               # (T, n_z)
+    lam: np.ndarray             # (T, n_c)
+    tangent: np.ndarray         # (T, n_z + n_c, 2), NaN if not known
+    values: np.ndarray          # (T, len(VALUE_FIELDS))
+    jump: np.ndarray            # (T,) shape change if it joins the running median, else NaN
+    seconds: float
+
+
+class _Solved(NamedTuple):
+    z: np.ndarray
+    lam: np.ndarray
+    tangent: np.ndarray | None
+    row: np.ndarray             # VALUE_FIELDS
+    reason: int                 # expanded / strain limit / analysis failed
+    jump: float                 # shape change from the neighbour it was started from (_jump)
+
+
+class _NodeKernel:
+    """The constant arguments of :func:`~cpr_sim.energy.kernels.node.flood_node_kernel` for one model and problem
+    (built once per chunk of a level), and the call."""
+
+    def __init__(self, model: CprModel, space: str, problem: str) -> None:
+        self.model, self.space, self.problem = model, space, problem
+        self.param, self.unknown = problem_indices(model, problem)
+        stacked = model.stacked_assembly_data
+        md = model.measure_data
+        self.compiled = stacked is not None and md.curvature_tables is not None
+        if not self.compiled:
+            return
+        lay, sc = model.layout, model.scales
+        self.head = (model.planar, *stacked, np.zeros(3))
+        self.mid = (self.unknown, sc.z, sc.lam, sc.grad_rows, sc.con_rows, lay.x.start, lay.x.stop)
+        self.tail = (self.param, md.energy_scale, lay.a.start, lay.a.stop, lay.d.start, lay.d.stop, lay.p.start,
+                     lay.p.stop, model.out_of_plane_mask, md.material, lay.e.stop, md.curvature_tables,
+                     md.leg_starts, md.radii, float(model.strain_limit), space == "js")
+        self.inv_scale = 1.0 / sc.z
+
+    def attempt(self, point: np.ndarray, z0: np.ndarray, lam0: np.ndarray, z_ref: np.ndarray,
+                settings: SolverSettings) -> "_Solved | None":
+        """One Newton solve at ``point`` from (z0, λ0), measured, with its tangent and its jump from ``z_ref``;
+        None if it fails."""
+        z0 = z0.copy()
+        z0[self.param] = point
+        model = self.model
+        if not self.compiled:                  # legs of different shapes: the Python path
+            z, lam, st, it, hist, ev = newton(model, z0, lam0, self.unknown, settings)
+            if st != Status.SUCCESS:
+                return None
+            eq = Equilibrium(model, z, lam, True, st, "flood node", it, hist[-1], tuple(hist), self.problem, ev)
+            return _solved_from_equilibrium(model, self.space, self.problem, eq, z_ref)
+        from ..energy.kernels.node import flood_node_kernel
+
+        z, lam, st, tangent, tangent_ok, row, reason, jump, plain = flood_node_kernel(
+            *self.head, z0, np.ascontiguousarray(lam0), *self.mid, float(settings.tol), int(settings.max_iterations),
+            bool(settings.line_search), *self.tail, np.ascontiguousarray(z_ref), self.inv_scale)
+        if st != Status.SUCCESS:
+            return None
+        if not plain:
+            jump = _jump(model, z, z_ref, self.inv_scale)
+        return _Solved(z, lam, tangent if tangent_ok else None, row, int(reason), float(jump))
+
+
+def _solved_from_equilibrium(model: CprModel, space: str, problem: str, eq: Equilibrium,
+                             z_ref: np.ndarray) -> _Solved:
+    """A :class:`_Solved` from an :class:`Equilibrium` of the Python path (continuation, no compiled kernel)."""
+    row, reason = _values_row(node_values(eq, space))
+    return _Solved(eq.z, eq.lam, state_tangent(model, problem, eq.z, eq.lam), row, reason,
+                   _jump(model, eq.z, z_ref, 1.0 / model.scales.z))
+
+
+def _solve_target(kern: _NodeKernel, point: np.ndarray, tasks: _Tasks, t: int,
+                  rules: _LevelRules) -> tuple[int, int, list[int], _Solved | None, float]:
+    """Solve target ``t`` of ``tasks`` from its candidates in order (module docstring: the node rules).
+
+    Returns (position of the candidate used or -1, stop reason, failed positions, the solution, its jump).
+    Per candidate: Newton from the predictor (if any; accepted within twice the jump limit), else Newton
+    from the candidate's own state, then the continuation from that state (half steps first: the full
+    step was just tried); a converged jump beyond the limit must pass :func:`same_branch`, and a JS step
+    must not cross an in-plane fold (:func:`fold_sheet_jump`).
+    """
     failed: list[int] = []
     reason = int(StopReason.NO_SOLUTION)
-    space = rules.space
-    for pos, c in enumerate(cands):
-        start = Equilibrium(model, c.z.copy(), c.lam.copy(), True, Status.SUCCESS, "flood neighbour", 0, 0.0, (),
-                            rules.problem)
-        eq = None
-        if rules.use_predictor and c.z_pred is not None:
-            pred = replace(start, z=c.z_pred.copy(), lam=c.lam_pred.copy(), evaluation=None)
-            eq = solve_node(model, space, point, pred, rules.predictor_solver)
-            if not eq.success or _jump(model, eq.z, c.z, inv_scale) > 2.0 * rules.limit:
-                eq = None
-        if eq is None:
-            eq = solve_node(model, space, point, start, rules.solver)
-        if not eq.success:
+    model, space, problem = kern.model, rules.space, rules.problem
+    inv_scale = 1.0 / model.scales.z
+    c0, c1 = int(tasks.start[t]), int(tasks.start[t + 1])
+    for pos in range(c1 - c0):
+        c = c0 + pos
+        z_c, lam_c = tasks.cand_z[c], tasks.cand_lam[c]
+        sol = None
+        if rules.use_predictor and np.isfinite(tasks.pred_z[c, 0]):
+            sol = kern.attempt(point, tasks.pred_z[c], tasks.pred_lam[c], z_c, rules.predictor_solver)
+            if sol is not None and sol.jump > 2.0 * rules.limit:
+                sol = None
+        if sol is None:
+            # (the full step from the neighbour's own state also after a failed predictor: on the stretched
+            # line q_a1 = q_a2 it converges where the continuation's half steps fail)
+            sol = kern.attempt(point, z_c, lam_c, z_c, rules.solver)
+        start = None
+        if sol is None:
+            start = Equilibrium(model, z_c.copy(), lam_c.copy(), True, Status.SUCCESS, "flood neighbour", 0, 0.0,
+                                (), problem)
+            eq = solve_node(model, space, point, start, rules.solver, warm_newton=False)
+            if eq.success:
+                sol = _solved_from_equilibrium(model, space, problem, eq, z_c)
+        if sol is None:
             failed.append(pos)
             reason = int(StopReason.NO_SOLUTION)
             continue
-        jump = _jump(model, eq.z, c.z, inv_scale)
-        if jump > rules.limit and not same_branch(model, space, c.point, eq, start, rules.solver, inv_scale):
+        jump = sol.jump
+        if jump > rules.limit:
+            if start is None:
+                start = Equilibrium(model, z_c.copy(), lam_c.copy(), True, Status.SUCCESS, "flood neighbour", 0,
+                                    0.0, (), problem)
+            eq = Equilibrium(model, sol.z, sol.lam, True, Status.SUCCESS, "flood node", 0, 0.0, (), problem)
+            if not same_branch(model, space, tasks.cand_points[c], eq, start, rules.solver, inv_scale):
+                failed.append(pos)
+                reason = int(StopReason.BRANCH_JUMP)
+                continue
+        if space == "js" and _row_crosses_fold(sol, int(tasks.cand_n_neg[c])):
             failed.append(pos)
             reason = int(StopReason.BRANCH_JUMP)
             continue
-        vals = node_values(eq, space)
-        if space == "js" and fold_sheet_jump(vals, c.n_neg):
-            failed.append(pos)
-            reason = int(StopReason.BRANCH_JUMP)
-            continue
-        return _Outcome(tuple(failed), reason, pos, eq.z, eq.lam, eq.iterations, vals,
-                        jump if jump <= rules.limit else None)
-    return _Outcome(tuple(failed), reason)
+        return pos, sol.reason, failed, sol, (jump if jump <= rules.limit else math.nan)
+    return -1, reason, failed, None, math.nan
 
 
-# worker processes of a parallel flood: the model is sent once, at start-up
-_WORKER_MODEL: CprModel | None = None
+def _row_crosses_fold(sol: _Solved, n_neg_parent: int) -> bool:
+    """:func:`fold_sheet_jump` on a solution's value row."""
+    if sol.reason == StopReason.ANALYSIS_FAILED:
+        return False
+    row = sol.row
+    return fold_sheet_jump({"negative_eigenvalues": row[_V["negative_eigenvalues"]],
+                            "lowest_mode_out_of_plane": row[_V["lowest_mode_out_of_plane"]]}, n_neg_parent)
 
 
-def _worker_init(model: CprModel) -> None:
-    global _WORKER_MODEL
-    _WORKER_MODEL = model
+def _solve_tasks(model: CprModel, rules: _LevelRules, tasks: _Tasks) -> _Results:
+    """Solve every target of ``tasks`` (in this process or a worker): a :class:`_Results`."""
+    t0 = time.perf_counter()
+    kern = _NodeKernel(model, rules.space, rules.problem)
+    n_t = tasks.points.shape[0]
+    n_z, n_c = tasks.cand_z.shape[1], tasks.cand_lam.shape[1]
+    used = np.full(n_t, -1, np.int32)
+    reason = np.zeros(n_t, np.int8)
+    failed = np.zeros(tasks.cand_z.shape[0], bool)
+    z = np.full((n_t, n_z), np.nan)
+    lam = np.full((n_t, n_c), np.nan)
+    tangent = np.full((n_t, n_z + n_c, 2), np.nan)
+    values = np.tile(_FILL_ROW, (n_t, 1))
+    jump = np.full(n_t, np.nan)
+    for t in range(n_t):
+        pos, why, bad, sol, jv = _solve_target(kern, tasks.points[t], tasks, t, rules)
+        used[t], reason[t] = pos, why
+        failed[int(tasks.start[t]) + np.asarray(bad, dtype=np.int64)] = True
+        if sol is not None:
+            z[t], lam[t], values[t], jump[t] = sol.z, sol.lam, sol.row, jv
+            if sol.tangent is not None:
+                tangent[t] = sol.tangent
+    return _Results(used, reason, failed, z, lam, tangent, values, jump, time.perf_counter() - t0)
 
 
-def _solve_chunk(rules: _LevelRules, tasks: list) -> list[_Outcome]:
-    model = _WORKER_MODEL
-    inv_scale = 1.0 / model.scales.z
-    return [_solve_target(model, point, cands, rules, inv_scale) for point, cands in tasks]
+def _solve_chunk(model_ref, rules: _LevelRules, tasks: _Tasks) -> _Results:
+    """A worker's chunk of a level (the model is shared once per worker: :func:`cpr_sim.parallel.shared`)."""
+    return _solve_tasks(shared(model_ref), rules, tasks)
 
 
-def _guided_chunks(n: int, n_procs: int, salt: int) -> list[np.ndarray]:
-    """Split task indices 0..n-1 for ``n_procs`` processes: shuffled (a fixed permutation per level, so that
-    the costly nodes next to a fold do not share a chunk), in chunks that shrink as the level proceeds
-    (guided scheduling: size = remaining / (2 n_procs), at least 2), so the processes finish together.
-    Fixed chunks of 16 left ~20 % of the processes' time idle at the level ends on the 200 x 200 JS."""
-    perm = np.random.default_rng(salt).permutation(n)
+def _guided_chunks(order: np.ndarray, n_procs: int) -> list[np.ndarray]:
+    """Split the task indices ``order`` (costly first) for ``n_procs`` processes in chunks that shrink as the
+    level proceeds (guided scheduling: size = remaining / (2 n_procs), at least 2), so the processes finish
+    together."""
+    n = order.size
     out, pos = [], 0
     while pos < n:
         size = max(2, -(-(n - pos) // (2 * n_procs)))
-        out.append(perm[pos:pos + size])
+        out.append(order[pos:pos + size])
         pos += size
     return out
 
@@ -588,11 +734,28 @@ def _signals_held():
                 signal.raise_signal(signum)
 
 
-def flood_pool(model: CprModel, workers: int):
-    """Processes for :func:`flood` (``pool=``): each holds ``model`` (:func:`cpr_sim.parallel.process_pool`)."""
-    from ..parallel import process_pool
+def warm_worker() -> None:
+    """Load the compiled kernels a flood node needs (a :class:`~cpr_sim.parallel.WorkerPool` ``warm`` function:
+    new worker processes do it while the seed and the flood's first, small levels are solved in the parent).
 
-    return process_pool(workers, _worker_init, (model,))
+    numba loads a cached kernel on its first call, so this solves one node of the default robot (the
+    kernels' argument types do not depend on the robot or the variant).
+    """
+    from ..energy import build_model
+    from ..params import load_robot
+
+    model = build_model(load_robot(), variant="spatial")
+    eq = solve_fgsp(model, np.radians([-80.0, -100.0]), waypoints=())
+    _NodeKernel(model, "js", "fgsp").attempt(eq.q_a, eq.z, eq.lam, eq.z, SolverSettings())
+    state_tangent(model, "igsp", eq.z, eq.lam)
+    measures(eq)
+
+
+def flood_pool(workers: int, *, client=None) -> WorkerPool:
+    """Workers for :func:`flood` (``pool=``), :func:`mark_seams` and the boundaries: a
+    :class:`~cpr_sim.parallel.WorkerPool` of ``workers`` processes (or a Dask ``client``'s workers) that load
+    the kernels at once."""
+    return WorkerPool(workers, client=client, warm=warm_worker)
 
 
 def _start(model: CprModel, grid: Grid, seed, state: FloodState | None, settings: FloodSettings) -> FloodState:
@@ -607,76 +770,219 @@ def _start(model: CprModel, grid: Grid, seed, state: FloodState | None, settings
                              f"({StopReason(state.arrays['reason'][ij]).name.lower()}); choose another seed")
     elif state.grid.shape != grid.shape:
         raise FloodError(f"the saved flood has grid shape {state.grid.shape}, not {grid.shape}")
+    lay = model.layout
+    shape = grid.shape + (lay.n_z + lay.n_constraints, 2)
+    if state.tangent is None or state.tangent.shape != shape:
+        state.tangent = np.full(shape, np.nan)
     return state
 
 
-def _claim(state: FloodState, frontier: Sequence[tuple[int, int]],
-           use_predictor: bool) -> dict[tuple[int, int], list[_Candidate]]:
-    """Every frontier node (in order) claims its untried unsolved neighbours; returns target -> candidates.
+def _claim(state: FloodState, frontier: Sequence[tuple[int, int]]) -> dict[tuple[int, int], list[tuple[int, int, int]]]:
+    """Every frontier node (in order) claims its untried unsolved neighbours; returns target -> [(i, j, k)].
 
     The claim is marked ``tried`` on the claimant after it is made, so an interrupt can undo it
     (:func:`_undo_claims`).
     """
-    a, grid = state.arrays, state.grid
-    n0, n1 = grid.shape
-    claims: dict[tuple[int, int], list[_Candidate]] = {}
+    a = state.arrays
+    n0, n1 = state.grid.shape
+    tried, solved = a["tried"], a["solved"]
+    claims: dict[tuple[int, int], list[tuple[int, int, int]]] = {}
     for i, j in frontier:
+        bits = int(tried[i, j])
         for k, (di, dj) in enumerate(NEIGHBOURS):
             ii, jj = i + di, j + dj
-            if not (0 <= ii < n0 and 0 <= jj < n1) or (a["tried"][i, j] >> k) & 1 or a["solved"][ii, jj]:
+            if not (0 <= ii < n0 and 0 <= jj < n1) or (bits >> k) & 1 or solved[ii, jj]:
                 continue
-            pi, pj = i - di, j - dj
-            zp = lp = None
-            if use_predictor and 0 <= pi < n0 and 0 <= pj < n1 and a["solved"][pi, pj]:
-                zp = 2.0 * state.z[i, j] - state.z[pi, pj]
-                lp = 2.0 * state.lam[i, j] - state.lam[pi, pj]
-            claims.setdefault((ii, jj), []).append(_Candidate(
-                i, j, k, grid.point(i, j), state.z[i, j].copy(), state.lam[i, j].copy(), zp, lp,
-                int(a["negative_eigenvalues"][i, j])))
-            a["tried"][i, j] |= np.uint8(1 << k)
+            claims.setdefault((ii, jj), []).append((i, j, k))
+            bits |= 1 << k
+        tried[i, j] = bits
     return claims
 
 
-def _merge(model: CprModel, state: FloodState, problem: str, targets: list, tasks: list, index: Sequence[int],
-           outcomes: list[_Outcome], merged: set, jumps: list, nxt: list) -> None:
-    """Store the ``outcomes`` of the targets ``index`` of a level: solved nodes, failed claims, stop reasons.
+def _ensure_tangents(model: CprModel, state: FloodState, problem: str, ni: np.ndarray, nj: np.ndarray,
+                     failed: set) -> None:
+    """Compute the missing tangents of the solved nodes (ni, nj) (a resumed flood's, the seed's): the same
+    numbers the node's own solve gave (:func:`~cpr_sim.energy.statics.state_tangent`)."""
+    missing = state.arrays["solved"][ni, nj] & np.isnan(state.tangent[ni, nj, 0, 0])
+    for i, j in set(zip(ni[missing].tolist(), nj[missing].tolist())):
+        if (i, j) in failed:
+            continue
+        tan = state_tangent(model, problem, state.z[i, j], state.lam[i, j])
+        if tan is None:
+            failed.add((i, j))
+        else:
+            state.tangent[i, j] = tan
+
+
+def _predictions(model: CprModel, state: FloodState, ci, cj, ck, ti, tj, limit: float, inv_scale: np.ndarray,
+                 problem: str, tangent_failed: set) -> tuple[np.ndarray, np.ndarray]:
+    """Predicted [z; λ] at the targets (ti, tj) from the candidates (ci, cj) (claim direction ``ck``), vectorised.
+
+    With the line coordinate s (the candidate at 0, the target at h, the node behind at −h_b) and the
+    tangents T along the line: the cubic Hermite extrapolation from the candidate and the node behind it
+    (where that is solved, its shape within ``limit`` of the candidate's — the same branch — and both tangents
+    are known), else the quadratic one (tangent at the candidate only), else the candidate's tangent step
+    y + h T; NaN rows where the candidate's tangent is unknown (then no predictor).
+    """
+    grid = state.grid
+    n0, n1 = grid.shape
+    nb = np.asarray(NEIGHBOURS)
+    di, dj = nb[ck, 0], nb[ck, 1]
+    axis = np.where(di != 0, 0, 1)
+    coord = np.where(axis[:, None] == 0, grid.axis0[np.c_[ci, ti, np.clip(ci - di, 0, n0 - 1)]],
+                     grid.axis1[np.c_[cj, tj, np.clip(cj - dj, 0, n1 - 1)]])
+    h = coord[:, 1] - coord[:, 0]
+    hb = coord[:, 0] - coord[:, 2]
+    bi, bj = ci - di, cj - dj
+    inside = (bi >= 0) & (bi < n0) & (bj >= 0) & (bj < n1)
+    bi, bj = np.where(inside, bi, ci), np.where(inside, bj, cj)
+    back = inside & state.arrays["solved"][bi, bj]
+    _ensure_tangents(model, state, problem, np.r_[ci, bi[back]], np.r_[cj, bj[back]], tangent_failed)
+    y_c = np.concatenate([state.z[ci, cj], state.lam[ci, cj]], axis=1)
+    y_b = np.concatenate([state.z[bi, bj], state.lam[bi, bj]], axis=1)
+    m_c = state.tangent[ci, cj, :, axis]          # d[z; λ]/d(the line's grid coordinate), (C, n_z + n_c)
+    m_b = state.tangent[bi, bj, :, axis]
+    d = model.layout.d
+    n_a = model.n_motors
+    z_c, z_b = state.z[ci, cj], state.z[bi, bj]
+    with np.errstate(invalid="ignore"):
+        same = (np.max(np.abs((z_b[:, d] - z_c[:, d]) * inv_scale[d]), axis=1, initial=0.0) <= limit) & \
+            np.all(np.abs(z_b[:, :n_a] - z_c[:, :n_a]) <= math.pi, axis=1)
+    back &= same
+    has_c = np.all(np.isfinite(m_c), axis=1)
+    has_b = back & np.all(np.isfinite(m_b), axis=1)
+    hh, hbb = h[:, None], np.where(back, hb, 1.0)[:, None]
+    with np.errstate(invalid="ignore"):
+        d1 = (y_b - y_c + m_c * hbb) / hbb ** 2
+        d2 = (m_b - m_c) / hbb
+        cubic = y_c + m_c * hh + (3.0 * d1 + d2) * hh ** 2 + (d2 + 2.0 * d1) / hbb * hh ** 3
+        quad = y_c + m_c * hh + d1 * hh ** 2
+        first = y_c + m_c * hh
+    pred = np.where(has_b[:, None], cubic, np.where((back & ~has_b)[:, None], quad, first))
+    pred[~has_c] = np.nan
+    n_z = model.layout.n_z
+    return pred[:, :n_z], pred[:, n_z:]
+
+
+def _build_tasks(model: CprModel, state: FloodState, claims: dict, targets: list, rules: _LevelRules,
+                 inv_scale: np.ndarray, tangent_failed: set) -> tuple[_Tasks, np.ndarray, np.ndarray]:
+    """The level's :class:`_Tasks` (all targets), each candidate's (i, j, k) as a (C, 3) array and each
+    target's (i, j) as a (T, 2) array."""
+    grid = state.grid
+    cands = np.array([c for tg in targets for c in claims[tg]], dtype=np.int64).reshape(-1, 3)
+    counts = np.array([len(claims[tg]) for tg in targets], dtype=np.int64)
+    start = np.r_[0, np.cumsum(counts)]
+    tij = np.array(targets, dtype=np.int64).reshape(-1, 2)
+    ci, cj, ck = cands[:, 0], cands[:, 1], cands[:, 2]
+    owner = np.repeat(np.arange(len(targets)), counts)
+    ti, tj = tij[owner, 0], tij[owner, 1]
+    lay = model.layout
+    if rules.use_predictor and cands.shape[0]:
+        pred_z, pred_lam = _predictions(model, state, ci, cj, ck, ti, tj, rules.limit, inv_scale, rules.problem,
+                                        tangent_failed)
+    else:
+        pred_z = np.full((cands.shape[0], lay.n_z), np.nan)
+        pred_lam = np.full((cands.shape[0], lay.n_constraints), np.nan)
+    points = np.c_[grid.axis0[tij[:, 0]], grid.axis1[tij[:, 1]]]
+    cand_points = np.c_[grid.axis0[ci], grid.axis1[cj]]
+    tasks = _Tasks(points, start, cand_points, state.z[ci, cj], state.lam[ci, cj], pred_z, pred_lam,
+                   state.arrays["negative_eigenvalues"][ci, cj].astype(np.int64))
+    return tasks, cands, tij
+
+
+def _subset(tasks: _Tasks, idx: np.ndarray) -> _Tasks:
+    """The targets ``idx`` of ``tasks`` (and their candidates), as a :class:`_Tasks` of their own."""
+    lo, hi = tasks.start[idx], tasks.start[idx + 1]
+    sel = np.concatenate([np.arange(a, b) for a, b in zip(lo, hi)]) if idx.size else np.zeros(0, np.int64)
+    return _Tasks(tasks.points[idx], np.r_[0, np.cumsum(hi - lo)], tasks.cand_points[sel], tasks.cand_z[sel],
+                  tasks.cand_lam[sel], tasks.pred_z[sel], tasks.pred_lam[sel], tasks.cand_n_neg[sel])
+
+
+def _cost_order(state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.ndarray, level: int) -> np.ndarray:
+    """Task indices, the probably costly ones first (longest-first scheduling of a level).
+
+    A target is probably costly when a neighbour of it already failed (no solution, a branch jump: the
+    failing solves beyond a fold cost ~10-50 warm solves) or when its candidates are several. Ties in a
+    fixed shuffled order (per level), so that the costly nodes along a fold do not share a chunk.
+    """
+    a = state.arrays
+    n_t = tasks.points.shape[0]
+    owner = np.repeat(np.arange(n_t), np.diff(tasks.start))
+    bad = np.zeros(n_t, bool)
+    np.logical_or.at(bad, owner, a["failed"][cands[:, 0], cands[:, 1]] != 0)
+    n0, n1 = state.grid.shape
+    reason = a["reason"]
+    for di, dj in NEIGHBOURS:
+        ii, jj = np.clip(tij[:, 0] + di, 0, n0 - 1), np.clip(tij[:, 1] + dj, 0, n1 - 1)
+        r = reason[ii, jj]
+        bad |= (r == StopReason.NO_SOLUTION) | (r == StopReason.BRANCH_JUMP)
+    cost = 1.0 + np.diff(tasks.start) + 20.0 * bad
+    perm = np.random.default_rng(level).permutation(n_t)
+    return perm[np.argsort(-cost[perm], kind="stable")]
+
+
+def _merge(state: FloodState, tij: np.ndarray, tasks: _Tasks, cands: np.ndarray, idx: np.ndarray, res: _Results,
+           merged: set, jumps: list, nxt: list) -> None:
+    """Store the results ``res`` of the targets ``idx`` of a level: solved nodes, failed claims, stop reasons.
 
     Every target of a level is a different node, so merging in any order gives the same state (the
     running-median jumps are appended in target order after the level).
     """
     a = state.arrays
-    for t, out in zip(index, outcomes):
-        ii, jj = targets[t]
-        cands = tasks[t][1]
-        for pos in out.failed_from:
-            c = cands[pos]
-            a["failed"][c.i, c.j] |= np.uint8(1 << c.k)
-        if out.used < 0:
-            a["reason"][ii, jj] = out.reason
-            merged.add((ii, jj))
-            continue
-        c = cands[out.used]
-        a["depth"][ii, jj] = a["depth"][c.i, c.j] + 1
-        di, dj = NEIGHBOURS[c.k]
-        a["tried"][ii, jj] |= np.uint8(1 << NEIGHBOURS.index((-di, -dj)))   # not back where it came from
-        eq = Equilibrium(model, out.z, out.lam, True, Status.SUCCESS, "flood node", out.iterations, 0.0, (), problem)
-        _store(state, ii, jj, eq, out.vals)
-        merged.add((ii, jj))
-        if out.jump is not None:
-            jumps.append((t, out.jump))
-        if a["reason"][ii, jj] == StopReason.EXPANDED:
-            nxt.append((ii, jj))
+    if idx.size == 0:
+        return
+    lo, hi = tasks.start[idx], tasks.start[idx + 1]
+    sel = np.concatenate([np.arange(p, q) for p, q in zip(lo, hi)])
+    bad = sel[res.failed]
+    if bad.size:
+        np.bitwise_or.at(a["failed"], (cands[bad, 0], cands[bad, 1]), (1 << cands[bad, 2]).astype(np.uint8))
+    ii, jj = tij[idx, 0], tij[idx, 1]
+    ok = res.used >= 0
+    a["reason"][ii[~ok], jj[~ok]] = res.reason[~ok]
+    merged.update(zip(ii.tolist(), jj.tolist()))
+    if not np.any(ok):
+        return
+    ii, jj = ii[ok], jj[ok]
+    used = lo[ok] + res.used[ok]
+    ck = cands[used, 2]
+    a["depth"][ii, jj] = a["depth"][cands[used, 0], cands[used, 1]] + 1
+    back = np.array([NEIGHBOURS.index((-di, -dj)) for di, dj in NEIGHBOURS])[ck]
+    a["tried"][ii, jj] |= (1 << back).astype(np.uint8)            # not back where it came from
+    for k, n in _V.items():
+        a[k][ii, jj] = res.values[ok, n]
+    state.z[ii, jj] = res.z[ok]
+    state.lam[ii, jj] = res.lam[ok]
+    state.tangent[ii, jj] = res.tangent[ok]
+    reason = res.reason[ok]
+    a["reason"][ii, jj] = reason
+    a["solved"][ii, jj] = True
+    for t, jv in zip(idx[ok], res.jump[ok]):
+        if np.isfinite(jv):
+            jumps.append((int(t), float(jv)))
+    exp = reason == StopReason.EXPANDED
+    nxt.extend(zip(ii[exp].tolist(), jj[exp].tolist()))
 
 
-def _solve_level(model: CprModel, tasks: list, rules: "_LevelRules", inv_scale: np.ndarray, pool, n_procs: int,
-                 level: int) -> list[tuple[Sequence[int], list[_Outcome]]]:
-    """Solve every target of a level, in this process or in ``pool`` (guided chunks); returns
-    (target indices, their outcomes) per chunk, for :func:`_merge`."""
-    if pool is None or len(tasks) < 16:
-        return [(range(len(tasks)), [_solve_target(model, pt, cands, rules, inv_scale) for pt, cands in tasks])]
-    chunks = _guided_chunks(len(tasks), n_procs, level)
-    return list(zip(chunks, map_tasks(_solve_chunk, [(rules, [tasks[t] for t in idx]) for idx in chunks],
-                                      pool, star=True)))
+def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.ndarray,
+                 rules: _LevelRules, pool: WorkerPool | None, model_ref, level: int,
+                 profile: dict) -> list[tuple[np.ndarray, _Results]]:
+    """Solve every target of a level, in this process or in ``pool`` (guided chunks, costly targets first);
+    returns (target indices, their results) per chunk, for :func:`_merge`."""
+    n_t = tasks.points.shape[0]
+    # small levels, and every level while the workers still start, are solved here
+    if pool is None or not pool.parallel or n_t < 16 or not pool.ready():
+        res = _solve_tasks(model, rules, tasks)
+        profile["busy_s"] += res.seconds
+        profile["levels_in_process"] += 1
+        return [(np.arange(n_t), res)]
+    t0 = time.perf_counter()
+    chunks = _guided_chunks(_cost_order(state, tasks, cands, tij, level), pool.size)
+    items = [(model_ref, rules, _subset(tasks, idx)) for idx in chunks]
+    profile["schedule_s"] += time.perf_counter() - t0
+    results = map_tasks(_solve_chunk, items, pool.executor, star=True)
+    profile["busy_s"] += sum(r.seconds for r in results)
+    profile["chunks"] += len(chunks)
+    return list(zip(chunks, results))
 
 
 def _undo_claims(state: FloodState, claims: dict, merged: set) -> None:
@@ -684,30 +990,42 @@ def _undo_claims(state: FloodState, claims: dict, merged: set) -> None:
     a = state.arrays
     for target, cands in claims.items():
         if target not in merged:
-            for c in cands:
-                a["tried"][c.i, c.j] &= np.uint8(~(1 << c.k) & 0xFF)
+            for i, j, k in cands:
+                a["tried"][i, j] &= np.uint8(~(1 << k) & 0xFF)
 
 
 def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
           state: FloodState | None = None, settings: FloodSettings = FloodSettings(), workers: int = 1,
-          pool=None, checkpoint: Callable[[FloodState], None] | None = None, desc: str | None = None) -> FloodState:
+          pool: WorkerPool | None = None, checkpoint: Callable[[FloodState], None] | None = None,
+          desc: str | None = None) -> FloodState:
     """Breadth-first flood of ``grid`` (module docstring); returns the filled :class:`FloodState`.
 
     The flood goes level by level: every node of the current frontier (in
     order of BFS depth, then index) claims its untried unsolved neighbours;
     each claimed node is solved from its claimants in that order, the
     first success wins. The nodes of a level are independent, so with
-    ``workers > 1`` (or a ``pool`` from :func:`flood_pool`) they are solved
-    in parallel; the map does not depend on the number of workers (tested).
-    The branch-jump limit comes from the running median of the accepted
-    jumps at the start of each level.
+    ``workers > 1`` (or a ``pool`` from :func:`flood_pool`, which may be a
+    Dask cluster's) they are solved in parallel; the map does not depend on
+    the number of workers (tested). The branch-jump limit comes from the
+    running median of the accepted jumps at the start of each level.
 
     ``state``: continue a previous (interrupted or partial) flood; without it
     a new one starts at ``seed`` (checked before any other work).
     ``checkpoint(state)`` is called after a level once ``settings.save_every``
     nodes were attempted since the last call, and at the end.
+    ``state.meta["flood_profile"]`` records where the time went (seconds
+    spent building the levels' tasks, scheduling, waiting for the solves,
+    merging, and the solves' own compute time summed over processes).
     """
-    state = _start(model, grid, seed, state, settings)
+    own_pool = None
+    if pool is None and workers > 1:
+        pool = own_pool = flood_pool(workers)      # its processes start while the seed is solved
+    try:
+        state = _start(model, grid, seed, state, settings)
+    except BaseException:
+        if own_pool is not None:
+            own_pool.terminate()
+        raise
     a = state.arrays
     problem = "fgsp" if grid.space == "js" else "igsp"
     step = float(np.max(grid.step)) * 1.001
@@ -716,44 +1034,52 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     use_predictor = (grid.space == "js") if settings.predictor is None else bool(settings.predictor)
     inv_scale = 1.0 / model.scales.z
     recent = _RecentJumps(state.meta.get("recent_jumps", []), 256)
-    own_pool = None
-    if pool is None and workers > 1:
-        pool = own_pool = flood_pool(model, workers)
-    n_procs = max(1, workers if own_pool is not None else getattr(pool, "_max_workers", 2))
+    model_ref = pool.share(model) if pool is not None and pool.parallel else None
     n_nodes = grid.shape[0] * grid.shape[1]
+    n_workers = pool.size if pool is not None else 1
     bar = progress_bar(n_nodes, desc or f"{grid.space.upper()} flood ({model.variant}"
-                       + (f", {workers} processes" if workers > 1 else "") + f"; at most {n_nodes} grid nodes)",
+                       + (f", {n_workers} processes" if n_workers > 1 else "") + f"; at most {n_nodes} grid nodes)",
                        "node", enabled=settings.progress, initial=int(np.count_nonzero(state.arrays["solved"])))
     since_save = 0
     levels = 0
     t0 = time.perf_counter()
+    profile = {"build_s": 0.0, "schedule_s": 0.0, "solve_wall_s": 0.0, "merge_s": 0.0, "busy_s": 0.0,
+               "chunks": 0, "levels_in_process": 0, "level_sizes": []}
+    tangent_failed: set[tuple[int, int]] = set()
     frontier = sorted(state.frontier(), key=lambda ij: (int(a["depth"][ij]), ij))
-    claims: dict[tuple[int, int], list[_Candidate]] = {}
+    claims: dict[tuple[int, int], list[tuple[int, int, int]]] = {}
     merged: set[tuple[int, int]] = set()
     try:
         while frontier:
             levels += 1
+            tb = time.perf_counter()
             limit = settings.max_jump * recent.median() if len(recent) >= 8 else settings.first_jump
             rules = _LevelRules(grid.space, problem, solver, predictor_solver, use_predictor, limit)
             merged = set()          # targets of this level whose outcome is stored
-            claims = _claim(state, frontier, use_predictor)
+            claims = _claim(state, frontier)
             targets = list(claims)
-            tasks = [(grid.point(ii, jj), claims[(ii, jj)]) for ii, jj in targets]
+            tasks, cands, tij = _build_tasks(model, state, claims, targets, rules, inv_scale, tangent_failed)
             nxt: list[tuple[int, int]] = []
             jumps: list[tuple[int, float]] = []
+            profile["level_sizes"].append(len(targets))
+            ts = time.perf_counter()
+            profile["build_s"] += ts - tb
 
             # A level is merged whole or not at all: the outcomes are collected first and merged with
             # SIGINT/SIGTERM held back, so an interrupt drops the unfinished level (its claims are undone
             # below) and a resumed flood repeats it exactly. (Merging chunks as they finished left a
             # half-merged level whose new nodes joined the next frontier early: the resumed map differed.)
-            parts = _solve_level(model, tasks, rules, inv_scale, pool, n_procs, levels)
+            parts = _solve_level(model, state, tasks, cands, tij, rules, pool, model_ref, levels, profile)
+            tm = time.perf_counter()
+            profile["solve_wall_s"] += tm - ts
             with _signals_held():
-                for idx, outcomes in parts:
-                    _merge(model, state, problem, targets, tasks, idx, outcomes, merged, jumps, nxt)
+                for idx, res in parts:
+                    _merge(state, tij, tasks, cands, idx, res, merged, jumps, nxt)
                 for _, jv in sorted(jumps):
                     recent.append(jv)
-            since_save += len(tasks)
-            bar.update(len(tasks))
+            profile["merge_s"] += time.perf_counter() - tm
+            since_save += len(targets)
+            bar.update(len(targets))
             frontier = sorted(nxt)
             if checkpoint is not None and since_save >= settings.save_every:
                 state.meta["recent_jumps"] = list(recent)
@@ -764,7 +1090,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
         # flood solves those nodes as the uninterrupted one would. The worker processes ignore SIGINT
         # (cpr_sim.parallel): stop them now rather than wait for their chunks.
         if own_pool is not None:
-            terminate_pool(own_pool)
+            own_pool.terminate()
             own_pool = None
         _undo_claims(state, claims, merged)
         state.meta["recent_jumps"] = list(recent)
@@ -774,11 +1100,16 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
         raise
     finally:
         if own_pool is not None:
-            own_pool.shutdown()
+            own_pool.close()
         bar.close()
     state.meta["recent_jumps"] = list(recent)
     state.meta["flood_seconds"] = state.meta.get("flood_seconds", 0.0) + time.perf_counter() - t0
     state.meta["levels"] = state.meta.get("levels", 0) + levels
+    state.meta["flood_profile"] = {**{k: v for k, v in profile.items() if k != "level_sizes"},
+                                   "processes": n_workers, "levels": levels,
+                                   "largest_level": max(profile["level_sizes"], default=0),
+                                   "median_level": float(np.median(profile["level_sizes"]))
+                                   if profile["level_sizes"] else 0.0}
     if checkpoint is not None:
         checkpoint(state)
     return state

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .flood import FloodError, FloodSettings, FloodState, Grid, flood, mark_seams, seed_equilibrium
+from .flood import FloodError, FloodSettings, FloodState, Grid, flood, flood_pool, mark_seams, seed_equilibrium
 from ..energy.robot import CprModel
 from ..energy.stability import SINGULARITY_MEASURES
 from .files import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
@@ -24,6 +24,7 @@ from .files import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, loa
 from .boundaries import (ROW_COLUMNS, BoundarySettings, curves_from_points, find_crossings, region_areas,
                          region_map)
 from ..io import ResultFileError, StaleResultError, check_fingerprint, fingerprint
+from ..parallel import WorkerPool, connect_scheduler
 from .parallel import default_workers, parallel_locate
 
 __all__ = ["WorkspaceMap", "compute_map", "load_map", "summary", "map_fingerprint", "CHECKPOINT_INTERVAL_S"]
@@ -110,7 +111,8 @@ def _remove_map_files(out: Path) -> None:
 def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None = None,
                 workers: int | None = None, settings: FloodSettings = FloodSettings(),
                 boundary_settings: BoundarySettings = BoundarySettings(), resume: bool = True,
-                extra_meta: dict | None = None, force: bool = False) -> WorkspaceMap:
+                extra_meta: dict | None = None, force: bool = False, scheduler=None,
+                scheduler_timeout_s: float = 10.0) -> WorkspaceMap:
     """Flood ``grid``, locate and classify the boundaries, save everything to ``out_dir`` (if given).
 
     Bad input (seed outside the grid, non-converging seed) raises
@@ -120,10 +122,33 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
     seed); otherwise :class:`~cpr_sim.io.StaleResultError` names what
     differs, unless ``force`` (the old map is then replaced). A corrupt or
     truncated ``flood.npz`` / ``curves.npz`` is noted and recomputed.
+
+    The flood and the boundaries run on one set of ``workers`` processes
+    (started once, while the seed is solved), or on the workers of a Dask
+    cluster: ``scheduler`` = its address (``tcp://host:port``, reached within
+    ``scheduler_timeout_s``) or a ``dask.distributed.Client``. The map is the
+    same in every case.
     """
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise FloodError(f"workers must be >= 1, got {workers}")
+    client = own_client = None
+    if scheduler is not None:
+        from dask.distributed import Client
+
+        client = scheduler if isinstance(scheduler, Client) else None
+        if client is None:
+            client = own_client = connect_scheduler(scheduler, scheduler_timeout_s)
+    try:
+        return _compute_map(model, grid, seed, out_dir, workers, settings, boundary_settings, resume, extra_meta,
+                            force, client)
+    finally:
+        if own_client is not None:
+            own_client.close()
+
+
+def _compute_map(model: CprModel, grid: Grid, seed, out_dir, workers: int, settings: FloodSettings,
+                 boundary_settings: BoundarySettings, resume: bool, extra_meta, force: bool, client) -> WorkspaceMap:
     out = Path(out_dir) if out_dir is not None else None
     fp = map_fingerprint(model, grid, seed, settings, boundary_settings)
     extra = {**dict(extra_meta or {}), "fingerprint": fp}
@@ -163,37 +188,42 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
 
     timings = {}
     t0 = time.perf_counter()
-    if not complete:
-        state = flood(model, grid, seed=seed, state=state, settings=settings, workers=workers,
-                      checkpoint=checkpoint)
-    timings["flood"] = time.perf_counter() - t0
-    if not complete or not state.meta.get("seams_checked"):
-        t_s = time.perf_counter()
-        timings["seams"] = mark_seams(model, state, settings)
-        timings["seam_check"] = time.perf_counter() - t_s
-        complete = False      # the saved flood lacks the seam bits: rewrite it, and the curves below
-        if out is not None:
-            save_flood(out, state, model, complete=True, extra=extra)
     curves = None
-    if out is not None and resume and complete and (out / CURVES_FILE).exists():
-        try:
-            curves = load_curves(out)
-        except ResultFileError as exc:
-            log.warning("%s; locating the boundaries again", exc)
-    if curves is None:
-        t1 = time.perf_counter()
-        crossings = find_crossings(state)
-        pts = parallel_locate(model, state, crossings, settings=boundary_settings, workers=workers,
-                              progress=settings.progress)
-        curves = curves_from_points(pts)
-        timings["boundaries"] = time.perf_counter() - t1
-        timings["crossings"] = len(crossings)
-        if out is not None:
-            save_curves(out, curves, ROW_COLUMNS, {"space": grid.space, "variant": model.variant,
-                                                   "point_units": grid.units,
-                                                   "other_units": "m" if grid.space == "js" else "rad"})
+    # one pool for the flood and the boundaries (its processes start while the seed is solved)
+    with (flood_pool(workers, client=client) if (workers > 1 or client is not None) else WorkerPool(1)) as pool:
+        if not complete:
+            state = flood(model, grid, seed=seed, state=state, settings=settings, pool=pool,
+                          checkpoint=checkpoint)
+        timings["flood"] = time.perf_counter() - t0
+        if not complete or not state.meta.get("seams_checked"):
+            t_s = time.perf_counter()
+            timings["seams"] = mark_seams(model, state, settings)
+            timings["seam_check"] = time.perf_counter() - t_s
+            complete = False      # the saved flood lacks the seam bits: rewrite it, and the curves below
+            if out is not None:
+                save_flood(out, state, model, complete=True, extra=extra)
+        if out is not None and resume and complete and (out / CURVES_FILE).exists():
+            try:
+                curves = load_curves(out)
+            except ResultFileError as exc:
+                log.warning("%s; locating the boundaries again", exc)
+        if curves is None:
+            t1 = time.perf_counter()
+            crossings = find_crossings(state)
+            pts = parallel_locate(model, state, crossings, settings=boundary_settings, workers=workers,
+                                  progress=settings.progress, pool=pool)
+            curves = curves_from_points(pts)
+            timings["boundaries"] = time.perf_counter() - t1
+            timings["crossings"] = len(crossings)
+            if out is not None:
+                save_curves(out, curves, ROW_COLUMNS, {"space": grid.space, "variant": model.variant,
+                                                       "point_units": grid.units,
+                                                       "other_units": "m" if grid.space == "js" else "rad"})
+        n_workers = pool.size
     m = WorkspaceMap(model, state, curves, {**extra, "robot_file": str(getattr(model.params, "path", None))})
-    timings["workers"] = workers
+    timings["workers"] = n_workers
+    if client is not None:
+        timings["scheduler"] = str(client.scheduler.address)
     if out is not None:
         write_json(out / SUMMARY_FILE, summary(m, variant=model.variant, timings=timings))
     m.meta["timings"] = timings

@@ -154,6 +154,34 @@ def test_interrupted_flood_resumes_to_the_same_map(planar, tmp_path):
     resumed = flood(planar, g, state=partial, settings=QUIET)
     assert np.array_equal(resumed["solved"], full["solved"])
     assert np.array_equal(resumed["stable"], full["stable"])
+    # the predictor's tangents are not saved: the resumed flood recomputes those it needs from z and λ, the
+    # same numbers, so every node holds the same state, bit for bit
+    solved = full["solved"]
+    assert np.array_equal(resumed.z[solved], full.z[solved])
+
+
+def test_interrupted_js_flood_with_the_predictor_resumes_to_the_same_states(planar, tmp_path):
+    """The JS flood starts Newton from tangent extrapolations; a resumed flood has no tangents in memory and
+    recomputes them: the states must be the uninterrupted flood's, bit for bit."""
+    g = default_grid("js", 25)
+    full = flood(planar, g, settings=QUIET)
+
+    class Stop(Exception):
+        pass
+
+    def interrupt(state):
+        save_flood(tmp_path, state, planar, complete=False)
+        raise Stop
+
+    with pytest.raises(Stop):
+        flood(planar, g, settings=FloodSettings(progress=False, save_every=60), checkpoint=interrupt)
+    partial, _ = load_flood(tmp_path)
+    assert partial.tangent is None and 0 < partial.n_solved < full.n_solved
+    resumed = flood(planar, g, state=partial, settings=QUIET)
+    for key in ("solved", "reason", "iterations", "tried", "failed"):
+        assert np.array_equal(resumed[key], full[key]), key
+    solved = full["solved"]
+    assert np.array_equal(resumed.z[solved], full.z[solved])
 
 
 def test_saved_map_is_self_describing_and_reused(planar, tmp_path):
