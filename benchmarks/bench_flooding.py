@@ -1,105 +1,304 @@
-"""Flood throughput: nodes per second for JS and WS floods, planar and spatial, on 1 and 2 processes.
+"""Flood cost per node and parallel scaling on the 200 x 200 spatial JS map, old and new code in one run.
 
-Each case floods an n × n window of the default grid's step (200 nodes over
-the default range: 2.41° in the JS, 6 mm in the WS) placed inside the
-workspace, so every node is a regular warm-started solve + analysis. The
-number reported is attempted nodes / wall time of the flood (boundary
-location is timed separately in ``--full``).
+The map is ``cpr-sim workspace --space js --model spatial --grid 200`` (flood, seam check, boundaries).
+Each case runs in a subprocess with ``PYTHONPATH`` set to the code under test, so the current tree and an
+older one (``--old``, e.g. a ``git worktree add /work/wt_flood_old beabfe7``) are measured side by side, in
+alternating order, round after round:
 
-    .venv/bin/python benchmarks/bench_flooding.py            # the 8 window cases
-    .venv/bin/python benchmarks/bench_flooding.py --full     # + the 200 x 200 spatial JS map, 3 runs (flood target <= 30 s)
+* ``node`` — the map on one process: the flood's seconds per attempted node against one warm spatial FGSP
+  from a neighbour one grid step away plus ``measures()`` (the same operation timed alone). The reference is
+  timed inside the flood (every 2000 nodes, from the flood's checkpoint hook; that time is subtracted), so
+  both see the same machine load. Then the seam check and the boundaries on one process.
+* ``map2`` — ``compute_map`` on two processes (flood, seam check, boundaries as timed by it).
+* ``dask2`` (current tree only) — the same on a local Dask cluster of two one-thread worker processes
+  (started before the timing, as a user's running cluster would be).
+* ``levels`` (current tree, once) — two processes again, with the flood's level profile and the size and
+  pickling time of what the levels send and receive (measured around ``map_tasks``: not a timing run).
 
-Writes ``benchmarks/flooding.json`` (and prints a table).
+Prints medians and the ratios (per-node flood cost / reference; 1-process / 2-process time for the flood
+and the boundaries; 1-process / Dask time), with the core count and the load average before and after every
+case: on a machine shared with other jobs a 2-process speed-up measured at a load average above 1
+understates what two free cores give.
+
+    python benchmarks/bench_flooding.py [--old /work/wt_flood_old] [--rounds 3] [--out benchmarks/flooding.json]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
-from cpr_sim.energy import build_model
-from cpr_sim.maps.flood import FloodSettings, Grid, default_grid, flood
-from cpr_sim.maps.files import library_versions
-from cpr_sim.params import load_robot
+HERE = Path(__file__).resolve()
+GRID = 200
 
 
-def window(space: str, n: int) -> tuple[Grid, np.ndarray]:
-    full = default_grid(space, 200)
-    h = full.step
-    if space == "js":
-        c = np.radians([-70.0, -150.0])     # inside the JS, away from T1 and TL
-    else:
-        c = np.array([0.0, -0.42])          # stable ring of the spatial WS
-    lo = c - 0.5 * (n - 1) * h
-    return Grid.uniform(space, lo, lo + (n - 1) * h, n), c
+# --------------------------------------------------------------------------- cases (run in a subprocess)
+def _model():
+    from cpr_sim.energy import build_model
+    from cpr_sim.params import load_robot
+
+    return build_model(load_robot(), variant="spatial")
 
 
-def run_case(model, space, n, workers):
-    g, seed = window(space, n)
+def _reference(model, grid):
+    """A callable timing (warm FGSP one grid step from its neighbour, measures()) once each, and its inputs."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from cpr_sim.energy import solve_fgsp
+    from cpr_sim.energy.stability import measures
+    from cpr_sim.maps.flood import FloodSettings
+
+    h = grid.step
+    q0 = np.radians([-70.0, -150.0])        # inside the JS, away from T1 and TL
+    base = solve_fgsp(model, q0)
+    s = replace(FloodSettings().solver, max_step_rad=float(np.max(h)) * 1.001)   # as the flood's node solves
+    q1 = q0 + np.array([h[0], 0.0])
+    near = solve_fgsp(model, q1, initial=base, settings=s)
+    assert near.success
+
+    def once():
+        t = time.perf_counter()
+        solve_fgsp(model, q1, initial=base, settings=s)
+        t1 = time.perf_counter()
+        measures(near)
+        return t1 - t, time.perf_counter() - t1
+
+    for _ in range(20):
+        once()
+    return once, near.iterations
+
+
+def case_node() -> dict:
+    import numpy as np
+
+    from cpr_sim.maps.boundaries import find_crossings
+    from cpr_sim.maps.flood import FloodSettings, default_grid, flood, mark_seams
+    from cpr_sim.maps.parallel import parallel_locate
+
+    model = _model()
+    grid = default_grid("js", GRID)
+    once, iters = _reference(model, grid)
+    solve_t, meas_t, spent = [], [], [0.0]
+
+    def sample(_state=None, n=25):
+        t = time.perf_counter()
+        for _ in range(n):
+            a, b = once()
+            solve_t.append(a)
+            meas_t.append(b)
+        spent[0] += time.perf_counter() - t
+
+    sample(n=100)
+    spent[0] = 0.0
+    t0 = time.perf_counter()
+    state = flood(model, grid, settings=FloodSettings(progress=False, save_every=2000), workers=1, checkpoint=sample)
+    flood_s = time.perf_counter() - t0 - spent[0]
+    sample(n=100)
+    t1 = time.perf_counter()
+    mark_seams(model, state)
+    seams_s = time.perf_counter() - t1
+    t2 = time.perf_counter()
+    crossings = find_crossings(state)
+    pts = parallel_locate(model, state, crossings, workers=1, progress=False)
+    bnd_s = time.perf_counter() - t2
+    ref = statistics.median(solve_t) + statistics.median(meas_t)
+    it = state.arrays["iterations"][state.arrays["solved"]]
+    return {"flood_s": flood_s, "seam_check_s": seams_s, "boundaries_s": bnd_s, "attempted": state.n_attempted,
+            "solved": state.n_solved, "crossings": len(crossings), "points": len(pts),
+            "per_node_ms": 1e3 * flood_s / state.n_attempted, "warm_solve_ms": 1e3 * statistics.median(solve_t),
+            "measures_ms": 1e3 * statistics.median(meas_t), "reference_ms": 1e3 * ref,
+            "reference_samples": len(solve_t), "reference_iterations": int(iters),
+            "per_node_over_reference": flood_s / state.n_attempted / ref,
+            "newton_iterations_histogram": np.bincount(it[it >= 0]).tolist(),
+            "flood_profile": state.meta.get("flood_profile")}
+
+
+def _map(workers: int | None, scheduler=None) -> dict:
+    from cpr_sim.maps.flood import FloodSettings, default_grid
+    from cpr_sim.maps.pipeline import compute_map
+
+    model = _model()
+    kw = {} if scheduler is None else {"scheduler": scheduler}
     t = time.perf_counter()
-    st = flood(model, g, seed=seed, settings=FloodSettings(progress=False), workers=workers)
-    dt = time.perf_counter() - t
-    return {"space": space, "variant": model.variant, "workers": workers, "grid": list(g.shape),
-            "attempted": st.n_attempted, "solved": st.n_solved, "seconds": dt, "nodes_per_s": st.n_attempted / dt}
+    m = compute_map(model, default_grid("js", GRID), workers=workers or 1, settings=FloodSettings(progress=False),
+                    **kw)
+    total = time.perf_counter() - t
+    tm = m.meta["timings"]
+    return {"flood_s": tm["flood"], "seam_check_s": tm.get("seam_check"), "boundaries_s": tm.get("boundaries"),
+            "total_s": total, "attempted": m.state.n_attempted, "solved": m.state.n_solved,
+            "crossings": tm.get("crossings"), "curves": {k: len(v) for k, v in m.curves.items()},
+            "flood_profile": m.state.meta.get("flood_profile")}
+
+
+def case_map2() -> dict:
+    return _map(2)
+
+
+def case_dask2() -> dict:
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        client.wait_for_workers(2)
+        return _map(2, scheduler=client)
+
+
+def case_levels() -> dict:
+    """Two processes with the size and pickling time of every level's chunks and results recorded."""
+    import pickle
+
+    import cpr_sim.maps.flood as F
+
+    real = F.map_tasks
+    sent = {"calls": 0, "chunks": 0, "task_bytes": 0, "result_bytes": 0, "pickle_s": 0.0, "unpickle_s": 0.0}
+
+    def measured(fn, items, executor, **kw):
+        items = list(items)
+        t = time.perf_counter()
+        blobs = [pickle.dumps(it, protocol=pickle.HIGHEST_PROTOCOL) for it in items]
+        sent["pickle_s"] += time.perf_counter() - t
+        t = time.perf_counter()
+        for b in blobs:
+            pickle.loads(b)
+        sent["unpickle_s"] += time.perf_counter() - t
+        out = real(fn, items, executor, **kw)
+        t = time.perf_counter()
+        rb = [pickle.dumps(r, protocol=pickle.HIGHEST_PROTOCOL) for r in out]
+        for b in rb:
+            pickle.loads(b)
+        sent["pickle_s"] += time.perf_counter() - t
+        sent["calls"] += 1
+        sent["chunks"] += len(items)
+        sent["task_bytes"] += sum(map(len, blobs))
+        sent["result_bytes"] += sum(map(len, rb))
+        return out
+
+    F.map_tasks = measured
+    out = _map(2)
+    out["ipc"] = sent
+    return out
+
+
+CASES = {"node": case_node, "map2": case_map2, "dask2": case_dask2, "levels": case_levels}
+
+
+# --------------------------------------------------------------------------- driver
+def _load() -> list[float]:
+    return [round(v, 2) for v in os.getloadavg()]
+
+
+def _run(case: str, tree: Path, timeout_s: float) -> dict:
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    before = _load()
+    t = time.perf_counter()
+    p = subprocess.run([sys.executable, str(HERE), "--case", case], env=env, capture_output=True, text=True,
+                       timeout=timeout_s)
+    if p.returncode != 0:
+        raise RuntimeError(f"case {case} ({tree}) failed:\n{p.stderr[-3000:]}")
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    out.update(tree=str(tree), load_before=before, load_after=_load(), wall_s=time.perf_counter() - t,
+               started=time.strftime("%H:%M:%S"))
+    return out
+
+
+def _median(rows: list[dict], key: str) -> float | None:
+    vals = [r[key] for r in rows if r.get(key) is not None]
+    return statistics.median(vals) if vals else None
+
+
+def _summary(results: dict) -> dict:
+    out = {}
+    for code, cases in results.items():
+        node, map2, dask2 = cases.get("node", []), cases.get("map2", []), cases.get("dask2", [])
+        s = {"per_node_ms": _median(node, "per_node_ms"), "reference_ms": _median(node, "reference_ms"),
+             "per_node_over_reference": _median(node, "per_node_over_reference"),
+             "flood_1proc_s": _median(node, "flood_s"), "boundaries_1proc_s": _median(node, "boundaries_s"),
+             "seams_1proc_s": _median(node, "seam_check_s"),
+             "flood_2proc_s": _median(map2, "flood_s"), "boundaries_2proc_s": _median(map2, "boundaries_s"),
+             "flood_dask2_s": _median(dask2, "flood_s"), "boundaries_dask2_s": _median(dask2, "boundaries_s")}
+        for what in ("flood", "boundaries"):
+            one = s[f"{what}_1proc_s"]
+            for other in ("2proc", "dask2"):
+                v = s[f"{what}_{other}_s"]
+                s[f"{what}_speedup_{other}"] = one / v if one and v else None
+        out[code] = s
+    if "new" in out and "old" in out:
+        out["new_vs_old"] = {k: (out["old"][k] / out["new"][k]) if out["old"].get(k) and out["new"].get(k) else None
+                             for k in ("flood_1proc_s", "flood_2proc_s", "boundaries_1proc_s", "boundaries_2proc_s")}
+    return out
+
+
+def _fmt(v, spec=".2f") -> str:
+    return "-" if v is None else format(v, spec)
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--n", type=int, default=40, help="window nodes per axis (default 40)")
-    p.add_argument("--full", action="store_true", help="also the full 200 x 200 spatial JS map")
-    p.add_argument("--repeats", type=int, default=3,
-                   help="runs of the full map (default 3; the median run is reported, all flood times listed)")
-    p.add_argument("--out", type=Path, default=Path(__file__).with_name("flooding.json"))
+    p.add_argument("--case", choices=sorted(CASES), help=argparse.SUPPRESS)
+    p.add_argument("--old", type=Path, default=None, help="a checkout of the code to compare with (its root)")
+    p.add_argument("--rounds", type=int, default=3, help="rounds of every case (default 3; medians reported)")
+    p.add_argument("--cases", nargs="+", default=["node", "map2", "dask2"], choices=["node", "map2", "dask2"])
+    p.add_argument("--no-levels", action="store_true", help="skip the (untimed) level and pickling profile")
+    p.add_argument("--timeout", type=float, default=1800.0, help="seconds per case (default 1800)")
+    p.add_argument("--out", type=Path, default=HERE.with_name("flooding.json"))
     args = p.parse_args(argv)
-    robot = load_robot()
-    models = {v: build_model(robot, variant=v) for v in ("planar", "spatial")}
-    # warm up numba caches in this process
-    for m in models.values():
-        run_case(m, "ws", 3, 1)
-    rows = []
-    for v, m in models.items():
-        for space in ("js", "ws"):
-            for w in (1, 2):
-                r = run_case(m, space, args.n, w)
-                rows.append(r)
-                print(f"{v:8s} {space.upper()}  {w} proc  {r['attempted']:6d} nodes  {r['seconds']:7.2f} s  "
-                      f"{r['nodes_per_s']:7.1f} nodes/s", flush=True)
-    full = None
-    if args.full:
-        from cpr_sim.maps.pipeline import compute_map
-
-        g = default_grid("js", 200)
-        runs = []
-        for _ in range(max(1, args.repeats)):
-            t = time.perf_counter()
-            mp = compute_map(models["spatial"], g, workers=2, settings=FloodSettings(progress=False))
-            runs.append((mp.meta["timings"]["flood"], time.perf_counter() - t, mp))
-        runs.sort(key=lambda r: r[0])
-        _, total, mp = runs[len(runs) // 2]
-        tm = mp.meta["timings"]
-        sm = mp.state.meta
-        full = {"grid": [200, 200], "workers": 2, "flood_s": tm["flood"], "seam_check_s": tm.get("seam_check"),
-                "flood_and_seams_s": tm["flood"] + tm.get("seam_check", 0.0),
-                "flood_s_all_runs": [r[0] for r in runs],
-                "levels": sm.get("levels"),
-                "boundaries_s": tm.get("boundaries"), "crossings": tm.get("crossings"), "seams": tm.get("seams"),
-                "total_s": total, "attempted": mp.state.n_attempted, "solved": mp.state.n_solved,
-                "curves": {k: len(v) for k, v in mp.curves.items()}}
-        print(f"200 x 200 spatial JS, median of {len(runs)} runs: flood {tm['flood']:.1f} s "
-              f"(all: {', '.join(f'{r[0]:.1f}' for r in runs)} s; {mp.state.n_attempted} nodes, {sm.get('levels')} "
-              f"levels), seam check {tm.get('seam_check', 0):.1f} s, boundaries "
-              f"{tm.get('boundaries', 0):.1f} s ({tm.get('crossings')} crossings), total {total:.1f} s")
-    import os
-
-    # other jobs on a shared machine slow every case: the load average is recorded with the numbers
-    args.out.write_text(json.dumps({"cases": rows, "full_200_spatial_js": full, "versions": library_versions(),
-                                    "load_average_at_end": os.getloadavg(), "command": " ".join(sys.argv)},
-                                   indent=2) + "\n")
+    if args.case:
+        print(json.dumps(CASES[args.case]()))
+        return 0
+    trees = {"new": HERE.parents[1]}
+    if args.old is not None:
+        trees["old"] = args.old.resolve()
+    results = {code: {} for code in trees}
+    print(f"cores: {os.cpu_count()} (this process may use {len(os.sched_getaffinity(0))}); load average "
+          f"{_load()}", flush=True)
+    for r in range(args.rounds):
+        order = list(trees) if r % 2 == 0 else list(reversed(trees))
+        for case in args.cases:
+            for code in order:
+                if case == "dask2" and code != "new":
+                    continue
+                row = _run(case, trees[code], args.timeout)
+                results[code].setdefault(case, []).append(row)
+                extra = (f"per node {row['per_node_ms']:.3f} ms = {row['per_node_over_reference']:.2f} x "
+                         f"(warm solve {row['warm_solve_ms']:.3f} + measures {row['measures_ms']:.3f} ms)"
+                         if case == "node" else "")
+                print(f"round {r + 1} {case:6s} {code}: flood {row['flood_s']:6.1f} s, seams "
+                      f"{_fmt(row.get('seam_check_s'), '.1f')} s, boundaries {_fmt(row.get('boundaries_s'), '.1f')} s"
+                      f"  {extra}  load {row['load_before']} -> {row['load_after']}", flush=True)
+    levels = None
+    if not args.no_levels:
+        levels = _run("levels", trees["new"], args.timeout)
+        prof, ipc = levels["flood_profile"], levels["ipc"]
+        print(f"levels (new, 2 processes, untimed): {prof['levels']} levels (median {prof['median_level']:.0f} "
+              f"nodes, largest {prof['largest_level']}), {prof['levels_in_process']} solved in the parent, "
+              f"{prof['chunks']} chunks; parent: build {prof['build_s']:.2f} s, schedule {prof['schedule_s']:.2f} s, "
+              f"merge {prof['merge_s']:.2f} s; solve wall {prof['solve_wall_s']:.1f} s with {prof['busy_s']:.1f} "
+              f"process-seconds of solving; pickling {ipc['pickle_s'] + ipc['unpickle_s']:.2f} s for "
+              f"{(ipc['task_bytes'] + ipc['result_bytes']) / 1e6:.1f} MB in {ipc['chunks']} chunks", flush=True)
+    summary = _summary(results)
+    for code in trees:
+        s = summary[code]
+        print(f"{code}: per node {_fmt(s['per_node_ms'], '.3f')} ms = {_fmt(s['per_node_over_reference'])} x the "
+              f"reference ({_fmt(s['reference_ms'], '.3f')} ms); flood 1 proc {_fmt(s['flood_1proc_s'], '.1f')} s, "
+              f"2 proc {_fmt(s['flood_2proc_s'], '.1f')} s ({_fmt(s['flood_speedup_2proc'])} x), Dask 2 "
+              f"{_fmt(s['flood_dask2_s'], '.1f')} s ({_fmt(s['flood_speedup_dask2'])} x); boundaries 1 proc "
+              f"{_fmt(s['boundaries_1proc_s'], '.1f')} s, 2 proc {_fmt(s['boundaries_2proc_s'], '.1f')} s "
+              f"({_fmt(s['boundaries_speedup_2proc'])} x), Dask 2 {_fmt(s['boundaries_dask2_s'], '.1f')} s "
+              f"({_fmt(s['boundaries_speedup_dask2'])} x)", flush=True)
+    if "new_vs_old" in summary:
+        print("old / new time: " + ", ".join(f"{k} {_fmt(v)}" for k, v in summary["new_vs_old"].items()))
+    args.out.write_text(json.dumps({"command": " ".join([Path(sys.executable).name, *sys.argv]),
+                                    "cores": os.cpu_count(), "trees": {k: str(v) for k, v in trees.items()},
+                                    "summary": summary, "levels": levels, "results": results,
+                                    "load_average_at_end": _load()}, indent=1) + "\n")
     return 0
 
 

@@ -68,6 +68,7 @@ __all__ = ["Grid", "default_grid", "FloodSettings", "FloodState", "StopReason", 
            "same_branch", "fold_sheet_jump", "mark_seams", "flood_pool", "warm_worker"]
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
+_BACK = np.array([NEIGHBOURS.index((-di, -dj)) for di, dj in NEIGHBOURS])   # the direction back
 
 
 class FloodError(ValueError):
@@ -777,26 +778,44 @@ def _start(model: CprModel, grid: Grid, seed, state: FloodState | None, settings
     return state
 
 
-def _claim(state: FloodState, frontier: Sequence[tuple[int, int]]) -> dict[tuple[int, int], list[tuple[int, int, int]]]:
-    """Every frontier node (in order) claims its untried unsolved neighbours; returns target -> [(i, j, k)].
+class _Claims(NamedTuple):
+    """A level's claims: candidate (i, j, k) rows grouped by target, targets in the order of their first claim."""
 
-    The claim is marked ``tried`` on the claimant after it is made, so an interrupt can undo it
-    (:func:`_undo_claims`).
+    cands: np.ndarray           # (C, 3) claimant i, j and the direction k (NEIGHBOURS) to its target
+    start: np.ndarray           # (T + 1,) target t has the candidates start[t]:start[t + 1], in claim order
+    tij: np.ndarray             # (T, 2) the targets
+
+
+def _claim(state: FloodState, frontier: np.ndarray) -> _Claims:
+    """Every frontier node (rows of ``frontier``, in order) claims its untried unsolved neighbours (in the
+    order of NEIGHBOURS); each target's candidates are its claimants in that order, the targets ordered by
+    their first claim.
+
+    The claims are marked ``tried`` on the claimants, so an interrupt can undo them (:func:`_undo_claims`).
     """
     a = state.arrays
     n0, n1 = state.grid.shape
     tried, solved = a["tried"], a["solved"]
-    claims: dict[tuple[int, int], list[tuple[int, int, int]]] = {}
-    for i, j in frontier:
-        bits = int(tried[i, j])
-        for k, (di, dj) in enumerate(NEIGHBOURS):
-            ii, jj = i + di, j + dj
-            if not (0 <= ii < n0 and 0 <= jj < n1) or (bits >> k) & 1 or solved[ii, jj]:
-                continue
-            claims.setdefault((ii, jj), []).append((i, j, k))
-            bits |= 1 << k
-        tried[i, j] = bits
-    return claims
+    fi, fj = frontier[:, 0], frontier[:, 1]
+    rows = []
+    for k, (di, dj) in enumerate(NEIGHBOURS):
+        ti, tj = fi + di, fj + dj
+        ok = (ti >= 0) & (ti < n0) & (tj >= 0) & (tj < n1) & ((tried[fi, fj] >> k) & 1 == 0)
+        ok[ok] = ~solved[ti[ok], tj[ok]]
+        rows.append(np.c_[np.flatnonzero(ok) * 4 + k, fi[ok], fj[ok], np.full(int(ok.sum()), k), ti[ok], tj[ok]])
+    c = np.concatenate(rows).astype(np.int64) if rows else np.zeros((0, 6), np.int64)
+    c = c[np.argsort(c[:, 0], kind="stable")]                  # claim order: frontier position, then k
+    lin = c[:, 4] * n1 + c[:, 5]
+    uniq, first, inverse = np.unique(lin, return_index=True, return_inverse=True)
+    rank = np.empty(uniq.size, np.int64)
+    rank[np.argsort(first, kind="stable")] = np.arange(uniq.size)   # targets in the order of their first claim
+    order = np.argsort(rank[inverse], kind="stable")
+    c = c[order]
+    counts = np.bincount(rank[inverse], minlength=uniq.size)
+    np.bitwise_or.at(tried, (c[:, 1], c[:, 2]), (1 << c[:, 3]).astype(np.uint8))
+    tij = c[np.r_[0, np.cumsum(counts)[:-1]], 4:6] if c.shape[0] else np.zeros((0, 2), np.int64)
+    return _Claims(np.ascontiguousarray(c[:, 1:4]), np.r_[0, np.cumsum(counts)].astype(np.int64),
+                   np.ascontiguousarray(tij))
 
 
 def _ensure_tangents(model: CprModel, state: FloodState, problem: str, ni: np.ndarray, nj: np.ndarray,
@@ -864,17 +883,13 @@ def _predictions(model: CprModel, state: FloodState, ci, cj, ck, ti, tj, limit: 
     return pred[:, :n_z], pred[:, n_z:]
 
 
-def _build_tasks(model: CprModel, state: FloodState, claims: dict, targets: list, rules: _LevelRules,
-                 inv_scale: np.ndarray, tangent_failed: set) -> tuple[_Tasks, np.ndarray, np.ndarray]:
-    """The level's :class:`_Tasks` (all targets), each candidate's (i, j, k) as a (C, 3) array and each
-    target's (i, j) as a (T, 2) array."""
+def _build_tasks(model: CprModel, state: FloodState, claims: _Claims, rules: _LevelRules, inv_scale: np.ndarray,
+                 tangent_failed: set) -> _Tasks:
+    """The level's :class:`_Tasks` (all targets of ``claims``)."""
     grid = state.grid
-    cands = np.array([c for tg in targets for c in claims[tg]], dtype=np.int64).reshape(-1, 3)
-    counts = np.array([len(claims[tg]) for tg in targets], dtype=np.int64)
-    start = np.r_[0, np.cumsum(counts)]
-    tij = np.array(targets, dtype=np.int64).reshape(-1, 2)
+    cands, start, tij = claims
     ci, cj, ck = cands[:, 0], cands[:, 1], cands[:, 2]
-    owner = np.repeat(np.arange(len(targets)), counts)
+    owner = np.repeat(np.arange(tij.shape[0]), np.diff(start))
     ti, tj = tij[owner, 0], tij[owner, 1]
     lay = model.layout
     if rules.use_predictor and cands.shape[0]:
@@ -885,15 +900,22 @@ def _build_tasks(model: CprModel, state: FloodState, claims: dict, targets: list
         pred_lam = np.full((cands.shape[0], lay.n_constraints), np.nan)
     points = np.c_[grid.axis0[tij[:, 0]], grid.axis1[tij[:, 1]]]
     cand_points = np.c_[grid.axis0[ci], grid.axis1[cj]]
-    tasks = _Tasks(points, start, cand_points, state.z[ci, cj], state.lam[ci, cj], pred_z, pred_lam,
-                   state.arrays["negative_eigenvalues"][ci, cj].astype(np.int64))
-    return tasks, cands, tij
+    return _Tasks(points, start, cand_points, state.z[ci, cj], state.lam[ci, cj], pred_z, pred_lam,
+                  state.arrays["negative_eigenvalues"][ci, cj].astype(np.int64))
+
+
+def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """np.concatenate([np.arange(a, b) for a, b in zip(lo, hi)]), vectorised."""
+    n = hi - lo
+    if n.size == 0 or n.sum() == 0:
+        return np.zeros(0, np.int64)
+    return np.repeat(lo - np.r_[0, np.cumsum(n)[:-1]], n) + np.arange(int(n.sum()))
 
 
 def _subset(tasks: _Tasks, idx: np.ndarray) -> _Tasks:
     """The targets ``idx`` of ``tasks`` (and their candidates), as a :class:`_Tasks` of their own."""
     lo, hi = tasks.start[idx], tasks.start[idx + 1]
-    sel = np.concatenate([np.arange(a, b) for a, b in zip(lo, hi)]) if idx.size else np.zeros(0, np.int64)
+    sel = _ranges(lo, hi)
     return _Tasks(tasks.points[idx], np.r_[0, np.cumsum(hi - lo)], tasks.cand_points[sel], tasks.cand_z[sel],
                   tasks.cand_lam[sel], tasks.pred_z[sel], tasks.pred_lam[sel], tasks.cand_n_neg[sel])
 
@@ -921,33 +943,32 @@ def _cost_order(state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.nda
     return perm[np.argsort(-cost[perm], kind="stable")]
 
 
-def _merge(state: FloodState, tij: np.ndarray, tasks: _Tasks, cands: np.ndarray, idx: np.ndarray, res: _Results,
-           merged: set, jumps: list, nxt: list) -> None:
+def _merge(state: FloodState, claims: _Claims, idx: np.ndarray, res: _Results, merged: np.ndarray,
+           jumps: list, nxt: list) -> None:
     """Store the results ``res`` of the targets ``idx`` of a level: solved nodes, failed claims, stop reasons.
 
     Every target of a level is a different node, so merging in any order gives the same state (the
-    running-median jumps are appended in target order after the level).
+    running-median jumps are appended in target order after the level). ``merged`` (T,) marks the targets
+    stored.
     """
     a = state.arrays
     if idx.size == 0:
         return
-    lo, hi = tasks.start[idx], tasks.start[idx + 1]
-    sel = np.concatenate([np.arange(p, q) for p, q in zip(lo, hi)])
-    bad = sel[res.failed]
+    cands, start, tij = claims
+    lo = start[idx]
+    bad = _ranges(lo, start[idx + 1])[res.failed]
     if bad.size:
         np.bitwise_or.at(a["failed"], (cands[bad, 0], cands[bad, 1]), (1 << cands[bad, 2]).astype(np.uint8))
     ii, jj = tij[idx, 0], tij[idx, 1]
     ok = res.used >= 0
     a["reason"][ii[~ok], jj[~ok]] = res.reason[~ok]
-    merged.update(zip(ii.tolist(), jj.tolist()))
+    merged[idx] = True
     if not np.any(ok):
         return
     ii, jj = ii[ok], jj[ok]
     used = lo[ok] + res.used[ok]
-    ck = cands[used, 2]
     a["depth"][ii, jj] = a["depth"][cands[used, 0], cands[used, 1]] + 1
-    back = np.array([NEIGHBOURS.index((-di, -dj)) for di, dj in NEIGHBOURS])[ck]
-    a["tried"][ii, jj] |= (1 << back).astype(np.uint8)            # not back where it came from
+    a["tried"][ii, jj] |= (1 << _BACK[cands[used, 2]]).astype(np.uint8)          # not back where it came from
     for k, n in _V.items():
         a[k][ii, jj] = res.values[ok, n]
     state.z[ii, jj] = res.z[ok]
@@ -956,16 +977,15 @@ def _merge(state: FloodState, tij: np.ndarray, tasks: _Tasks, cands: np.ndarray,
     reason = res.reason[ok]
     a["reason"][ii, jj] = reason
     a["solved"][ii, jj] = True
-    for t, jv in zip(idx[ok], res.jump[ok]):
-        if np.isfinite(jv):
-            jumps.append((int(t), float(jv)))
+    jv = res.jump[ok]
+    has = np.isfinite(jv)
+    jumps.append((idx[ok][has], jv[has]))
     exp = reason == StopReason.EXPANDED
-    nxt.extend(zip(ii[exp].tolist(), jj[exp].tolist()))
+    nxt.append(np.c_[ii[exp], jj[exp]])
 
 
-def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.ndarray,
-                 rules: _LevelRules, pool: WorkerPool | None, model_ref, level: int,
-                 profile: dict) -> list[tuple[np.ndarray, _Results]]:
+def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Claims, rules: _LevelRules,
+                 pool: WorkerPool | None, model_ref, level: int, profile: dict) -> list[tuple[np.ndarray, _Results]]:
     """Solve every target of a level, in this process or in ``pool`` (guided chunks, costly targets first);
     returns (target indices, their results) per chunk, for :func:`_merge`."""
     n_t = tasks.points.shape[0]
@@ -976,22 +996,28 @@ def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, cands: np.nd
         profile["levels_in_process"] += 1
         return [(np.arange(n_t), res)]
     t0 = time.perf_counter()
-    chunks = _guided_chunks(_cost_order(state, tasks, cands, tij, level), pool.size)
+    chunks = _guided_chunks(_cost_order(state, tasks, claims.cands, claims.tij, level), pool.size)
     items = [(model_ref, rules, _subset(tasks, idx)) for idx in chunks]
     profile["schedule_s"] += time.perf_counter() - t0
+    tw = time.perf_counter()
     results = map_tasks(_solve_chunk, items, pool.executor, star=True)
-    profile["busy_s"] += sum(r.seconds for r in results)
+    busy = sum(r.seconds for r in results)
+    profile["busy_s"] += busy
+    profile["parallel_busy_s"] += busy
+    profile["parallel_wall_s"] += time.perf_counter() - tw
     profile["chunks"] += len(chunks)
     return list(zip(chunks, results))
 
 
-def _undo_claims(state: FloodState, claims: dict, merged: set) -> None:
+def _undo_claims(state: FloodState, claims: _Claims | None, merged: np.ndarray | None) -> None:
     """Mark the claims of an unfinished level untried again, so that a resumed flood repeats the level."""
+    if claims is None:
+        return
     a = state.arrays
-    for target, cands in claims.items():
-        if target not in merged:
-            for i, j, k in cands:
-                a["tried"][i, j] &= np.uint8(~(1 << k) & 0xFF)
+    cands, start, _ = claims
+    owner = np.repeat(np.arange(start.size - 1), np.diff(start))
+    undo = cands[~merged[owner]]
+    np.bitwise_and.at(a["tried"], (undo[:, 0], undo[:, 1]), (~(1 << undo[:, 2]) & 0xFF).astype(np.uint8))
 
 
 def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
@@ -1015,7 +1041,10 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     nodes were attempted since the last call, and at the end.
     ``state.meta["flood_profile"]`` records where the time went (seconds
     spent building the levels' tasks, scheduling, waiting for the solves,
-    merging, and the solves' own compute time summed over processes).
+    merging, and the solves' own compute time summed over processes; for
+    the levels sent to workers, their wall time and compute time: the
+    processes were busy ``parallel_busy_s / (processes · parallel_wall_s)``
+    of it).
     """
     own_pool = None
     if pool is None and workers > 1:
@@ -1044,24 +1073,26 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     levels = 0
     t0 = time.perf_counter()
     profile = {"build_s": 0.0, "schedule_s": 0.0, "solve_wall_s": 0.0, "merge_s": 0.0, "busy_s": 0.0,
-               "chunks": 0, "levels_in_process": 0, "level_sizes": []}
+               "parallel_wall_s": 0.0, "parallel_busy_s": 0.0, "chunks": 0, "levels_in_process": 0,
+               "level_sizes": []}
     tangent_failed: set[tuple[int, int]] = set()
-    frontier = sorted(state.frontier(), key=lambda ij: (int(a["depth"][ij]), ij))
-    claims: dict[tuple[int, int], list[tuple[int, int, int]]] = {}
-    merged: set[tuple[int, int]] = set()
+    frontier = np.array(sorted(state.frontier(), key=lambda ij: (int(a["depth"][ij]), ij)),
+                        dtype=np.int64).reshape(-1, 2)
+    claims: _Claims | None = None
+    merged: np.ndarray | None = None
     try:
-        while frontier:
+        while frontier.shape[0]:
             levels += 1
             tb = time.perf_counter()
             limit = settings.max_jump * recent.median() if len(recent) >= 8 else settings.first_jump
             rules = _LevelRules(grid.space, problem, solver, predictor_solver, use_predictor, limit)
-            merged = set()          # targets of this level whose outcome is stored
             claims = _claim(state, frontier)
-            targets = list(claims)
-            tasks, cands, tij = _build_tasks(model, state, claims, targets, rules, inv_scale, tangent_failed)
-            nxt: list[tuple[int, int]] = []
-            jumps: list[tuple[int, float]] = []
-            profile["level_sizes"].append(len(targets))
+            n_t = claims.tij.shape[0]
+            merged = np.zeros(n_t, bool)        # targets of this level whose outcome is stored
+            tasks = _build_tasks(model, state, claims, rules, inv_scale, tangent_failed)
+            nxt: list[np.ndarray] = []
+            jumps: list[tuple[np.ndarray, np.ndarray]] = []
+            profile["level_sizes"].append(n_t)
             ts = time.perf_counter()
             profile["build_s"] += ts - tb
 
@@ -1069,18 +1100,22 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
             # SIGINT/SIGTERM held back, so an interrupt drops the unfinished level (its claims are undone
             # below) and a resumed flood repeats it exactly. (Merging chunks as they finished left a
             # half-merged level whose new nodes joined the next frontier early: the resumed map differed.)
-            parts = _solve_level(model, state, tasks, cands, tij, rules, pool, model_ref, levels, profile)
+            parts = _solve_level(model, state, tasks, claims, rules, pool, model_ref, levels, profile)
             tm = time.perf_counter()
             profile["solve_wall_s"] += tm - ts
             with _signals_held():
                 for idx, res in parts:
-                    _merge(state, tij, tasks, cands, idx, res, merged, jumps, nxt)
-                for _, jv in sorted(jumps):
-                    recent.append(jv)
+                    _merge(state, claims, idx, res, merged, jumps, nxt)
+                if jumps:
+                    t_idx = np.concatenate([t for t, _ in jumps])
+                    values = np.concatenate([v for _, v in jumps])
+                    for jv in values[np.argsort(t_idx, kind="stable")]:
+                        recent.append(jv)
             profile["merge_s"] += time.perf_counter() - tm
-            since_save += len(targets)
-            bar.update(len(targets))
-            frontier = sorted(nxt)
+            since_save += n_t
+            bar.update(n_t)
+            nx = np.concatenate(nxt) if nxt else np.zeros((0, 2), np.int64)
+            frontier = nx[np.lexsort((nx[:, 1], nx[:, 0]))] if nx.shape[0] else nx
             if checkpoint is not None and since_save >= settings.save_every:
                 state.meta["recent_jumps"] = list(recent)
                 checkpoint(state)

@@ -26,9 +26,10 @@ from .boundaries import BoundarySettings, Crossing, locate_all, locate_crossing,
 
 __all__ = ["default_workers", "parallel_locate", "crossing_cost"]
 
-#: relative cost of locating a crossing of each kind (measured on the 200 x 200 spatial JS map: a fold or seam
-#: bisection solves ~10 points, half of them failing beyond the fold; a regula falsi ~5 converging ones)
-_KIND_COST = {"fold": 4.0, "seam": 4.0, "strain": 1.5, "stability": 1.0, "type1": 1.0}
+#: relative cost of locating a crossing of each kind, measured on the 200 x 200 spatial JS map (one process, load
+#: average ~3): stability 10.4 ms, type1 9.8 ms, seam 29.5 ms, fold 51.4 ms per crossing (the bisections beyond a
+#: fold solve more points, and half of them fail). No strain crossings there: taken as a regula falsi.
+_KIND_COST = {"fold": 5.0, "seam": 3.0, "strain": 1.0, "stability": 1.0, "type1": 1.0}
 
 
 def default_workers() -> int:
