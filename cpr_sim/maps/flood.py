@@ -699,6 +699,20 @@ def _solve_chunk(model_ref, rules: _LevelRules, tasks: _Tasks) -> _Results:
     return _solve_tasks(shared(model_ref), rules, tasks)
 
 
+def _balanced_chunks(order: np.ndarray, cost: np.ndarray, n_chunks: int) -> list[np.ndarray]:
+    """Split the task indices ``order`` (costly first, estimated ``cost``) into ``n_chunks`` chunks of about the
+    same estimated cost (each task to the chunk with the least so far): for executors with a large overhead
+    per task (a Dask cluster), few chunks per level."""
+    n_chunks = max(1, min(int(n_chunks), order.size))
+    load = np.zeros(n_chunks)
+    members: list[list[int]] = [[] for _ in range(n_chunks)]
+    for t, c in zip(order.tolist(), cost.tolist()):
+        k = int(np.argmin(load))
+        members[k].append(t)
+        load[k] += c
+    return [np.array(m, dtype=np.int64) for m in members if m]
+
+
 def _guided_chunks(order: np.ndarray, n_procs: int) -> list[np.ndarray]:
     """Split the task indices ``order`` (costly first) for ``n_procs`` processes in chunks that shrink as the
     level proceeds (guided scheduling: size = remaining / (2 n_procs), at least 2), so the processes finish
@@ -920,8 +934,10 @@ def _subset(tasks: _Tasks, idx: np.ndarray) -> _Tasks:
                   tasks.cand_lam[sel], tasks.pred_z[sel], tasks.pred_lam[sel], tasks.cand_n_neg[sel])
 
 
-def _cost_order(state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.ndarray, level: int) -> np.ndarray:
-    """Task indices, the probably costly ones first (longest-first scheduling of a level).
+def _cost_order(state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.ndarray,
+                level: int) -> tuple[np.ndarray, np.ndarray]:
+    """Task indices, the probably costly ones first (longest-first scheduling of a level), and their estimated
+    costs (units of one regular node).
 
     A target is probably costly when a neighbour of it already failed (no solution, a branch jump: the
     failing solves beyond a fold cost ~10-50 warm solves) or when its candidates are several. Ties in a
@@ -940,7 +956,8 @@ def _cost_order(state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.nda
         bad |= (r == StopReason.NO_SOLUTION) | (r == StopReason.BRANCH_JUMP)
     cost = 1.0 + np.diff(tasks.start) + 20.0 * bad
     perm = np.random.default_rng(level).permutation(n_t)
-    return perm[np.argsort(-cost[perm], kind="stable")]
+    order = perm[np.argsort(-cost[perm], kind="stable")]
+    return order, cost[order]
 
 
 def _merge(state: FloodState, claims: _Claims, idx: np.ndarray, res: _Results, merged: np.ndarray,
@@ -996,7 +1013,11 @@ def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Cla
         profile["levels_in_process"] += 1
         return [(np.arange(n_t), res)]
     t0 = time.perf_counter()
-    chunks = _guided_chunks(_cost_order(state, tasks, claims.cands, claims.tij, level), pool.size)
+    order, cost = _cost_order(state, tasks, claims.cands, claims.tij, level)
+    # local processes take guided chunks as they finish (~0.3 ms per chunk); a Dask task costs milliseconds
+    # of scheduling and round trips, so there a level is cut into two chunks of equal estimated cost per worker
+    chunks = (_balanced_chunks(order, cost, 2 * pool.size) if pool.client is not None
+              else _guided_chunks(order, pool.size))
     items = [(model_ref, rules, _subset(tasks, idx)) for idx in chunks]
     profile["schedule_s"] += time.perf_counter() - t0
     tw = time.perf_counter()

@@ -15,8 +15,9 @@ vector and tables of the same shapes), stacked along a leading leg axis; see
 
 Backtracked trial points of the line search are evaluated to first order
 only (gradient, constraints and their Jacobian, bitwise the same as at
-second order, about a third of the cost); the Hessian is assembled at the
-full step and at the point finally accepted. The iterates are the same as
+second order, about a third of the cost), and so is the full step after an
+iteration that had to backtrack; the Hessian is assembled at the full step
+otherwise and at the point finally accepted. The iterates are the same as
 with a second-order evaluation everywhere: only the failing solves beyond a
 fold, which backtrack at almost every iteration, get cheaper.
 
@@ -230,6 +231,7 @@ def newton_core(planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt
         return z, lam, _NON_FINITE, 0, hist, nh, energy, grad, H, phi, dphi, Wz, J
     dz = np.zeros(nu)
     dl = np.zeros(nc)
+    backtracked = False
     for it in range(1, max_iterations + 1):
         if r_norm < tol:
             return z, lam, _SUCCESS, it - 1, hist, nh, energy, grad, H, phi, dphi, Wz, J
@@ -253,8 +255,9 @@ def newton_core(planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt
             for c in range(nc):
                 if abs(lt[c]) < _TINY:
                     lt[c] = 0.0
-            # the full step at second order (it is accepted almost always); backtracked points at first order
-            order = 2 if t == 1.0 else 1
+            # the full step at second order (it is accepted almost always), unless the last iteration had to
+            # backtrack (then this one probably does too: a failing solve); backtracked points at first order
+            order = 2 if (t == 1.0 and not backtracked) else 1
             energy_t = assemble_order(order, planar, zt, lt, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1,
                                       pt2, pt3, st0, st1, sh, length, snap, snap_f, pidx, mass, com, g, fp, grad_t,
                                       H_t, phi_t, dphi_t, Wz_t)
@@ -272,12 +275,13 @@ def newton_core(planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt
                 if not ok:
                     return z, lam, _NON_FINITE, it, hist, nh, energy, grad, H, phi, dphi, Wz, J
                 break  # accept a small step; the iteration limit guards the loop
-        if t != 1.0:   # accepted a backtracked point: its Hessian and Jacobian
+        if t != 1.0 or backtracked:   # the accepted point was evaluated to first order: its Hessian and Jacobian
             energy_t = assemble_order(2, planar, zt, lt, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2,
                                       pt3, st0, st1, sh, length, snap, snap_f, pidx, mass, com, g, fp, grad_t, H_t,
                                       phi_t, dphi_t, Wz_t)
             _scaled_system(grad_t, H_t, phi_t, dphi_t, lt, x0, x1, unknown_z, sz, slam, grad_rows, con_rows, F_t,
                            J_t)
+        backtracked = t != 1.0
         z, lam, energy = zt, lt, energy_t
         grad, grad_t = grad_t, grad
         H, H_t = H_t, H
