@@ -5,7 +5,9 @@
   mean "all cores" and ``-2`` does not mean "serial").
 * :data:`START_METHOD` = ``"spawn"``: a worker forked from a process whose
   threads (numba, OpenBLAS, Exudyn, a test runner) hold locks can deadlock
-  (the validation's video task hung in EGL set-up that way).
+  (the validation's video task hung in EGL set-up that way). The one
+  exception forks from a fork server, a fresh single-threaded interpreter
+  that only imported a given module (:func:`warm_context`).
 * :func:`worker_init`: every worker process uses one BLAS thread (the
   matrices are small and every core already runs a worker; OpenBLAS
   threading made the Exudyn eigenvalue solves ~100x slower on 2 cores) and
@@ -36,6 +38,7 @@ import pickle
 import shutil
 import signal
 import tempfile
+import threading
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from concurrent.futures import Executor, FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -44,7 +47,7 @@ from typing import Any
 
 __all__ = ["START_METHOD", "available_cores", "worker_count", "one_blas_thread", "worker_init", "process_pool",
            "terminate_pool",
-           "map_tasks", "WorkerDied", "SchedulerError", "connect_scheduler", "WorkerPool", "shared"]
+           "map_tasks", "WorkerDied", "SchedulerError", "connect_scheduler", "WorkerPool", "shared", "warm_context"]
 
 START_METHOD = "spawn"
 
@@ -101,11 +104,27 @@ def worker_init(initializer: Callable[..., None] | None = None, *initargs: Any) 
 
 
 def process_pool(workers: int, initializer: Callable[..., None] | None = None,
-                 initargs: Sequence[Any] = ()) -> ProcessPoolExecutor:
-    """A process pool with :data:`START_METHOD` and :func:`worker_init` (plus ``initializer``)."""
-    ctx = multiprocessing.get_context(START_METHOD)
+                 initargs: Sequence[Any] = (), *, context=None) -> ProcessPoolExecutor:
+    """A process pool with :data:`START_METHOD` (or the multiprocessing ``context`` given) and
+    :func:`worker_init` (plus ``initializer``)."""
+    ctx = context if context is not None else multiprocessing.get_context(START_METHOD)
     return ProcessPoolExecutor(max_workers=int(workers), mp_context=ctx, initializer=worker_init,
                                initargs=(initializer, *initargs))
+
+
+def warm_context(module: str):
+    """A multiprocessing context whose processes start with ``module`` already imported, or None.
+
+    A fork server (a fresh, single-threaded interpreter: none of the caller's threads or locks) imports
+    ``module`` once, e.g. one that loads compiled kernels at import, and forks every worker from itself, so
+    the workers start in milliseconds instead of importing and loading for seconds each. None where fork
+    servers do not exist (Windows): use :data:`START_METHOD` and warm each worker instead.
+    """
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return None
+    ctx = multiprocessing.get_context("forkserver")
+    ctx.set_forkserver_preload([module])
+    return ctx
 
 
 def terminate_pool(pool: Executor) -> None:
@@ -253,31 +272,45 @@ class WorkerPool:
     """Workers kept for several rounds of :func:`map_tasks`: local processes, or a Dask cluster.
 
     ``WorkerPool(n)``: ``n`` local processes (:func:`process_pool`; ``n = 1``: this process, no pool).
-    ``WorkerPool(client=c)``: the workers of the ``dask.distributed.Client`` ``c``. ``warm``: a function
-    (picklable, no arguments) every local worker runs at once, e.g. to load compiled kernels while the
-    caller still works alone. :meth:`share` sends a read-only object to every worker once; tasks take the
-    returned reference as an argument and read the object with :func:`shared`. A context manager (closes,
-    or on an exception terminates, the local processes).
+    ``WorkerPool(client=c)``: the workers of the ``dask.distributed.Client`` ``c``. Local workers start at
+    once, from a thread, so the caller goes on working meanwhile (:meth:`ready` tells when they can take
+    tasks): forked from a fork server that imported ``warm_module`` (:func:`warm_context`), or, where there
+    is none, spawned and each running ``warm`` (a picklable function without arguments), e.g. to load
+    compiled kernels. :meth:`share` sends a read-only object to every worker once; tasks take the returned
+    reference as an argument and read the object with :func:`shared`. A context manager (closes, or on an
+    exception terminates, the local processes).
     """
 
-    def __init__(self, workers: int = 1, *, client: Any = None, warm: Callable[[], Any] | None = None) -> None:
+    def __init__(self, workers: int = 1, *, client: Any = None, warm: Callable[[], Any] | None = None,
+                 warm_module: str | None = None) -> None:
         self.client = client
         self._dir: str | None = None
         self._warming: list = []
+        self._starter: threading.Thread | None = None
+        self._local = None
         if client is not None:
             self.size = max(1, len(client.scheduler_info().get("workers", {})))
             self.executor: Executor | str = client.get_executor(pure=False)
-            self._local = None
         elif int(workers) > 1:
             self.size = int(workers)
-            self._local = process_pool(self.size)
+            ctx = warm_context(warm_module) if warm_module is not None else None
+            self._local = process_pool(self.size, context=ctx)
             self.executor = self._local
-            # spawn every process now (they start on demand otherwise) and let each run ``warm``
-            self._warming = [self._local.submit(_warm, warm) for _ in range(self.size)]
+            # start every process now (they start on demand otherwise), from a thread: the fork server's first
+            # start waits for its import, and spawned workers take seconds each
+            task = None if ctx is not None else warm
+            self._starter = threading.Thread(target=self._start, args=(task,), daemon=True,
+                                             name="cpr_sim-pool-start")
+            self._starter.start()
         else:
             self.size = 1
-            self._local = None
             self.executor = "serial"
+
+    def _start(self, warm: Callable[[], Any] | None) -> None:
+        try:
+            self._warming = [self._local.submit(_warm, warm) for _ in range(self.size)]
+        except RuntimeError:        # shut down before it started (an interrupt)
+            self._warming = []
 
     @property
     def parallel(self) -> bool:
@@ -285,9 +318,12 @@ class WorkerPool:
         return self.executor != "serial"
 
     def ready(self) -> bool:
-        """True once every local worker has started and run ``warm`` (always for a Dask cluster): until then
-        a caller with small tasks may rather do them itself than wait (the start takes seconds: imports and
-        loading the compiled kernels)."""
+        """True once every local worker has started (and run ``warm``; always for a Dask cluster): until then a
+        caller with small tasks may rather do them itself than wait."""
+        if self._starter is not None:
+            if self._starter.is_alive():
+                return False
+            self._starter = None
         if self._warming and all(f.done() for f in self._warming):
             self._warming = []
         return not self._warming
@@ -308,6 +344,7 @@ class WorkerPool:
 
     def terminate(self) -> None:
         """Stop the local processes now (an interrupt); a Dask cluster is the caller's."""
+        self._join_starter()
         if self._local is not None:
             terminate_pool(self._local)
             self._local = None
@@ -315,10 +352,16 @@ class WorkerPool:
 
     def close(self) -> None:
         """Shut the local processes down (waiting for them) and delete the shared files."""
+        self._join_starter()
         if self._local is not None:
             self._local.shutdown(wait=True)
             self._local = None
         self._cleanup()
+
+    def _join_starter(self) -> None:
+        if self._starter is not None:
+            self._starter.join()
+            self._starter = None
 
     def _cleanup(self) -> None:
         if self._dir is not None:

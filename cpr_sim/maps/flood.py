@@ -540,6 +540,7 @@ class _Results(NamedTuple):
     values: np.ndarray          # (T, len(VALUE_FIELDS))
     jump: np.ndarray            # (T,) shape change if it joins the running median, else NaN
     seconds: float
+    node_seconds: np.ndarray    # (T,) the time each target took
 
 
 class _Solved(NamedTuple):
@@ -683,15 +684,18 @@ def _solve_tasks(model: CprModel, rules: _LevelRules, tasks: _Tasks) -> _Results
     tangent = np.full((n_t, n_z + n_c, 2), np.nan)
     values = np.tile(_FILL_ROW, (n_t, 1))
     jump = np.full(n_t, np.nan)
+    node_seconds = np.zeros(n_t)
     for t in range(n_t):
+        ts = time.perf_counter()
         pos, why, bad, sol, jv = _solve_target(kern, tasks.points[t], tasks, t, rules)
+        node_seconds[t] = time.perf_counter() - ts
         used[t], reason[t] = pos, why
         failed[int(tasks.start[t]) + np.asarray(bad, dtype=np.int64)] = True
         if sol is not None:
             z[t], lam[t], values[t], jump[t] = sol.z, sol.lam, sol.row, jv
             if sol.tangent is not None:
                 tangent[t] = sol.tangent
-    return _Results(used, reason, failed, z, lam, tangent, values, jump, time.perf_counter() - t0)
+    return _Results(used, reason, failed, z, lam, tangent, values, jump, time.perf_counter() - t0, node_seconds)
 
 
 def _solve_chunk(model_ref, rules: _LevelRules, tasks: _Tasks) -> _Results:
@@ -699,31 +703,26 @@ def _solve_chunk(model_ref, rules: _LevelRules, tasks: _Tasks) -> _Results:
     return _solve_tasks(shared(model_ref), rules, tasks)
 
 
-def _balanced_chunks(order: np.ndarray, cost: np.ndarray, n_chunks: int) -> list[np.ndarray]:
-    """Split the task indices ``order`` (costly first, estimated ``cost``) into ``n_chunks`` chunks of about the
-    same estimated cost (each task to the chunk with the least so far): for executors with a large overhead
-    per task (a Dask cluster), few chunks per level."""
-    n_chunks = max(1, min(int(n_chunks), order.size))
-    load = np.zeros(n_chunks)
-    members: list[list[int]] = [[] for _ in range(n_chunks)]
-    for t, c in zip(order.tolist(), cost.tolist()):
-        k = int(np.argmin(load))
-        members[k].append(t)
-        load[k] += c
-    return [np.array(m, dtype=np.int64) for m in members if m]
+def _chunks(n: int, n_procs: int, salt: int, dask: bool) -> tuple[np.ndarray, np.ndarray]:
+    """How a level's n tasks go to ``n_procs`` processes: (an order of the task indices, chunk boundaries in it).
 
+    Shuffled (a fixed permutation per level, so that the costly nodes next to a fold do not share a chunk), in
+    chunks that shrink as the level proceeds (guided scheduling: size = remaining / (2 n_procs), at least 2),
+    so the processes finish together; on a Dask cluster (milliseconds of scheduling and round trips per task)
+    one interleaved chunk per worker.
 
-def _guided_chunks(order: np.ndarray, n_procs: int) -> list[np.ndarray]:
-    """Split the task indices ``order`` (costly first) for ``n_procs`` processes in chunks that shrink as the
-    level proceeds (guided scheduling: size = remaining / (2 n_procs), at least 2), so the processes finish
-    together."""
-    n = order.size
-    out, pos = [], 0
+    Simulated from the node times of a 1-process 200 x 200 spatial JS flood (``benchmarks/sim_flood_schedule.py``)
+    with the measured 0.33 ms per local chunk: guided chunks of shuffled nodes keep 2 processes 96 % busy in
+    the levels they solve (slowest first: 90 %, one interleaved chunk per process: 94 %); with 7 ms per chunk
+    (Dask) one interleaved chunk per worker does best (88 %; guided: 67 %)."""
+    if dask:
+        parts = [np.arange(k, n, n_procs) for k in range(min(n_procs, n))]
+        return np.concatenate(parts), np.r_[0, np.cumsum([p.size for p in parts])]
+    bounds, pos = [0], 0
     while pos < n:
-        size = max(2, -(-(n - pos) // (2 * n_procs)))
-        out.append(order[pos:pos + size])
-        pos += size
-    return out
+        pos += min(n - pos, max(2, -(-(n - pos) // (2 * n_procs))))
+        bounds.append(pos)
+    return np.random.default_rng(salt).permutation(n), np.array(bounds)
 
 
 @contextlib.contextmanager
@@ -767,10 +766,11 @@ def warm_worker() -> None:
 
 
 def flood_pool(workers: int, *, client=None) -> WorkerPool:
-    """Workers for :func:`flood` (``pool=``), :func:`mark_seams` and the boundaries: a
-    :class:`~cpr_sim.parallel.WorkerPool` of ``workers`` processes (or a Dask ``client``'s workers) that load
-    the kernels at once."""
-    return WorkerPool(workers, client=client, warm=warm_worker)
+    """Workers for :func:`flood` (``pool=``) and the boundaries: a :class:`~cpr_sim.parallel.WorkerPool` of
+    ``workers`` processes (or a Dask ``client``'s workers) that start with the kernels loaded: forked from a
+    fork server that imported :mod:`cpr_sim.maps.warm_kernels` (or, without fork servers, each running
+    :func:`warm_worker`)."""
+    return WorkerPool(workers, client=client, warm=warm_worker, warm_module="cpr_sim.maps.warm_kernels")
 
 
 def _start(model: CprModel, grid: Grid, seed, state: FloodState | None, settings: FloodSettings) -> FloodState:
@@ -934,30 +934,19 @@ def _subset(tasks: _Tasks, idx: np.ndarray) -> _Tasks:
                   tasks.cand_lam[sel], tasks.pred_z[sel], tasks.pred_lam[sel], tasks.cand_n_neg[sel])
 
 
-def _cost_order(state: FloodState, tasks: _Tasks, cands: np.ndarray, tij: np.ndarray,
-                level: int) -> tuple[np.ndarray, np.ndarray]:
-    """Task indices, the probably costly ones first (longest-first scheduling of a level), and their estimated
-    costs (units of one regular node).
+def _slice(tasks: _Tasks, a: int, b: int) -> _Tasks:
+    """The targets a..b-1 of ``tasks`` (views: a chunk pickles only its own rows)."""
+    c0, c1 = int(tasks.start[a]), int(tasks.start[b])
+    return _Tasks(tasks.points[a:b], tasks.start[a:b + 1] - c0, tasks.cand_points[c0:c1], tasks.cand_z[c0:c1],
+                  tasks.cand_lam[c0:c1], tasks.pred_z[c0:c1], tasks.pred_lam[c0:c1], tasks.cand_n_neg[c0:c1])
 
-    A target is probably costly when a neighbour of it already failed (no solution, a branch jump: the
-    failing solves beyond a fold cost ~10-50 warm solves) or when its candidates are several. Ties in a
-    fixed shuffled order (per level), so that the costly nodes along a fold do not share a chunk.
-    """
-    a = state.arrays
-    n_t = tasks.points.shape[0]
-    owner = np.repeat(np.arange(n_t), np.diff(tasks.start))
-    bad = np.zeros(n_t, bool)
-    np.logical_or.at(bad, owner, a["failed"][cands[:, 0], cands[:, 1]] != 0)
-    n0, n1 = state.grid.shape
-    reason = a["reason"]
-    for di, dj in NEIGHBOURS:
-        ii, jj = np.clip(tij[:, 0] + di, 0, n0 - 1), np.clip(tij[:, 1] + dj, 0, n1 - 1)
-        r = reason[ii, jj]
-        bad |= (r == StopReason.NO_SOLUTION) | (r == StopReason.BRANCH_JUMP)
-    cost = 1.0 + np.diff(tasks.start) + 20.0 * bad
-    perm = np.random.default_rng(level).permutation(n_t)
-    order = perm[np.argsort(-cost[perm], kind="stable")]
-    return order, cost[order]
+
+def _joined(results: list[_Results]) -> _Results:
+    """The chunks' results of a level as one :class:`_Results` (in chunk order)."""
+    if len(results) == 1:
+        return results[0]
+    return _Results(*(np.concatenate([getattr(r, f) for r in results]) for f in _Results._fields[:-2]),
+                    sum(r.seconds for r in results), np.concatenate([r.node_seconds for r in results]))
 
 
 def _merge(state: FloodState, claims: _Claims, idx: np.ndarray, res: _Results, merged: np.ndarray,
@@ -1003,8 +992,8 @@ def _merge(state: FloodState, claims: _Claims, idx: np.ndarray, res: _Results, m
 
 def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Claims, rules: _LevelRules,
                  pool: WorkerPool | None, model_ref, level: int, profile: dict) -> list[tuple[np.ndarray, _Results]]:
-    """Solve every target of a level, in this process or in ``pool`` (guided chunks, costly targets first);
-    returns (target indices, their results) per chunk, for :func:`_merge`."""
+    """Solve every target of a level, in this process or in ``pool`` (:func:`_chunks`); returns [(target
+    indices, their results)], for :func:`_merge`."""
     n_t = tasks.points.shape[0]
     # small levels, and every level while the workers still start, are solved here
     if pool is None or not pool.parallel or n_t < 16 or not pool.ready():
@@ -1013,12 +1002,9 @@ def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Cla
         profile["levels_in_process"] += 1
         return [(np.arange(n_t), res)]
     t0 = time.perf_counter()
-    order, cost = _cost_order(state, tasks, claims.cands, claims.tij, level)
-    # local processes take guided chunks as they finish (~0.3 ms per chunk); a Dask task costs milliseconds
-    # of scheduling and round trips, so there a level is cut into two chunks of equal estimated cost per worker
-    chunks = (_balanced_chunks(order, cost, 2 * pool.size) if pool.client is not None
-              else _guided_chunks(order, pool.size))
-    items = [(model_ref, rules, _subset(tasks, idx)) for idx in chunks]
+    order, bounds = _chunks(n_t, pool.size, level, pool.client is not None)
+    ordered = _subset(tasks, order)
+    items = [(model_ref, rules, _slice(ordered, int(a), int(b))) for a, b in zip(bounds[:-1], bounds[1:])]
     profile["schedule_s"] += time.perf_counter() - t0
     tw = time.perf_counter()
     results = map_tasks(_solve_chunk, items, pool.executor, star=True)
@@ -1026,8 +1012,9 @@ def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Cla
     profile["busy_s"] += busy
     profile["parallel_busy_s"] += busy
     profile["parallel_wall_s"] += time.perf_counter() - tw
-    profile["chunks"] += len(chunks)
-    return list(zip(chunks, results))
+    profile["chunks"] += len(items)
+    profile["chunk_sizes"] = np.diff(bounds).tolist()
+    return [(order, _joined(results))]
 
 
 def _undo_claims(state: FloodState, claims: _Claims | None, merged: np.ndarray | None) -> None:
@@ -1044,7 +1031,7 @@ def _undo_claims(state: FloodState, claims: _Claims | None, merged: np.ndarray |
 def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
           state: FloodState | None = None, settings: FloodSettings = FloodSettings(), workers: int = 1,
           pool: WorkerPool | None = None, checkpoint: Callable[[FloodState], None] | None = None,
-          desc: str | None = None) -> FloodState:
+          desc: str | None = None, on_level: Callable[[dict], None] | None = None) -> FloodState:
     """Breadth-first flood of ``grid`` (module docstring); returns the filled :class:`FloodState`.
 
     The flood goes level by level: every node of the current frontier (in
@@ -1060,6 +1047,10 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     a new one starts at ``seed`` (checked before any other work).
     ``checkpoint(state)`` is called after a level once ``settings.save_every``
     nodes were attempted since the last call, and at the end.
+    ``on_level(info)`` (instrumentation) is called after each level with
+    ``info`` = {"level", "targets", "chunks" (chunk sizes; [] if the level
+    was solved in this process), "wall_s", "node_seconds" (per target, in
+    target order)}.
     ``state.meta["flood_profile"]`` records where the time went (seconds
     spent building the levels' tasks, scheduling, waiting for the solves,
     merging, and the solves' own compute time summed over processes; for
@@ -1121,7 +1112,10 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
             # SIGINT/SIGTERM held back, so an interrupt drops the unfinished level (its claims are undone
             # below) and a resumed flood repeats it exactly. (Merging chunks as they finished left a
             # half-merged level whose new nodes joined the next frontier early: the resumed map differed.)
+            in_process = profile["levels_in_process"]
             parts = _solve_level(model, state, tasks, claims, rules, pool, model_ref, levels, profile)
+            in_process = profile["levels_in_process"] > in_process
+            chunk_sizes = profile.pop("chunk_sizes", [])
             tm = time.perf_counter()
             profile["solve_wall_s"] += tm - ts
             with _signals_held():
@@ -1133,6 +1127,12 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                     for jv in values[np.argsort(t_idx, kind="stable")]:
                         recent.append(jv)
             profile["merge_s"] += time.perf_counter() - tm
+            if on_level is not None:
+                secs = np.zeros(n_t)
+                for idx, res in parts:
+                    secs[idx] = res.node_seconds
+                on_level({"level": levels, "targets": n_t, "wall_s": tm - ts, "node_seconds": secs,
+                          "chunks": [] if in_process else chunk_sizes})
             since_save += n_t
             bar.update(n_t)
             nx = np.concatenate(nxt) if nxt else np.zeros((0, 2), np.int64)
