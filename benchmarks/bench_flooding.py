@@ -16,11 +16,13 @@ alternating order, round after round:
   pickling time of what the levels send and receive (measured around ``map_tasks``: not a timing run).
 
 Prints medians and the ratios (per-node flood cost / reference; 1-process / 2-process time for the flood
-and the boundaries; 1-process / Dask time), with the core count and the load average before and after every
-case: on a machine shared with other jobs a 2-process speed-up measured at a load average above 1
-understates what two free cores give.
+and the boundaries; 1-process / Dask time), with the core count, the load average before and after every
+case and the share of the cores other processes took while it ran (from ``/proc/stat`` less the case's own
+CPU time): on a machine shared with other jobs a 2-process speed-up measured while others run understates
+what two free cores give, so the ratios of the round the others disturbed least are printed too, and
+``--quiet`` waits for a quiet moment before each case.
 
-    python benchmarks/bench_flooding.py [--old /work/wt_flood_old] [--rounds 3] [--out benchmarks/flooding.json]
+    python benchmarks/bench_flooding.py [--old /work/wt_flood_old] [--rounds 3] [--quiet 0.1] [--out benchmarks/flooding.json]
 """
 
 from __future__ import annotations
@@ -195,17 +197,53 @@ def _load() -> list[float]:
     return [round(v, 2) for v in os.getloadavg()]
 
 
-def _run(case: str, tree: Path, timeout_s: float) -> dict:
+def _cpu_seconds() -> tuple[float, float]:
+    """(busy CPU seconds of the whole machine since boot, of this process's finished children), Linux."""
+    with open("/proc/stat") as f:
+        v = [int(x) for x in f.readline().split()[1:]]
+    hz = os.sysconf("SC_CLK_TCK")
+    import resource
+
+    ch = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (sum(v) - v[3] - v[4]) / hz, ch.ru_utime + ch.ru_stime
+
+
+def _busy_fraction(seconds: float) -> float:
+    """Share of the machine's cores busy over the next ``seconds`` (nothing of ours runs meanwhile)."""
+    a, _ = _cpu_seconds()
+    time.sleep(seconds)
+    b, _ = _cpu_seconds()
+    return (b - a) / (seconds * os.cpu_count())
+
+
+def _wait_quiet(threshold: float, max_wait_s: float) -> float:
+    """Wait (up to ``max_wait_s``) for a 5-s window in which other processes keep less than ``threshold`` of the
+    cores busy; returns the last window's busy share."""
+    t0 = time.perf_counter()
+    busy = _busy_fraction(5.0)
+    while busy > threshold and time.perf_counter() - t0 < max_wait_s:
+        busy = _busy_fraction(5.0)
+    return busy
+
+
+def _run(case: str, tree: Path, timeout_s: float, quiet: float | None, quiet_wait_s: float) -> dict:
     env = {**os.environ, "PYTHONPATH": str(tree)}
+    idle_share = _wait_quiet(quiet, quiet_wait_s) if quiet is not None else None
     before = _load()
+    busy0, ours0 = _cpu_seconds()
     t = time.perf_counter()
     p = subprocess.run([sys.executable, str(HERE), "--case", case], env=env, capture_output=True, text=True,
                        timeout=timeout_s)
+    wall = time.perf_counter() - t
+    busy1, ours1 = _cpu_seconds()
     if p.returncode != 0:
         raise RuntimeError(f"case {case} ({tree}) failed:\n{p.stderr[-3000:]}")
     out = json.loads(p.stdout.strip().splitlines()[-1])
-    out.update(tree=str(tree), load_before=before, load_after=_load(), wall_s=time.perf_counter() - t,
-               started=time.strftime("%H:%M:%S"))
+    # CPU the other processes on the machine took while the case ran, as a share of all cores (the case's own
+    # CPU time is that of the finished subprocess and its waited-for workers)
+    others = max(0.0, (busy1 - busy0) - (ours1 - ours0)) / (wall * os.cpu_count())
+    out.update(tree=str(tree), load_before=before, load_after=_load(), wall_s=wall, cpu_s=ours1 - ours0,
+               others_share=others, busy_before_share=idle_share, started=time.strftime("%H:%M:%S"))
     return out
 
 
@@ -229,6 +267,14 @@ def _summary(results: dict) -> dict:
             for other in ("2proc", "dask2"):
                 v = s[f"{what}_{other}_s"]
                 s[f"{what}_speedup_{other}"] = one / v if one and v else None
+        # the round whose 1- and 2-process runs shared the machine least with other processes
+        pairs = [(max(a["others_share"], b["others_share"]), a, b) for a, b in zip(node, map2)]
+        if pairs:
+            share, a, b = min(pairs, key=lambda x: x[0])
+            s["quietest_round"] = {"others_share_max": share, "flood_speedup_2proc": a["flood_s"] / b["flood_s"],
+                                   "boundaries_speedup_2proc": a["boundaries_s"] / b["boundaries_s"],
+                                   "flood_1proc_s": a["flood_s"], "flood_2proc_s": b["flood_s"],
+                                   "boundaries_1proc_s": a["boundaries_s"], "boundaries_2proc_s": b["boundaries_s"]}
         out[code] = s
     if "new" in out and "old" in out:
         out["new_vs_old"] = {k: (out["old"][k] / out["new"][k]) if out["old"].get(k) and out["new"].get(k) else None
@@ -248,6 +294,10 @@ def main(argv=None) -> int:
     p.add_argument("--cases", nargs="+", default=["node", "map2", "dask2"], choices=["node", "map2", "dask2"])
     p.add_argument("--no-levels", action="store_true", help="skip the (untimed) level and pickling profile")
     p.add_argument("--timeout", type=float, default=1800.0, help="seconds per case (default 1800)")
+    p.add_argument("--quiet", type=float, default=None, metavar="SHARE",
+                   help="before each case wait for a 5-s window in which other processes keep less than SHARE of "
+                        "the cores busy (e.g. 0.1), at most --quiet-wait seconds")
+    p.add_argument("--quiet-wait", type=float, default=600.0, metavar="S")
     p.add_argument("--out", type=Path, default=HERE.with_name("flooding.json"))
     args = p.parse_args(argv)
     if args.case:
@@ -265,17 +315,18 @@ def main(argv=None) -> int:
             for code in order:
                 if case == "dask2" and code != "new":
                     continue
-                row = _run(case, trees[code], args.timeout)
+                row = _run(case, trees[code], args.timeout, args.quiet, args.quiet_wait)
                 results[code].setdefault(case, []).append(row)
                 extra = (f"per node {row['per_node_ms']:.3f} ms = {row['per_node_over_reference']:.2f} x "
                          f"(warm solve {row['warm_solve_ms']:.3f} + measures {row['measures_ms']:.3f} ms)"
                          if case == "node" else "")
                 print(f"round {r + 1} {case:6s} {code}: flood {row['flood_s']:6.1f} s, seams "
                       f"{_fmt(row.get('seam_check_s'), '.1f')} s, boundaries {_fmt(row.get('boundaries_s'), '.1f')} s"
-                      f"  {extra}  load {row['load_before']} -> {row['load_after']}", flush=True)
+                      f"  {extra}  load {row['load_before']} -> {row['load_after']}, other processes "
+                      f"{100 * row['others_share']:.0f} % of the cores", flush=True)
     levels = None
     if not args.no_levels:
-        levels = _run("levels", trees["new"], args.timeout)
+        levels = _run("levels", trees["new"], args.timeout, args.quiet, args.quiet_wait)
         prof, ipc = levels["flood_profile"], levels["ipc"]
         print(f"levels (new, 2 processes, untimed): {prof['levels']} levels (median {prof['median_level']:.0f} "
               f"nodes, largest {prof['largest_level']}), {prof['levels_in_process']} solved in the parent, "
@@ -293,6 +344,13 @@ def main(argv=None) -> int:
               f"{_fmt(s['boundaries_1proc_s'], '.1f')} s, 2 proc {_fmt(s['boundaries_2proc_s'], '.1f')} s "
               f"({_fmt(s['boundaries_speedup_2proc'])} x), Dask 2 {_fmt(s['boundaries_dask2_s'], '.1f')} s "
               f"({_fmt(s['boundaries_speedup_dask2'])} x)", flush=True)
+    for code in trees:
+        q = summary[code].get("quietest_round")
+        if q:
+            print(f"{code}, quietest round (other processes at most {100 * q['others_share_max']:.0f} % of the cores): "
+                  f"flood {q['flood_1proc_s']:.1f} / {q['flood_2proc_s']:.1f} s = {q['flood_speedup_2proc']:.2f} x, "
+                  f"boundaries {q['boundaries_1proc_s']:.1f} / {q['boundaries_2proc_s']:.1f} s = "
+                  f"{q['boundaries_speedup_2proc']:.2f} x")
     if "new_vs_old" in summary:
         print("old / new time: " + ", ".join(f"{k} {_fmt(v)}" for k, v in summary["new_vs_old"].items()))
     args.out.write_text(json.dumps({"command": " ".join([Path(sys.executable).name, *sys.argv]),
