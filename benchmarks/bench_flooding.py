@@ -17,8 +17,8 @@ alternating order, round after round:
 
 Prints medians and the ratios (per-node flood cost / reference; 1-process / 2-process time for the flood
 and the boundaries; 1-process / Dask time), with the core count, the load average before and after every
-case and the share of the cores other processes took while it ran (from ``/proc/stat`` less the case's own
-CPU time): on a machine shared with other jobs a 2-process speed-up measured while others run understates
+case and the share of the cores other processes took while it ran (the machine's busy time from
+``/proc/stat`` less the CPU time of the case's processes, which run in a session of their own): on a machine shared with other jobs a 2-process speed-up measured while others run understates
 what two free cores give, so the ratios of the round the others disturbed least are printed too, and
 ``--quiet`` waits for a quiet moment before each case.
 
@@ -197,23 +197,34 @@ def _load() -> list[float]:
     return [round(v, 2) for v in os.getloadavg()]
 
 
-def _cpu_seconds() -> tuple[float, float]:
-    """(busy CPU seconds of the whole machine since boot, of this process's finished children), Linux."""
+def _machine_busy_seconds() -> float:
+    """Busy CPU seconds of the whole machine since boot (Linux ``/proc/stat``)."""
     with open("/proc/stat") as f:
         v = [int(x) for x in f.readline().split()[1:]]
-    hz = os.sysconf("SC_CLK_TCK")
-    import resource
+    return (sum(v) - v[3] - v[4]) / os.sysconf("SC_CLK_TCK")
 
-    ch = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return (sum(v) - v[3] - v[4]) / hz, ch.ru_utime + ch.ru_stime
+
+def _session_cpu(sid: int, seen: dict[int, float]) -> None:
+    """Record the CPU seconds so far of every process in session ``sid`` (the case and the workers it started,
+    also those forked by a fork server) in ``seen`` (pid -> seconds)."""
+    hz = os.sysconf("SC_CLK_TCK")
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid:              # field 6 of stat: the session id
+            seen[int(d)] = (int(fields[11]) + int(fields[12])) / hz      # utime + stime
 
 
 def _busy_fraction(seconds: float) -> float:
     """Share of the machine's cores busy over the next ``seconds`` (nothing of ours runs meanwhile)."""
-    a, _ = _cpu_seconds()
+    a = _machine_busy_seconds()
     time.sleep(seconds)
-    b, _ = _cpu_seconds()
-    return (b - a) / (seconds * os.cpu_count())
+    return (_machine_busy_seconds() - a) / (seconds * os.cpu_count())
 
 
 def _wait_quiet(threshold: float, max_wait_s: float) -> float:
@@ -230,19 +241,27 @@ def _run(case: str, tree: Path, timeout_s: float, quiet: float | None, quiet_wai
     env = {**os.environ, "PYTHONPATH": str(tree)}
     idle_share = _wait_quiet(quiet, quiet_wait_s) if quiet is not None else None
     before = _load()
-    busy0, ours0 = _cpu_seconds()
+    busy0 = _machine_busy_seconds()
     t = time.perf_counter()
-    p = subprocess.run([sys.executable, str(HERE), "--case", case], env=env, capture_output=True, text=True,
-                       timeout=timeout_s)
+    # its own session, so that the CPU time of the case and of every worker it starts can be told apart from
+    # that of the other processes on the machine
+    p = subprocess.Popen([sys.executable, str(HERE), "--case", case], env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    seen: dict[int, float] = {}
+    while p.poll() is None:
+        _session_cpu(p.pid, seen)
+        if time.perf_counter() - t > timeout_s:
+            p.kill()
+        time.sleep(0.25)
+    stdout, stderr = p.communicate()
     wall = time.perf_counter() - t
-    busy1, ours1 = _cpu_seconds()
+    busy1 = _machine_busy_seconds()
     if p.returncode != 0:
-        raise RuntimeError(f"case {case} ({tree}) failed:\n{p.stderr[-3000:]}")
-    out = json.loads(p.stdout.strip().splitlines()[-1])
-    # CPU the other processes on the machine took while the case ran, as a share of all cores (the case's own
-    # CPU time is that of the finished subprocess and its waited-for workers)
-    others = max(0.0, (busy1 - busy0) - (ours1 - ours0)) / (wall * os.cpu_count())
-    out.update(tree=str(tree), load_before=before, load_after=_load(), wall_s=wall, cpu_s=ours1 - ours0,
+        raise RuntimeError(f"case {case} ({tree}) failed:\n{stderr[-3000:]}")
+    out = json.loads(stdout.strip().splitlines()[-1])
+    ours = sum(seen.values())        # (a process's last 0.25 s before it ended may be missed)
+    others = max(0.0, (busy1 - busy0) - ours) / (wall * os.cpu_count())
+    out.update(tree=str(tree), load_before=before, load_after=_load(), wall_s=wall, cpu_s=ours,
                others_share=others, busy_before_share=idle_share, started=time.strftime("%H:%M:%S"))
     return out
 

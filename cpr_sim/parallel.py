@@ -272,11 +272,11 @@ class WorkerPool:
     """Workers kept for several rounds of :func:`map_tasks`: local processes, or a Dask cluster.
 
     ``WorkerPool(n)``: ``n`` local processes (:func:`process_pool`; ``n = 1``: this process, no pool).
-    ``WorkerPool(client=c)``: the workers of the ``dask.distributed.Client`` ``c``. Local workers start at
-    once, from a thread, so the caller goes on working meanwhile (:meth:`ready` tells when they can take
+    ``WorkerPool(client=c)``: the workers of the ``dask.distributed.Client`` ``c``, each running ``warm`` (a
+    picklable function without arguments, e.g. one that loads compiled kernels) at once. Local workers start
+    at once, from a thread, so the caller goes on working meanwhile (:meth:`ready` tells when they can take
     tasks): forked from a fork server that imported ``warm_module`` (:func:`warm_context`), or, where there
-    is none, spawned and each running ``warm`` (a picklable function without arguments), e.g. to load
-    compiled kernels. :meth:`share` sends a read-only object to every worker once; tasks take the returned
+    is none, spawned and each running ``warm``. :meth:`share` sends a read-only object to every worker once; tasks take the returned
     reference as an argument and read the object with :func:`shared`. A context manager (closes, or on an
     exception terminates, the local processes).
     """
@@ -289,8 +289,12 @@ class WorkerPool:
         self._starter: threading.Thread | None = None
         self._local = None
         if client is not None:
-            self.size = max(1, len(client.scheduler_info().get("workers", {})))
+            addresses = list(client.scheduler_info().get("workers", {}))
+            self.size = max(1, len(addresses))
             self.executor: Executor | str = client.get_executor(pure=False)
+            if warm is not None:      # each worker loads what it needs now, not in the middle of the first round
+                self._warming = [client.submit(_warm, warm, pure=False, workers=[a], allow_other_workers=False)
+                                 for a in addresses]
         elif int(workers) > 1:
             self.size = int(workers)
             ctx = warm_context(warm_module) if warm_module is not None else None
@@ -318,8 +322,8 @@ class WorkerPool:
         return self.executor != "serial"
 
     def ready(self) -> bool:
-        """True once every local worker has started (and run ``warm``; always for a Dask cluster): until then a
-        caller with small tasks may rather do them itself than wait."""
+        """True once every worker has started (and run ``warm``): until then a caller with small tasks may rather
+        do them itself than wait."""
         if self._starter is not None:
             if self._starter.is_alive():
                 return False
