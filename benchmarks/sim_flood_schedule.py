@@ -8,6 +8,12 @@ chunking rules compared when the flood's was chosen. Free of machine load: only 
 (on one process), the schedule is exact arithmetic.
 
     python benchmarks/sim_flood_schedule.py [--grid 200] [--processes 2] [--save times.npz | --load times.npz]
+    python benchmarks/sim_flood_schedule.py --pool     # what a chunk and a pool start cost (the overheads above)
+
+``--pool`` measures, instead: the round-trip cost of a chunk (a 20 kB array there and back, 14 per round as in
+a level, 50 rounds) for local worker processes and for a local Dask cluster of two one-thread workers, and
+how long a flood pool takes to be ready: forked from its fork server, and (for comparison) spawned workers
+that each import and load the kernels.
 """
 
 from __future__ import annotations
@@ -64,6 +70,48 @@ RULES = {
 }
 
 
+def _double(a):
+    return a * 2
+
+
+def measure_pool(n_procs: int) -> None:
+    from cpr_sim.maps.flood import flood_pool, warm_worker
+    from cpr_sim.parallel import WorkerPool, map_tasks
+
+    arr = np.random.default_rng(0).random(20000 // 8)
+    with WorkerPool(n_procs) as pool:
+        map_tasks(_double, [(arr,)] * 4, pool.executor, star=True)
+        t = time.perf_counter()
+        for _ in range(50):
+            map_tasks(_double, [(arr,)] * 14, pool.executor, star=True)
+        print(f"local processes: {1e3 * (time.perf_counter() - t) / (50 * 14):.2f} ms per chunk")
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=n_procs, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+            Client(c) as client:
+        client.wait_for_workers(n_procs)
+        pool = WorkerPool(client=client)
+        map_tasks(_double, [(arr,)] * 4, pool.executor, star=True)
+        t = time.perf_counter()
+        for _ in range(20):
+            map_tasks(_double, [(arr,)] * 14, pool.executor, star=True)
+        per14 = (time.perf_counter() - t) / (20 * 14)
+        t = time.perf_counter()
+        for _ in range(20):
+            map_tasks(_double, [(arr,)] * n_procs, pool.executor, star=True)
+        print(f"local Dask cluster: {1e3 * per14:.2f} ms per chunk at 14 per round, "
+              f"{1e3 * (time.perf_counter() - t) / 20:.1f} ms per round of {n_procs}")
+    for name, make in (("fork server (the flood's pool)", lambda: flood_pool(n_procs)),
+                       ("spawned, each warming itself", lambda: WorkerPool(n_procs, warm=warm_worker))):
+        t = time.perf_counter()
+        pool = make()
+        while not pool.ready():
+            time.sleep(0.01)
+        print(f"pool of {n_procs}, {name}: ready after {time.perf_counter() - t:.2f} s")
+        pool.close()
+    print(f"load average {os.getloadavg()[0]:.2f}")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--grid", type=int, default=200)
@@ -71,7 +119,11 @@ def main(argv=None) -> int:
     p.add_argument("--overhead", type=float, nargs="+", default=[0.33e-3, 7e-3], help="seconds per chunk")
     p.add_argument("--save", type=Path, default=None, help="keep the recorded node times in this .npz")
     p.add_argument("--load", type=Path, default=None, help="replay node times saved with --save")
+    p.add_argument("--pool", action="store_true", help="measure the chunk and start-up costs instead")
     args = p.parse_args(argv)
+    if args.pool:
+        measure_pool(args.processes)
+        return 0
     if args.load is not None:
         d = np.load(args.load)
         levels = [d[k] for k in sorted(d.files, key=lambda k: int(k))]
