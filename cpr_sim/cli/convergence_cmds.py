@@ -9,6 +9,9 @@ from pathlib import Path
 
 __all__ = ["register"]
 
+#: the study's quantities (kept here so that --help needs no import of the models)
+QUANTITIES = ("stable", "T2a", "TL", "T2a_linearised", "TL_linearised")
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -34,6 +37,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--robot", default=None, metavar="FILE",
                    help="robot parameter file (TOML) or packaged robot, used as given (default: the case's robot "
                         "with the case's torsion reading, with_rod_torsion in the packaged cases)")
+    p.add_argument("--models", nargs="+", default=None, metavar="MODEL", choices=("reference", "mujoco", "exudyn"),
+                   help="measure only these models' studies (default: all)")
+    p.add_argument("--quantities", nargs="+", default=None, metavar="Q", choices=QUANTITIES,
+                   help=f"measure only these quantities ({', '.join(QUANTITIES)}; the *_linearised ones are "
+                        "MuJoCo's quasi-static ramps with the linearised test) (default: all)")
     p.add_argument("--jobs", type=int, default=None, help="worker processes, >= 1 (default: all cores)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_convergence)
@@ -50,16 +58,20 @@ def _convergence(args: argparse.Namespace) -> int:
     worker_count(args.jobs)                        # a bad --jobs fails before any work
     base = ConvergenceConfig.quick() if args.quick else ConvergenceConfig()
     config = ConvergenceConfig(case=args.case, plans=base.plans)
+    if args.models or args.quantities:
+        config = config.restricted(args.models, args.quantities)    # ValueError: one line, nothing run
     load_case(config.case)                         # an unknown case fails before any work
     robot = load_robot(args.robot) if args.robot else None
     command = ("cpr-sim " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("cpr-sim")
-               else f"cpr-sim convergence --out {args.out}{' --quick' if args.quick else ''}")
+               else f"cpr-sim convergence --out {args.out}{' --quick' if args.quick else ''}"
+               + (f" --models {' '.join(args.models)}" if args.models else "")
+               + (f" --quantities {' '.join(args.quantities)}" if args.quantities else ""))
     res = run_convergence(args.out, config=config, robot=robot, jobs=args.jobs, progress=not args.quiet,
                           command=command)
     for s in res.studies:
         lim = ", ".join(f"{s.extrapolations[c].limit:.4f}" for c in s.components)
         err = "n/a" if s.default_error is None else f"{s.default_error:.4g}"
-        print(f"  {s.model:9s} {s.quantity:6s} {s.parameter:20s} limit {lim} ± {s.limit_error:.2g}; "
+        print(f"  {s.model:9s} {s.quantity:14s} {s.parameter:20s} limit {lim} ± {s.limit_error:.2g}; "
               f"default {s.default_level:g}: error {err}")
     print(f"wrote {args.out}/convergence.md, convergence.json, convergence_*.csv, convergence_*.png")
     return 0

@@ -77,16 +77,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_convergence_argument(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--convergence", type=Path, default=None, metavar="DIR",
-                   help="a cpr-sim convergence folder (or its convergence.json) for the error budget's discretisation "
-                        "parts (default: the packaged study of the default robot, used where its fingerprints match)")
+    p.add_argument("--convergence", type=Path, nargs="+", default=None, metavar="DIR",
+                   help="cpr-sim convergence folders (or their convergence.json) for the error budget's "
+                        "discretisation and model-form parts, the first that has a quantity used for it (default: "
+                        "the packaged studies of the default robot, used where their fingerprints match)")
 
 
-def _check_convergence(path: Path | None) -> None:
+def _check_convergence(paths: list[Path] | None) -> None:
     """A bad --convergence fails in one line before any work."""
-    if path is not None:
-        from ..validation.budget import load_convergence
+    from ..validation.budget import load_convergence
 
+    for path in paths or ():
         try:
             load_convergence(path)
         except (OSError, ValueError) as exc:
@@ -126,7 +127,7 @@ def _print_summary(summary: dict) -> None:
             print("  " + v.line())
 
 
-def _write_report(out: Path, command: str | None, figure_formats=(), convergence: Path | None = None) -> list[Path]:
+def _write_report(out: Path, command: str | None, figure_formats=(), convergence: list[Path] | None = None) -> list[Path]:
     import importlib.util
 
     if importlib.util.find_spec("cpr_sim.validation.report") is None:

@@ -27,12 +27,14 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["figure_convergence", "COLUMN_ORDER"]
 
 COLUMN_ORDER = ("modes", "segments_per_span", "timestep_s", "rate_deg_per_s", "elements_per_segment")
-_ROW_ORDER = ("stable", "T2a", "TL")
+_ROW_ORDER = ("stable", "T2a", "T2a_linearised", "TL", "TL_linearised")
 _XLABELS = {"modes": "reference: N_f", "segments_per_span": "MuJoCo: nodes per span",
             "timestep_s": "MuJoCo: time step (s)", "rate_deg_per_s": "MuJoCo: ramp rate (deg/s)",
             "elements_per_segment": "Exudyn: elements per span"}
 _YLABELS = {"stable": ("EE − limit (mm)", "|EE − limit| (mm)"), "T2a": ("T2a δ (deg)", "|δ − limit| (deg)"),
-            "TL": ("TL δ (deg)", "|δ − limit| (deg)")}
+            "TL": ("TL δ (deg)", "|δ − limit| (deg)"),
+            "T2a_linearised": ("T2a δ, linearised (deg)", "|δ − limit| (deg)"),
+            "TL_linearised": ("TL δ, linearised (deg)", "|δ − limit| (deg)")}
 
 
 def _axis(ax, parameter: str, levels) -> None:

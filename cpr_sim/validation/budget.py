@@ -2,30 +2,45 @@
 
 For stable points (EE position, mm), T2a and TL (e_q, motor angles, deg)
 and each engine, the measured difference from the reference model is set
-beside the parts it can be split into, each measured on its own:
+beside the parts it splits into, each measured on its own. With the
+reference at its default (D_ref), its converged limit (L_ref), the engine's
+limit (L_eng) and the engine at its default (D_eng),
 
-* **reference discretisation** — the reference model at its default N_f
-  against its converged limit (the convergence study, ``cpr-sim convergence``);
+    |D_eng − D_ref| ≤ |D_ref − L_ref| + |L_ref − L_eng| + |L_eng − D_eng|,
+
+so the parts are:
+
+* **reference discretisation** — the reference at its default N_f against
+  its converged limit (the convergence study, ``cpr-sim convergence``);
 * **engine discretisation** — the engine at its default nodes / elements per
-  span and time step against its converged limit (the same study);
-* **equivalent beam** — the reference with the equivalent-beam formula
-  (the case's torsion reading) against the reference with each chain's
-  stiffness identified on the detailed Exudyn chain (this run);
+  span and time step against its converged limit (the same study; for
+  MuJoCo's T2a/TL its quasi-static ramps with the linearised test, the
+  criterion e_q uses);
+* **model form** — the engine's converged limit against the reference's
+  (the same study): what refinement cannot remove, i.e. the equivalent beam
+  and every other modelling difference, at the study's one configuration per
+  quantity.
+
+Beside them (context, not counted):
+
+* **equivalent beam (formula − identified)** — the reference with the
+  equivalent-beam formula (the case's torsion reading) against the reference
+  with each chain's stiffness identified on the detailed Exudyn chain by end
+  moments (this run). Where the converged limits agree better than this, the
+  identification is not the chains' effective stiffness in the robot;
 * **engine against engine** — how far MuJoCo and Exudyn are apart at the
-  same configurations (this run): what the detailed models themselves
-  leave open;
+  same configurations (this run);
 * **detection method** — how far each engine's dynamic observation (snap,
   out-of-plane departure) lies past its linearised crossing (this run; the
-  goals use the linearised criterion, so this is context, not a part).
+  goals use the linearised criterion).
 
-The first three are parts of the difference (their sum bounds what they
-explain when they add); the last two are shown beside it. The convergence
-study's δ errors (deg) are converted to motor angles by √2 (a change of δ at
-fixed σ moves q by (+Δδ, −Δδ)): an upper estimate of their effect on e_q.
-A convergence study is used for a model only while its fingerprint (robot
-parameters and the model's default settings) matches the run's
-(:func:`cpr_sim.validation.convergence.model_fingerprints`); otherwise that
-part says "not measured for these inputs" and how to measure it.
+The convergence study's δ errors (deg) are converted to motor angles by √2
+(a change of δ at fixed σ moves q by (+Δδ, −Δδ)): an upper estimate of their
+effect on e_q. A convergence study is used for a model only while its
+fingerprint (robot parameters and the model's default settings) matches the
+run's (:func:`cpr_sim.validation.convergence.model_fingerprints`); several
+studies may be given (e.g. the packaged full study and a later study of
+MuJoCo's linearised ramps), the first that has a quantity is used for it.
 """
 
 from __future__ import annotations
@@ -47,7 +62,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .report.results import Results
 
 __all__ = ["BudgetTerm", "BudgetColumn", "ErrorBudget", "error_budget", "find_convergence", "load_convergence",
-           "QUANTITIES", "DISCRETISATION_PARAMETERS"]
+           "QUANTITIES", "DISCRETISATION_PARAMETERS", "PRIMARY_PARAMETER", "TERM_NAMES"]
 
 #: the budget's quantities, their unit and the convergence study's quantity name
 QUANTITIES = (("stable points", "mm", "stable"), ("T2a", "deg", "T2a"), ("TL", "deg", "TL"))
@@ -55,6 +70,11 @@ QUANTITIES = (("stable points", "mm", "stable"), ("T2a", "deg", "T2a"), ("TL", "
 #: detection's, not a discretisation of the linearised criterion)
 DISCRETISATION_PARAMETERS = {"reference": ("modes",), "mujoco": ("segments_per_span", "timestep_s"),
                              "exudyn": ("elements_per_segment",)}
+#: the parameter whose extrapolated limit is each model's converged value (the model-form part)
+PRIMARY_PARAMETER = {"reference": "modes", "mujoco": "segments_per_span", "exudyn": "elements_per_segment"}
+#: the budget's terms in the report's column order
+TERM_NAMES = ("reference discretisation", "engine discretisation", "model form", "equivalent beam (formula − identified)",
+              "engine against engine", "detection method (dynamic − linearised)")
 _NAMES = {"modes": "N_f", "segments_per_span": "nodes per span", "timestep_s": "time step",
           "elements_per_segment": "elements per span"}
 
@@ -139,54 +159,125 @@ def load_convergence(path: str | Path) -> "ConvergenceResult":
         raise ValueError(f"{p}: not a convergence study of this cpr_sim ({type(exc).__name__}: {exc})") from None
 
 
-def find_convergence(fingerprints: Mapping[str, str]) -> tuple["ConvergenceResult | None", str]:
-    """The packaged convergence study (``cpr_sim/data/convergence``) matching any of the run's model
-    ``fingerprints``, and a description of it (None and why not, if none matches)."""
+def find_convergence(fingerprints: Mapping[str, str]) -> tuple[tuple["ConvergenceResult", ...], str]:
+    """The packaged convergence studies (``cpr_sim/data/convergence``) matching any of the run's model
+    ``fingerprints``, and a description of them (() and why not, if none matches)."""
     from ..data import packaged, packaged_names
     from .convergence import ConvergenceResult
 
+    found, names = [], []
     for name in packaged_names("convergence"):
         res = ConvergenceResult.from_json(json.loads(packaged("convergence", name).read_text()))
         if any(res.fingerprints.get(m) == fp for m, fp in fingerprints.items()):
-            return res, f"the packaged convergence study {name!r} ({res.command})"
-    return None, "no packaged convergence study matches this robot and these settings"
+            found.append(res)
+            names.append(f"{name!r} ({res.command})")
+    if not found:
+        return (), "no packaged convergence study matches this robot and these settings"
+    return tuple(found), ("the packaged convergence stud" + ("y " if len(names) == 1 else "ies ") + "; ".join(names))
 
 
-def _discretisation(conv: "ConvergenceResult | None", matches: Mapping[str, bool], model: str, quantity: str,
-                    label: str) -> BudgetTerm:
+@dataclass(frozen=True)
+class _Source:
+    """A convergence study and, per model, whether it was made for the run's inputs."""
+
+    study: "ConvergenceResult"
+    matches: Mapping[str, bool]
+
+    def lookup(self, model: str, parameter: str, quantity: str):
+        return self.study.study(parameter, quantity) if self.matches.get(model, False) else None
+
+
+def _lookup(sources: Sequence[_Source], model: str, parameter: str, quantity: str):
+    return next((st for src in sources if (st := src.lookup(model, parameter, quantity)) is not None), None)
+
+
+def _study_quantity(model: str, quantity: str) -> str:
+    """The study quantity of a budget quantity: MuJoCo's ramps by the linearised test (the validation's e_q)."""
+    return f"{quantity}_linearised" if model == "mujoco" and quantity != "stable" else quantity
+
+
+def _not_matched(sources: Sequence[_Source], model: str) -> str | None:
+    if not sources:
+        return "no convergence study"
+    if not any(src.matches.get(model, False) for src in sources):
+        return f"the convergence study was made for other inputs (robot or {model} settings)"
+    return None
+
+
+def _discretisation(sources: Sequence[_Source], model: str, quantity: str, label: str) -> BudgetTerm:
     name = "reference discretisation" if model == "reference" else "engine discretisation"
-    if conv is None or not matches.get(model, False):
-        why = ("no convergence study" if conv is None else
-               f"the convergence study was made for other inputs (robot or {model} settings)")
+    why = _not_matched(sources, model)
+    if why is not None:
         return BudgetTerm(name, None, f"not measured for these inputs: {why}; run `cpr-sim convergence --out DIR` "
                                       f"and `cpr-sim report OUT --convergence DIR`", True)
-    total, bits = 0.0, []
     scale = 1.0 if quantity == "stable" else math.sqrt(2.0)
-    for par in DISCRETISATION_PARAMETERS[model]:
-        st = conv.study(par, quantity)
-        if st is None or st.default_error is None:
-            continue
-        v = scale * float(st.default_error)
-        total += v
-        diverging = any("not converging" in (e.method or "") for e in st.extrapolations.values())
-        bits.append(f"{_NAMES.get(par, par)} {st.default_level:g}: {v:.3g}"
-                    + (" (NOT converging over the levels studied: the spread of the levels, not an error bound)"
-                       if diverging else ""))
-    if not bits:
-        return BudgetTerm(name, None, f"{label} has no {model} study of {quantity}", True)
     unit = "mm" if quantity == "stable" else "deg (√2 × the δ error)"
-    if model == "mujoco" and quantity != "stable":
-        # the convergence study ramps MuJoCo dynamically: its T2a/TL are the snap and the out-of-plane departure,
-        # not the linearised crossing e_q is measured from, so this is context, not a part of the difference
-        return BudgetTerm(name, total, "of MuJoCo's DYNAMIC detection (the convergence study's MuJoCo ramps are "
-                                       "dynamic), not of the linearised crossing e_q uses, so not counted as a part; "
-                                       f"default against the converged limit, {label}: " + ", ".join(bits) + f" {unit}",
-                          False)
-    return BudgetTerm(name, total, f"default against the converged limit, {label}: " + ", ".join(bits) + f" {unit}",
-                      True)
+
+    def collect(sq: str) -> tuple[float, list[str]]:
+        total, bits = 0.0, []
+        for par in DISCRETISATION_PARAMETERS[model]:
+            st = _lookup(sources, model, par, sq)
+            if st is None or st.default_error is None:
+                continue
+            v = scale * float(st.default_error)
+            total += v
+            diverging = any("not converging" in (e.method or "") for e in st.extrapolations.values())
+            bits.append(f"{_NAMES.get(par, par)} {st.default_level:g}: {v:.3g}"
+                        + (" (NOT converging over the levels studied: the spread of the levels, not an error bound)"
+                           if diverging else ""))
+        return total, bits
+
+    sq = _study_quantity(model, quantity)
+    total, bits = collect(sq)
+    if bits:
+        how = " (quasi-static ramps, linearised test: e_q's criterion)" if sq != quantity else ""
+        return BudgetTerm(name, total, f"default against the converged limit{how}, {label}: " + ", ".join(bits)
+                          + f" {unit}", True)
+    if sq != quantity:
+        total, bits = collect(quantity)
+        if bits:
+            # only MuJoCo's dynamic ramps were studied: the snap and the out-of-plane departure, not the linearised
+            # crossing e_q is measured from, so this is context, not a part of the difference
+            return BudgetTerm(name, total, "of MuJoCo's DYNAMIC detection (the study has no quasi-static "
+                                           f"{sq} levels: `cpr-sim convergence --models mujoco --quantities {sq}`), "
+                                           "not of the linearised crossing e_q uses, so not counted as a part; default "
+                                           f"against the converged limit, {label}: " + ", ".join(bits) + f" {unit}",
+                              False)
+    return BudgetTerm(name, None, f"{label} has no {model} study of {sq}", True)
+
+
+def _model_form(sources: Sequence[_Source], engine: str, quantity: str) -> BudgetTerm:
+    name = "model form"
+    why = _not_matched(sources, engine) or _not_matched(sources, "reference")
+    if why is not None:
+        return BudgetTerm(name, None, f"not measured for these inputs: {why}", True)
+    sq = _study_quantity(engine, quantity)
+    ref = _lookup(sources, "reference", PRIMARY_PARAMETER["reference"], quantity)
+    eng = _lookup(sources, engine, PRIMARY_PARAMETER[engine], sq)
+    if ref is None or eng is None:
+        missing = " and ".join(f"{m} {q}" for m, q, st in (("reference", quantity, ref), (engine, sq, eng))
+                               if st is None)
+        return BudgetTerm(name, None, f"not measured: no convergence study of {missing}", True)
+    comps = [c for c in ref.components if c in eng.components]
+    d = np.array([eng.extrapolations[c].limit - ref.extrapolations[c].limit for c in comps])
+    if not np.all(np.isfinite(d)):
+        return BudgetTerm(name, None, "not measured: a converged limit is missing (a study without limit)", True)
+    scale, unit = (1.0, "mm") if quantity == "stable" else (math.sqrt(2.0), "deg (√2 × the δ difference)")
+    value = scale * float(np.linalg.norm(d))
+    err = scale * math.hypot(ref.limit_error, eng.limit_error)
+    lim = lambda st: ", ".join(f"{st.extrapolations[c].limit:.4g}" for c in comps)   # noqa: E731
+    where = ("the EE at the study's stable point" if quantity == "stable" else
+             f"δ of the study's {quantity} ramp")
+    src = (f"|{engine} − reference| of the converged limits ({_NAMES[PRIMARY_PARAMETER[engine]]} and N_f → ∞; "
+           f"{where}): {engine} {lim(eng)} ± {eng.limit_error:.2g}, reference {lim(ref)} ± {ref.limit_error:.2g}; "
+           f"{value:.3g} ± {err:.2g} {unit}" + (" (within the limits' error estimates)" if value <= err else ""))
+    return BudgetTerm(name, value, src, True)
 
 
 # ------------------------------------------------------------------------------------------------- terms
+BEAM = "equivalent beam (formula − identified)"
+
+
 def _stable_points(r: "Results", engine: str) -> list[StablePoint]:
     return [s for s in r.stable if isinstance(s, StablePoint) and s.engine == engine]
 
@@ -230,7 +321,7 @@ def _beam_stable(r: "Results", engine: str) -> BudgetTerm:
     st = stats(d)
     src = ("mean |p_ref(formula) − p_ref(identified K)| at the engine's stable points" if d else
            "not measured: no identified stiffness in this run (it is identified when Exudyn is an engine)")
-    return BudgetTerm("equivalent beam", st.mean, src, True, st.n)
+    return BudgetTerm(BEAM, st.mean, src, False, st.n)
 
 
 def _beam_curve(r: "Results", curve: Curve, engine: str) -> BudgetTerm:
@@ -244,7 +335,20 @@ def _beam_curve(r: "Results", curve: Curve, engine: str) -> BudgetTerm:
     st = stats(d)
     src = ("mean distance of q_t (formula curve) from the curve with the identified stiffness" if d else
            "not measured: no identified-stiffness curve in this run")
-    return BudgetTerm("equivalent beam", st.mean, src, True, st.n)
+    return BudgetTerm(BEAM, st.mean, src, False, st.n)
+
+
+def _with_beam_note(beam: BudgetTerm, form: BudgetTerm) -> BudgetTerm:
+    """The identified-beam term, saying why it is not counted when the converged models agree better."""
+    if beam.value is None:
+        return beam
+    if form.value is not None and form.value < beam.value:
+        note = (f"; not counted: the converged limits lie only {form.value:.3g} apart, so the end-moment "
+                "identification is not the chains' effective stiffness in the robot (its difference is part of the "
+                "model form where it is real)")
+    else:
+        note = "; context (the model form, from the converged limits, is what is counted)"
+    return BudgetTerm(beam.name, beam.value, beam.source + note, False, beam.n)
 
 
 def _detection(r: "Results", curve: Curve, engine: str) -> BudgetTerm:
@@ -256,39 +360,41 @@ def _detection(r: "Results", curve: Curve, engine: str) -> BudgetTerm:
     return BudgetTerm("detection method (dynamic − linearised)", st.mean, src, False, st.n)
 
 
-def error_budget(r: "Results", convergence: "ConvergenceResult | None" = None,
+def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[ConvergenceResult] | None" = None,
                  convergence_label: str = "") -> ErrorBudget:
-    """The budget of the run ``r``; ``convergence``: a study to take the discretisation errors from (None: the
-    packaged one matching the run's fingerprints, if any)."""
+    """The budget of the run ``r``; ``convergence``: one study or several to take the discretisation errors and
+    converged limits from, the first that has a quantity (None: the packaged ones matching the run's
+    fingerprints, if any)."""
     run_fp = dict(r.manifest.extra.get("model_fingerprints", {})) if r.manifest else {}
     if convergence is None:
-        convergence, label = find_convergence(run_fp) if run_fp else (None, "the run recorded no model fingerprints")
-        matches = {m: convergence is not None and convergence.fingerprints.get(m) == fp for m, fp in run_fp.items()}
+        found, label = find_convergence(run_fp) if run_fp else ((), "the run recorded no model fingerprints")
+        sources = [_Source(c, {m: c.fingerprints.get(m) == fp for m, fp in run_fp.items()}) for c in found]
     else:
-        label = convergence_label or f"the convergence study ({convergence.command})"
+        studies = (convergence,) if not isinstance(convergence, Sequence) else tuple(convergence)
+        label = convergence_label or "the convergence stud" + ("y" if len(studies) == 1 else "ies") + " (" + \
+            "; ".join(c.command for c in studies) + ")"
         if run_fp:
-            matches = {m: convergence.fingerprints.get(m) == fp for m, fp in run_fp.items()}
-        else:   # a run of an earlier version: the study the user named is taken as given
+            sources = [_Source(c, {m: c.fingerprints.get(m) == fp for m, fp in run_fp.items()}) for c in studies]
+        else:   # a run of an earlier version: the studies the user named are taken as given
             label += " (not checked against the run: it recorded no model fingerprints)"
-            matches = dict.fromkeys(DISCRETISATION_PARAMETERS, True)
+            sources = [_Source(c, dict.fromkeys(DISCRETISATION_PARAMETERS, True)) for c in studies]
     cols = []
     engines = [e for e in r.engines if e != "reference"]
     for quantity, unit, cq in QUANTITIES:
         for eng in engines:
+            form = _model_form(sources, eng, cq)
             if cq == "stable":
                 pts = _stable_points(r, eng)
                 st = stats([s.error_mm for s in pts])
-                terms = [_discretisation(convergence, matches, "reference", cq, label),
-                         _discretisation(convergence, matches, eng, cq, label), _beam_stable(r, eng),
-                         _engine_pair_stable(r, eng)]
+                beam, pair, detection = _beam_stable(r, eng), _engine_pair_stable(r, eng), None
             else:
                 curve = Curve(cq)
                 st = stats([c.e_q_deg for c in _cases(r, curve, eng)])
-                terms = [_discretisation(convergence, matches, "reference", cq, label),
-                         _discretisation(convergence, matches, eng, cq, label), _beam_curve(r, curve, eng),
-                         _engine_pair_curve(r, curve, eng), _detection(r, curve, eng)]
-            if st.n == 0 and not any(t.value is not None for t in terms[2:]):
+                beam, pair = _beam_curve(r, curve, eng), _engine_pair_curve(r, curve, eng)
+                detection = _detection(r, curve, eng)
+            terms = [_discretisation(sources, "reference", cq, label), _discretisation(sources, eng, cq, label), form,
+                     _with_beam_note(beam, form), pair] + ([] if detection is None else [detection])
+            if st.n == 0 and not any(t.value is not None for t in terms[3:]):
                 continue
             cols.append(BudgetColumn(quantity, eng, unit, st.mean, st.max, st.n, tuple(terms)))
     return ErrorBudget(tuple(cols), label)
-

@@ -16,9 +16,12 @@ exudyn         ``elements_per_segment``  2, 3, 4, 5, 6, 8                    alg
 
 and measures, at every level, the quantities of
 :mod:`~cpr_sim.validation.convergence_measures` (a stable point's EE
-position, the T2a fold and the TL crossing on ramps across them; the rate
-study only the two ramps: its limit is MuJoCo's quasi-static crossing, and
-the deviation of each rate from it is the *lag* of the dynamic detection).
+position, the T2a fold and the TL crossing on ramps across them; MuJoCo's
+nodes and time step also on its quasi-static ramps with the linearised test,
+``T2a_linearised`` / ``TL_linearised``, the criterion the validation uses; the
+rate study only the two dynamic ramps: its limit is MuJoCo's quasi-static
+crossing, and the deviation of each rate from it is the *lag* of the dynamic
+detection). ``cpr-sim convergence --models/--quantities`` runs a part of it.
 The ramps are those of the validation case (offsets, rates, static steps;
 centred on the reference crossing at the default N_f, as the validation's).
 MuJoCo has no level 1 node per span: its generator needs two nodes between
@@ -53,7 +56,7 @@ import numpy as np
 
 from ..io import ResultFileError, fingerprint, read_json, remove_temporaries, versions, write_json, write_text
 from ..params import RobotParams
-from .convergence_measures import COMPONENTS, CURVES, LevelTask, Measurement, Target, measure
+from .convergence_measures import COMPONENTS, CURVES, MEASURES, LevelTask, Measurement, Target, measure
 from .extrapolation import Extrapolation, extrapolate
 
 __all__ = ["model_fingerprints", "StudyPlan", "ConvergenceConfig", "StudyResult", "ConvergenceResult", "plan_targets", "plan_tasks",
@@ -72,7 +75,9 @@ PARAMETERS: dict[str, tuple[str, str, str]] = {
 #: Reference: Newton to ~1e-10 of the scaled residual, bisection to 1e-6 rad; MuJoCo: at rest below 1e-9 J
 #: (~um), events sampled every record interval (0.01 s x the rate); Exudyn: Newton tolerance 1e-8 N.
 _RESOLUTION = {("reference", "stable"): 1e-4, ("reference", "angle"): 1e-4, ("mujoco", "stable"): 1e-3,
-               ("exudyn", "stable"): 1e-4, ("exudyn", "angle"): 1e-3}
+               ("exudyn", "stable"): 1e-4, ("exudyn", "angle"): 1e-3,
+               # the quasi-static ramp brackets a crossing to 0.02 deg and interpolates the eigenvalue within it
+               ("mujoco", "linearised"): 1e-3}
 
 
 def h_of(parameter: str, level: float) -> float:
@@ -106,11 +111,14 @@ class StudyPlan:
 
 def _full_plans() -> tuple[StudyPlan, ...]:
     q3 = ("stable", "T2a", "TL")
+    # MuJoCo's ramps twice: dynamic (the observation, T2a/TL) and quasi-static with the linearised test
+    # (the validation's criterion, *_linearised)
+    mj = q3 + ("T2a_linearised", "TL_linearised")
     return (StudyPlan("modes", tuple(range(2, 11)), q3),
-            StudyPlan("segments_per_span", (2, 3, 4, 5, 6), q3),
+            StudyPlan("segments_per_span", (2, 3, 4, 5, 6), mj),
             # TL at a 4x smaller time step: the welds' stiffness depends on the time step and the pieces' masses
             StudyPlan("segments_per_span", (2, 3, 4, 5), ("TL",), fixed=(("timestep_s", 0.0025),)),
-            StudyPlan("timestep_s", (0.01, 0.005, 0.0025, 0.00125), q3),
+            StudyPlan("timestep_s", (0.01, 0.005, 0.0025, 0.00125), mj),
             StudyPlan("rate_deg_per_s", (4.0, 2.0, 1.0, 0.5, 0.25), ("T2a", "TL")),
             StudyPlan("elements_per_segment", (2, 3, 4, 5, 6, 8), q3))
 
@@ -138,17 +146,35 @@ class ConvergenceConfig:
         for p in self.plans:
             if p.parameter not in PARAMETERS:
                 raise ValueError(f"unknown refinement parameter {p.parameter!r}; choose from {', '.join(PARAMETERS)}")
-            bad = [q for q in p.quantities if q not in COMPONENTS]
+            bad = [q for q in p.quantities if (p.model, q) not in MEASURES]
             if bad:
-                raise ValueError(f"unknown quantities {bad} in the {p.parameter} study; choose from "
-                                 f"{', '.join(COMPONENTS)}")
-            if p.parameter == "rate_deg_per_s" and "stable" in p.quantities:
-                raise ValueError("the ramp-rate study measures ramps only (T2a, TL), not the stable point")
+                raise ValueError(f"no measurement of {bad} in {p.model} (the {p.parameter} study); {p.model} "
+                                 f"measures {', '.join(q for m, q in MEASURES if m == p.model)}")
+            if p.parameter == "rate_deg_per_s" and set(p.quantities) - {"T2a", "TL"}:
+                raise ValueError("the ramp-rate study measures the dynamic ramps only (T2a, TL), not the stable "
+                                 "point or the quasi-static (linearised) ramps")
             for name, _ in p.fixed:
                 if name == p.parameter or PARAMETERS.get(name, ("",))[0] != p.model:
                     own = ", ".join(k for k, v in PARAMETERS.items() if v[0] == p.model)
                     raise ValueError(f"the {p.parameter} study can hold fixed only other settings of {p.model} "
                                      f"({own}), got {name!r}")
+
+    def restricted(self, models: Sequence[str] | None = None,
+                   quantities: Sequence[str] | None = None) -> "ConvergenceConfig":
+        """The same study limited to ``models`` and ``quantities`` (None: all); ValueError if nothing is left."""
+        plans = []
+        for p in self.plans:
+            if models is not None and p.model not in models:
+                continue
+            qs = tuple(q for q in p.quantities if quantities is None or q in quantities)
+            if qs:
+                plans.append(StudyPlan(p.parameter, p.levels, qs, p.fixed))
+        if not plans:
+            raise ValueError(f"the study has no level of models {list(models or [])} and quantities "
+                             f"{list(quantities or [])}; it measures "
+                             + "; ".join(f"{p.model}: {', '.join(p.quantities)}" for p in self.plans))
+        return ConvergenceConfig(self.case, self.stable_sigma_deg, self.stable_delta_deg, self.t2a_sigma_deg,
+                                 self.tl_sigma_deg, tuple(plans))
 
     def to_json(self) -> dict[str, Any]:
         return {"case": self.case, "stable_sigma_deg": self.stable_sigma_deg,
@@ -199,7 +225,7 @@ def default_settings(robot: RobotParams, target: Target) -> dict[str, dict[str, 
 
     mj, ex = MujocoSettings(), ExudynSettings()
     mujoco = {"segments_per_span": mj.segments_per_span, "timestep_s": mj.timestep_s}
-    if target.quantity != "stable":
+    if target.quantity in ("T2a", "TL"):           # the dynamic ramps (the linearised ones are quasi-static)
         mujoco["rate_deg_per_s"] = target.rate_deg_per_s
     return {"reference": {"modes": robot.model.modes_per_strain}, "mujoco": mujoco,
             "exudyn": {"elements_per_segment": ex.elements_per_segment, "newton_abs_tol": EXUDYN_NEWTON_ABS_TOL}}
@@ -288,6 +314,8 @@ class StudyResult:
 def _resolution(model: str, quantity: str, m: Measurement) -> float:
     if quantity == "stable":
         return _RESOLUTION[(model, "stable")]
+    if model == "mujoco" and quantity.endswith("_linearised"):
+        return _RESOLUTION[("mujoco", "linearised")]
     if model == "mujoco":        # events are read at recorded rows: 0.01 s apart
         return 0.01 * m.settings.get("rate_deg_per_s", 1.0)
     return _RESOLUTION[(model, "angle")]
@@ -413,6 +441,8 @@ def _cost(task: LevelTask) -> float:
     ramp = task.quantity != "stable"
     if task.model == "mujoco":
         base = (60.0 if ramp else 15.0) * s["segments_per_span"] / 2 * 0.01 / s["timestep_s"]
+        if "rate_deg_per_s" not in s:               # quasi-static: ~5 s at 2 nodes, growing ~n^2 (measured)
+            return 10.0 * (s["segments_per_span"] / 2) ** 2 * 0.01 / s["timestep_s"] if ramp else base
         return base * (0.5 / s["rate_deg_per_s"]) ** 0.7 if ramp else base
     if task.model == "exudyn":
         return (100.0 if ramp else 3.0) * (s["elements_per_segment"] / 4) ** 1.5

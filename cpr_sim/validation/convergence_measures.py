@@ -7,12 +7,11 @@ discretisation as ``settings``, e.g. ``{"segments_per_span": 3,
 in this process and returns a :class:`Measurement` (the values, the wall
 and CPU time, whether it succeeded and why not). The functions that
 measure each (model, quantity) pair are registered in :data:`MEASURES`.
-A new detection method (e.g. a linearised MuJoCo stability test at
-settled states, finding TL as an eigenvalue crossing) is one more
-quantity: its function in :data:`MEASURES` (``("mujoco", "TL_linearised")``),
-its components in :data:`COMPONENTS` (``("delta_deg",)``), the curve whose
-ramp it runs in :data:`CURVES` (``"TL"``), and its name in a study plan's
-quantities (:class:`cpr_sim.validation.convergence.StudyPlan`).
+A new detection method is one more quantity: its function in
+:data:`MEASURES` (e.g. ``("mujoco", "TL_linearised")``), its components in
+:data:`COMPONENTS` (``("delta_deg",)``), the curve whose ramp it runs in
+:data:`CURVES` (``"TL"``), and its name in a study plan's quantities
+(:class:`cpr_sim.validation.convergence.StudyPlan`).
 
 Quantities and how each model measures them:
 
@@ -32,6 +31,14 @@ Quantities and how each model measures them:
     the three static states around its sign change; MuJoCo: the
     out-of-plane displacement of the imperfect model exceeding the
     settings' threshold (2 mm by default).
+
+``T2a_linearised``, ``TL_linearised`` (MuJoCo only)
+    The same ramps run quasi-statically on the in-plane path with the
+    linearised stability test (:func:`cpr_sim.mujoco.quasistatic.run_quasistatic_ramp`):
+    the limit point and the out-of-plane eigenvalue crossing, interpolated
+    between the bracketing settled states -- the criterion the validation's
+    e_q uses for MuJoCo, so the error budget takes MuJoCo's discretisation
+    error from these, and the dynamic ``T2a``/``TL`` above are its detection lag.
 
 Ramp quantities are the half-opening δ (deg) at the detected crossing.
 """
@@ -54,10 +61,11 @@ __all__ = ["Target", "LevelTask", "Measurement", "MEASURES", "QUANTITIES", "COMP
            "fold_fraction", "zero_crossing"]
 
 #: The quantities of the study and the components extrapolated for each.
-QUANTITIES = ("stable", "T2a", "TL")
-COMPONENTS: dict[str, tuple[str, ...]] = {"stable": ("x_mm", "y_mm"), "T2a": ("delta_deg",), "TL": ("delta_deg",)}
+QUANTITIES = ("stable", "T2a", "TL", "T2a_linearised", "TL_linearised")
+COMPONENTS: dict[str, tuple[str, ...]] = {"stable": ("x_mm", "y_mm"), "T2a": ("delta_deg",), "TL": ("delta_deg",),
+                                          "T2a_linearised": ("delta_deg",), "TL_linearised": ("delta_deg",)}
 #: The predicted curve whose ramp each ramp quantity runs across (the stable point runs none).
-CURVES: dict[str, str] = {"T2a": "T2a", "TL": "TL"}
+CURVES: dict[str, str] = {"T2a": "T2a", "TL": "TL", "T2a_linearised": "T2a", "TL_linearised": "TL"}
 
 
 @dataclass(frozen=True)
@@ -217,6 +225,17 @@ def _mujoco_ramp(robot: RobotParams, task: LevelTask):
     return _event_values(h, (EventKind.OUT_OF_PLANE,), True)
 
 
+def _mujoco_linearised(robot: RobotParams, task: LevelTask):
+    from ..mujoco.quasistatic import run_quasistatic_ramp
+
+    t = task.target
+    h = run_quasistatic_ramp(robot, t.ramp(1.0), approach=approach_waypoints(t.sigma_deg),
+                             settings=_mujoco_settings(task), record_state=False)
+    if CURVES[task.quantity] == "T2a":
+        return _event_values(h, (EventKind.LIMIT_POINT,), None)
+    return _event_values(h, (EventKind.BIFURCATION,), True)
+
+
 # ------------------------------------------------------------------------------------------------ Exudyn
 def _exudyn_settings(task: LevelTask):
     from ..exudyn.settings import ExudynSettings
@@ -302,6 +321,8 @@ MEASURES: dict[tuple[str, str], Callable[[RobotParams, LevelTask], tuple[dict | 
     ("mujoco", "stable"): _mujoco_stable,
     ("mujoco", "T2a"): _mujoco_ramp,
     ("mujoco", "TL"): _mujoco_ramp,
+    ("mujoco", "T2a_linearised"): _mujoco_linearised,
+    ("mujoco", "TL_linearised"): _mujoco_linearised,
     ("exudyn", "stable"): _exudyn_stable,
     ("exudyn", "T2a"): _exudyn_ramp,
     ("exudyn", "TL"): _exudyn_ramp,

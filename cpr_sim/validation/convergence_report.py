@@ -15,7 +15,10 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["markdown", "fmt", "refined", "QUANTITY_TITLES", "PARAMETER_TITLES"]
 
 QUANTITY_TITLES = {"stable": "stable point: EE position", "T2a": "T2a: fold on a closing ramp",
-                   "TL": "TL: out-of-plane buckling on an opening ramp"}
+                   "TL": "TL: out-of-plane buckling on an opening ramp",
+                   "T2a_linearised": "T2a: fold on a closing ramp, MuJoCo quasi-static with the linearised test",
+                   "TL_linearised": "TL: out-of-plane eigenvalue crossing, MuJoCo quasi-static with the linearised "
+                                    "test"}
 PARAMETER_TITLES = {"modes": "N_f (modes per strain)", "segments_per_span": "nodes per span",
                     "timestep_s": "time step (s)", "rate_deg_per_s": "ramp rate (deg/s)",
                     "elements_per_segment": "elements per span"}
@@ -28,7 +31,8 @@ def _unit(quantity: str) -> str:
 def _quantities(result: "ConvergenceResult") -> list[str]:
     """The quantities of ``result``: stable, T2a, TL first, then any other (e.g. another detection method)."""
     found = list(dict.fromkeys(s.quantity for s in result.studies))
-    return sorted(found, key=lambda q: (("stable", "T2a", "TL") + tuple(found)).index(q))
+    order = ("stable", "T2a", "T2a_linearised", "TL", "TL_linearised")
+    return sorted(found, key=lambda q: (order + tuple(found)).index(q))
 
 
 def fmt(v: float | None, digits: int = 4) -> str:
@@ -114,8 +118,10 @@ def _rate_lags(result: "ConvergenceResult") -> list[str]:
             continue
         t = result.targets[q]
         sign = 1.0 if t.end_delta_deg > t.start_delta_deg else -1.0   # "past" along the ramp
-        static = {name: result.study(p, q) for name, p in (("Exudyn", "elements_per_segment"),
-                                                            ("reference", "modes"))}
+        static = {name: result.study(p, qq) for name, p, qq in (("MuJoCo linearised", "segments_per_span",
+                                                                   f"{q}_linearised"),
+                                                                  ("Exudyn", "elements_per_segment", q),
+                                                                  ("reference", "modes", q))}
         static = {k: v.extrapolations["delta_deg"].limit for k, v in static.items() if v is not None}
         head = ["rate (deg/s)", "delta (deg)", "lag past rate -> 0 (deg)",
                 *[f"past the {k} limit (deg)" for k in static]]

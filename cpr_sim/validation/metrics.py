@@ -536,17 +536,10 @@ def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:
         notes.append(f"{curve}/{eng}: {t.cases - t.events} of {t.cases} ramps produced no "
                      f"{curve} event (see the failures section).")
     if m is not None and m > GOALS["e_q_deg"]:
-        if curve is Curve.TL and eng == "mujoco":
-            notes.append(f"TL/mujoco: mean e_q {m:.2f} deg > {GOALS['e_q_deg']:g} deg. MuJoCo's linearised TL comes "
-                         "early because 2 nodes per span leave the chains' out-of-plane stiffness low (second-order "
-                         "discretisation error, largest in the first span at the motor clamps): on the sigma = -90 "
-                         "deg ramp it moves from 82.36 to 83.05 / 83.30 / 83.47 deg with 3 / 4 / 6 nodes per span "
-                         "(limit 83.60 deg), towards the reference's converged 83.66 deg (measured, issue 11; "
-                         "docs/convergence/findings.md). The error budget (section 9) gives the other parts.")
-        else:
-            notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > {GOALS['e_q_deg']:g} deg; the error budget (section 9) "
-                         "splits it into the reference's and the engine's discretisation, the equivalent beam and "
-                         "what the engines leave open between themselves.")
+        notes.append(f"{curve}/{eng}: mean e_q {m:.2f} deg > {GOALS['e_q_deg']:g} deg; the error budget (section 9) "
+                     "splits it into the reference's and the engine's discretisation (their defaults against the "
+                     "converged limits of the convergence study) and the model form (the converged limits against "
+                     "each other).")
     md, lag = t.errors["e_q_dynamic_deg"].mean, t.errors["dynamic_lag_deg"].mean
     if md is not None and lag is not None and m is not None and md > GOALS["e_q_deg"]:
         why = ("a dynamic ramp passes a fold late (delayed bifurcation, the lag shrinks roughly as rate^(2/3)) "
@@ -558,12 +551,11 @@ def _curve_notes(curve: Curve, eng: str, t: CurveTable) -> list[str]:
                      f"the linearised crossing (mean e_q {md:.2f} deg against {m:.2f} deg): {why}.")
     mi = t.errors["e_q_identified_deg"].mean
     if curve is Curve.TL and mi is not None and m is not None and mi < m:
-        notes.append(f"TL/{eng}: with the chain stiffness identified from the detailed Exudyn chain (section "
-                     f"7) instead of the Eq. 15 formula, the reference model's TL moves to the engines: mean "
-                     f"e_q {mi:.2f} deg instead of {m:.2f} deg. The formula's torsion is too low: Appendix A's "
-                     "spacer term counts n_b clamped-clamped segments where the chain has n_b + 1, and "
-                     "the printed outer-chain coefficient (12) is not what its derivation gives for two "
-                     "rods (6).")
+        notes.append(f"TL/{eng}: with the chain stiffness identified on the detailed Exudyn chain by end moments "
+                     f"(section 7) instead of the formula, the reference's TL lies closer to this engine at its "
+                     f"default discretisation (mean e_q {mi:.2f} deg instead of {m:.2f} deg). Which beam is the "
+                     "better model is told by the converged limits, not by the engines' defaults: compare the error "
+                     "budget's 'model form' with its 'equivalent beam (formula − identified)' (section 9).")
     mp = t.errors["e_q_paper_deg"].mean
     if curve is Curve.TL and mp is not None and m is not None and mp > 3 * max(m, 0.1):
         notes.append(f"TL/{eng}: against the paper's literal Eq. 15 the mean e_q is {mp:.1f} deg "

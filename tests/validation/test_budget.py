@@ -6,6 +6,7 @@ import json
 import math
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from cpr_sim.data import packaged
@@ -19,9 +20,18 @@ from .conftest import make_results_dir
 PACKAGED = json.loads(packaged("convergence", "rfrfr_prototype").read_text())
 
 
-def _study(model: str, quantity: str, parameter: str) -> float:
-    return next(s["default_error"] for s in PACKAGED["studies"] if s["model"] == model and s["quantity"] == quantity
+def _entry(model: str, quantity: str, parameter: str) -> dict:
+    return next(s for s in PACKAGED["studies"] if s["model"] == model and s["quantity"] == quantity
                 and s["parameter"] == parameter and not s["fixed"])
+
+
+def _study(model: str, quantity: str, parameter: str) -> float:
+    return _entry(model, quantity, parameter)["default_error"]
+
+
+def _limit(model: str, quantity: str, parameter: str) -> np.ndarray:
+    e = _entry(model, quantity, parameter)["extrapolations"]
+    return np.array([e[c]["limit"] for c in sorted(e)])
 
 
 def _budget_dir(tmp_path, fingerprints=None):
@@ -53,7 +63,12 @@ def test_each_part_is_the_number_it_says(tmp_path):
     # mujoco's stable errors 0.5 / 0.9 / 1.3 mm (index 3 raised), exudyn's 0.2 mm more at the same EE y offsets
     assert st.measured_mean == pytest.approx(0.9) and st.n == 3
     assert st.term("engine against engine").value == pytest.approx(0.2)
-    assert st.term("equivalent beam").value == pytest.approx(0.7)
+    beam = st.term("equivalent beam (formula − identified)")
+    assert beam.value == pytest.approx(0.7) and not beam.part
+    # the model form: the engine's converged EE against the reference's (x, y), from the same study
+    form = st.term("model form")
+    assert form.part and form.value == pytest.approx(float(np.linalg.norm(
+        _limit("mujoco", "stable", "segments_per_span") - _limit("reference", "stable", "modes"))))
     assert st.term("reference discretisation").value == pytest.approx(_study("reference", "stable", "modes"))
     assert st.term("engine discretisation").value == pytest.approx(
         _study("mujoco", "stable", "segments_per_span") + _study("mujoco", "stable", "timestep_s"))
@@ -66,21 +81,51 @@ def test_each_part_is_the_number_it_says(tmp_path):
     assert t2a.term("engine discretisation").value == pytest.approx(
         math.sqrt(2) * _study("exudyn", "T2a", "elements_per_segment"))
     # the identified curve lies (1, -1) deg off the formula's: q_t is sqrt(2) deg from it
-    assert t2a.term("equivalent beam").value == pytest.approx(math.sqrt(2.0), rel=0.05)
+    assert t2a.term("equivalent beam (formula − identified)").value == pytest.approx(math.sqrt(2.0), rel=0.05)
+    assert t2a.term("model form").value == pytest.approx(math.sqrt(2) * abs(float(
+        _limit("exudyn", "T2a", "elements_per_segment")[0] - _limit("reference", "T2a", "modes")[0])))
     assert t2a.term("detection method (dynamic − linearised)").value is None
+
+
+def test_mujoco_ramps_take_the_linearised_study_where_there_is_one(tmp_path):
+    """MuJoCo's T2a/TL e_q is the linearised crossing: its discretisation and model form come from the study's
+    *_linearised levels when a study has them (a second study may add them), else the dynamic one is context."""
+    from cpr_sim.validation.convergence import ConvergenceResult
+
+    r = load_results(_budget_dir(tmp_path))
+    main = ConvergenceResult.from_json(PACKAGED)
+    if main.study("segments_per_span", "TL_linearised") is None:
+        t = error_budget(r, [main]).column("TL", "mujoco").term("engine discretisation")
+        assert not t.part and "DYNAMIC" in t.source
+    # a second study holding only MuJoCo's linearised TL (the dynamic TL's numbers, relabelled: TEST DATA)
+    lin = dict(PACKAGED)
+    lin["studies"] = [{**st, "quantity": "TL_linearised",
+                       "measurements": [{**m, "quantity": "TL_linearised"} for m in st["measurements"]]}
+                      for st in PACKAGED["studies"] if st["model"] == "mujoco" and st["quantity"] == "TL"
+                      and st["parameter"] in ("segments_per_span", "timestep_s") and not st["fixed"]]
+    b = error_budget(r, [ConvergenceResult.from_json(PACKAGED), ConvergenceResult.from_json(lin)])
+    col = b.column("TL", "mujoco")
+    t = col.term("engine discretisation")
+    assert t.part and "linearised" in t.source
+    assert t.value == pytest.approx(math.sqrt(2) * (_study("mujoco", "TL", "segments_per_span")
+                                                    + _study("mujoco", "TL", "timestep_s")))
+    assert col.term("model form").value == pytest.approx(math.sqrt(2) * abs(float(
+        _limit("mujoco", "TL", "segments_per_span")[0] - _limit("reference", "TL", "modes")[0])))
+    assert col.parts_sum == pytest.approx(sum(t.value for t in col.terms if t.part and t.value is not None))
 
 
 def test_a_study_of_other_inputs_is_not_used(tmp_path):
     fp = {m: "0" * 16 for m in PACKAGED["fingerprints"]}
     r = load_results(_budget_dir(tmp_path, fp))
-    assert find_convergence(fp)[0] is None
+    assert find_convergence(fp)[0] == ()
     b = error_budget(r)
     t = b.column("TL", "mujoco").term("engine discretisation")
     assert t.value is None and "cpr-sim convergence" in t.source
     # named explicitly, a study of other inputs is still refused, model by model
     (tmp_path / "conv.json").write_text(json.dumps(PACKAGED))
     b = error_budget(r, load_convergence(tmp_path / "conv.json"), "named")
-    assert all(t.value is None for c in b.columns for t in c.terms if t.name.endswith("discretisation"))
+    assert all(t.value is None for c in b.columns for t in c.terms
+               if t.name.endswith("discretisation") or t.name == "model form")
 
 
 def test_an_explicit_study_and_the_report(tmp_path):
@@ -93,7 +138,9 @@ def test_an_explicit_study_and_the_report(tmp_path):
     assert 'id="budget"' in page and "the convergence study in" in page
     data = json.loads(out["error_budget"].read_text())
     col = next(c for c in data["columns"] if c["quantity"] == "stable points" and c["engine"] == "exudyn")
-    assert col["terms"][2]["name"] == "equivalent beam" and col["terms"][2]["value"] == pytest.approx(0.7)
+    beam = next(t for t in col["terms"] if t["name"].startswith("equivalent beam"))
+    assert beam["value"] == pytest.approx(0.7) and not beam["part"]
+    assert [t["name"] for t in col["terms"]][:3] == ["reference discretisation", "engine discretisation", "model form"]
     with pytest.raises(FileNotFoundError, match="no convergence study"):
         load_convergence(tmp_path / "nowhere")
     (tmp_path / "bad.json").write_text("{}")

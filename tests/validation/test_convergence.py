@@ -92,8 +92,13 @@ def test_figures_are_figures(fast):
 def test_config_rejects_unknown_parameters_and_quantities():
     with pytest.raises(ValueError, match="refinement parameter"):
         ConvergenceConfig(plans=(StudyPlan("nodes", (1, 2), ("stable",)),))
-    with pytest.raises(ValueError, match="quantities"):
+    with pytest.raises(ValueError, match="no measurement of"):
         ConvergenceConfig(plans=(StudyPlan("modes", (2, 3), ("T2b",)),))
+    # the linearised ramps are MuJoCo's quasi-static ones: no other model measures them, no rate refines them
+    with pytest.raises(ValueError, match="exudyn measures stable, T2a, TL"):
+        ConvergenceConfig(plans=(StudyPlan("elements_per_segment", (2, 3), ("TL_linearised",)),))
+    with pytest.raises(ValueError, match="ramps only"):
+        ConvergenceConfig(plans=(StudyPlan("rate_deg_per_s", (1, 2), ("TL_linearised",)),))
     with pytest.raises(ValueError, match="ramps only"):
         ConvergenceConfig(plans=(StudyPlan("rate_deg_per_s", (1, 2), ("stable",)),))
     with pytest.raises(ValueError, match="fixed only other settings of exudyn"):
@@ -101,8 +106,21 @@ def test_config_rejects_unknown_parameters_and_quantities():
                                            fixed=(("timestep_s", 0.001),)),))
 
 
+def test_a_part_of_the_study():
+    """--models/--quantities keep the full study's levels of those models and quantities only."""
+    c = ConvergenceConfig().restricted(["mujoco"], ["T2a_linearised", "TL_linearised"])
+    assert {p.parameter for p in c.plans} == {"segments_per_span", "timestep_s"}
+    assert all(p.model == "mujoco" and set(p.quantities) == {"T2a_linearised", "TL_linearised"} for p in c.plans)
+    full = {p.parameter: p.levels for p in ConvergenceConfig().plans if not p.fixed}
+    assert all(p.levels == full[p.parameter] for p in c.plans)
+    with pytest.raises(ValueError, match="no level of models"):
+        ConvergenceConfig().restricted(["exudyn"], ["TL_linearised"])
+
+
 @pytest.mark.parametrize("argv, text", [(["--jobs", "0"], "--jobs must be >= 1"),
-                                        (["--case", "nope"], "unknown validation case")])
+                                        (["--case", "nope"], "unknown validation case"),
+                                        (["--models", "exudyn", "--quantities", "TL_linearised"],
+                                         "no level of models")])
 def test_cli_bad_input_is_one_line_before_any_work(tmp_path, capsys, argv, text):
     assert main(["convergence", "--out", str(tmp_path / "c"), *argv]) == 2
     err = capsys.readouterr().err.strip()
@@ -133,6 +151,8 @@ def test_full_study(tmp_path):
 
     for q in ("T2a", "TL"):
         assert abs(limit("modes", q) - limit("elements_per_segment", q))[0] <= 0.3, q
+        # MuJoCo by the validation's criterion (quasi-static, linearised test)
+        assert abs(limit("modes", q) - limit("segments_per_span", f"{q}_linearised"))[0] <= 0.3, q
     for parameter in ("elements_per_segment", "segments_per_span"):
         assert np.linalg.norm(limit("modes", "stable") - limit(parameter, "stable")) <= 0.5, parameter
         for c, e in res.study(parameter, "stable").extrapolations.items():

@@ -103,14 +103,16 @@ def _videos(r) -> dict[str, bytes]:
 
 
 def write_report(out_dir: str | Path, *, command: str | None = None,
-                 figure_formats: Sequence[str] = (), convergence: str | Path | None = None) -> dict[str, Path]:
+                 figure_formats: Sequence[str] = (),
+                 convergence: str | Path | Sequence[str | Path] | None = None) -> dict[str, Path]:
     """Write report.html, report.md, figures/*.png and the CSVs into ``out_dir`` from its records.
 
     ``command`` (optional) is the command line that asked for the report; the run's own command comes
     from manifest.json. ``figure_formats``: also write each figure in these formats ("svg", "pdf")
-    beside its PNG (the page embeds the PNG). ``convergence``: a convergence study (``cpr-sim convergence``
-    folder or its convergence.json) for the error budget's discretisation parts (default: the packaged
-    study whose fingerprints match the run, if any); the budget is also written as ``error_budget.json``.
+    beside its PNG (the page embeds the PNG). ``convergence``: convergence studies (``cpr-sim convergence``
+    folders or their convergence.json) for the error budget's discretisation and model-form parts, the
+    first that has a quantity used for it (default: the packaged studies whose fingerprints match the run,
+    if any); the budget is also written as ``error_budget.json``.
     Returns the written paths: keys ``html``, ``markdown``, ``error_budget``,
     ``t2a_cases``, ``tl_cases``, ``stable_points``, ``confusion``, ``figure_<name>`` for each figure and
     ``figure_<name>_<format>`` for each further format.
@@ -120,8 +122,11 @@ def write_report(out_dir: str | Path, *, command: str | None = None,
         raise FileNotFoundError(f"no results directory {out_dir}")
     r = load_results(out_dir)
     figure_paths(out_dir / "figures" / "x.png", figure_formats)     # an unknown format fails before any work
-    conv = None if convergence is None else load_convergence(convergence)
-    budget = error_budget(r, conv, None if convergence is None else f"the convergence study in {convergence}")
+    given = [] if convergence is None else ([convergence] if isinstance(convergence, (str, Path)) else list(convergence))
+    conv = [load_convergence(c) for c in given] or None
+    budget = error_budget(r, conv, None if not given else
+                          "the convergence stud" + ("y" if len(given) == 1 else "ies") + " in "
+                          + ", ".join(str(c) for c in given))
     captions, fig_paths, fig_errors = _make_figures(r, out_dir / "figures", figure_formats)
     doc = write_sections(r, ReportContext(command, captions, fig_errors, budget))
     title = f"cpr_sim cross-model validation — {r.robot_name}"

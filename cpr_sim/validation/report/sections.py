@@ -15,7 +15,7 @@ from typing import Any
 from ..metrics import GOALS, PAPER_COUNTS, PAPER_STABLE_EM_MM, PAPER_TABLES, Failure, confusion_counts, failures, \
     region_counts
 from ..metrics import verdicts
-from ..budget import ErrorBudget
+from ..budget import TERM_NAMES, ErrorBudget
 from ..records import Curve, DesignPoint, RampCase, StablePoint, Status, StiffnessStudy, TaskFailure, VideoRender
 from .document import Cell, Doc, Table, fmt, fmt_vec, num, sci
 from .results import Results
@@ -438,17 +438,18 @@ def section_budget(doc: Doc, r: Results, ctx: "ReportContext") -> None:
         doc.p("Error budget: " + NOT_RUN + " (no engine results).", cls="notrun")
         return
     doc.p("For each engine, the measured mean difference from the reference (stable points: EE position in mm; "
-          "T2a and TL: e_q in deg) beside the parts it splits into, each measured on its own. Parts: the "
-          "reference's and the engine's discretisation (default against the converged limit, from the convergence "
-          "study; δ errors × √2 as motor angles: an upper estimate), and the equivalent beam (the formula against "
-          "each chain's stiffness identified on the detailed Exudyn chain, this run). Beside them: how far the "
-          "engines are apart (what the detailed models leave open between themselves) and, for ramps, the "
-          "dynamic observation's lag past the linearised crossing (context: the goals use the linearised "
-          "criterion). 'Unexplained' is what the parts cannot account for even when they add.",
-          cls=None)
-    doc.p(f"Discretisation errors from {b.convergence_source}.", cls="context")
-    names = ["reference discretisation", "engine discretisation", "equivalent beam", "engine against engine",
-             "detection method (dynamic − linearised)"]
+          "T2a and TL: e_q in deg) beside the parts it splits into, each measured on its own: the reference's "
+          "and the engine's discretisation (default against the converged limit, from the convergence study; "
+          "MuJoCo's ramps by the linearised test) and the model form (the engine's converged limit against the "
+          "reference's: what no refinement removes, the equivalent beam included); |engine − reference| is at "
+          "most their sum. δ errors count × √2 as motor angles (an upper estimate); the study measures one "
+          "configuration per quantity, the run's mean is over its cases. Beside them (not counted): the "
+          "reference with each chain's stiffness identified on the detailed Exudyn chain by end moments, how "
+          "far the engines are apart, and for ramps the dynamic observation's lag past the linearised crossing "
+          "(the goals use the linearised criterion). 'Unexplained' is what the parts cannot account for even "
+          "when they add.", cls=None)
+    doc.p(f"Discretisation errors and converged limits from {b.convergence_source}.", cls="context")
+    names = list(TERM_NAMES)
     cols = [Cell("quantity", "l"), Cell("engine", "l"), "measured mean", "max", "n"] + names + \
            ["sum of the parts", "unexplained"]
     rows = []
