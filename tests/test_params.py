@@ -28,7 +28,10 @@ def test_default_robot_has_the_papers_values():
     assert r.rods.strain_limit == 0.0275
     assert (r.chains.inner_rods, r.chains.outer_rods, r.chains.connecting_constraints) == (4, 2, 8)
     assert r.end_effector.mass_kg == 0.218
-    assert r.model.modes_per_strain == 4 and r.model.singularity_threshold == 1e-5
+    assert r.model.singularity_threshold == 1e-5
+    # N_f: the paper's 4 in its robot; the default takes 6, converged (an assumption, marked as one)
+    assert r.model.modes_per_strain == 6 and r.is_assumed("model.modes_per_strain")
+    assert load_robot("rfrfr_paper_eq15").model.modes_per_strain == 4
     # I = pi d^4 / 64 for d = 2 mm
     assert math.isclose(r.rods.second_moment_m4, math.pi * 16e-12 / 64)
 

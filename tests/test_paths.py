@@ -59,10 +59,11 @@ def test_jump_guard_accepts_a_fold_approach_and_rejects_a_jump():
     assert JumpGuard(0.56, ratios=[0.1, 0.1, 0.1]).accept(5e-4, 1e-6)
 
 
-def test_packaged_paper_robot_differs_from_the_default_only_in_the_torsion_reading():
+def test_packaged_paper_robot_differs_from_the_default_only_in_the_torsion_reading_and_n_f():
     a, b = load_robot(), load_robot("rfrfr_paper_eq15")
     assert a.chains.torsion_reading == "with_rod_torsion" and b.chains.torsion_reading == "literal"
-    da, db = a.as_dict(), b.replace({"chains.torsion_reading": "with_rod_torsion"}).as_dict()
+    assert (a.model.modes_per_strain, b.model.modes_per_strain) == (6, 4)
+    da, db = a.as_dict(), b.replace({"chains.torsion_reading": "with_rod_torsion", "model.modes_per_strain": 6}).as_dict()
     assert set(da) == set(db)
     for section in da:
         if section != "robot":

@@ -54,6 +54,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .convergence import LEVEL_SETTINGS
 from .metrics import closest_point, stats
 from .records import Curve, RampCase, StablePoint
 
@@ -68,8 +69,7 @@ __all__ = ["BudgetTerm", "BudgetColumn", "ErrorBudget", "error_budget", "find_co
 QUANTITIES = (("stable points", "mm", "stable"), ("T2a", "deg", "T2a"), ("TL", "deg", "TL"))
 #: the discretisation parameters of each model in the convergence study (the ramp rate is the dynamic
 #: detection's, not a discretisation of the linearised criterion)
-DISCRETISATION_PARAMETERS = {"reference": ("modes",), "mujoco": ("segments_per_span", "timestep_s"),
-                             "exudyn": ("elements_per_segment",)}
+DISCRETISATION_PARAMETERS = LEVEL_SETTINGS
 #: the parameter whose extrapolated limit is each model's converged value (the model-form part)
 PRIMARY_PARAMETER = {"reference": "modes", "mujoco": "segments_per_span", "exudyn": "elements_per_segment"}
 #: the budget's terms in the report's column order
@@ -204,7 +204,8 @@ def _not_matched(sources: Sequence[_Source], model: str) -> str | None:
     return None
 
 
-def _discretisation(sources: Sequence[_Source], model: str, quantity: str, label: str) -> BudgetTerm:
+def _discretisation(sources: Sequence[_Source], model: str, quantity: str, label: str,
+                    levels: Mapping[str, Mapping[str, float]]) -> BudgetTerm:
     name = "reference discretisation" if model == "reference" else "engine discretisation"
     why = _not_matched(sources, model)
     if why is not None:
@@ -217,18 +218,26 @@ def _discretisation(sources: Sequence[_Source], model: str, quantity: str, label
         total, bits = 0.0, []
         for par in DISCRETISATION_PARAMETERS[model]:
             st = _lookup(sources, model, par, sq)
-            if st is None or st.default_error is None:
+            if st is None:
                 continue
-            v = scale * float(st.default_error)
+            level = float(levels.get(model, {}).get(par, st.default_level))
+            err = st.error_at(level)
+            if err is None:
+                bits.append(f"{_NAMES.get(par, par)} {level:g}: not studied at this level (levels "
+                            + ", ".join(f"{v:g}" for v in st.levels) + ")")
+                continue
+            v = scale * float(err)
             total += v
             diverging = any("not converging" in (e.method or "") for e in st.extrapolations.values())
-            bits.append(f"{_NAMES.get(par, par)} {st.default_level:g}: {v:.3g}"
+            bits.append(f"{_NAMES.get(par, par)} {level:g}: {v:.3g}"
                         + (" (NOT converging over the levels studied: the spread of the levels, not an error bound)"
                            if diverging else ""))
         return total, bits
 
     sq = _study_quantity(model, quantity)
     total, bits = collect(sq)
+    if bits and all("not studied" in b for b in bits):
+        return BudgetTerm(name, None, f"not measured at the run's levels: {label}: " + ", ".join(bits), True)
     if bits:
         how = " (quasi-static ramps, linearised test: e_q's criterion)" if sq != quantity else ""
         return BudgetTerm(name, total, f"default against the converged limit{how}, {label}: " + ", ".join(bits)
@@ -265,7 +274,7 @@ def _model_form(sources: Sequence[_Source], engine: str, quantity: str) -> Budge
     scale, unit = (1.0, "mm") if quantity == "stable" else (math.sqrt(2.0), "deg (√2 × the δ difference)")
     value = scale * float(np.linalg.norm(d))
     err = scale * math.hypot(ref.limit_error, eng.limit_error)
-    lim = lambda st: ", ".join(f"{st.extrapolations[c].limit:.4g}" for c in comps)   # noqa: E731
+    lim = lambda st: ", ".join(f"{st.extrapolations[c].limit:.3f}" for c in comps)   # noqa: E731
     where = ("the EE at the study's stable point" if quantity == "stable" else
              f"δ of the study's {quantity} ramp")
     src = (f"|{engine} − reference| of the converged limits ({_NAMES[PRIMARY_PARAMETER[engine]]} and N_f → ∞; "
@@ -366,6 +375,8 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[Conver
     converged limits from, the first that has a quantity (None: the packaged ones matching the run's
     fingerprints, if any)."""
     run_fp = dict(r.manifest.extra.get("model_fingerprints", {})) if r.manifest else {}
+    # the run's discretisation levels (a run of an earlier version did not record them: the studies' defaults)
+    levels = dict(r.manifest.extra.get("model_levels", {})) if r.manifest else {}
     if convergence is None:
         found, label = find_convergence(run_fp) if run_fp else ((), "the run recorded no model fingerprints")
         sources = [_Source(c, {m: c.fingerprints.get(m) == fp for m, fp in run_fp.items()}) for c in found]
@@ -392,7 +403,8 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[Conver
                 st = stats([c.e_q_deg for c in _cases(r, curve, eng)])
                 beam, pair = _beam_curve(r, curve, eng), _engine_pair_curve(r, curve, eng)
                 detection = _detection(r, curve, eng)
-            terms = [_discretisation(sources, "reference", cq, label), _discretisation(sources, eng, cq, label), form,
+            terms = [_discretisation(sources, "reference", cq, label, levels),
+                     _discretisation(sources, eng, cq, label, levels), form,
                      _with_beam_note(beam, form), pair] + ([] if detection is None else [detection])
             if st.n == 0 and not any(t.value is not None for t in terms[3:]):
                 continue

@@ -59,7 +59,7 @@ from ..params import RobotParams
 from .convergence_measures import COMPONENTS, CURVES, MEASURES, LevelTask, Measurement, Target, measure
 from .extrapolation import Extrapolation, extrapolate
 
-__all__ = ["model_fingerprints", "StudyPlan", "ConvergenceConfig", "StudyResult", "ConvergenceResult", "plan_targets", "plan_tasks",
+__all__ = ["model_fingerprints", "model_levels", "LEVEL_SETTINGS", "StudyPlan", "ConvergenceConfig", "StudyResult", "ConvergenceResult", "plan_targets", "plan_tasks",
            "analyse_study", "run_convergence", "write_outputs", "PARAMETERS"]
 
 #: Every refinement parameter: (model, how a level maps to the extrapolation variable, kind, unit of the level).
@@ -288,6 +288,11 @@ class StudyResult:
     def components(self) -> tuple[str, ...]:
         return COMPONENTS[self.quantity]
 
+    def error_at(self, level: float) -> float | None:
+        """|Q(level) − Q∞| for a studied ``level`` (None if it was not studied or did not succeed)."""
+        lv = float(level)
+        return self.errors[self.levels.index(lv)] if lv in self.levels else None
+
     @property
     def default_measurement(self) -> Measurement:
         return self.measurements[self.levels.index(self.default_level)]
@@ -385,19 +390,44 @@ class ConvergenceResult:
                    float(d["wall_s"]), dict(d.get("fingerprints", {})))
 
 
-def model_fingerprints(robot: RobotParams) -> dict[str, str]:
-    """Per model, the digest of the robot's parameters and the model's default settings (its discretisation)."""
+#: The discretisation settings of each model: the levels its studies refine. They are not part of
+#: :func:`model_fingerprints`; a run records its own (:func:`model_levels`) and the error budget reads the
+#: study's error at that level.
+LEVEL_SETTINGS: dict[str, tuple[str, ...]] = {"reference": ("modes",), "mujoco": ("segments_per_span", "timestep_s"),
+                                              "exudyn": ("elements_per_segment",)}
+
+
+def model_levels(robot: RobotParams) -> dict[str, dict[str, float]]:
+    """Per model, its discretisation levels (:data:`LEVEL_SETTINGS`) at the defaults for ``robot``."""
     from dataclasses import asdict
 
     from ..exudyn.settings import ExudynSettings
     from ..mujoco.settings import MujocoSettings
 
-    settings = {"reference": {"modes": robot.model.modes_per_strain},
-                "mujoco": MujocoSettings().to_dict(), "exudyn": asdict(ExudynSettings())}
+    every = {"reference": {"modes": robot.model.modes_per_strain}, "mujoco": MujocoSettings().to_dict(),
+             "exudyn": asdict(ExudynSettings())}
+    return {m: {k: float(every[m][k]) for k in keys} for m, keys in LEVEL_SETTINGS.items()}
+
+
+def model_fingerprints(robot: RobotParams) -> dict[str, str]:
+    """Per model, the digest of what a convergence study's results depend on besides the levels it refines:
+    the robot's parameters (without N_f) and the model's other default settings."""
+    from dataclasses import asdict
+
+    from ..exudyn.settings import ExudynSettings
+    from ..mujoco.settings import MujocoSettings
+
+    params = robot.as_dict()
+    params["model"] = {k: v for k, v in params["model"].items() if k != "modes_per_strain"}
+    settings = {"reference": {}, "mujoco": MujocoSettings().to_dict(), "exudyn": asdict(ExudynSettings())}
     # the inputs alone (code=False): a study stays usable across code changes that leave these settings alone;
     # the study records the code it was measured with (versions, command) for the report to show
-    return {m: fingerprint(robot=robot, settings=json.loads(json.dumps(v, default=str)), code=False)["digest"]
-            for m, v in settings.items()}
+    out = {}
+    for m, v in settings.items():
+        v = {k: x for k, x in v.items() if k not in LEVEL_SETTINGS[m]}
+        out[m] = fingerprint(robot_parameters=params, settings=json.loads(json.dumps(v, default=str)),
+                             code=False)["digest"]
+    return out
 
 
 # ------------------------------------------------------------------------------------------------ run

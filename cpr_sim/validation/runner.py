@@ -36,7 +36,7 @@ from ..ramps import Event
 from .cases import ValidationCase, load_case
 from ..energy.curves import reference_state, trace_curves
 from ..paths import APPROACH_DELTA_DEG, approach_waypoints, sd_to_q
-from .convergence import model_fingerprints
+from .convergence import model_fingerprints, model_levels
 from ..video import VideoOptions
 from .engines import engine
 from .metrics import Summary, closest_point, e_m, e_p
@@ -556,7 +556,8 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
                                                   "parameters": [list(r) for r in robot.parameter_table()]},
                             versions(), {"variant": case.variant, "torsion_reading": case.torsion_reading,
                                          "paper_reading": case.paper_reading},
-                            extra={"fingerprint": fp, "model_fingerprints": model_fingerprints(robot)})
+                            extra={"fingerprint": fp, "model_fingerprints": model_fingerprints(robot),
+                                   "model_levels": model_levels(robot)})
         write_json(out / "manifest.json", manifest.to_json())
         digest = fp["digest"]
         curves = _curves(case, out, progress, digest)

@@ -53,9 +53,9 @@ def test_workspace_cli_js_with_the_magnified_t2a_window(tmp_path, capsys, monkey
     w = json.loads((out / "t2a_window" / "summary.json").read_text())
     assert {"T1a", "T2a"} <= set(w["curves"])
     meta = json.loads((out / "t2a_window" / "flood.json").read_text())
-    # the traced fold (see test_flooding); 8.37 deg with the spacers and the outer tip body as the detailed
-    # models carry them (8.30 with the spacer mass smeared and no outer tip body)
-    assert abs(meta["t2a_window"]["delta_deg"] - 8.37) < 0.01
+    # the traced fold (see test_flooding) of the planar model at the default N_f = 6: 8.50 deg (8.37 at the
+    # paper's N_f = 4, 8.30 with the spacer mass smeared and no outer tip body)
+    assert abs(meta["t2a_window"]["delta_deg"] - 8.50) < 0.01
     assert main(["workspace", "--space", "js", "--model", "planar", "--grid", "21", "--out", str(out), "--quiet",
                  "--workers", "1", "--zoom-sigma", "-90"]) == 2
     assert "no T2a fold at sigma = -90" in capsys.readouterr().err
@@ -82,9 +82,11 @@ def test_sweep_cli_local_processes_and_reuse(tmp_path, capsys):
     assert [m["n_b"] for m in sw["members"]] == [8, 16] and (out / "sweep.png").exists()
     assert (out / "sweep.pdf").read_bytes().startswith(b"%PDF-")
     assert (member_dir(out, 8) / "summary.json").exists()
-    # planar: n_b changes only out-of-plane stiffness, so the planar maps are identical
+    # planar: n_b leaves the in-plane stiffness alone and changes the loads only through the spacers' point
+    # masses (n_b x 2 g per chain against the 218 g EE), so the planar maps differ by a few nodes of the 81
     a8, a16 = (m["areas"] for m in sw["members"])
-    assert a8 == a16
+    assert set(a8) == set(a16)
+    assert max(abs(a8[k] - a16[k]) for k in a8) <= 3 / 81 + 1e-9
     assert main(argv) == 0
     assert "reused" not in capsys.readouterr().err
     assert main(["sweep", "--nb", "0", "--out", str(out), "--quiet"]) == 2

@@ -34,12 +34,14 @@ def _limit(model: str, quantity: str, parameter: str) -> np.ndarray:
     return np.array([e[c]["limit"] for c in sorted(e)])
 
 
-def _budget_dir(tmp_path, fingerprints=None):
+def _budget_dir(tmp_path, fingerprints=None, levels=None):
     """The test results folder plus what the budget reads: model fingerprints in the manifest, an identified-
     stiffness reference 0.7 mm from the formula's at every stable point, identified curves 1 deg of delta off."""
     d = make_results_dir(tmp_path / "run")
     man = Manifest.from_json(json.loads((d / "manifest.json").read_text()))
     extra = {**man.extra, "model_fingerprints": dict(PACKAGED["fingerprints"] if fingerprints is None else fingerprints)}
+    if levels is not None:
+        extra["model_levels"] = levels
     (d / "manifest.json").write_text(json.dumps(replace(man, extra=extra).to_json()))
     for p in sorted((d / "stable").glob("*.json")):
         rec = json.loads(p.read_text())
@@ -58,7 +60,8 @@ def _budget_dir(tmp_path, fingerprints=None):
 
 def test_each_part_is_the_number_it_says(tmp_path):
     b = error_budget(load_results(_budget_dir(tmp_path)))
-    assert "packaged convergence study 'rfrfr_prototype'" in b.convergence_source
+    assert "packaged convergence stud" in b.convergence_source and "'rfrfr_prototype'" in b.convergence_source
+    assert "'rfrfr_prototype_mujoco_linearised'" in b.convergence_source      # both packaged studies match
     st = b.column("stable points", "mujoco")
     # mujoco's stable errors 0.5 / 0.9 / 1.3 mm (index 3 raised), exudyn's 0.2 mm more at the same EE y offsets
     assert st.measured_mean == pytest.approx(0.9) and st.n == 3
@@ -85,6 +88,21 @@ def test_each_part_is_the_number_it_says(tmp_path):
     assert t2a.term("model form").value == pytest.approx(math.sqrt(2) * abs(float(
         _limit("exudyn", "T2a", "elements_per_segment")[0] - _limit("reference", "T2a", "modes")[0])))
     assert t2a.term("detection method (dynamic − linearised)").value is None
+
+
+def test_the_error_at_the_runs_own_level(tmp_path):
+    """A run records its discretisation levels; the budget takes each study's error at that level (N_f = 6 here),
+    and says so where the study has no such level."""
+    levels = {"reference": {"modes": 6.0}, "mujoco": {"segments_per_span": 7.0, "timestep_s": 0.01},
+              "exudyn": {"elements_per_segment": 4.0}}
+    b = error_budget(load_results(_budget_dir(tmp_path, levels=levels)))
+    st = b.column("stable points", "exudyn")
+    ref = _entry("reference", "stable", "modes")
+    assert st.term("reference discretisation").value == pytest.approx(ref["errors"][ref["levels"].index(6)])
+    assert st.term("reference discretisation").value < 0.1 * ref["default_error"]     # converged at 6
+    mj = b.column("stable points", "mujoco").term("engine discretisation")
+    assert "nodes per span 7: not studied at this level" in mj.source
+    assert mj.value == pytest.approx(_study("mujoco", "stable", "timestep_s"))         # the time step's part only
 
 
 def test_mujoco_ramps_take_the_linearised_study_where_there_is_one(tmp_path):

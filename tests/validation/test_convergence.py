@@ -37,7 +37,8 @@ def test_reference_converges_spectrally_in_n_f(fast):
     # N_f = 4, 9.5e-4 mm at 7, i.e. ~400x); and the limit is resolved to the Newton tolerance (1e-4 mm)
     assert err[7.0] < err[4.0] / 10 and err[8.0] < err[5.0] / 10
     assert s.limit_error <= 1e-3
-    assert s.default_level == 4.0 and s.default_error == pytest.approx(err[4.0])
+    # the default N_f of the robot (6: converged to 1e-2 mm) is the study's default level
+    assert s.default_level == 6.0 and s.default_error == pytest.approx(err[6.0]) and err[6.0] < 0.02
 
 
 def test_exudyn_pair_converges_at_second_order_towards_the_reference(fast):

@@ -95,13 +95,14 @@ def test_the_report_section_and_figure(tmp_path):
 
 
 def test_exudyn_confirms_the_reference_tl_with_four_spacers():
-    """n_b = 4, sigma = -90: the reference (with_rod_torsion) puts TL at delta = 165.82 deg; Exudyn's crossing was
-    measured at 161.64 deg (4.2 deg early: with four spacers the chain departs most from one equivalent beam; at
-    n_b = 8 the gap is 0.6 deg). Tolerance 5 deg on TL; the stable point (30, -150) within 0.5 mm (measured 0.20)."""
+    """n_b = 4, sigma = -90: the reference (with_rod_torsion, N_f = 6) puts TL at delta = 165.61 deg (165.82 at
+    N_f = 4); Exudyn's crossing was measured at 161.64 deg (4.0 deg early: with four spacers the chain departs
+    most from one equivalent beam; at n_b = 8 the gap is 0.6 deg). Tolerance 5 deg on TL; the stable point
+    (30, -150) within 0.5 mm (measured 0.20)."""
     case = load_case("quick")
     p = design_point(case.robot(), case.robot_paper(), case.variant, "exudyn", 4, case.design, (30.0, -150.0))
     assert p.status is Status.EVENT, p.message
-    assert p.reference_tl_delta_deg == pytest.approx(165.82, abs=0.05)
+    assert p.reference_tl_delta_deg == pytest.approx(165.61, abs=0.05)
     assert p.tl_delta_deg == pytest.approx(p.reference_tl_delta_deg, abs=5.0)
     assert p.paper_tl_delta_deg < p.reference_tl_delta_deg - 30.0    # literal Eq. 15 keeps TL far earlier
     assert p.stable_error_mm < 0.5
