@@ -159,6 +159,15 @@ def test_an_explicit_study_and_the_report(tmp_path):
     beam = next(t for t in col["terms"] if t["name"].startswith("equivalent beam"))
     assert beam["value"] == pytest.approx(0.7) and not beam["part"]
     assert [t["name"] for t in col["terms"]][:3] == ["reference discretisation", "engine discretisation", "model form"]
+    # several studies (cpr-sim report DIR --convergence A B): the first that has a quantity is used for it
+    lin = json.loads(packaged("convergence", "rfrfr_prototype_mujoco_linearised").read_text())
+    (tmp_path / "lin.json").write_text(json.dumps(lin))
+    out = write_report(d, convergence=[conv, tmp_path / "lin.json"])
+    data = json.loads(out["error_budget"].read_text())
+    assert "the convergence studies in" in data["convergence_source"] and "lin.json" in data["convergence_source"]
+    col = next(c for c in data["columns"] if c["quantity"] == "TL" and c["engine"] == "mujoco")
+    t = next(t for t in col["terms"] if t["name"] == "engine discretisation")
+    assert t["part"] and "linearised" in t["source"]
     with pytest.raises(FileNotFoundError, match="no convergence study"):
         load_convergence(tmp_path / "nowhere")
     (tmp_path / "bad.json").write_text("{}")
