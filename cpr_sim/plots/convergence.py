@@ -120,6 +120,8 @@ def figure_convergence(result: "ConvergenceResult", kind: str = "values") -> Fig
                 labels = _YLABELS.get(q, (f"{q} δ (deg)", f"|{q} δ − limit| (deg)"))
                 ax.set_ylabel(labels[0 if kind == "values" else 1], fontsize=8)
             ax.grid(True, lw=0.3, alpha=0.5)
+            if kind == "values" and ax.get_yscale() == "linear":
+                ax.ticklabel_format(axis="y", useOffset=False)    # absolute values, no '+1.723e2' offset
     title = ("quantity against refinement (line: extrapolated limit, band: its error estimate)" if kind == "values"
              else "error against the extrapolated limit (dotted: the limit's error estimate)")
     fig.suptitle(f"Convergence of every model: {title}; ★ default", fontsize=9)

@@ -55,6 +55,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .convergence import LEVEL_SETTINGS
+from .convergence_measures import CURVES
 from .metrics import closest_point, stats
 from .records import Curve, RampCase, StablePoint
 
@@ -283,6 +284,33 @@ def _model_form(sources: Sequence[_Source], engine: str, quantity: str) -> Budge
     return BudgetTerm(name, value, src, True)
 
 
+def _study_sigma(src: _Source, curve: str) -> float:
+    """σ (deg) of the study's ramp across ``curve`` (inf if it has none)."""
+    return next((float(t.sigma_deg) for k, t in src.study.targets.items() if CURVES.get(k) == curve), math.inf)
+
+
+def _over_cases(term_at, sources: Sequence[_Source], curve: str, sigmas: Sequence[float]) -> BudgetTerm:
+    """``term_at(ordered_sources)`` for each of the run's ramp cases with the studies nearest the case's σ
+    first, averaged over the cases (the studies measure one ramp each: TL at σ = −90° and, where packaged,
+    further σ); one call when every case takes the same studies."""
+    groups: dict[tuple[int, ...], list[float]] = {}
+    for sg in sigmas:
+        order = tuple(sorted(range(len(sources)), key=lambda i: (abs(_study_sigma(sources[i], curve) - sg), i)))
+        groups.setdefault(order, []).append(sg)
+    if len(groups) <= 1:
+        return term_at(sources if not groups else [sources[i] for i in next(iter(groups))])
+    terms = [(term_at([sources[i] for i in order]), sgs, order) for order, sgs in groups.items()]
+    n = sum(len(sgs) for _, sgs, _ in terms)
+    first = terms[0][0]
+    values = [t.value for t, _, _ in terms]
+    value = None if any(v is None for v in values) else sum(v * len(sgs) for v, (_, sgs, _) in zip(values, terms)) / n
+    src = "mean over the cases, each with the studies nearest its σ: " + "; ".join(
+        f"{len(sgs)} of {n} cases (σ {min(sgs):.1f}…{max(sgs):.1f}°, study at σ = "
+        f"{_study_sigma(sources[order[0]], curve):g}°): {t.value if t.value is None else round(t.value, 4)} — "
+        f"{t.source}" for t, sgs, order in terms)
+    return BudgetTerm(first.name, value, src, first.part, first.n)
+
+
 # ------------------------------------------------------------------------------------------------- terms
 BEAM = "equivalent beam (formula − identified)"
 
@@ -403,8 +431,15 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[Conver
                 st = stats([c.e_q_deg for c in _cases(r, curve, eng)])
                 beam, pair = _beam_curve(r, curve, eng), _engine_pair_curve(r, curve, eng)
                 detection = _detection(r, curve, eng)
-            terms = [_discretisation(sources, "reference", cq, label, levels),
-                     _discretisation(sources, eng, cq, label, levels), form,
+            if cq != "stable" and sources:
+                sigmas = [c.sigma_deg for c in _cases(r, Curve(cq), eng)]
+                ref_d = _over_cases(lambda s: _discretisation(s, "reference", cq, label, levels), sources, cq, sigmas)
+                eng_d = _over_cases(lambda s: _discretisation(s, eng, cq, label, levels), sources, cq, sigmas)
+                form = _over_cases(lambda s: _model_form(s, eng, cq), sources, cq, sigmas)
+            else:
+                ref_d = _discretisation(sources, "reference", cq, label, levels)
+                eng_d = _discretisation(sources, eng, cq, label, levels)
+            terms = [ref_d, eng_d, form,
                      _with_beam_note(beam, form), pair] + ([] if detection is None else [detection])
             if st.n == 0 and not any(t.value is not None for t in terms[3:]):
                 continue

@@ -173,3 +173,24 @@ def test_an_explicit_study_and_the_report(tmp_path):
     (tmp_path / "bad.json").write_text("{}")
     with pytest.raises(ValueError, match="not a convergence study"):
         load_convergence(tmp_path / "bad.json")
+
+
+def test_each_case_takes_the_study_nearest_its_sigma():
+    """TL studies at several sigma (packaged: -90 and +40 deg): each case's parts come from the nearest, and the
+    term is their mean over the cases (here 3 cases near -90 deg at 1.0 and 1 near +40 deg at 3.0: 1.5)."""
+    from types import SimpleNamespace
+
+    from cpr_sim.validation.budget import BudgetTerm, _over_cases, _Source
+
+    def source(sigma, value):
+        study = SimpleNamespace(targets={"TL": SimpleNamespace(sigma_deg=sigma)}, value=value)
+        return _Source(study, {"exudyn": True})
+
+    sources = [source(-90.0, 1.0), source(40.0, 3.0)]
+    term = _over_cases(lambda s: BudgetTerm("engine discretisation", s[0].study.value, f"at {s[0].study.value}",
+                                            True), sources, "TL", [-90.0, -60.0, -35.0, 60.0])
+    assert term.value == pytest.approx((3 * 1.0 + 3.0) / 4) and term.part
+    assert "3 of 4 cases" in term.source and "study at σ = 40°" in term.source
+    # every case nearest the same study: that study's term as it is
+    one = _over_cases(lambda s: BudgetTerm("x", s[0].study.value, "s", True), sources, "TL", [-90.0, -80.0])
+    assert one.value == 1.0 and one.source == "s"
