@@ -418,6 +418,7 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[Conver
             label += " (not checked against the run: it recorded no model fingerprints)"
             sources = [_Source(c, dict.fromkeys(DISCRETISATION_PARAMETERS, True)) for c in studies]
     cols = []
+    short = "the convergence studies named in the budget's source" if len(sources) > 1 else label
     engines = [e for e in r.engines if e != "reference"]
     for quantity, unit, cq in QUANTITIES:
         for eng in engines:
@@ -433,12 +434,12 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[Conver
                 detection = _detection(r, curve, eng)
             if cq != "stable" and sources:
                 sigmas = [c.sigma_deg for c in _cases(r, Curve(cq), eng)]
-                ref_d = _over_cases(lambda s: _discretisation(s, "reference", cq, label, levels), sources, cq, sigmas)
-                eng_d = _over_cases(lambda s: _discretisation(s, eng, cq, label, levels), sources, cq, sigmas)
+                ref_d = _over_cases(lambda s: _discretisation(s, "reference", cq, short, levels), sources, cq, sigmas)
+                eng_d = _over_cases(lambda s: _discretisation(s, eng, cq, short, levels), sources, cq, sigmas)
                 form = _over_cases(lambda s: _model_form(s, eng, cq), sources, cq, sigmas)
             else:
-                ref_d = _discretisation(sources, "reference", cq, label, levels)
-                eng_d = _discretisation(sources, eng, cq, label, levels)
+                ref_d = _discretisation(sources, "reference", cq, short, levels)
+                eng_d = _discretisation(sources, eng, cq, short, levels)
             terms = [ref_d, eng_d, form,
                      _with_beam_note(beam, form), pair] + ([] if detection is None else [detection])
             if st.n == 0 and not any(t.value is not None for t in terms[3:]):
