@@ -30,8 +30,8 @@ spacers for the S-shape by which a chain resists torsion.
 Each level is an independent task (:class:`~cpr_sim.validation.convergence_measures.LevelTask`),
 run over worker processes with :func:`cpr_sim.parallel.map_tasks` and
 cached in ``<out>/tasks/<key>.json`` with the fingerprint of its inputs (the
-robot and the task; not the code: after changing an engine, use a fresh
-folder), so an interrupted study resumes. Levels shared by two studies (MuJoCo's
+robot, the task and the package's code: a level measured by other code is
+measured again), so an interrupted study resumes. Levels shared by two studies (MuJoCo's
 default nodes, time step and rate) run once. The results are typed
 (:class:`StudyResult`, :class:`ConvergenceResult`) and written as
 ``convergence.json``, ``convergence_levels.csv``,
