@@ -52,7 +52,7 @@ import scipy.sparse.linalg as spla
 
 from .lib import exudyn_module
 from ._quiet import no_solution_file, quiet
-from .tangent import analytic_stiffness, constraint_jacobian, sparse_mass, tangent_plan
+from .tangent import analytic_stiffness, constraint_jacobian, constraint_jacobian_blocks, sparse_mass, tangent_plan
 
 __all__ = ["StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
            "analytic_tangent", "stability_eigenvalues", "builtin_eigenvalues", "static_residual", "mass_matrix"]
@@ -254,25 +254,8 @@ def _structure(mbs: Any, n: int) -> _Structure:
 def _constraint_jacobian(mbs: Any, st: _Structure) -> sps.csr_matrix:
     """Sparse C_q from each constraint's analytic Jacobian (``mbs.ComputeItem``); zero rows dropped."""
     exu = exudyn_module()
-    what = exu.ComputeItemType.ConstraintJacobian
-    rows, cols, vals = [], [], []
-    for i, ae, ltg in st.constraints:
-        j = np.asarray(mbs.ComputeItem(exu.ObjectIndex(i), what), dtype=float)
-        if j.size == 0:
-            continue
-        j = j.reshape(ae.size, ltg.size)
-        r, c = np.nonzero(j)
-        ok = ltg[c] >= 0
-        rows.append(ae[r[ok]])
-        cols.append(ltg[c[ok]])
-        vals.append(j[r[ok], c[ok]])
-    if not rows:
-        return sps.csr_matrix((0, st.n))
-    rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
-    used = np.unique(rows)
-    remap = np.full(st.n_ae, -1)
-    remap[used] = np.arange(used.size)
-    return sps.csr_matrix((vals, (remap[rows], cols)), shape=(used.size, st.n))
+    return constraint_jacobian_blocks(mbs, ((exu.ObjectIndex(i), ae, ltg) for i, ae, ltg in st.constraints),
+                                      st.n, st.n_ae)
 
 
 def sparse_tangent(mbs: Any, *, fd_step: float = 1e-6) -> SparseTangent:

@@ -38,6 +38,7 @@ system's sizes and item counts.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -47,7 +48,7 @@ import scipy.sparse as sps
 from .lib import exudyn_module
 
 __all__ = ["TangentPlan", "tangent_plan", "analytic_stiffness", "constraint_force_stiffness", "sparse_mass",
-           "constraint_jacobian", "loads_are_constant"]
+           "constraint_jacobian", "constraint_jacobian_blocks", "loads_are_constant"]
 
 _SYS_KEY = "cpr_sim.tangent_plan"
 
@@ -481,18 +482,25 @@ def constraint_jacobian(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_ma
     if vals.size != plan.constraint_size:   # a constraint returned no (or another) Jacobian: block by block
         return _constraint_jacobian_blocks(mbs, plan)
     ok = (vals != 0) & (plan.constraint_cols >= 0)
-    rows, cols, vals = plan.constraint_rows[ok], plan.constraint_cols[ok], vals[ok]
+    return _without_empty_rows(plan.constraint_rows[ok], plan.constraint_cols[ok], vals[ok], plan.n_ae, plan.n)
+
+
+def _without_empty_rows(rows: np.ndarray, cols: np.ndarray, vals: np.ndarray, n_ae: int, n: int) -> sps.csr_matrix:
+    """The (AE row, ODE2 column, value) entries as a sparse C_q whose rows are only the AE rows that occur."""
     used = np.unique(rows)
-    remap = np.full(plan.n_ae, -1)
+    remap = np.full(n_ae, -1)
     remap[used] = np.arange(used.size)
-    return sps.csr_matrix((vals, (remap[rows], cols)), shape=(used.size, plan.n))
+    return sps.csr_matrix((vals, (remap[rows], cols)), shape=(used.size, n))
 
 
-def _constraint_jacobian_blocks(mbs: Any, plan: TangentPlan) -> sps.csr_matrix:
+def constraint_jacobian_blocks(mbs: Any, items: Iterable[tuple[Any, np.ndarray, np.ndarray]], n: int,
+                               n_ae: int) -> sps.csr_matrix:
+    """Sparse C_q assembled block by block from ``items`` = (exudyn.ObjectIndex, AE rows, ODE2 columns) of each
+    constraint: each item's analytic Jacobian (``mbs.ComputeItem``), its zero entries and empty rows dropped."""
     exu = exudyn_module()
     what = exu.ComputeItemType.ConstraintJacobian
     rows, cols, vals = [], [], []
-    for oi, (i, ae, ltg) in zip(plan.constraint_index, plan.constraints):
+    for oi, ae, ltg in items:
         j = np.asarray(mbs.ComputeItem(oi, what), dtype=float)
         if j.size == 0:
             continue
@@ -503,9 +511,10 @@ def _constraint_jacobian_blocks(mbs: Any, plan: TangentPlan) -> sps.csr_matrix:
         cols.append(ltg[c[ok]])
         vals.append(j[r[ok], c[ok]])
     if not rows:
-        return sps.csr_matrix((0, plan.n))
-    rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
-    used = np.unique(rows)
-    remap = np.full(plan.n_ae, -1)
-    remap[used] = np.arange(used.size)
-    return sps.csr_matrix((vals, (remap[rows], cols)), shape=(used.size, plan.n))
+        return sps.csr_matrix((0, n))
+    return _without_empty_rows(np.concatenate(rows), np.concatenate(cols), np.concatenate(vals), n_ae, n)
+
+
+def _constraint_jacobian_blocks(mbs: Any, plan: TangentPlan) -> sps.csr_matrix:
+    return constraint_jacobian_blocks(mbs, ((oi, ae, ltg) for oi, (_, ae, ltg) in
+                                            zip(plan.constraint_index, plan.constraints)), plan.n, plan.n_ae)

@@ -422,7 +422,6 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[Conver
     engines = [e for e in r.engines if e != "reference"]
     for quantity, unit, cq in QUANTITIES:
         for eng in engines:
-            form = _model_form(sources, eng, cq)
             if cq == "stable":
                 pts = _stable_points(r, eng)
                 st = stats([s.error_mm for s in pts])
@@ -440,6 +439,7 @@ def error_budget(r: "Results", convergence: "ConvergenceResult | Sequence[Conver
             else:
                 ref_d = _discretisation(sources, "reference", cq, short, levels)
                 eng_d = _discretisation(sources, eng, cq, short, levels)
+                form = _model_form(sources, eng, cq)
             terms = [ref_d, eng_d, form,
                      _with_beam_note(beam, form), pair] + ([] if detection is None else [detection])
             if st.n == 0 and not any(t.value is not None for t in terms[3:]):
