@@ -52,6 +52,7 @@ import scipy.sparse.linalg as spla
 
 from .lib import exudyn_module
 from ._quiet import no_solution_file, quiet
+from .bordered import BorderedPattern
 from .tangent import analytic_stiffness, constraint_jacobian, constraint_jacobian_blocks, sparse_mass, tangent_plan
 
 __all__ = ["StabilityResult", "TangentMatrices", "SparseTangent", "constrained_tangent", "sparse_tangent",
@@ -218,6 +219,7 @@ class _Structure:
         self.n_ae = int(sd.AEsize())
         self.last_lowest: float | None = None    # previous lowest omega^2 (chooses the shift)
         self.last_vectors: np.ndarray | None = None  # previous modes (start block of the next evaluation)
+        self.pattern: BorderedPattern | None = None   # the bordered matrix's pattern and ordering (.bordered)
 
 
 _STRUCTURES: "OrderedDict[bytes, _Structure]" = OrderedDict()
@@ -555,11 +557,13 @@ def _to_sparse(tm: TangentMatrices) -> SparseTangent:
 
 
 class _WarmStart:
-    """The previous evaluation's lowest ω² (chooses the shift) and modes (start block), per system."""
+    """The previous evaluation's lowest ω² (chooses the shift) and modes (start block), and the
+    bordered matrix's pattern (:mod:`.bordered`), per system."""
 
     def __init__(self) -> None:
         self.last_lowest: float | None = None
         self.last_vectors: np.ndarray | None = None
+        self.pattern: BorderedPattern | None = None
 
 
 def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, n_modes,
@@ -579,11 +583,15 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
             stg = sparse_tangent(mbs, fd_step=fd_step)
             cache = _structure(mbs, stg.stiffness.shape[0])
     n = stg.stiffness.shape[0]
-    k_full = stg.stiffness
-    ks = (0.5 * (k_full + k_full.T)).tocsc()
-    ka = 0.5 * (k_full - k_full.T)
-    mass = (0.5 * (stg.mass + stg.mass.T)).tocsc()
-    c = stg.constraint_jacobian.tocsc()
+    k_full = stg.stiffness.tocsr()
+    mass_full = stg.mass.tocsr()
+    c = stg.constraint_jacobian.tocsr()
+    pattern = cache.pattern if cache is not None else None
+    if pattern is None or not pattern.matches(k_full, mass_full, c):
+        pattern = BorderedPattern(k_full, mass_full, c)
+        if cache is not None:
+            cache.pattern = pattern
+    ks, mass = pattern.symmetric_parts(k_full, mass_full)
     m = c.shape[0]
     n_free = n - m
     k_modes = min(max(int(n_modes), 1), n_free // 3)
@@ -596,7 +604,7 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
         x0 = None
     w = phi = None
     for _ in range(4):
-        op, sigma = _shift_invert(ks, mass, c, sigma)
+        op, sigma = _shift_invert(pattern, k_full, mass_full, c, ks, mass, sigma)
         while True:
             w, phi = _lowest_modes(op, ks, mass, k_modes, sigma, x0)
             x0 = phi
@@ -613,8 +621,8 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
     if not np.all(np.isfinite(w)) or np.max(np.abs(c @ phi)) > 1e-8 * max(1.0, float(np.max(np.abs(phi)))):
         raise _NeedDense("non-finite modes or modes violating C_q")
     share = _shares(phi, mass, mask) if mask is not None else np.full(w.shape, np.nan)
-    pk = phi.T @ (ks @ phi)
-    asym = float(np.linalg.norm(phi.T @ (ka @ phi)) / max(np.linalg.norm(pk), 1e-300))
+    pk = phi.T @ (k_full @ phi)          # its symmetric part is phi^T K_s phi, its skew part phi^T K_a phi
+    asym = float(np.linalg.norm(0.5 * (pk - pk.T)) / max(np.linalg.norm(0.5 * (pk + pk.T)), 1e-300))
     if cache is not None:
         cache.last_lowest = float(w[0])
         cache.last_vectors = phi.copy()
@@ -624,8 +632,9 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
                            method="sparse", tangent_method=how)
 
 
-def _shift_invert(ks, mass, c, sigma):
-    """X -> Z (Zᵀ(K_s - σM)Z)⁻¹ Zᵀ M X for a block X, by one sparse LU of the bordered matrix.
+def _shift_invert(pattern: BorderedPattern, k, mass_full, c, ks, mass, sigma):
+    """X -> Z (Zᵀ(K_s - σM)Z)⁻¹ Zᵀ M X for a block X, by one sparse LU of the bordered matrix
+    (:mod:`.bordered`: assembled in a pattern and an ordering fixed per system).
 
     The constraint rows are scaled to the largest diagonal entry of K_s: unscaled, the bordered matrix mixes
     N/m (1e7) with kg (1e-11) and O(1) entries and its solves satisfy C_q y = 0 only to 1e-9 (an iterative
@@ -634,12 +643,10 @@ def _shift_invert(ks, mass, c, sigma):
     n, m = ks.shape[0], c.shape[0]
     scale = float(np.max(np.abs(ks.diagonal()))) if n else 1.0
     scale = scale if np.isfinite(scale) and scale > 0 else 1.0
-    cs = c * scale
     lu = None
     for trial in (sigma, sigma - 1e-3 * _pencil_scale(ks, mass)):
         try:
-            kkt = sps.bmat([[ks - trial * mass, cs.T], [cs, None]], format="csc")
-            lu = spla.splu(kkt)
+            lu = pattern.factor(k, mass_full, c, trial, scale)
             break
         except RuntimeError:  # exactly singular: the shift is an eigenvalue, or redundant constraints
             lu = None
@@ -680,25 +687,29 @@ def _lowest_modes(op, ks, mass, k: int, sigma: float, x0: np.ndarray | None, *, 
     w = op(x)
     v = np.zeros((n, 0))
     mv = np.zeros((n, 0))
+    kv = np.zeros((n, 0))        # K v and M v kept beside the basis: each new direction is multiplied once
     for _ in range(max_iter):
         nb = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mass @ w)))
         w = w / np.where(nb > 0, nb, 1.0)
         for _ in range(2):
             if v.shape[1]:
                 w = w - v @ (mv.T @ w)
-        na = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mass @ w)))
-        w = w[:, na > 1e-8]  # directions already in the basis (converged) add only noise
+        mw = mass @ w
+        na = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mw)))
+        keep = na > 1e-8  # directions already in the basis (converged) add only noise
+        w, mw = w[:, keep], mw[:, keep]
         if w.shape[1]:
-            d, u = _eigh(w.T @ (mass @ w))
+            d, u = _eigh(w.T @ mw)
             keep = d > 1e-10 * d.max()
             w = w @ (u[:, keep] / np.sqrt(d[keep]))
             if v.shape[1]:
                 w = w - v @ (mv.T @ w)
             v = np.hstack([v, w])
             mv = np.hstack([mv, mass @ w])
+            kv = np.hstack([kv, ks @ w])
         if v.shape[1] == 0:
             raise _NeedDense("subspace collapsed")
-        th, s = _eigh(v.T @ (ks @ v))
+        th, s = _eigh(v.T @ kv)
         pe = min(p, v.shape[1])
         y = v @ s[:, :pe]
         w = op(y)
@@ -709,7 +720,7 @@ def _lowest_modes(op, ks, mass, k: int, sigma: float, x0: np.ndarray | None, *, 
         if pe < p:  # keep the block width: fresh directions while the basis is still thin
             w = np.hstack([w, op(np.random.default_rng(v.shape[1]).standard_normal((n, p - pe)))])
         if v.shape[1] + p > max_dim:
-            v, mv = y.copy(), mass @ y  # Ritz vectors: M-orthonormal
+            v, mv, kv = y.copy(), mass @ y, ks @ y  # Ritz vectors: M-orthonormal
     raise _NeedDense("no convergence")
 
 

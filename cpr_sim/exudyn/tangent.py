@@ -466,7 +466,8 @@ def sparse_mass(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_matrix:
 
 def constraint_jacobian(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_matrix:
     """Sparse C_q from each constraint's analytic Jacobian; rows that are identically zero at this state
-    (equations g = λ of free joint axes) dropped."""
+    (equations g = λ of free joint axes) dropped, the other rows with all their structural entries (zeros
+    included), so that the pattern does not change from state to state (:mod:`.bordered`)."""
     plan = plan or tangent_plan(mbs)
     _require(plan)
     exu = exudyn_module()
@@ -481,7 +482,8 @@ def constraint_jacobian(mbs: Any, plan: TangentPlan | None = None) -> sps.csr_ma
     vals = np.concatenate([np.ravel(ci(i, what)) for i in plan.constraint_index])
     if vals.size != plan.constraint_size:   # a constraint returned no (or another) Jacobian: block by block
         return _constraint_jacobian_blocks(mbs, plan)
-    ok = (vals != 0) & (plan.constraint_cols >= 0)
+    ok = plan.constraint_cols >= 0
+    ok &= np.isin(plan.constraint_rows, plan.constraint_rows[ok & (vals != 0)])
     return _without_empty_rows(plan.constraint_rows[ok], plan.constraint_cols[ok], vals[ok], plan.n_ae, plan.n)
 
 
@@ -496,7 +498,8 @@ def _without_empty_rows(rows: np.ndarray, cols: np.ndarray, vals: np.ndarray, n_
 def constraint_jacobian_blocks(mbs: Any, items: Iterable[tuple[Any, np.ndarray, np.ndarray]], n: int,
                                n_ae: int) -> sps.csr_matrix:
     """Sparse C_q assembled block by block from ``items`` = (exudyn.ObjectIndex, AE rows, ODE2 columns) of each
-    constraint: each item's analytic Jacobian (``mbs.ComputeItem``), its zero entries and empty rows dropped."""
+    constraint: each item's analytic Jacobian (``mbs.ComputeItem``), its identically zero rows dropped (the
+    other rows keep their zero entries: the same pattern at every state)."""
     exu = exudyn_module()
     what = exu.ComputeItemType.ConstraintJacobian
     rows, cols, vals = [], [], []
@@ -505,7 +508,7 @@ def constraint_jacobian_blocks(mbs: Any, items: Iterable[tuple[Any, np.ndarray, 
         if j.size == 0:
             continue
         j = j.reshape(ae.size, ltg.size)
-        r, c = np.nonzero(j)
+        r, c = np.nonzero(np.broadcast_to(np.any(j != 0, axis=1)[:, None], j.shape))
         ok = ltg[c] >= 0
         rows.append(ae[r[ok]])
         cols.append(ltg[c[ok]])
