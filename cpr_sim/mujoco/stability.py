@@ -155,15 +155,38 @@ class _Residual:
         self.q0 = data.qpos.copy()
         self._jt = np.zeros(model.nv)
         self._dq = np.zeros(model.nq)
+        # body forces are mapped to dofs only inside mj_fwdAcceleration (mj_xfrcAccumulate is not exposed)
+        self._stages = not np.any(self.d.xfrc_applied)
 
     def smooth(self, qpos: np.ndarray) -> np.ndarray:
+        """qfrc_smooth at ``qpos`` (qvel = 0) and the constraint Jacobian there (for :meth:`jac_t`).
+
+        Without body forces (``xfrc_applied``) only the stages these two depend on run: kinematics,
+        tendons, transmissions and the constraint rows, the velocity stage (bias = gravity at rest,
+        passive springs) and the actuators, and qfrc_smooth is summed as mj_fwdAcceleration sums it.
+        Left out: the mass matrix and its factorisation, collision, the constraint projection
+        J M⁻¹ Jᵀ and M⁻¹ qfrc_smooth, which mj_fwdPosition / mj_fwdAcceleration also compute (three
+        quarters of the cost at n_b = 32; the result is bit-identical, tests/mujoco/test_stability.py)."""
         m, d = self.m, self.d
         d.qpos[:] = qpos
-        mujoco.mj_fwdPosition(m, d)
+        if not self._stages:
+            mujoco.mj_fwdPosition(m, d)
+            mujoco.mj_fwdVelocity(m, d)
+            mujoco.mj_fwdActuation(m, d)
+            mujoco.mj_fwdAcceleration(m, d)
+            return d.qfrc_smooth.copy()
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_flex(m, d)
+        mujoco.mj_tendon(m, d)
+        mujoco.mj_makeConstraint(m, d)
+        mujoco.mj_transmission(m, d)
         mujoco.mj_fwdVelocity(m, d)
         mujoco.mj_fwdActuation(m, d)
-        mujoco.mj_fwdAcceleration(m, d)
-        return d.qfrc_smooth.copy()
+        out = d.qfrc_passive - d.qfrc_bias
+        out += d.qfrc_applied
+        out += d.qfrc_actuator
+        return out
 
     def jac_t(self, lam: np.ndarray) -> np.ndarray:
         mujoco.mj_mulJacTVec(self.m, self.d, self._jt, lam)

@@ -210,3 +210,24 @@ def test_bad_arguments_are_refused():
         constrained_tangent(m, d, fd_step=0.0)
     with pytest.raises(ValueError, match="rank_tol"):
         constrained_tangent(m, d, rank_tol=2.0)
+
+
+def test_staged_residual_is_bit_identical_to_the_full_forward_stages(settled_in_plane):
+    """The finite-difference residual runs only the stages qfrc_smooth and the constraint Jacobian depend on
+    (no mass matrix, collision or constraint projection); at displaced states of the robot it gives exactly
+    the numbers of mj_fwdPosition ... mj_fwdAcceleration (so the same tangent, to the last bit). With a
+    body force applied (xfrc_applied, mapped to dofs only inside mj_fwdAcceleration) it takes the full path."""
+    from cpr_sim.mujoco.stability import _Residual
+
+    ipm = settled_in_plane
+    fd = ipm.full_data()
+    fast, full = _Residual(ipm.full.model, fd), _Residual(ipm.full.model, fd)
+    full._stages = False
+    lam = fd.efc_force.copy()
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        q = fast.displaced(rng.standard_normal(ipm.full.model.nv), 1e-4)
+        assert np.array_equal(fast.smooth(q), full.smooth(q))
+        assert np.array_equal(fast.jac_t(lam), full.jac_t(lam))
+    fd.xfrc_applied[ipm.full.model.nbody - 1, 2] = 1e-3
+    assert not _Residual(ipm.full.model, fd)._stages
