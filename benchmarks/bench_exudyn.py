@@ -58,8 +58,12 @@ def child(repeat: int, step_deg: float) -> dict:
     mask = model.out_of_plane_mask()
 
     def eig():
+        # as a ramp row: with the residual the static solve left, where the version records it
+        known = ({"residual_norm": solver.accepted_residual_norm} if hasattr(solver, "accepted_residual_norm")
+                 else {})
         return stability_eigenvalues(model.mbs, out_of_plane_mask=mask, fd_step=settings.fd_step,
-                                     out_of_plane_fraction=settings.out_of_plane_fraction, n_modes=n_modes)
+                                     out_of_plane_fraction=settings.out_of_plane_fraction, n_modes=n_modes,
+                                     **known)
 
     eig()  # cold start (per-system structures)
     rows = []

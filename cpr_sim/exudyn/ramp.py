@@ -372,8 +372,10 @@ def run_ramp(robot: RobotParams, ramp: Ramp, *, approach: Sequence[Sequence[floa
     mask = model.out_of_plane_mask()
 
     def eig():
+        # at the state the solver has just accepted: its residual is known (saves recomputing it)
         return stability_eigenvalues(model.mbs, out_of_plane_mask=mask, fd_step=settings.fd_step,
-                                     out_of_plane_fraction=settings.out_of_plane_fraction, n_modes=RAMP_MODES)
+                                     out_of_plane_fraction=settings.out_of_plane_fraction, n_modes=RAMP_MODES,
+                                     residual_norm=solver.accepted_residual_norm)
 
     start, delta = np.asarray(ramp.start_rad), ramp.delta_rad
     _record_static(h, model, ramp.hold_s, ramp.start_rad, 0.0, eig(), record_state)

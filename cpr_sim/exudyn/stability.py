@@ -308,19 +308,22 @@ def sparse_tangent(mbs: Any, *, fd_step: float = 1e-6) -> SparseTangent:
     return SparseTangent(stiffness=k, constraint_jacobian=cq, mass=mass, residual_norm=float(np.linalg.norm(r_full)))
 
 
-def analytic_tangent(mbs: Any) -> SparseTangent:
+def analytic_tangent(mbs: Any, *, residual_norm: float | None = None) -> SparseTangent:
     """K_t, C_q and M at the current state, sparse, without finite differences (:mod:`.tangent`).
 
-    Raises ValueError for a system the analytic tangent does not cover (the reason is in the message);
-    :func:`sparse_tangent` gives the same matrices by finite differences for any system."""
+    ``residual_norm``: |r| of the static equations at this state when the caller knows it (the static
+    solve that reached it); else it is evaluated here. Raises ValueError for a system the analytic
+    tangent does not cover (the reason is in the message); :func:`sparse_tangent` gives the same
+    matrices by finite differences for any system."""
     plan = tangent_plan(mbs)
     if not plan.supported:
         raise ValueError(f"analytic_tangent: {plan.reason}; use sparse_tangent (finite differences)")
     k = analytic_stiffness(mbs, plan)
     cq = constraint_jacobian(mbs, plan)
     mass = sparse_mass(mbs, plan)
+    known = residual_norm is not None and np.isfinite(residual_norm)
     return SparseTangent(stiffness=k, constraint_jacobian=cq, mass=mass,
-                         residual_norm=_residual_norm(mbs, plan.cache))
+                         residual_norm=float(residual_norm) if known else _residual_norm(mbs, plan.cache))
 
 
 def _residual_norm(mbs: Any, cache: dict) -> float:
@@ -448,7 +451,8 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
                           tangent: TangentMatrices | SparseTangent | None = None,
                           use_constraint_stiffness: bool = True, colored: bool = True,
                           n_modes: int | None = 12, stiffness_signs: bool = False,
-                          method: str = "auto", tangent_method: str = "auto") -> StabilityResult:
+                          method: str = "auto", tangent_method: str = "auto",
+                          residual_norm: float | None = None) -> StabilityResult:
     """Stability eigenvalues ω² of ``mbs`` at its current (equilibrium) state, ascending.
 
     ``out_of_plane_mask``: boolean (n,) marking out-of-plane coordinates (e.g.
@@ -472,6 +476,10 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
     (:func:`analytic_tangent`), ``"fd"`` (:func:`sparse_tangent`, coloured central
     differences) or ``"auto"``: analytic where :mod:`.tangent` covers the system,
     else finite differences. The dense path always uses finite differences.
+
+    ``residual_norm``: |r| of the static equations at the state, when the caller knows it (e.g.
+    :attr:`~cpr_sim.exudyn.statics.StaticSolver.accepted_residual_norm` right after a static solve); the
+    analytic path then does not evaluate it again (it is recorded, not used in the eigenvalues).
     """
     if method not in ("auto", "dense", "sparse"):
         raise ValueError(f"stability_eigenvalues: method must be 'auto', 'dense' or 'sparse', got {method!r}")
@@ -494,7 +502,7 @@ def stability_eigenvalues(mbs: Any, *, out_of_plane_mask: np.ndarray | None = No
         t0 = time.perf_counter()
         try:
             return _sparse_eigenvalues(mbs, t0, out_of_plane_mask, fd_step, out_of_plane_fraction, tangent,
-                                       int(n_modes), tangent_method)
+                                       int(n_modes), tangent_method, residual_norm)
         except _NeedDense as exc:
             if isinstance(tangent, SparseTangent):
                 raise RuntimeError(f"stability_eigenvalues: the sparse path failed on the given SparseTangent "
@@ -567,7 +575,7 @@ class _WarmStart:
 
 
 def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, n_modes,
-                        tangent_method="auto") -> StabilityResult:
+                        tangent_method="auto", residual_norm=None) -> StabilityResult:
     if isinstance(tangent, TangentMatrices):
         tangent = _to_sparse(tangent)
     how = "finite differences"
@@ -576,7 +584,7 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
     else:
         plan = tangent_plan(mbs)
         if tangent_method == "analytic" or (tangent_method == "auto" and plan.supported):
-            stg = analytic_tangent(mbs)
+            stg = analytic_tangent(mbs, residual_norm=residual_norm)
             cache = plan.cache.setdefault("eigen_warm_start", _WarmStart())
             how = "analytic"
         else:
@@ -606,8 +614,7 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
     for _ in range(4):
         op, sigma = _shift_invert(pattern, k_full, mass_full, c, ks, mass, sigma)
         while True:
-            w, phi = _lowest_modes(op, ks, mass, k_modes, sigma, x0)
-            x0 = phi
+            w, phi, x0 = _lowest_modes(op, ks, mass, k_modes, sigma, x0)
             if mask is None or k_modes >= min(48, n_free // 3):
                 break
             share = _shares(phi, mass, mask)
@@ -625,7 +632,7 @@ def _sparse_eigenvalues(mbs, t0, mask, fd_step, out_of_plane_fraction, tangent, 
     asym = float(np.linalg.norm(0.5 * (pk - pk.T)) / max(np.linalg.norm(0.5 * (pk + pk.T)), 1e-300))
     if cache is not None:
         cache.last_lowest = float(w[0])
-        cache.last_vectors = phi.copy()
+        cache.last_vectors = x0.copy()
     return StabilityResult(omega2=w, out_of_plane_share=share, stiffness_eigenvalues=np.full(0, np.nan),
                            n_free=n_free, asymmetry=asym, residual_norm=stg.residual_norm,
                            elapsed_s=time.perf_counter() - t0, out_of_plane_fraction=out_of_plane_fraction,
@@ -669,14 +676,16 @@ def _eigh(a: np.ndarray):
 
 
 def _lowest_modes(op, ks, mass, k: int, sigma: float, x0: np.ndarray | None, *, tol: float = 1e-6,
-                  max_dim: int = 150, max_iter: int = 60) -> tuple[np.ndarray, np.ndarray]:
+                  max_dim: int = 150, max_iter: int = 60) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lowest k eigenpairs of K φ = ω² M φ on the range of ``op`` (= null(C_q)): block shift-invert
     subspace expansion with Rayleigh-Ritz on K itself (so the values are Rayleigh quotients of
     admissible vectors, bounded below by the true ones), restarted from the Ritz vectors.
 
     Converged when every wanted pair satisfies ‖φ - (ω² - σ) op(φ)‖_M <= tol with ‖φ‖_M = 1
     (zero for an exact eigenpair; the eigenvalue error is second order in it).
-    ``x0``: start vectors (the previous evaluation's modes), completed by a fixed-seed random block.
+    ``x0``: start vectors (the previous evaluation's block), completed by a fixed-seed random block.
+    Returns the k values and modes and the whole final block of Ritz vectors (the next evaluation's ``x0``:
+    its k + 4 vectors start it closer than the k modes and random ones).
     """
     n = ks.shape[0]
     p = k + 4
@@ -716,7 +725,7 @@ def _lowest_modes(op, ks, mass, k: int, sigma: float, x0: np.ndarray | None, *, 
         e = y - w * (th[:pe] - sigma)
         res = np.sqrt(np.abs(np.einsum("ij,ij->j", e, mass @ e)))
         if pe >= k and np.all(res[:k] <= tol):
-            return th[:k], y[:, :k]
+            return th[:k], y[:, :k], y
         if pe < p:  # keep the block width: fresh directions while the basis is still thin
             w = np.hstack([w, op(np.random.default_rng(v.shape[1]).standard_normal((n, p - pe)))])
         if v.shape[1] + p > max_dim:

@@ -96,6 +96,8 @@ class StaticResult:
     q_a_rad: tuple[float, float]
     message: str = ""
     newton_iterations: int = -1
+    #: |r| of the static equations at the solution (Exudyn's last Newton residual; NaN if not solved)
+    residual_norm: float = float("nan")
 
 
 
@@ -127,6 +129,8 @@ class StaticSolver:
         self.predictor_order = PREDICTOR_ORDER
         self._accepted = self._state()
         self._accepted_q = model.motor_angles()
+        #: |r| of the static equations at the accepted state (NaN before the first solve)
+        self.accepted_residual_norm = float("nan")
         # accepted states, most recent last: (motor angles (2,), ODE2 coordinates (n,)), for the predictor
         self._history: list[tuple[np.ndarray, np.ndarray]] = []
 
@@ -134,13 +138,13 @@ class StaticSolver:
         exu = exudyn_module()
         return self.model.mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
 
-    def snapshot(self) -> tuple[Any, Any, list]:
-        """The last accepted state, motor angles and predictor history, for :meth:`rollback`."""
-        return self._accepted, self._accepted_q, list(self._history)
+    def snapshot(self) -> tuple[Any, Any, list, float]:
+        """The last accepted state, motor angles, predictor history and residual, for :meth:`rollback`."""
+        return self._accepted, self._accepted_q, list(self._history), self.accepted_residual_norm
 
-    def rollback(self, snapshot: tuple[Any, Any, list]) -> None:
+    def rollback(self, snapshot: tuple[Any, Any, list, float]) -> None:
         """Make ``snapshot`` (from :meth:`snapshot`) the accepted state again and restore it."""
-        self._accepted, self._accepted_q, history = snapshot
+        self._accepted, self._accepted_q, history, self.accepted_residual_norm = snapshot
         self._history = list(history)
         self.restore()
 
@@ -203,12 +207,18 @@ class StaticSolver:
         if not ok:
             self.restore()
             return StaticResult(False, q, msg or "Newton did not converge", its)
-        return StaticResult(True, q, "converged", its)
+        try:    # the residual Newton evaluated at the solution (its convergence test): the same |r| as
+            # stability._residual_norm computes there (tests/exudyn/test_statics.py)
+            r = float(np.linalg.norm(np.asarray(mbs.sys["staticSolver"].GetSystemResidual(), dtype=float)))
+        except Exception:  # pragma: no cover - bookkeeping only
+            r = float("nan")
+        return StaticResult(True, q, "converged", its, r)
 
     def _accept(self, q: tuple[float, float], res: StaticResult) -> StaticResult:
         """Make the converged current state the accepted one."""
         self._accepted = self._state()
         self._accepted_q = q
+        self.accepted_residual_norm = res.residual_norm
         x = np.asarray(self.model.mbs.systemData.GetODE2Coordinates(), dtype=float)
         self._history = (self._history + [(np.asarray(q, dtype=float), x)])[-(max(self.predictor_order, 1) + 1):]
         return res

@@ -40,11 +40,12 @@ from .convergence import model_fingerprints, model_levels
 from ..video import VideoOptions
 from .engines import engine
 from .metrics import Summary, closest_point, e_m, e_p
-from .records import (Curve, DesignPoint, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase, RampEvent,
+from .records import (Curve, IdentifiedStiffness, Manifest, PerturbedConfiguration, RampCase, RampEvent,
                       ReferenceCurves, StablePoint, Status, StiffnessRow, StiffnessStudy, TaskFailure,
                       Variant, VideoRender)
 
-__all__ = ["Task", "plan_tasks", "run_validation", "estimated_cost_s", "write_json", "read_json"]
+__all__ = ["Task", "plan_tasks", "run_validation", "estimated_cost_s", "design_segments", "design_part_tasks",
+           "merge_design_points", "write_json", "read_json"]
 
 
 log = logging.getLogger("cpr_sim")
@@ -71,7 +72,7 @@ def validation_fingerprint(case: ValidationCase) -> dict:
 # --------------------------------------------------------------------------- tasks
 @dataclass(frozen=True)
 class Task:
-    kind: str           # "curve" | "stable" | "confusion" | "stiffness" | "video" | "design"
+    kind: str           # "curve" | "stable" | "confusion" | "stiffness" | "video" | "design_ramp" | "design_stable"
     key: str            # output file, relative to the output folder
     args: dict
 
@@ -131,9 +132,7 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
                 tasks.append(Task("confusion", f"confusion/{k:02d}_{eng}.json",
                                   {"index": k, "sigma": s, "delta": d, "region": region, "engine": eng}))
             k += 1
-    for nb in case.design.nb:
-        for eng in case.design.engines_at(case.engines, nb):
-            tasks.append(Task("design", f"design/nb{nb:02d}_{eng}.json", {"index": nb, "n_b": nb, "engine": eng}))
+    tasks += design_part_tasks(case)
     if case.stiffness_nb:
         tasks.append(Task("stiffness", "stiffness.json", {"nb": list(case.stiffness_nb)}))
     if case.video and "mujoco" in case.engines:
@@ -144,12 +143,84 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
     return tasks
 
 
-#: Rough wall time of one unit of each task (s per ramp state, per state and spacer, per task), measured on the
-#: quick case on this 2-core machine at load ~5 (benchmarks/NOTES.md); only their ranking matters: the tasks
-#: are handed to the workers longest first, so that no long task starts last and leaves a core idle.
-_COST_S = {"curve_state": {"mujoco": 4.0, "exudyn": 2.3}, "design_state_per_nb": {"mujoco": 0.3, "exudyn": 0.15},
-           "stable": {"mujoco": 10.0, "exudyn": 4.5}, "confusion": {"mujoco": 25.0, "exudyn": 10.0},
-           "stiffness_per_nb": 60.0, "video": 60.0}
+#: Wall time of one unit of each task (s per ramp state, per state and spacer, per task), the medians of the full
+#: case on this 2-core machine with 2 workers at load ~2 (a run of 91ffca8; MuJoCo's design ramps halved since:
+#: its stability test runs only the stages it needs). The tasks are handed to the workers longest first, so
+#: that no long task starts last and leaves a core idle, and a design ramp is split into parts of at most
+#: :data:`DESIGN_PART_TARGET_S` of this estimate (:func:`design_segments`). Only the ranking and the split
+#: depend on them: no result does.
+_COST_S = {"curve_state": {"mujoco": 0.4, "exudyn": 0.17},
+           "design_state_per_nb": {"mujoco": 0.1, "exudyn": 0.008},
+           "design_stable_per_nb": {"mujoco": 1.25, "exudyn": 0.2},
+           "stable": {"mujoco": 3.4, "exudyn": 1.2}, "confusion": {"mujoco": 4.6, "exudyn": 1.6},
+           "stiffness_per_nb": 13.0, "video": 12.0}
+#: Estimated wall time (s) above which a design ramp is split into consecutive parts run as separate tasks:
+#: about the longest other task's (a MuJoCo TL ramp, 27 s). Each part also pays for building the model and
+#: reaching its start (~17 s at n_b = 32 with MuJoCo).
+DESIGN_PART_TARGET_S = 30.0
+
+
+def _design_states(case: ValidationCase) -> float:
+    return 25.0 * case.design.steps_per_deg     # 18 deg around the reference's TL, 29.5 where it has none
+
+
+def design_segments(case: ValidationCase, engine: str, n_b: int) -> int:
+    """Into how many consecutive parts the design ramp of ``engine`` at ``n_b`` is split (deterministic: from the
+    case and the cost estimates, never from a timing, so that a rerun splits it the same way)."""
+    cost = _design_states(case) * n_b * _COST_S["design_state_per_nb"].get(engine, 0.2)
+    return max(1, math.ceil(cost / DESIGN_PART_TARGET_S))
+
+
+def _design_stable_q(case: ValidationCase) -> tuple[float, float] | None:
+    """The design sweep's stable point: the case's first stable point (None if it has none)."""
+    if not (case.stable_sigma_deg and case.stable_delta_deg):
+        return None
+    return tuple(float(x) for x in sd_to_q(case.stable_sigma_deg[0], case.stable_delta_deg[0]))
+
+
+def _design_key(n_b: int, engine: str) -> str:
+    return f"design/nb{n_b:02d}_{engine}.json"
+
+
+def design_part_tasks(case: ValidationCase) -> list[Task]:
+    """The tasks of the design sweep: per n_b and engine its ramp parts and its stable point, in
+    ``design/parts/``; :func:`merge_design_points` writes ``design/nb<n_b>_<engine>.json`` of them."""
+    tasks = []
+    for nb in case.design.nb:
+        for eng in case.design.engines_at(case.engines, nb):
+            k = design_segments(case, eng, nb)
+            stem = f"design/parts/nb{nb:02d}_{eng}"
+            for j in range(k):
+                tasks.append(Task("design_ramp", f"{stem}_ramp{j + 1}of{k}.json",
+                                  {"index": nb, "n_b": nb, "engine": eng, "segment": j, "segments": k}))
+            if _design_stable_q(case) is not None:
+                tasks.append(Task("design_stable", f"{stem}_stable.json", {"index": nb, "n_b": nb, "engine": eng}))
+    return tasks
+
+
+def merge_design_points(case: ValidationCase, out: Path, digest: str) -> int:
+    """Write ``design/nb<n_b>_<engine>.json`` for every design point whose parts are all finished (from these
+    inputs, ``digest``); a part that raised makes the point that failure. Returns how many were written."""
+    from .design_sweep import RampSegment, StablePart, merge_parts
+
+    parts: dict[tuple[int, str], list[Task]] = {}
+    for t in design_part_tasks(case):
+        parts.setdefault((t.args["n_b"], t.args["engine"]), []).append(t)
+    written = 0
+    for (nb, eng), ts in parts.items():
+        if not all(t.done(out, digest) for t in ts):
+            continue
+        data = [read_json(out / t.key, expect=dict) for t in ts]
+        failed = next((d for d in data if TaskFailure.is_failure(d)), None)
+        if failed is not None:
+            res = TaskFailure.from_json(failed)
+        else:
+            ramps = [RampSegment.from_json(d) for t, d in zip(ts, data) if t.kind == "design_ramp"]
+            stable = next((StablePart.from_json(d) for t, d in zip(ts, data) if t.kind == "design_stable"), None)
+            res = merge_parts(ramps, stable)
+        write_json(out / _design_key(nb, eng), {**res.to_json(), "fingerprint": digest})
+        written += 1
+    return written
 
 
 def estimated_cost_s(case: ValidationCase, task: Task) -> float:
@@ -159,9 +230,10 @@ def estimated_cost_s(case: ValidationCase, task: Task) -> float:
         spec = case.t2a if a["curve"] == "T2a" else case.tl
         states = (spec.start_offset_deg + spec.end_offset_deg) * spec.steps_per_deg
         return states * _COST_S["curve_state"].get(eng, 1.0)
-    if task.kind == "design":
-        states = 25.0 * case.design.steps_per_deg     # 18 deg around the reference's TL, 29.5 where it has none
-        return states * a["n_b"] * _COST_S["design_state_per_nb"].get(eng, 0.2)
+    if task.kind == "design_ramp":
+        return (_design_states(case) * a["n_b"] * _COST_S["design_state_per_nb"].get(eng, 0.2)) / a["segments"]
+    if task.kind == "design_stable":
+        return a["n_b"] * _COST_S["design_stable_per_nb"].get(eng, 1.0)
     if task.kind == "stiffness":
         return _COST_S["stiffness_per_nb"] * len(a["nb"])
     if task.kind == "video":
@@ -321,14 +393,19 @@ def _task_stable(case: ValidationCase, out: Path, curves: ReferenceCurves, a: di
                        time.perf_counter() - t0, error, ee_ident)
 
 
-def _task_design(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> DesignPoint:
-    """TL on the case's opening and one stable point at ``a["n_b"]`` spacers (:mod:`.design_sweep`)."""
-    from .design_sweep import design_point
+def _task_design_ramp(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict):
+    """Part ``a["segment"]`` of the opening ramp at ``a["n_b"]`` spacers (:mod:`.design_sweep`)."""
+    from .design_sweep import ramp_segment
 
-    stable = (sd_to_q(case.stable_sigma_deg[0], case.stable_delta_deg[0])
-              if case.stable_sigma_deg and case.stable_delta_deg else None)
-    return design_point(case.robot(), case.robot_paper(), case.variant, a["engine"], a["n_b"], case.design,
-                        None if stable is None else tuple(stable))
+    return ramp_segment(case.robot(), case.robot_paper(), case.variant, a["engine"], a["n_b"], case.design,
+                        a["segment"], a["segments"])
+
+
+def _task_design_stable(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict):
+    """The design sweep's stable point at ``a["n_b"]`` spacers (:mod:`.design_sweep`)."""
+    from .design_sweep import stable_part
+
+    return stable_part(case.robot(), case.variant, a["engine"], a["n_b"], _design_stable_q(case))
 
 
 def _task_confusion(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> PerturbedConfiguration:
@@ -423,7 +500,8 @@ def _task_video(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dic
 
 
 _TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
-                               "stiffness": _task_stiffness, "video": _task_video, "design": _task_design}
+                               "stiffness": _task_stiffness, "video": _task_video,
+                               "design_ramp": _task_design_ramp, "design_stable": _task_design_stable}
 
 
 def execute(case_source: str, out_dir: str, task: Task, digest: str) -> str:
@@ -577,6 +655,7 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
             executor = "serial"
         map_tasks(execute, items, executor, star=True, on_result=lambda i, r: bar.update(1))
         bar.close()
+        merge_design_points(case, out, digest)
     finally:
         if own_client is not None:
             own_client.close()

@@ -87,3 +87,26 @@ def test_rollback_restores_the_predictor_history():
     res = solver.solve(q_next)        # the same prediction as the first time: the same state
     assert res.success
     assert np.array_equal(np.array(model.mbs.systemData.GetODE2Coordinates()), x_next)
+
+
+def test_the_solve_reports_the_residual_the_stability_test_would_evaluate():
+    """Exudyn's last Newton residual is evaluated at the solution (its convergence test): the solver records
+    its norm, equal to what the stability evaluation computes at the state (measured: identical to the last
+    bit), so that a ramp row passes it on instead of evaluating it again; a rollback restores the older one."""
+    from cpr_sim.exudyn.stability import _residual_norm, stability_eigenvalues
+    from cpr_sim.exudyn.tangent import tangent_plan
+
+    model = build_model(load_robot())
+    solver, ok, msg = reach(model, START)
+    assert ok, msg
+    q = (START[0] + math.radians(1), START[1] - math.radians(1))
+    before = solver.snapshot()
+    res = solver.solve(q)
+    assert res.success and 0 < res.residual_norm < solver.absolute_tolerance
+    assert solver.accepted_residual_norm == res.residual_norm
+    assert res.residual_norm == pytest.approx(_residual_norm(model.mbs, tangent_plan(model.mbs).cache), rel=1e-12)
+    mask = model.out_of_plane_mask()
+    given = stability_eigenvalues(model.mbs, out_of_plane_mask=mask, n_modes=4, residual_norm=res.residual_norm)
+    assert given.residual_norm == res.residual_norm
+    solver.rollback(before)
+    assert solver.accepted_residual_norm == before[3]

@@ -106,3 +106,86 @@ def test_exudyn_confirms_the_reference_tl_with_four_spacers():
     assert p.tl_delta_deg == pytest.approx(p.reference_tl_delta_deg, abs=5.0)
     assert p.paper_tl_delta_deg < p.reference_tl_delta_deg - 30.0    # literal Eq. 15 keeps TL far earlier
     assert p.stable_error_mm < 0.5
+
+
+def test_a_ramp_splits_into_consecutive_parts_that_share_their_boundary_states():
+    from cpr_sim.validation.design_sweep import segment_ramp
+
+    spec = DesignSweepSpec(nb=(32,), sigma_deg=-90.0, steps_per_deg=1.0)
+    whole = opening_ramp(spec, None)                       # 150 -> 179.5 deg in 30 steps
+    parts = [segment_ramp(whole, -90.0, j, 4) for j in range(4)]
+    assert [p.steps for p in parts] == [7, 8, 7, 8] and sum(p.steps for p in parts) == whole.steps
+    for a, b in zip(parts[:-1], parts[1:]):
+        assert a.to_dict()["end_deg"] == pytest.approx(b.to_dict()["start_deg"], abs=1e-12)
+    assert parts[0].to_dict()["start_deg"] == pytest.approx(whole.to_dict()["start_deg"])
+    assert parts[-1].to_dict()["end_deg"] == pytest.approx(whole.to_dict()["end_deg"])
+    assert all(p.rate_rad_per_s == whole.rate_rad_per_s for p in parts)
+    # the states of the parts are the whole ramp's states (delta = 150 + i * 29.5 / 30)
+    h = 29.5 / 30
+    assert 0.5 * (parts[1].to_dict()["start_deg"][0] - parts[1].to_dict()["start_deg"][1]) == pytest.approx(150 + 7 * h)
+    with pytest.raises(ValueError, match="segment 4 of 4"):
+        segment_ramp(whole, -90.0, 4, 4)
+
+
+def _part(j, k, status=Status.NO_EVENT, tl=None, ends=(5.0, 4.0), ref=None):
+    from cpr_sim.validation.design_sweep import RampSegment
+
+    lo = 150.0 + j * 30.0 / k
+    return RampSegment(32, "mujoco", -90.0, j, k, status, f"msg{j}", tl, ref, None, (150.0, 179.5),
+                       (lo, lo + 30.0 / k), ends, 10.0)
+
+
+def test_parts_merge_into_the_design_point_of_the_whole_ramp(tmp_path):
+    from cpr_sim.validation.design_sweep import RampSegment, StablePart, merge_parts
+
+    stable = StablePart(32, "mujoco", (30.0, -150.0), 0.01, "converged", 5.0)
+    p = merge_parts([_part(1, 3), _part(0, 3), _part(2, 3)], stable)          # any order in
+    assert p.status is Status.NO_EVENT and p.tl_delta_deg is None and p.agrees is True
+    assert p.stable_error_mm == 0.01 and p.wall_s == pytest.approx(35.0) and p.ramp_delta_deg == (150.0, 179.5)
+    assert "part 1/3" in p.message and "part 3/3" in p.message
+    # the first crossing wins; a later part's failure does not change it
+    p = merge_parts([_part(0, 3), _part(1, 3, Status.EVENT, 165.2), _part(2, 3, Status.FAILED)], stable)
+    assert p.status is Status.EVENT and p.tl_delta_deg == 165.2
+    # a failure before any crossing fails the point, as the whole ramp would have stopped there
+    p = merge_parts([_part(0, 3, Status.FAILED), _part(1, 3, Status.EVENT, 165.2), _part(2, 3)], stable)
+    assert p.status is Status.FAILED and p.agrees is None
+    # omega^2 > 0 at the end of part 1 and <= 0 at the start of part 2: a crossing on their shared state
+    p = merge_parts([_part(0, 3, ends=(5.0, 0.1)), _part(1, 3, ends=(-0.1, -3.0)), _part(2, 3, ends=(-3.0, -4.0))],
+                    None)
+    assert p.status is Status.EVENT and p.tl_delta_deg == pytest.approx(160.0) and "boundary" in p.message
+    assert p.stable_error_mm is None and p.stable_q_deg is None
+    with pytest.raises(ValueError, match="incomplete"):
+        merge_parts([_part(0, 3), _part(2, 3)], stable)
+    r = _part(1, 3, Status.EVENT, 165.2)
+    assert RampSegment.from_json(json.loads(json.dumps(r.to_json()))) == r
+    assert StablePart.from_json(json.loads(json.dumps(stable.to_json()))) == stable
+
+
+def test_the_runner_splits_long_design_ramps_and_merges_their_parts(tmp_path, monkeypatch):
+    """The full case: MuJoCo's ramp at n_b = 32 (the longest task before) runs in parts, the short ones whole;
+    after the tasks, the parts of each point make design/nb<n_b>_<engine>.json (read by the report)."""
+    from cpr_sim.validation import runner
+    from cpr_sim.validation.design_sweep import RampSegment, StablePart
+
+    case = load_case("full")
+    tasks = runner.design_part_tasks(case)
+    k = {(t.args["n_b"], t.args["engine"]): t.args["segments"] for t in tasks if t.kind == "design_ramp"}
+    assert k[(32, "mujoco")] >= 3 and k[(4, "exudyn")] == 1 and k[(64, "exudyn")] == 1
+    assert sum(t.kind == "design_stable" for t in tasks) == len(k)
+    assert all(t.key.startswith("design/parts/") for t in tasks)
+    # merge: fake parts of n_b = 32 MuJoCo written as the tasks would
+    digest = "d" * 16
+    mine = [t for t in tasks if (t.args["n_b"], t.args["engine"]) == (32, "mujoco")]
+    for t in mine:
+        if t.kind == "design_ramp":
+            rec = _part(t.args["segment"], t.args["segments"],
+                        Status.EVENT if t.args["segment"] == 1 else Status.NO_EVENT,
+                        170.0 if t.args["segment"] == 1 else None).to_json()
+        else:
+            rec = StablePart(32, "mujoco", (30.0, -150.0), 0.02, "converged", 3.0).to_json()
+        (tmp_path / t.key).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / t.key).write_text(json.dumps({**rec, "fingerprint": digest}))
+    assert runner.merge_design_points(case, tmp_path, digest) == 1     # the other points have no parts yet
+    p = read_record(tmp_path / "design" / "nb32_mujoco.json", "design")
+    assert p.status is Status.EVENT and p.tl_delta_deg == 170.0 and p.stable_error_mm == 0.02
+    assert json.loads((tmp_path / "design" / "nb32_mujoco.json").read_text())["fingerprint"] == digest

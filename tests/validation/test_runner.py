@@ -139,7 +139,8 @@ def test_interrupted_run_resumes_without_recomputing(tmp_path, tiny_case, fake_t
     # and only the unfinished tasks ran
     assert all((out / k).stat().st_mtime_ns == t for k, t in mtimes.items())
     assert "reference/curves.json" in mtimes
-    assert all("curve" not in a for a in rerun)
+    assert not [a for a in rerun if "curve" in a
+                and f"cases/{a['curve']}_{a['index']:02d}_{a['engine']}.json" in done_first]
     assert set(results()) > set(done_first)
     assert summary["tables"]["T2a"]["mujoco"]["cases"] == 2 and summary["stable_points"]["exudyn"]["n"] == 1
 
@@ -302,8 +303,9 @@ def test_e_q_is_measured_from_the_engines_interpolated_crossing(tmp_path, tiny_c
 
 
 def test_tasks_are_handed_out_longest_first():
-    """The full case's plan sorted by the cost estimate: the design sweep's big n_b and the stiffness study come
-    first, the MuJoCo ramps before Exudyn's, the stable points last (a long task started last idles a core)."""
+    """The full case's plan sorted by the cost estimate: the stiffness study and the design sweep's MuJoCo parts
+    at n_b = 32 come first, the MuJoCo ramps before Exudyn's (a long task started last idles a core); the
+    MuJoCo ramp at n_b = 32 (206 s in one task before, a fifth of the run) runs in parts."""
     from cpr_sim.validation.records import ReferenceCurves
     from cpr_sim.energy.curves import CurvePoint
 
@@ -312,13 +314,19 @@ def test_tasks_are_handed_out_longest_first():
                           for s in case.confusion_sigma_deg)}
     tasks = runner.plan_tasks(case, ReferenceCurves({case.torsion_reading: tl, case.paper_reading: tl}))
     order = sorted(tasks, key=lambda t: -runner.estimated_cost_s(case, t))
-    head = [(t.kind, t.args.get("n_b")) for t in order[:3]]
-    assert ("design", 64) in head and ("stiffness", None) in head
+    head = [(t.kind, t.args.get("n_b"), t.args.get("engine")) for t in order[:3]]
+    assert head[0] == ("stiffness", None, None)
+    assert ("design_stable", 32, "mujoco") in head and ("design_ramp", 32, "mujoco") in head
+    parts = [t for t in tasks if t.kind == "design_ramp" and (t.args["n_b"], t.args["engine"]) == (32, "mujoco")]
+    assert len(parts) == runner.design_segments(case, "mujoco", 32) >= 3
+    assert max(runner.estimated_cost_s(case, t) for t in parts) <= runner.DESIGN_PART_TARGET_S
     kinds = [t.kind for t in order]
-    assert kinds.index("stiffness") < kinds.index("curve") and kinds[-1] == "stable"
+    assert kinds.index("stiffness") < kinds.index("curve")
     curve = [t for t in order if t.kind == "curve"]
     assert curve[0].args["engine"] == "mujoco" and curve[0].args["curve"] == "TL"
     assert len(order) == len(tasks) and {t.key for t in order} == {t.key for t in tasks}
+
+
 def _with_video(case_text: str, table: str) -> str:
     return case_text.replace("video = false\n", "").replace("[thresholds]", table + "[thresholds]")
 
