@@ -190,10 +190,9 @@ def ramp_segment(robot: RobotParams, paper: RobotParams, variant: str, engine: s
     tl_ref = reference_tl_delta(rb, variant, s)
     tl_paper = reference_tl_delta(_with_nb(paper, n_b), variant, s)
     ramp = opening_ramp(spec, tl_ref)
-    segments = min(int(segments), ramp.steps)
     part = segment_ramp(ramp, s, segment, segments)
     tl, status, message, ends = _engine_tl(rb, engine, part, s)
-    return RampSegment(int(n_b), engine, s, int(segment), segments, status, message, tl, tl_ref, tl_paper,
+    return RampSegment(int(n_b), engine, s, int(segment), int(segments), status, message, tl, tl_ref, tl_paper,
                        _delta_span(ramp), _delta_span(part), ends, time.perf_counter() - t0)
 
 
@@ -266,8 +265,6 @@ def design_point(robot: RobotParams, paper: RobotParams, variant: str, engine: s
 
     ``robot`` / ``paper``: the case's robot with its primary and its paper torsion reading (n_b is set here).
     """
-    first = ramp_segment(robot, paper, variant, engine, n_b, spec, 0, segments)
-    ramps = [first] + [ramp_segment(robot, paper, variant, engine, n_b, spec, j, first.segments)
-                       for j in range(1, first.segments)]
+    ramps = [ramp_segment(robot, paper, variant, engine, n_b, spec, j, segments) for j in range(segments)]
     stable = None if stable_q_deg is None else stable_part(robot, variant, engine, n_b, stable_q_deg)
     return merge_parts(ramps, stable)

@@ -16,7 +16,8 @@ Files of an output folder and their records:
 ``stable/<k>_<engine>``            :class:`StablePoint`
 ``confusion/<k>_<engine>``         :class:`PerturbedConfiguration`
 ``stiffness.json``                 :class:`StiffnessStudy`
-``design/nb<n_b>_<engine>``        :class:`DesignPoint` (TL against n_b)
+``design/nb<n_b>_<engine>``        :class:`DesignPoint` (TL against n_b), merged from
+``design/parts/*``                 its parts: :class:`~.design_sweep.RampSegment`, :class:`~.design_sweep.StablePart`
 ``videos/*.json``                  :class:`VideoRender`
 any task that raised               :class:`TaskFailure` (its arguments, the message, the traceback)
 =================================  ==========================================

@@ -158,6 +158,8 @@ _COST_S = {"curve_state": {"mujoco": 0.4, "exudyn": 0.17},
 #: about the longest other task's (a MuJoCo TL ramp, 27 s). Each part also pays for building the model and
 #: reaching its start (~17 s at n_b = 32 with MuJoCo).
 DESIGN_PART_TARGET_S = 30.0
+#: At most this many parts: an opening ramp has at least 4 steps (:func:`~.design_sweep.opening_ramp`).
+MAX_DESIGN_PARTS = 4
 
 
 def _design_states(case: ValidationCase) -> float:
@@ -168,7 +170,7 @@ def design_segments(case: ValidationCase, engine: str, n_b: int) -> int:
     """Into how many consecutive parts the design ramp of ``engine`` at ``n_b`` is split (deterministic: from the
     case and the cost estimates, never from a timing, so that a rerun splits it the same way)."""
     cost = _design_states(case) * n_b * _COST_S["design_state_per_nb"].get(engine, 0.2)
-    return max(1, math.ceil(cost / DESIGN_PART_TARGET_S))
+    return min(MAX_DESIGN_PARTS, max(1, math.ceil(cost / DESIGN_PART_TARGET_S)))
 
 
 def _design_stable_q(case: ValidationCase) -> tuple[float, float] | None:
