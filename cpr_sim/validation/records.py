@@ -389,17 +389,20 @@ class StiffnessStudy:
     rows: tuple[StiffnessRow, ...]
     tl_delta_deg: Mapping[str, float | None]
     notes: tuple[str, ...]
+    wall_s: float | None = None     # the task's wall time (None in files written before it was recorded)
     file: str | None = field(default=None, compare=False)  # where it was read from (not written)
 
     kind: ClassVar[str] = "stiffness"
 
     def to_json(self) -> dict[str, Any]:
         return {"rows": [r.to_json() for r in self.rows], "tl_delta_deg": dict(self.tl_delta_deg),
-                "notes": list(self.notes)}
+                "notes": list(self.notes), "wall_s": self.wall_s}
 
     @classmethod
     def from_json(cls, d: Mapping[str, Any]) -> "StiffnessStudy":
-        return cls(tuple(StiffnessRow.from_json(r) for r in d["rows"]), dict(d["tl_delta_deg"]), tuple(d["notes"]))
+        w = d.get("wall_s")
+        return cls(tuple(StiffnessRow.from_json(r) for r in d["rows"]), dict(d["tl_delta_deg"]), tuple(d["notes"]),
+                   None if w is None else float(w))
 
 
 # ------------------------------------------------------------------------------------------------- videos

@@ -439,6 +439,7 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: ReferenceCurves, a:
     from ..exudyn.identify import identified_robot_stiffness_table
     from ..energy.robot import model_with_stiffness
 
+    t0 = time.perf_counter()
     robot = case.robot()
     rows_raw = identified_robot_stiffness_table(robot, a["nb"])
     rows = []
@@ -466,7 +467,7 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: ReferenceCurves, a:
     notes = [f"TL on the symmetric opening (sigma = -90 deg, n_b = {nb0}): the reference model puts it at "
              + ", ".join(f"delta = {v:.2f} deg ({k})" for k, v in tl.items() if v is not None)
              + "; the engines' measured TL events at sigma = -90 are listed in the TL table."]
-    return StiffnessStudy(tuple(rows), tl, tuple(notes))
+    return StiffnessStudy(tuple(rows), tl, tuple(notes), time.perf_counter() - t0)
 
 
 def video_curves(curves: ReferenceCurves, reading: str) -> dict[str, np.ndarray]:
