@@ -165,8 +165,8 @@ class _Residual:
         tendons, transmissions and the constraint rows, the velocity stage (bias = gravity at rest,
         passive springs) and the actuators, and qfrc_smooth is summed as mj_fwdAcceleration sums it.
         Left out: the mass matrix and its factorisation, collision, the constraint projection
-        J M⁻¹ Jᵀ and M⁻¹ qfrc_smooth, which mj_fwdPosition / mj_fwdAcceleration also compute (three
-        quarters of the cost at n_b = 32; the result is bit-identical, tests/mujoco/test_stability.py)."""
+        J M⁻¹ Jᵀ and M⁻¹ qfrc_smooth, which mj_fwdPosition / mj_fwdAcceleration also compute (more than
+        half the cost at n_b = 32: 2.8 -> 1.2 ms; the result is bit-identical, tests/mujoco/test_stability.py)."""
         m, d = self.m, self.d
         d.qpos[:] = qpos
         if not self._stages:
