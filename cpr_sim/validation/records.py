@@ -15,7 +15,7 @@ Files of an output folder and their records:
 ``cases/<curve>_<k>_<engine>``     :class:`RampCase` (one ramp of one engine)
 ``stable/<k>_<engine>``            :class:`StablePoint`
 ``confusion/<k>_<engine>``         :class:`PerturbedConfiguration`
-``stiffness.json``                 :class:`StiffnessStudy`
+``stiffness.json``                 :class:`StiffnessStudy`, merged from ``stiffness_parts/nb<n_b>``
 ``design/nb<n_b>_<engine>``        :class:`DesignPoint` (TL against n_b), merged from
 ``design/parts/*``                 its parts: :class:`~.design_sweep.RampSegment`, :class:`~.design_sweep.StablePart`
 ``videos/*.json``                  :class:`VideoRender`

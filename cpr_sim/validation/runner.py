@@ -45,7 +45,8 @@ from .records import (Curve, IdentifiedStiffness, Manifest, PerturbedConfigurati
                       Variant, VideoRender)
 
 __all__ = ["Task", "plan_tasks", "run_validation", "estimated_cost_s", "design_segments", "design_part_tasks",
-           "merge_design_points", "write_json", "read_json"]
+           "merge_design_points", "merge_stiffness_study", "stiffness_study", "stiffness_part_tasks", "write_json",
+           "read_json"]
 
 
 log = logging.getLogger("cpr_sim")
@@ -54,7 +55,8 @@ log = logging.getLogger("cpr_sim")
 __all__ += ["versions", "validation_fingerprint", "RESULT_PATHS"]
 
 #: What a validation run writes into its folder (``--force`` removes exactly these before recomputing).
-RESULT_PATHS = ("cases", "stable", "confusion", "videos", "design", "reference", "stiffness.json", "summary.json",
+RESULT_PATHS = ("cases", "stable", "confusion", "videos", "design", "reference", "stiffness.json", "stiffness_parts",
+                "summary.json",
                 "error_budget.json",
                 "manifest.json", "report.html", "report.md")
 
@@ -72,7 +74,7 @@ def validation_fingerprint(case: ValidationCase) -> dict:
 # --------------------------------------------------------------------------- tasks
 @dataclass(frozen=True)
 class Task:
-    kind: str           # "curve" | "stable" | "confusion" | "stiffness" | "video" | "design_ramp" | "design_stable"
+    kind: str           # "curve" | "stable" | "confusion" | "stiffness_part" | "video" | "design_ramp" | "design_stable"
     key: str            # output file, relative to the output folder
     args: dict
 
@@ -133,8 +135,7 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
                                   {"index": k, "sigma": s, "delta": d, "region": region, "engine": eng}))
             k += 1
     tasks += design_part_tasks(case)
-    if case.stiffness_nb:
-        tasks.append(Task("stiffness", "stiffness.json", {"nb": list(case.stiffness_nb)}))
+    tasks += stiffness_part_tasks(case)
     if case.video and "mujoco" in case.engines:
         for curve, stem, sigma in ((Curve.T2A, VIDEO_STEMS[Curve.T2A], video_sigma(case, curves, Curve.T2A)),
                                    (Curve.TL, VIDEO_STEMS[Curve.TL], video_sigma(case, curves, Curve.TL))):
@@ -153,7 +154,7 @@ _COST_S = {"curve_state": {"mujoco": 0.4, "exudyn": 0.17},
            "design_state_per_nb": {"mujoco": 0.1, "exudyn": 0.008},
            "design_stable_per_nb": {"mujoco": 1.25, "exudyn": 0.2},
            "stable": {"mujoco": 3.4, "exudyn": 1.2}, "confusion": {"mujoco": 4.6, "exudyn": 1.6},
-           "stiffness_per_nb": 13.0, "video": 12.0}
+           "stiffness_per_nb": 0.8, "video": 12.0}
 #: Estimated wall time (s) above which a design ramp is split into consecutive parts run as separate tasks:
 #: about the longest other task's (a MuJoCo TL ramp, 27 s). Each part also pays for building the model and
 #: reaching its start (~17 s at n_b = 32 with MuJoCo).
@@ -236,8 +237,8 @@ def estimated_cost_s(case: ValidationCase, task: Task) -> float:
         return (_design_states(case) * a["n_b"] * _COST_S["design_state_per_nb"].get(eng, 0.2)) / a["segments"]
     if task.kind == "design_stable":
         return a["n_b"] * _COST_S["design_stable_per_nb"].get(eng, 1.0)
-    if task.kind == "stiffness":
-        return _COST_S["stiffness_per_nb"] * len(a["nb"])
+    if task.kind == "stiffness_part":
+        return _COST_S["stiffness_per_nb"] * a["n_b"]
     if task.kind == "video":
         return _COST_S["video"]
     return _COST_S.get(task.kind, {}).get(eng, 5.0)
@@ -433,15 +434,40 @@ def _task_confusion(case: ValidationCase, out: Path, curves: ReferenceCurves, a:
                                   time.perf_counter() - t0, engine_stable_dynamic=v.observed_stable)
 
 
-def _task_stiffness(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> StiffnessStudy:
-    """Identify K of each chain in the detailed Exudyn model for several n_b; TL with each stiffness."""
-    from ..chains import chain_stiffness
+@dataclass(frozen=True)
+class StiffnessPart:
+    """The chains' stiffness identified in the detailed Exudyn model at one n_b (rows of
+    :func:`~cpr_sim.exudyn.identify.identified_robot_stiffness_table`): one task of the stiffness study."""
+
+    n_b: int
+    rows: tuple[dict, ...]
+    wall_s: float
+
+    def to_json(self) -> dict[str, Any]:
+        return {"n_b": self.n_b, "rows": list(self.rows), "wall_s": self.wall_s}
+
+    @classmethod
+    def from_json(cls, d: dict) -> "StiffnessPart":
+        return cls(int(d["n_b"]), tuple(d["rows"]), float(d["wall_s"]))
+
+
+def _task_stiffness_part(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dict) -> StiffnessPart:
+    """Identify K of each chain in the detailed Exudyn model at ``a["n_b"]`` spacers."""
     from ..exudyn.identify import identified_robot_stiffness_table
+
+    t0 = time.perf_counter()
+    rows = identified_robot_stiffness_table(case.robot(), [a["n_b"]])
+    return StiffnessPart(int(a["n_b"]), tuple(rows), time.perf_counter() - t0)
+
+
+def stiffness_study(case: ValidationCase, rows_raw: list[dict], wall_s: float) -> StiffnessStudy:
+    """The stiffness study of identified rows (every n_b): Eq. 15 beside each, and where the reference model puts
+    TL on the symmetric opening with each torsion reading and with the identified stiffness (~1 s)."""
+    from ..chains import chain_stiffness
     from ..energy.robot import model_with_stiffness
 
     t0 = time.perf_counter()
     robot = case.robot()
-    rows_raw = identified_robot_stiffness_table(robot, a["nb"])
     rows = []
     for r in rows_raw:
         n_rods = robot.chains.inner_rods if r["chain"] == "inner" else robot.chains.outer_rods
@@ -467,7 +493,31 @@ def _task_stiffness(case: ValidationCase, out: Path, curves: ReferenceCurves, a:
     notes = [f"TL on the symmetric opening (sigma = -90 deg, n_b = {nb0}): the reference model puts it at "
              + ", ".join(f"delta = {v:.2f} deg ({k})" for k, v in tl.items() if v is not None)
              + "; the engines' measured TL events at sigma = -90 are listed in the TL table."]
-    return StiffnessStudy(tuple(rows), tl, tuple(notes), time.perf_counter() - t0)
+    return StiffnessStudy(tuple(rows), tl, tuple(notes), wall_s + time.perf_counter() - t0)
+
+
+def stiffness_part_tasks(case: ValidationCase) -> list[Task]:
+    """The stiffness study's tasks: one identification per n_b (the longest, n_b = 50, took 40 s of the
+    study's 71 s in one task); :func:`merge_stiffness_study` writes ``stiffness.json`` of them."""
+    return [Task("stiffness_part", f"stiffness_parts/nb{nb:02d}.json", {"index": nb, "n_b": nb})
+            for nb in case.stiffness_nb]
+
+
+def merge_stiffness_study(case: ValidationCase, out: Path, digest: str) -> bool:
+    """Write ``stiffness.json`` of the finished per-n_b parts (from these inputs, ``digest``); a part that raised
+    makes the study that failure. False while a part is missing (or the case has no stiffness study)."""
+    tasks = stiffness_part_tasks(case)
+    if not tasks or not all(t.done(out, digest) for t in tasks):
+        return False
+    data = [read_json(out / t.key, expect=dict) for t in tasks]
+    failed = next((d for d in data if TaskFailure.is_failure(d)), None)
+    if failed is not None:
+        res = TaskFailure.from_json(failed)
+    else:
+        parts = [StiffnessPart.from_json(d) for d in data]
+        res = stiffness_study(case, [r for p in parts for r in p.rows], sum(p.wall_s for p in parts))
+    write_json(out / "stiffness.json", {**res.to_json(), "fingerprint": digest})
+    return True
 
 
 def video_curves(curves: ReferenceCurves, reading: str) -> dict[str, np.ndarray]:
@@ -503,7 +553,7 @@ def _task_video(case: ValidationCase, out: Path, curves: ReferenceCurves, a: dic
 
 
 _TASKS: dict[str, Callable] = {"curve": _task_curve, "stable": _task_stable, "confusion": _task_confusion,
-                               "stiffness": _task_stiffness, "video": _task_video,
+                               "stiffness_part": _task_stiffness_part, "video": _task_video,
                                "design_ramp": _task_design_ramp, "design_stable": _task_design_stable}
 
 
@@ -659,6 +709,7 @@ def run_validation(case: ValidationCase | str, out_dir: str | Path, *, jobs: int
         map_tasks(execute, items, executor, star=True, on_result=lambda i, r: bar.update(1))
         bar.close()
         merge_design_points(case, out, digest)
+        merge_stiffness_study(case, out, digest)
     finally:
         if own_client is not None:
             own_client.close()

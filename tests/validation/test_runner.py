@@ -303,8 +303,8 @@ def test_e_q_is_measured_from_the_engines_interpolated_crossing(tmp_path, tiny_c
 
 
 def test_tasks_are_handed_out_longest_first():
-    """The full case's plan sorted by the cost estimate: the stiffness study and the design sweep's MuJoCo parts
-    at n_b = 32 come first, the MuJoCo ramps before Exudyn's (a long task started last idles a core); the
+    """The full case's plan sorted by the cost estimate: the stiffness identification at n_b = 50 and the design
+    sweep's MuJoCo parts at n_b = 32 come first, the MuJoCo ramps before Exudyn's (a long task started last idles a core); the
     MuJoCo ramp at n_b = 32 (206 s in one task before, a fifth of the run) runs in parts."""
     from cpr_sim.validation.records import ReferenceCurves
     from cpr_sim.energy.curves import CurvePoint
@@ -314,14 +314,15 @@ def test_tasks_are_handed_out_longest_first():
                           for s in case.confusion_sigma_deg)}
     tasks = runner.plan_tasks(case, ReferenceCurves({case.torsion_reading: tl, case.paper_reading: tl}))
     order = sorted(tasks, key=lambda t: -runner.estimated_cost_s(case, t))
-    head = [(t.kind, t.args.get("n_b"), t.args.get("engine")) for t in order[:3]]
-    assert head[0] == ("stiffness", None, None)
-    assert ("design_stable", 32, "mujoco") in head and ("design_ramp", 32, "mujoco") in head
+    head = [(t.kind, t.args.get("n_b"), t.args.get("engine")) for t in order[:4]]
+    assert ("stiffness_part", 50, None) in head and ("design_stable", 32, "mujoco") in head
+    assert ("design_ramp", 32, "mujoco") in head
     parts = [t for t in tasks if t.kind == "design_ramp" and (t.args["n_b"], t.args["engine"]) == (32, "mujoco")]
     assert len(parts) == runner.design_segments(case, "mujoco", 32) >= 3
     assert max(runner.estimated_cost_s(case, t) for t in parts) <= runner.DESIGN_PART_TARGET_S
     kinds = [t.kind for t in order]
-    assert kinds.index("stiffness") < kinds.index("curve")
+    assert kinds.index("stiffness_part") < kinds.index("curve")
+    assert sum(k == "stiffness_part" for k in kinds) == len(case.stiffness_nb)
     curve = [t for t in order if t.kind == "curve"]
     assert curve[0].args["engine"] == "mujoco" and curve[0].args["curve"] == "TL"
     assert len(order) == len(tasks) and {t.key for t in order} == {t.key for t in tasks}
@@ -375,3 +376,37 @@ def test_bad_video_table_is_refused(tmp_path, tiny_case, table, message):
     p.write_text(_with_video(tiny_case.read_text(), table))
     with pytest.raises(CaseError, match=re.escape(message)):
         load_case(p)
+
+
+def test_the_stiffness_study_runs_one_task_per_n_b_and_is_merged(tmp_path):
+    """The study's identifications are one task per n_b (n_b = 50 took 40 s of its 71 s in one task); once all
+    have finished, stiffness.json holds every row, Eq. 15 beside it, the reference's TL with each reading and
+    with the identified stiffness, and the parts' time. A missing part leaves it unwritten."""
+    from cpr_sim.chains import chain_stiffness
+    from cpr_sim.validation.records import read_record
+
+    case = load_case("full")
+    robot = case.robot()
+    tasks = runner.stiffness_part_tasks(case)
+    assert [t.args["n_b"] for t in tasks] == list(case.stiffness_nb)
+    digest = "s" * 16
+    assert not runner.merge_stiffness_study(case, tmp_path, digest)
+    for t in tasks:
+        rows = []
+        for chain, rods in (("inner", robot.chains.inner_rods), ("outer", robot.chains.outer_rods)):
+            k = chain_stiffness(robot.rods.youngs_modulus_pa, robot.rods.diameter_m, rods, t.args["n_b"],
+                                robot.chains.rod_spacing_m, robot.geometry.flexible_length_m, "with_rod_torsion",
+                                robot.rods.poisson_ratio).as_tuple()
+            rows.append({"chain": chain, "n_b": t.args["n_b"], "K_x": k[0], "K_y": k[1], "K_z": k[2]})
+        part = runner.StiffnessPart(t.args["n_b"], tuple(rows), 2.0)
+        (tmp_path / t.key).parent.mkdir(parents=True, exist_ok=True)
+        if t is not tasks[-1]:
+            (tmp_path / t.key).write_text(json.dumps({**part.to_json(), "fingerprint": digest}))
+    assert not runner.merge_stiffness_study(case, tmp_path, digest)          # n_b = 50 still missing
+    (tmp_path / tasks[-1].key).write_text(json.dumps({**part.to_json(), "fingerprint": digest}))
+    assert runner.merge_stiffness_study(case, tmp_path, digest)
+    study = read_record(tmp_path / "stiffness.json", "stiffness")
+    assert sorted({r.n_b for r in study.rows}) == list(case.stiffness_nb) and len(study.rows) == 10
+    # the "identified" stiffness here is Eq. 15 with rod torsion: the same TL
+    assert study.tl_delta_deg["identified"] == pytest.approx(study.tl_delta_deg["with_rod_torsion"], abs=1e-6)
+    assert study.wall_s >= 10.0
