@@ -152,7 +152,9 @@ def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
 #: depend on them: no result does.
 _COST_S = {"curve_state": {"mujoco": 0.4, "exudyn": 0.17},
            "design_state_per_nb": {"mujoco": 0.1, "exudyn": 0.008},
-           "design_stable_per_nb": {"mujoco": 1.25, "exudyn": 0.2},
+           # the design sweep's stable point per spacer: MuJoCo's n_b = 32 point took ~40 s inside the one-task
+           # design point of that run; Exudyn's n_b = 64 one 4.1 s (a later run)
+           "design_stable_per_nb": {"mujoco": 1.25, "exudyn": 0.06},
            "stable": {"mujoco": 3.4, "exudyn": 1.2}, "confusion": {"mujoco": 4.6, "exudyn": 1.6},
            "stiffness_per_nb": 0.8, "video": 12.0}
 #: Estimated wall time (s) above which a design ramp is split into consecutive parts run as separate tasks:
