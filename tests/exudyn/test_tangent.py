@@ -12,6 +12,11 @@ joint is fixed to the ground (a marker without coordinates) with a torsional spr
 Jacobian) under gravity, hanging and inverted; a cantilever with a tip torque, whose generalised load
 depends on the node rotation (a load Jacobian). A system with a joint type the analytic tangent does
 not cover falls back to finite differences with the reason given.
+
+The closed forms that replace ComputeItem calls on Rxyz nodes equal the ComputeItem path to 1e-12 (measured
+1e-16..1e-20 of the largest entry) at a reached state and at a perturbed, out-of-plane one, on the default
+robot and on a variant; a closed form that disagrees with ComputeItem when the plan is built (here: one
+right in the plane only, and a beam mass off by 1e-9) leaves its items to ComputeItem.
 """
 
 from __future__ import annotations
@@ -25,7 +30,8 @@ from cpr_sim.exudyn import (SparseTangent, analytic_tangent, build_cantilever, b
                             sparse_tangent, stability_eigenvalues)
 from cpr_sim.exudyn.ramp import reach
 from cpr_sim.exudyn.statics import solve_static
-from cpr_sim.exudyn.tangent import constraint_force_stiffness, loads_are_constant, tangent_plan
+from cpr_sim.exudyn.tangent import (analytic_stiffness, constraint_force_stiffness, constraint_jacobian,
+                                    loads_are_constant, sparse_mass, tangent_plan)
 from cpr_sim.params import load_robot
 
 exu = pytest.importorskip("exudyn")
@@ -151,3 +157,135 @@ def test_plan_is_rebuilt_when_the_system_grows():
     mbs.Assemble()
     p2 = tangent_plan(mbs)
     assert p2 is not p1 and p2.n == p1.n + 3
+
+
+# --- closed forms (cpr_sim.exudyn.tangent, "Closed forms") against the ComputeItem path -------------------
+
+_PUBLIC = (analytic_stiffness, constraint_force_stiffness, sparse_mass, constraint_jacobian)
+
+
+def _both_paths(mbs, plan):
+    """Each public function's matrix with the closed forms and with ComputeItem throughout."""
+    out = {}
+    try:
+        for use in (True, False):
+            plan.closed_forms = use
+            out[use] = [f(mbs, plan).toarray() for f in _PUBLIC]
+    finally:
+        plan.closed_forms = True
+    return out[True], out[False]
+
+
+def _assert_paths_agree(mbs, plan, rtol=1e-12):
+    closed, items = _both_paths(mbs, plan)
+    for f, a, b in zip(_PUBLIC, closed, items):
+        assert a.shape == b.shape, f.__name__
+        assert np.abs(a - b).max() <= rtol * np.abs(b).max(), f.__name__
+    m = items[2]
+    d = np.sqrt(np.abs(np.outer(np.diag(m), np.diag(m))))
+    assert np.all(np.abs(closed[2] - m) <= rtol * d)      # the small rotational inertias too
+
+
+def _assert_all_closed(plan):
+    assert plan.joints and all(jg.closed is not None and jg.closed.blocks and jg.closed.jacobian
+                                for jg in plan.joints)
+    assert sorted(g.kind for g in plan.mass_groups) == ["beam", "rigid"]
+    assert len(plan.constraint_item_index) == 12       # the coordinate constraints only
+
+
+def _out_of_plane(mbs, amplitude=0.05, seed=7):
+    """The current ODE2 coordinates and the same with every coordinate perturbed (out-of-plane angles too)."""
+    sd = mbs.systemData
+    q0 = np.array(sd.GetODE2Coordinates())
+    return q0, q0 + amplitude * np.random.default_rng(seed).standard_normal(q0.size)
+
+
+@pytest.mark.parametrize("state", ["reached", "out of plane"])
+def test_robot_closed_forms_equal_compute_item(robot_model, state):
+    mbs = robot_model.mbs
+    plan = tangent_plan(mbs)
+    _assert_all_closed(plan)
+    q0, qp = _out_of_plane(mbs)
+    try:
+        if state == "out of plane":
+            mbs.systemData.SetODE2Coordinates(qp)
+        _assert_paths_agree(mbs, plan)
+    finally:
+        mbs.systemData.SetODE2Coordinates(q0)
+
+
+def test_beam_mass_large_relative_rotation_takes_compute_item(robot_model):
+    mbs = robot_model.mbs
+    plan = tangent_plan(mbs)
+    beams = next(g for g in plan.mass_groups if g.kind == "beam")
+    q0 = np.array(mbs.systemData.GetODE2Coordinates())
+    q = q0.copy()
+    q[beams.coords[0, 1, 5]] += 2.0       # one node rotated by 2 rad against its element neighbour
+    try:
+        mbs.systemData.SetODE2Coordinates(q)
+        from cpr_sim.exudyn import tangent as tg
+        assert tg._beam_mass_blocks(beams, q) is None
+        _assert_paths_agree(mbs, plan)
+    finally:
+        mbs.systemData.SetODE2Coordinates(q0)
+
+
+def test_closed_forms_on_another_robot():
+    robot = load_robot().replace({"chains.connecting_constraints": 8, "chains.inner_rods": 2})
+    model = build_model(robot)
+    _, ok, msg = reach(model, (math.radians(-50), math.radians(-130)))
+    assert ok, msg
+    mbs = model.mbs
+    plan = tangent_plan(mbs)
+    assert all(jg.closed is not None and jg.closed.blocks and jg.closed.jacobian for jg in plan.joints)
+    assert sorted(g.kind for g in plan.mass_groups) == ["beam", "rigid"]
+    _assert_paths_agree(mbs, plan)
+    q0, qp = _out_of_plane(mbs, seed=11)
+    mbs.systemData.SetODE2Coordinates(qp)
+    _assert_paths_agree(mbs, plan)
+
+
+def test_wrong_closed_forms_fall_back_to_compute_item(monkeypatch):
+    from cpr_sim.exudyn import rxyz as rx
+    from cpr_sim.exudyn import tangent as tg
+
+    right_gtv_q, right_beam = rx.d_gt_v, tg._beam_mass_blocks
+
+    def gtv_q_in_plane_only(trig, v):
+        # drops the term s₁s₀v₁ of ∂(Gᵀv)/∂θ: right in the plane (θ₀ = θ₁ = 0), wrong out of it
+        d = right_gtv_q(trig, v)
+        d[:, 2, 1] -= trig[3] * trig[1] * v[:, 1]
+        return d
+
+    def beam_mass_off(mg, q):
+        m = right_beam(mg, q)
+        m[:, 3:6, 3:6] *= 1.0 + 1e-9
+        return m
+
+    monkeypatch.setattr(rx, "d_gt_v", gtv_q_in_plane_only)
+    monkeypatch.setattr(tg, "_beam_mass_blocks", beam_mass_off)
+    model = build_model(load_robot())           # the assembly pose: every node in the plane
+    mbs = model.mbs
+    plan = tangent_plan(mbs)
+    assert plan.supported
+    # the joint blocks need the Jacobian derivative: ComputeItem; C_q does not use it: closed form
+    assert all(jg.closed is not None and not jg.closed.blocks and jg.closed.jacobian for jg in plan.joints)
+    assert sorted(g.kind for g in plan.mass_groups) == ["items", "rigid"]
+    assert len(next(g for g in plan.mass_groups if g.kind == "items").index) == 288
+    # in the plane the wrong derivative agrees with ComputeItem: only the out-of-plane check rejects it
+    cf, markers = plan.joints[0].closed, [m for _, m in plan.joints[0].markers]
+    trig, a, _, gl = tg._marker_state(cf.m1, np.array(mbs.systemData.GetODE2Coordinates()))
+    v = np.tile([0.0, 0.0, 0.0, 0.8, 1.1, -0.6], (len(markers), 1))
+    ref = [mbs.ComputeItem(m, exu.ComputeItemType.JacobianTTimesVectorDerivative, vector=v[0].tolist())
+           for m in markers]
+    assert tg._agree(rx.jtv_derivative(trig, a, gl, cf.m1.offset, v), ref)
+    _, ok, msg = reach(model, (math.radians(-60), math.radians(-120)))
+    assert ok, msg
+    monkeypatch.setattr(rx, "d_gt_v", right_gtv_q)
+    monkeypatch.setattr(tg, "_beam_mass_blocks", right_beam)
+    assert tangent_plan(mbs) is plan
+    closed, items = _both_paths(mbs, plan)
+    for f, a, b in zip(_PUBLIC, closed, items):
+        if f is not sparse_mass:       # the joint blocks are ComputeItem's, C_q bit for bit
+            assert np.array_equal(a, b), f.__name__
+    assert np.abs(closed[2] - items[2]).max() <= 1e-15 * np.abs(items[2]).max()
