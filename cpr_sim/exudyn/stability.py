@@ -662,9 +662,10 @@ def _shift_invert(pattern: BorderedPattern, k, mass_full, c, ks, mass, sigma):
     if trial != sigma:
         raise _NeedDense("shift hit an eigenvalue exactly")
 
-    def op(x: np.ndarray) -> np.ndarray:
+    def op(x: np.ndarray, mx: np.ndarray | None = None) -> np.ndarray:
+        """The operator on the block ``x`` (``mx``: M x where the caller has it)."""
         r = np.zeros((n + m, x.shape[1]))
-        r[:n] = mass @ x
+        r[:n] = mass @ x if mx is None else mx
         return lu.solve(r)[:n]
     return op, trial
 
@@ -694,16 +695,20 @@ def _lowest_modes(op, ks, mass, k: int, sigma: float, x0: np.ndarray | None, *, 
         q = min(p, x0.shape[1])
         x[:, :q] = x0[:, :q]
     w = op(x)
+    mw = mass @ w
     v = np.zeros((n, 0))
     mv = np.zeros((n, 0))
     kv = np.zeros((n, 0))        # K v and M v kept beside the basis: each new direction is multiplied once
     for _ in range(max_iter):
-        nb = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mass @ w)))
-        w = w / np.where(nb > 0, nb, 1.0)
+        # M w follows w through the scaling and the orthogonalisations (linear maps of w): one product of M
+        # with the new block per iteration, and an exact one for the directions the basis takes on
+        nb = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mw)))
+        nb = np.where(nb > 0, nb, 1.0)
+        w, mw = w / nb, mw / nb
         for _ in range(2):
             if v.shape[1]:
-                w = w - v @ (mv.T @ w)
-        mw = mass @ w
+                h = mv.T @ w
+                w, mw = w - v @ h, mw - mv @ h
         na = np.sqrt(np.abs(np.einsum("ij,ij->j", w, mw)))
         keep = na > 1e-8  # directions already in the basis (converged) add only noise
         w, mw = w[:, keep], mw[:, keep]
@@ -720,16 +725,18 @@ def _lowest_modes(op, ks, mass, k: int, sigma: float, x0: np.ndarray | None, *, 
             raise _NeedDense("subspace collapsed")
         th, s = _eigh(v.T @ kv)
         pe = min(p, v.shape[1])
-        y = v @ s[:, :pe]
-        w = op(y)
-        e = y - w * (th[:pe] - sigma)
-        res = np.sqrt(np.abs(np.einsum("ij,ij->j", e, mass @ e)))
+        y, my = v @ s[:, :pe], mv @ s[:, :pe]
+        w = op(y, my)
+        mw = mass @ w
+        e, me = y - w * (th[:pe] - sigma), my - mw * (th[:pe] - sigma)
+        res = np.sqrt(np.abs(np.einsum("ij,ij->j", e, me)))
         if pe >= k and np.all(res[:k] <= tol):
             return th[:k], y[:, :k], y
         if pe < p:  # keep the block width: fresh directions while the basis is still thin
-            w = np.hstack([w, op(np.random.default_rng(v.shape[1]).standard_normal((n, p - pe)))])
+            fresh = op(np.random.default_rng(v.shape[1]).standard_normal((n, p - pe)))
+            w, mw = np.hstack([w, fresh]), np.hstack([mw, mass @ fresh])
         if v.shape[1] + p > max_dim:
-            v, mv, kv = y.copy(), mass @ y, ks @ y  # Ritz vectors: M-orthonormal
+            v, mv, kv = y.copy(), my.copy(), ks @ y  # Ritz vectors: M-orthonormal
     raise _NeedDense("no convergence")
 
 
