@@ -1,0 +1,193 @@
+"""Where does the 2-process flood lose against one? Replay the real level tasks of a 200 x 200 spatial JS flood.
+
+    .venv/bin/python benchmarks/replay_flood_levels.py --save /tmp/levels.pkl      # record once (~40 s)
+    .venv/bin/python benchmarks/replay_flood_levels.py --load /tmp/levels.pkl [--rounds 2]
+
+A one-process flood records the tasks of every level the flood hands to workers (16 targets or more); the
+replay then solves exactly those tasks again, without the flood's serial work between levels (claims,
+predictions, merging), in several ways, alternating within each round so that all see the same machine:
+
+* ``parent``: in this process, one level after another (the 1-process flood's node work);
+* ``pool``: the flood's own schedule on a local pool of ``--processes`` workers (shuffled guided chunks,
+  ``cpr_sim.maps.flood._chunks``), and, with ``--variants``, other chunk rules (guided remaining / (d n) with
+  a smallest chunk s);
+* ``shared``: this process solves chunks too, beside ``--processes - 1`` pool workers that are handed the next
+  chunk the moment they finish (a done-callback): the alternative of letting the caller work.
+
+Printed per way: the median wall time over the rounds, the summed chunk times (busy), and parent / way, the
+level work's speed-up; with the core count and load average. Nothing is written unless ``--save``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pickle
+import statistics
+import sys
+import threading
+import time
+from pathlib import Path
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np
+
+
+def record(path: Path, grid_n: int) -> None:
+    import cpr_sim.maps.flood as F
+    from cpr_sim.energy import build_model
+    from cpr_sim.params import load_robot
+
+    model = build_model(load_robot(), variant="spatial")
+    levels = []
+    orig = F._solve_level
+
+    def keep(model, state, tasks, claims, rules, pool, model_ref, level, profile):
+        if tasks.points.shape[0] >= 16:
+            levels.append((rules, tasks))
+        return orig(model, state, tasks, claims, rules, pool, model_ref, level, profile)
+
+    F._solve_level = keep
+    t = time.perf_counter()
+    F.flood(model, F.default_grid("js", grid_n), settings=F.FloodSettings(progress=False))
+    F._solve_level = orig
+    with open(path, "wb") as f:
+        pickle.dump(levels, f, protocol=pickle.HIGHEST_PROTOCOL)
+    print(f"recorded {len(levels)} levels, {sum(t.points.shape[0] for _, t in levels)} targets "
+          f"in {time.perf_counter() - t:.1f} s -> {path}")
+
+
+def _guided(n: int, procs: int, div: float, smallest: int) -> np.ndarray:
+    bounds, pos = [0], 0
+    while pos < n:
+        pos += min(n - pos, max(smallest, int(np.ceil((n - pos) / (div * procs)))))
+        bounds.append(pos)
+    return np.array(bounds)
+
+
+def level_parent(model, lv, rules, tasks) -> float:
+    import cpr_sim.maps.flood as F
+
+    return F._solve_tasks(model, rules, tasks).seconds
+
+
+def level_pool(pool, ref, lv, rules, tasks, rule) -> float:
+    import cpr_sim.maps.flood as F
+    from cpr_sim.parallel import map_tasks
+
+    order, bounds = rule(tasks.points.shape[0], lv + 1)
+    ordered = F._subset(tasks, order)
+    items = [(ref, rules, F._slice(ordered, int(a), int(b))) for a, b in zip(bounds[:-1], bounds[1:])]
+    return sum(r.seconds for r in map_tasks(F._solve_chunk, items, pool.executor, star=True))
+
+
+def level_shared(model, executor, ref, lv, rules, tasks, procs: int) -> float:
+    """This process and ``executor``'s workers take the guided chunks in turn, as each becomes free."""
+    import cpr_sim.maps.flood as F
+
+    busy = 0.0
+    n = tasks.points.shape[0]
+    ordered = F._subset(tasks, np.random.default_rng(lv + 1).permutation(n))
+    bounds = _guided(n, procs, 2.0, 2)
+    lock, nxt, futs = threading.Lock(), [0], []
+
+    def take():
+        with lock:
+            if nxt[0] >= bounds.size - 1:
+                return None
+            nxt[0] += 1
+            return int(bounds[nxt[0] - 1]), int(bounds[nxt[0]])
+
+    def hand_out(_done=None):
+        c = take()
+        if c is not None:
+            f = executor.submit(F._solve_chunk, ref, rules, F._slice(ordered, *c))
+            futs.append(f)
+            f.add_done_callback(hand_out)
+
+    for _ in range(procs - 1):
+        hand_out()
+    while (c := take()) is not None:
+        busy += F._solve_tasks(model, rules, F._slice(ordered, *c)).seconds
+    i = 0
+    while i < len(futs):            # futs grows while the callbacks hand out the last chunks
+        busy += futs[i].result().seconds
+        i += 1
+    return busy
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--save", type=Path, default=None, help="record the levels of a 1-process flood into this file")
+    p.add_argument("--load", type=Path, default=None, help="replay the levels recorded with --save")
+    p.add_argument("--grid", type=int, default=200)
+    p.add_argument("--processes", type=int, default=2)
+    p.add_argument("--rounds", type=int, default=2)
+    p.add_argument("--variants", action="store_true", help="also other guided chunk rules (d, s) = (3, 1), "
+                                                            "(2, 1), (4, 2), (1.5, 2)")
+    args = p.parse_args(argv)
+    if args.save is not None:
+        record(args.save, args.grid)
+        return 0
+    if args.load is None:
+        p.error("give --save FILE (record) or --load FILE (replay)")
+    import cpr_sim.maps.flood as F
+    from cpr_sim.energy import build_model
+    from cpr_sim.params import load_robot
+    from cpr_sim.parallel import process_pool, warm_context
+
+    with open(args.load, "rb") as f:
+        levels = pickle.load(f)
+    model = build_model(load_robot(), variant="spatial")
+    n = args.processes
+    rules = {"pool: the flood's chunks": lambda size, lv: F._chunks(size, n, lv, False)}
+    if args.variants:
+        for d, s in ((3.0, 1), (2.0, 1), (4.0, 2), (1.5, 2)):
+            rules[f"pool: guided d={d:g} s={s}"] = (lambda size, lv, d=d, s=s: (
+                np.random.default_rng(lv).permutation(size), _guided(size, n, d, s)))
+    load0 = os.getloadavg()
+    pool = F.flood_pool(n)
+    helper = process_pool(n - 1, context=warm_context("cpr_sim.maps.warm_kernels"))
+    try:
+        while not pool.ready():
+            time.sleep(0.05)
+        ref = pool.share(model)
+        warm = (ref, levels[0][0], F._slice(levels[0][1], 0, 4))
+        for f in [pool.executor.submit(F._solve_chunk, *warm) for _ in range(2 * n)] + \
+                 [helper.submit(F._solve_chunk, *warm) for _ in range(2 * n)]:
+            f.result()
+        ways = {"parent": lambda lv, ru, ta: level_parent(model, lv, ru, ta)}
+        for name, rule in rules.items():
+            ways[name] = lambda lv, ru, ta, rule=rule: level_pool(pool, ref, lv, ru, ta, rule)
+        ways[f"shared: this process + {n - 1} worker(s)"] = lambda lv, ru, ta: level_shared(model, helper, ref, lv,
+                                                                                              ru, ta, n)
+        names = list(ways)
+        times: dict[str, list[tuple[float, float]]] = {}
+        for r in range(args.rounds):
+            acc = {k: [0.0, 0.0] for k in names}
+            for lv, (ru, ta) in enumerate(levels):
+                # every way solves the level in turn (rotated), so that all see the same machine
+                for j in range(len(names)):
+                    k = names[(lv + r + j) % len(names)]
+                    t = time.perf_counter()
+                    b = ways[k](lv, ru, ta)
+                    acc[k][0] += time.perf_counter() - t
+                    acc[k][1] += b
+            for k in names:
+                times.setdefault(k, []).append(tuple(acc[k]))
+            print(f"round {r + 1} done (load average {os.getloadavg()[0]:.2f})", file=sys.stderr)
+    finally:
+        pool.close()
+        helper.shutdown()
+    base = statistics.median(w for w, _ in times["parent"])
+    print(f"{len(levels)} levels, {sum(t.points.shape[0] for _, t in levels)} targets; {os.cpu_count()} cores, "
+          f"load average {load0[0]:.2f} -> {os.getloadavg()[0]:.2f}; medians of {args.rounds} rounds")
+    for name, rows in times.items():
+        w, b = statistics.median(r[0] for r in rows), statistics.median(r[1] for r in rows)
+        print(f"  {name:40s} wall {w:6.2f} s  busy {b:6.2f} s  speed-up {base / w:5.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
