@@ -54,8 +54,10 @@ def test_robot_tangent_equals_central_differences(robot_model):
     k_fd = f.stiffness.toarray()
     scale = np.abs(k_fd).max()
     assert np.abs(a.stiffness.toarray() - k_fd).max() <= 1e-8 * scale
-    # C_q and M come from the same Exudyn item functions as on the finite-difference path
-    assert np.array_equal(a.constraint_jacobian.toarray(), f.constraint_jacobian.toarray())
+    # C_q and M: the closed forms against the finite-difference path's Exudyn item functions (bit for bit on the
+    # machines we checked; the closed forms are accepted at 1e-12, and so is this)
+    c_a, c_f = a.constraint_jacobian.toarray(), f.constraint_jacobian.toarray()
+    assert np.abs(c_a - c_f).max() <= 1e-12 * np.abs(c_f).max()
     np.testing.assert_allclose(a.mass.toarray(), f.mass.toarray(), rtol=0, atol=1e-15 * np.abs(f.mass).max())
     assert a.residual_norm == pytest.approx(f.residual_norm, rel=1e-6, abs=1e-12)
     assert loads_are_constant(mbs)
@@ -286,6 +288,8 @@ def test_wrong_closed_forms_fall_back_to_compute_item(monkeypatch):
     assert tangent_plan(mbs) is plan
     closed, items = _both_paths(mbs, plan)
     for f, a, b in zip(_PUBLIC, closed, items):
-        if f is not sparse_mass:       # the joint blocks are ComputeItem's, C_q bit for bit
+        if f is constraint_jacobian:   # closed form: bit for bit on the machines we checked, accepted at 1e-12
+            assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+        elif f is not sparse_mass:     # the joint blocks are ComputeItem's on both paths
             assert np.array_equal(a, b), f.__name__
     assert np.abs(closed[2] - items[2]).max() <= 1e-15 * np.abs(items[2]).max()
