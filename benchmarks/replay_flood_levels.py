@@ -31,8 +31,6 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np
-
 
 def record(path: Path, grid_n: int) -> None:
     import cpr_sim.maps.flood as F
@@ -58,14 +56,6 @@ def record(path: Path, grid_n: int) -> None:
           f"in {time.perf_counter() - t:.1f} s -> {path}")
 
 
-def _guided(n: int, procs: int, div: float, smallest: int) -> np.ndarray:
-    bounds, pos = [0], 0
-    while pos < n:
-        pos += min(n - pos, max(smallest, int(np.ceil((n - pos) / (div * procs)))))
-        bounds.append(pos)
-    return np.array(bounds)
-
-
 def level_parent(model, lv, rules, tasks) -> float:
     import cpr_sim.maps.flood as F
 
@@ -88,8 +78,8 @@ def level_shared(model, executor, ref, lv, rules, tasks, procs: int) -> float:
 
     busy = 0.0
     n = tasks.points.shape[0]
-    ordered = F._subset(tasks, np.random.default_rng(lv + 1).permutation(n))
-    bounds = _guided(n, procs, 2.0, 2)
+    order, bounds = F._chunks(n, procs, lv + 1, False)
+    ordered = F._subset(tasks, order)
     lock, nxt, futs = threading.Lock(), [0], []
 
     def take():
@@ -144,8 +134,8 @@ def main(argv=None) -> int:
     rules = {"pool: the flood's chunks": lambda size, lv: F._chunks(size, n, lv, False)}
     if args.variants:
         for d, s in ((3.0, 1), (2.0, 1), (4.0, 2), (1.5, 2)):
-            rules[f"pool: guided d={d:g} s={s}"] = (lambda size, lv, d=d, s=s: (
-                np.random.default_rng(lv).permutation(size), _guided(size, n, d, s)))
+            rules[f"pool: guided d={d:g} s={s}"] = (lambda size, lv, d=d, s=s: F._chunks(size, n, lv, False, div=d,
+                                                                                        smallest=s))
     load0 = os.getloadavg()
     pool = F.flood_pool(n)
     helper = process_pool(n - 1, context=warm_context("cpr_sim.maps.warm_kernels"))

@@ -703,11 +703,13 @@ def _solve_chunk(model_ref, rules: _LevelRules, tasks: _Tasks) -> _Results:
     return _solve_tasks(shared(model_ref), rules, tasks)
 
 
-def _chunks(n: int, n_procs: int, salt: int, dask: bool) -> tuple[np.ndarray, np.ndarray]:
+def _chunks(n: int, n_procs: int, salt: int, dask: bool, *, div: float = 2.0,
+            smallest: int = 2) -> tuple[np.ndarray, np.ndarray]:
     """How a level's n tasks go to ``n_procs`` processes: (an order of the task indices, chunk boundaries in it).
 
     Shuffled (a fixed permutation per level, so that the costly nodes next to a fold do not share a chunk), in
-    chunks that shrink as the level proceeds (guided scheduling: size = remaining / (2 n_procs), at least 2),
+    chunks that shrink as the level proceeds (guided scheduling: size = remaining / (``div`` n_procs), at least
+    ``smallest``; the defaults are the flood's, other values are for benchmarks/replay_flood_levels.py),
     so the processes finish together; on a Dask cluster (milliseconds of scheduling and round trips per task)
     one interleaved chunk per worker.
 
@@ -720,7 +722,7 @@ def _chunks(n: int, n_procs: int, salt: int, dask: bool) -> tuple[np.ndarray, np
         return np.concatenate(parts), np.r_[0, np.cumsum([p.size for p in parts])]
     bounds, pos = [0], 0
     while pos < n:
-        pos += min(n - pos, max(2, -(-(n - pos) // (2 * n_procs))))
+        pos += min(n - pos, max(smallest, math.ceil((n - pos) / (div * n_procs))))
         bounds.append(pos)
     return np.random.default_rng(salt).permutation(n), np.array(bounds)
 
