@@ -14,7 +14,7 @@ depends on the node rotation (a load Jacobian). A system with a joint type the a
 not cover falls back to finite differences with the reason given.
 
 The closed forms that replace ComputeItem calls on Rxyz nodes equal the ComputeItem path to 1e-12 (measured
-1e-16..1e-20 of the largest entry) at a reached state and at a perturbed, out-of-plane one, on the default
+0 to 4e-17 of the largest entry) at a reached state and at a perturbed, out-of-plane one, on the default
 robot and on a variant; a closed form that disagrees with ComputeItem when the plan is built (here: one
 right in the plane only, and a beam mass off by 1e-9) leaves its items to ComputeItem.
 """
