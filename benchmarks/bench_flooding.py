@@ -13,7 +13,7 @@ alternating order, round after round:
 * ``dask2`` (current tree only) — the same on a local Dask cluster of two one-thread worker processes
   (started before the timing, as a user's running cluster would be).
 * ``levels`` (current tree, once) — two processes again, with the flood's level profile and the size and
-  pickling time of what the levels send and receive (measured around ``map_tasks``: not a timing run).
+  pickling time of what the levels send and receive (measured around ``WorkerPool.map``: not a timing run).
 
 Prints medians and the ratios (per-node flood cost / reference; 1-process / 2-process time for the flood
 and the boundaries; 1-process / Dask time), with the core count, the load average before and after every
@@ -157,12 +157,12 @@ def case_levels() -> dict:
     """Two processes with the size and pickling time of every level's chunks and results recorded."""
     import pickle
 
-    import cpr_sim.maps.flood as F
+    from cpr_sim.parallel import WorkerPool
 
-    real = F.map_tasks
+    real = WorkerPool.map
     sent = {"calls": 0, "chunks": 0, "task_bytes": 0, "result_bytes": 0, "pickle_s": 0.0, "unpickle_s": 0.0}
 
-    def measured(fn, items, executor, **kw):
+    def measured(self, fn, items, **kw):
         items = list(items)
         t = time.perf_counter()
         blobs = [pickle.dumps(it, protocol=pickle.HIGHEST_PROTOCOL) for it in items]
@@ -171,7 +171,7 @@ def case_levels() -> dict:
         for b in blobs:
             pickle.loads(b)
         sent["unpickle_s"] += time.perf_counter() - t
-        out = real(fn, items, executor, **kw)
+        out = real(self, fn, items, **kw)
         t = time.perf_counter()
         rb = [pickle.dumps(r, protocol=pickle.HIGHEST_PROTOCOL) for r in out]
         for b in rb:
@@ -183,7 +183,7 @@ def case_levels() -> dict:
         sent["result_bytes"] += sum(map(len, rb))
         return out
 
-    F.map_tasks = measured
+    WorkerPool.map = measured
     out = _map(2)
     out["ipc"] = sent
     return out

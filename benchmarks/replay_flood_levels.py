@@ -3,14 +3,14 @@
     .venv/bin/python benchmarks/replay_flood_levels.py --save /tmp/levels.pkl      # record once (~40 s)
     .venv/bin/python benchmarks/replay_flood_levels.py --load /tmp/levels.pkl [--rounds 2]
 
-A one-process flood records the tasks of every level the flood hands to workers (16 targets or more); the
+A one-process flood records the tasks of every level of 16 targets or more (the bulk of its work); the
 replay then solves exactly those tasks again, without the flood's serial work between levels (claims,
 predictions, merging), in several ways, alternating within each round so that all see the same machine:
 
 * ``parent``: in this process, one level after another (the 1-process flood's node work);
-* ``pool``: the flood's own schedule on a local pool of ``--processes`` workers (shuffled guided chunks,
-  ``cpr_sim.maps.flood._chunks``), and, with ``--variants``, other chunk rules (guided remaining / (d n) with
-  a smallest chunk s);
+* ``pool``: the flood's own schedule on its local pool of ``--processes`` workers (shuffled guided chunks,
+  ``cpr_sim.maps.flood._chunks``, ``WorkerPool.map``), and, with ``--variants``, other chunk rules (guided
+  remaining / (d n) with a smallest chunk s);
 * ``shared``: this process solves chunks too, beside ``--processes - 1`` pool workers that are handed the next
   chunk the moment they finish (a done-callback): the alternative of letting the caller work.
 
@@ -63,13 +63,13 @@ def level_parent(model, lv, rules, tasks) -> float:
 
 
 def level_pool(pool, ref, lv, rules, tasks, rule) -> float:
+    """The level on ``pool`` (a :class:`~cpr_sim.parallel.WorkerPool`) by the chunk rule ``rule``."""
     import cpr_sim.maps.flood as F
-    from cpr_sim.parallel import map_tasks
 
     order, bounds = rule(tasks.points.shape[0], lv + 1)
     ordered = F._subset(tasks, order)
     items = [(ref, rules, F._slice(ordered, int(a), int(b))) for a, b in zip(bounds[:-1], bounds[1:])]
-    return sum(r.seconds for r in map_tasks(F._solve_chunk, items, pool.executor, star=True))
+    return sum(r.seconds for r in pool.map(F._solve_chunk, items, star=True))
 
 
 def level_shared(model, executor, ref, lv, rules, tasks, procs: int) -> float:
@@ -144,8 +144,8 @@ def main(argv=None) -> int:
             time.sleep(0.05)
         ref = pool.share(model)
         warm = (ref, levels[0][0], F._slice(levels[0][1], 0, 4))
-        for f in [pool.executor.submit(F._solve_chunk, *warm) for _ in range(2 * n)] + \
-                 [helper.submit(F._solve_chunk, *warm) for _ in range(2 * n)]:
+        pool.map(F._solve_chunk, [warm] * (2 * n), star=True)
+        for f in [helper.submit(F._solve_chunk, *warm) for _ in range(2 * n)]:
             f.result()
         ways = {"parent": lambda lv, ru, ta: level_parent(model, lv, ru, ta)}
         for name, rule in rules.items():

@@ -76,14 +76,14 @@ def _double(a):
 
 def measure_pool(n_procs: int) -> None:
     from cpr_sim.maps.flood import flood_pool, warm_worker
-    from cpr_sim.parallel import WorkerPool, map_tasks
+    from cpr_sim.parallel import WorkerPool
 
     arr = np.random.default_rng(0).random(20000 // 8)
     with WorkerPool(n_procs) as pool:
-        map_tasks(_double, [(arr,)] * 4, pool.executor, star=True)
+        pool.map(_double, [(arr,)] * 4, star=True)
         t = time.perf_counter()
         for _ in range(50):
-            map_tasks(_double, [(arr,)] * 14, pool.executor, star=True)
+            pool.map(_double, [(arr,)] * 14, star=True)
         print(f"local processes: {1e3 * (time.perf_counter() - t) / (50 * 14):.2f} ms per chunk")
     from dask.distributed import Client, LocalCluster
 
@@ -91,14 +91,14 @@ def measure_pool(n_procs: int) -> None:
             Client(c) as client:
         client.wait_for_workers(n_procs)
         pool = WorkerPool(client=client)
-        map_tasks(_double, [(arr,)] * 4, pool.executor, star=True)
+        pool.map(_double, [(arr,)] * 4, star=True)
         t = time.perf_counter()
         for _ in range(20):
-            map_tasks(_double, [(arr,)] * 14, pool.executor, star=True)
+            pool.map(_double, [(arr,)] * 14, star=True)
         per14 = (time.perf_counter() - t) / (20 * 14)
         t = time.perf_counter()
         for _ in range(20):
-            map_tasks(_double, [(arr,)] * n_procs, pool.executor, star=True)
+            pool.map(_double, [(arr,)] * n_procs, star=True)
         print(f"local Dask cluster: {1e3 * per14:.2f} ms per chunk at 14 per round, "
               f"{1e3 * (time.perf_counter() - t) / 20:.1f} ms per round of {n_procs}")
     for name, make in (("fork server (the flood's pool)", lambda: flood_pool(n_procs)),

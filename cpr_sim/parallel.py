@@ -20,7 +20,7 @@
   queued items, terminates the pool's processes at once and re-raises:
   what finished is kept (tasks write their results atomically), nothing
   waits for a running task.
-* :class:`WorkerPool`: workers kept for several rounds of :func:`map_tasks`
+* :class:`WorkerPool`: workers kept for several rounds of :meth:`WorkerPool.map`
   (the levels of a flood, then its boundaries), local processes or a Dask
   cluster, with read-only objects (a model, a flooded map) sent to each
   worker once (:meth:`WorkerPool.share`, read back in the task by
@@ -269,7 +269,7 @@ def _warm(fn: Callable[[], Any] | None) -> None:
 
 
 class WorkerPool:
-    """Workers kept for several rounds of :func:`map_tasks`: local processes, or a Dask cluster.
+    """Workers kept for several rounds of :meth:`map`: local processes, or a Dask cluster.
 
     ``WorkerPool(n)``: ``n`` local processes (:func:`process_pool`; ``n = 1``: this process, no pool).
     ``WorkerPool(client=c)``: the workers of the ``dask.distributed.Client`` ``c``, each running ``warm`` (a
@@ -331,6 +331,17 @@ class WorkerPool:
         if self._warming and all(f.done() for f in self._warming):
             self._warming = []
         return not self._warming
+
+    def map(self, fn: Callable[..., Any], items: Iterable[Any], *, star: bool = False,
+            on_result: Callable[[int, Any], None] | None = None) -> list[Any]:
+        """``[fn(item) for item in items]`` in item order on this pool's workers (:func:`map_tasks`; ``star``:
+        ``fn(*item)``, ``on_result(index, result)`` as each finishes). A pool whose process died earlier raises
+        :class:`WorkerDied` (one line) instead of the executor's traceback."""
+        try:
+            return map_tasks(fn, items, self.executor, star=star, on_result=on_result)
+        except BrokenProcessPool:
+            raise WorkerDied("the worker pool is not usable: one of its processes died earlier (killed or out of "
+                             "memory); finished tasks are kept: rerun to resume") from None
 
     def share(self, obj: Any) -> Any:
         """A reference to ``obj`` for the tasks of this pool (:func:`shared` reads it in the task)."""

@@ -2,8 +2,8 @@
 
 The process boundary matters here (the signal reaches the parent and its
 worker processes), so these tests start real processes in their own
-process group. The fast test drives :func:`cpr_sim.parallel.map_tasks` with
-tasks that write a file and then sleep for a minute: exiting within 5 s
+process group. The fast test drives :func:`cpr_sim.parallel.map_tasks` and a
+:class:`cpr_sim.parallel.WorkerPool` with tasks that write a file and then sleep for a minute: exiting within 5 s
 means nobody waited for a running task. The slow test interrupts a real
 ``cpr-sim validate`` with worker processes, reruns it and compares with an
 uninterrupted run.
@@ -89,18 +89,24 @@ SCRIPT = textwrap.dedent("""
     if __name__ == "__main__":
         signal.signal(signal.SIGTERM, _on_sigterm)
         try:
-            map_tasks(task, range(6), 2)
+            if sys.argv[2] == "map_tasks":
+                map_tasks(task, range(6), 2)
+            else:
+                from cpr_sim.parallel import WorkerPool
+                with WorkerPool(2) as pool:
+                    pool.map(task, range(6))
         except KeyboardInterrupt:
             print("stopped", file=sys.stderr)
             sys.exit(130)
 """)
 
 
+@pytest.mark.parametrize("how", ["map_tasks", "WorkerPool"])
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_process_pool_stops_at_once_and_leaves_no_workers(tmp_path, sig):
+def test_process_pool_stops_at_once_and_leaves_no_workers(tmp_path, sig, how):
     script = tmp_path / "run.py"
     script.write_text(SCRIPT)
-    proc = subprocess.Popen([sys.executable, str(script), str(tmp_path)], env=_env(), start_new_session=True, preexec_fn=_sigint_default,
+    proc = subprocess.Popen([sys.executable, str(script), str(tmp_path), how], env=_env(), start_new_session=True, preexec_fn=_sigint_default,
                             stderr=subprocess.PIPE, text=True)
     _wait_for(lambda: len(list(tmp_path.glob("*.done"))) >= 2, 60, proc)
     rc, dt = _stop(proc, sig)

@@ -57,7 +57,7 @@ from typing import NamedTuple
 
 from ..progress import progress_bar
 from ..energy.robot import CprModel
-from ..parallel import WorkerPool, map_tasks, shared
+from ..parallel import WorkerPool, shared
 from ..settings import integer, positive, setting, validate
 from ..energy.stability import measures
 from ..energy.statics import (Equilibrium, SolverSettings, Status, newton, problem_indices, solve_fgsp, solve_igsp,
@@ -992,13 +992,22 @@ def _merge(state: FloodState, claims: _Claims, idx: np.ndarray, res: _Results, m
     nxt.append(np.c_[ii[exp], jj[exp]])
 
 
+#: the smallest level sent to the workers: local ones (a chunk's round trip through the pipes ~0.5 ms, a node
+#: ~1 ms) and a Dask cluster's (milliseconds per task and round trip); measured in benchmarks/NOTES.md
+MIN_PARALLEL_LEVEL = {"local": 4, "dask": 16}
+
+
+def _min_parallel(pool: WorkerPool) -> int:
+    return MIN_PARALLEL_LEVEL["dask" if pool.client is not None else "local"]
+
+
 def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Claims, rules: _LevelRules,
                  pool: WorkerPool | None, model_ref, level: int, profile: dict) -> list[tuple[np.ndarray, _Results]]:
     """Solve every target of a level, in this process or in ``pool`` (:func:`_chunks`); returns [(target
     indices, their results)], for :func:`_merge`."""
     n_t = tasks.points.shape[0]
     # small levels, and every level while the workers still start, are solved here
-    if pool is None or not pool.parallel or n_t < 16 or not pool.ready():
+    if pool is None or not pool.parallel or n_t < _min_parallel(pool) or not pool.ready():
         res = _solve_tasks(model, rules, tasks)
         profile["busy_s"] += res.seconds
         profile["levels_in_process"] += 1
@@ -1009,7 +1018,7 @@ def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Cla
     items = [(model_ref, rules, _slice(ordered, int(a), int(b))) for a, b in zip(bounds[:-1], bounds[1:])]
     profile["schedule_s"] += time.perf_counter() - t0
     tw = time.perf_counter()
-    results = map_tasks(_solve_chunk, items, pool.executor, star=True)
+    results = pool.map(_solve_chunk, items, star=True)
     busy = sum(r.seconds for r in results)
     profile["busy_s"] += busy
     profile["parallel_busy_s"] += busy

@@ -21,7 +21,7 @@ import numpy as np
 from ..progress import progress_bar
 from .flood import FloodState, flood_pool
 from ..energy.robot import CprModel
-from ..parallel import WorkerPool, available_cores, map_tasks, shared
+from ..parallel import WorkerPool, available_cores, shared
 from .boundaries import BoundarySettings, Crossing, locate_all, locate_crossing, median_inverse_condition_T1
 
 __all__ = ["default_workers", "parallel_locate", "crossing_cost"]
@@ -94,9 +94,8 @@ def parallel_locate(model: CprModel, state: FloodState, crossings: list[Crossing
         model_ref = pool.share(model)
         state_ref = pool.share(replace(state, tangent=None))       # the flood's in-memory tangents are not needed
         bar = progress_bar(len(crossings), f"boundaries ({pool.size} processes)", "crossing", enabled=progress)
-        results = map_tasks(_locate_chunk, [(model_ref, state_ref, ch, med, settings) for ch in chunks], pool.executor,
-                            star=True,
-                            on_result=(lambda k, r: bar.update(len(chunks[k]))) if bar is not None else None)
+        results = pool.map(_locate_chunk, [(model_ref, state_ref, ch, med, settings) for ch in chunks], star=True,
+                           on_result=(lambda k, r: bar.update(len(chunks[k]))) if bar is not None else None)
         if bar is not None:
             bar.close()
     except BaseException:
