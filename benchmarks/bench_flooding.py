@@ -16,7 +16,9 @@ alternating order, round after round:
   pickling time of what the levels send and receive (measured around ``WorkerPool.map``: not a timing run).
 
 Prints medians and the ratios (per-node flood cost / reference; 1-process / 2-process time for the flood
-and the boundaries; 1-process / Dask time), with the core count, the load average before and after every
+and the boundaries, also per round; 1-process / Dask time), the share of the 2-process floods' time their
+processes spent solving nodes (measured within one run, so it does not move with the machine's speed), with
+the core count, the load average before and after every
 case and the share of the cores other processes took while it ran (the machine's busy time from
 ``/proc/stat`` less the CPU time of the case's processes, which run in a session of their own): on a machine shared with other jobs a 2-process speed-up measured while others run understates
 what two free cores give, so the ratios of the round the others disturbed least are printed too, and
@@ -281,6 +283,15 @@ def _summary(results: dict) -> dict:
              "seams_1proc_s": _median(node, "seam_check_s"),
              "flood_2proc_s": _median(map2, "flood_s"), "boundaries_2proc_s": _median(map2, "boundaries_s"),
              "flood_dask2_s": _median(dask2, "flood_s"), "boundaries_dask2_s": _median(dask2, "boundaries_s")}
+        # the share of its processes' time a flood spent solving nodes: measured within one run, so the machine's
+        # speed, which drifts between runs, cancels (speed-up = 2 x this share x the 1-process flood time / the
+        # node work of the 2-process flood, the latter ratio being the workers' slowdown beside each other)
+        for name, rows in (("2proc", map2), ("dask2", dask2)):
+            shares = [r["flood_profile"]["busy_s"] / (r["flood_profile"]["processes"] * r["flood_s"])
+                      for r in rows if r.get("flood_profile")]
+            s[f"flood_busy_share_{name}"] = statistics.median(shares) if shares else None
+        per_round = [a["flood_s"] / b["flood_s"] for a, b in zip(node, map2)]
+        s["flood_speedup_2proc_per_round"] = per_round
         for what in ("flood", "boundaries"):
             one = s[f"{what}_1proc_s"]
             for other in ("2proc", "dask2"):
@@ -363,6 +374,13 @@ def main(argv=None) -> int:
               f"{_fmt(s['boundaries_1proc_s'], '.1f')} s, 2 proc {_fmt(s['boundaries_2proc_s'], '.1f')} s "
               f"({_fmt(s['boundaries_speedup_2proc'])} x), Dask 2 {_fmt(s['boundaries_dask2_s'], '.1f')} s "
               f"({_fmt(s['boundaries_speedup_dask2'])} x)", flush=True)
+    for code in trees:
+        s = summary[code]
+        if s.get("flood_busy_share_2proc") is not None:
+            print(f"{code}: the 2-process flood kept its processes solving {100 * s['flood_busy_share_2proc']:.1f} % of "
+                  f"the time (Dask: {_fmt(s.get('flood_busy_share_dask2') and 100 * s['flood_busy_share_dask2'], '.1f')}"
+                  f" %); 1 / 2-process flood per round: "
+                  + ", ".join(f"{v:.2f}" for v in s["flood_speedup_2proc_per_round"]) + " x")
     for code in trees:
         q = summary[code].get("quietest_round")
         if q:

@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/replay_flood_levels.py --save /tmp/levels.pkl      # record once (~40 s)
     .venv/bin/python benchmarks/replay_flood_levels.py --load /tmp/levels.pkl [--rounds 2]
+    .venv/bin/python benchmarks/replay_flood_levels.py --load /tmp/levels.pkl --ceiling [--rounds 3]
 
 A one-process flood records the tasks of every level of 16 targets or more (the bulk of its work); the
 replay then solves exactly those tasks again, without the flood's serial work between levels (claims,
@@ -13,6 +14,10 @@ predictions, merging), in several ways, alternating within each round so that al
   remaining / (d n) with a smallest chunk s);
 * ``shared``: this process solves chunks too, beside ``--processes - 1`` pool workers that are handed the next
   chunk the moment they finish (a done-callback): the alternative of letting the caller work.
+
+With ``--ceiling``, instead: every level solved in ``--processes`` independent processes at once against one
+process alone (each process solves all levels; nothing is shared, there are no level barriers): the speed-up
+the same node work reaches on this machine without the flood's synchronisation.
 
 Printed per way: the median wall time over the rounds, the summed chunk times (busy), and parent / way, the
 level work's speed-up; with the core count and load average. Nothing is written unless ``--save``.
@@ -107,6 +112,43 @@ def level_shared(model, executor, ref, lv, rules, tasks, procs: int) -> float:
     return busy
 
 
+def _replay_alone(path: str) -> tuple[float, float]:
+    """(wall, CPU) seconds for every recorded level solved in this process (a ``--ceiling`` process)."""
+    import cpr_sim.maps.flood as F
+    from cpr_sim.energy import build_model
+    from cpr_sim.params import load_robot
+    from cpr_sim.parallel import one_blas_thread
+
+    with open(path, "rb") as f:
+        levels = pickle.load(f)
+    model = build_model(load_robot(), variant="spatial")
+    with one_blas_thread():
+        F._solve_tasks(model, *levels[0])                  # warm-up: the kernels and the first call
+        t, c = time.perf_counter(), time.process_time()
+        for rules, tasks in levels:
+            F._solve_tasks(model, rules, tasks)
+        return time.perf_counter() - t, time.process_time() - c
+
+
+def ceiling(path: Path, rounds: int, processes: int) -> None:
+    """The levels' node work in ``processes`` independent processes at once against one alone: the speed-up the
+    flood's node work could reach on this machine with nothing shared and no level barriers."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    ratios = []
+    for r in range(rounds):
+        with ctx.Pool(1) as pool:
+            alone = pool.apply(_replay_alone, (str(path),))[0]
+        with ctx.Pool(processes) as pool:
+            together = [w for w, _ in pool.map(_replay_alone, [str(path)] * processes)]
+        ratios.append(processes * alone / max(together))
+        print(f"ceiling round {r + 1}: alone {alone:.2f} s, {processes} at once "
+              + " / ".join(f"{w:.2f}" for w in together) + f" s: {ratios[-1]:.3f} x (load average "
+              f"{os.getloadavg()[0]:.2f})", flush=True)
+    print(f"ceiling: median {statistics.median(ratios):.3f} x over {rounds} rounds; {os.cpu_count()} cores")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--save", type=Path, default=None, help="record the levels of a 1-process flood into this file")
@@ -116,12 +158,17 @@ def main(argv=None) -> int:
     p.add_argument("--rounds", type=int, default=2)
     p.add_argument("--variants", action="store_true", help="also other guided chunk rules (d, s) = (3, 1), "
                                                             "(2, 1), (4, 2), (1.5, 2)")
+    p.add_argument("--ceiling", action="store_true", help="instead: all levels in --processes independent "
+                                                           "processes at once against one alone (no barriers)")
     args = p.parse_args(argv)
     if args.save is not None:
         record(args.save, args.grid)
         return 0
     if args.load is None:
         p.error("give --save FILE (record) or --load FILE (replay)")
+    if args.ceiling:
+        ceiling(args.load, args.rounds, args.processes)
+        return 0
     import cpr_sim.maps.flood as F
     from cpr_sim.energy import build_model
     from cpr_sim.params import load_robot

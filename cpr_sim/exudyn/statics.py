@@ -198,8 +198,8 @@ class StaticSolver:
         its = -1
         try:
             its = int(mbs.sys["staticSolver"].it.newtonStepsCount)
-        except Exception:  # pragma: no cover - bookkeeping only
-            pass
+        except (KeyError, AttributeError, TypeError, RuntimeError):  # pragma: no cover - bookkeeping only
+            pass      # an Exudyn without this counter: the row says -1 iterations
         if ok:
             x = np.asarray(sd.GetODE2Coordinates(), dtype=float)
             if not np.all(np.isfinite(x)):
@@ -210,8 +210,8 @@ class StaticSolver:
         try:    # the residual Newton evaluated at the solution (its convergence test): the same |r| as
             # stability._residual_norm computes there (tests/exudyn/test_statics.py)
             r = float(np.linalg.norm(np.asarray(mbs.sys["staticSolver"].GetSystemResidual(), dtype=float)))
-        except Exception:  # pragma: no cover - bookkeeping only
-            r = float("nan")
+        except (KeyError, AttributeError, TypeError, RuntimeError):  # pragma: no cover - bookkeeping only
+            r = float("nan")      # an Exudyn without this call: the row's residual is NaN, not a made-up number
         return StaticResult(True, q, "converged", its, r)
 
     def _accept(self, q: tuple[float, float], res: StaticResult) -> StaticResult:
