@@ -57,7 +57,7 @@ from typing import NamedTuple
 
 from ..progress import progress_bar
 from ..energy.robot import CprModel
-from ..parallel import WorkerPool, shared
+from ..parallel import WorkerDied, WorkerPool, shared
 from ..settings import integer, positive, setting, validate
 from ..energy.stability import measures
 from ..energy.statics import (Equilibrium, SolverSettings, Status, newton, problem_indices, solve_fgsp, solve_igsp,
@@ -1152,10 +1152,11 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 state.meta["recent_jumps"] = list(recent)
                 checkpoint(state)
                 since_save = 0
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, WorkerDied):
         # keep what this level finished; the claims it did not finish are untried again, so a resumed
         # flood solves those nodes as the uninterrupted one would. The worker processes ignore SIGINT
-        # (cpr_sim.parallel): stop them now rather than wait for their chunks.
+        # (cpr_sim.parallel): stop them now rather than wait for their chunks. A worker that died (killed,
+        # out of memory) ends the flood the same way: what the finished levels hold is saved.
         if own_pool is not None:
             own_pool.terminate()
             own_pool = None

@@ -454,3 +454,47 @@ def test_ctrl_c_mid_level_saves_and_resumes_to_the_same_map(planar, tmp_path, mo
     resumed = compute_map(planar, g, settings=QUIET, workers=1, out_dir=tmp_path)
     for key in ("solved", "stable", "reason"):
         assert np.array_equal(resumed.state[key], full.state[key]), key
+
+
+def test_a_worker_killed_mid_flood_saves_and_resumes_to_the_same_map(planar):
+    """A worker process killed (SIGKILL: what an out-of-memory kill does) while the flood runs: the flood stops
+    with a one-line WorkerDied, its checkpoint holds what the finished levels hold (the unfinished claims stay
+    untried), and a flood continued from that state on a new pool ends with the uninterrupted map."""
+    import os
+    import signal
+    import time
+
+    from cpr_sim.maps.flood import flood_pool
+    from cpr_sim.parallel import WorkerDied
+
+    g = default_grid("ws", 21)
+    full = flood(planar, g, settings=QUIET)
+    saved = []
+    killed = []
+
+    def kill_a_worker(info):
+        if info["chunks"] and not killed:       # a level the pool solved: kill one of its processes now
+            pid = next(iter(pool.executor._processes))
+            os.kill(pid, signal.SIGKILL)
+            killed.append(pid)
+
+    def keep(state):
+        saved.append((state, state.meta.pop("interrupted", False)))
+
+    pool = flood_pool(2)
+    t0 = time.monotonic()
+    while not pool.ready() and time.monotonic() - t0 < 120:   # else this small flood runs here, not in the pool
+        time.sleep(0.05)
+    try:
+        with pytest.raises(WorkerDied) as err:
+            flood(planar, g, settings=QUIET, pool=pool, on_level=kill_a_worker, checkpoint=keep)
+    finally:
+        pool.terminate()
+    assert killed and "\n" not in str(err.value) and "rerun" in str(err.value)
+    state, interrupted = saved[-1]
+    assert interrupted, "the flood did not save its state when the worker died"
+    assert 0 < state.n_solved < full.n_solved
+    resumed = flood(planar, g, state=state, settings=QUIET, workers=2)
+    for key in ("solved", "stable", "reason", "depth"):
+        assert np.array_equal(resumed[key], full[key]), key
+    assert np.array_equal(resumed.z[full["solved"]], full.z[full["solved"]])
