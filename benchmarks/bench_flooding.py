@@ -12,6 +12,8 @@ alternating order, round after round:
 * ``map2`` — ``compute_map`` on two processes (flood, seam check, boundaries as timed by it).
 * ``dask2`` (current tree only) — the same on a local Dask cluster of two one-thread worker processes
   (started before the timing, as a user's running cluster would be).
+* ``ceiling`` (current tree, every round) — ``bench_cores.py``'s batch of warm solves alone and in two processes
+  at once: what two processes give on the machine in that round, the most a 2-process flood can reach.
 * ``levels`` (current tree, once) — two processes again, with the flood's level profile and the size and
   pickling time of what the levels send and receive (measured around ``WorkerPool.map``: not a timing run).
 
@@ -191,7 +193,23 @@ def case_levels() -> dict:
     return out
 
 
-CASES = {"node": case_node, "map2": case_map2, "dask2": case_dask2, "levels": case_levels}
+def case_ceiling(n: int = 3000) -> dict:
+    """What two processes give on this machine right now (``bench_cores.py``'s batch of warm solves, alone and two
+    at once): the most a 2-process flood could reach in the same round."""
+    import multiprocessing as mp
+
+    sys.path.insert(0, str(HERE.parent))
+    import bench_cores
+
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(1) as pool:
+        alone = pool.apply(bench_cores._batch, (n,))
+    with ctx.Pool(2) as pool:
+        together = pool.map(bench_cores._batch, [n, n])
+    return {"alone_s": alone, "together_s": together, "ceiling": 2.0 * alone / max(together), "solves": n}
+
+
+CASES = {"node": case_node, "map2": case_map2, "dask2": case_dask2, "levels": case_levels, "ceiling": case_ceiling}
 
 
 # --------------------------------------------------------------------------- driver
@@ -292,6 +310,10 @@ def _summary(results: dict) -> dict:
             s[f"flood_busy_share_{name}"] = statistics.median(shares) if shares else None
         per_round = [a["flood_s"] / b["flood_s"] for a, b in zip(node, map2)]
         s["flood_speedup_2proc_per_round"] = per_round
+        ceil = [c["ceiling"] for c in cases.get("ceiling", [])]
+        s["ceiling_per_round"] = ceil
+        s["ceiling"] = statistics.median(ceil) if ceil else None
+        s["flood_speedup_over_ceiling_per_round"] = [f / c for f, c in zip(per_round, ceil)]
         for what in ("flood", "boundaries"):
             one = s[f"{what}_1proc_s"]
             for other in ("2proc", "dask2"):
@@ -321,7 +343,9 @@ def main(argv=None) -> int:
     p.add_argument("--case", choices=sorted(CASES), help=argparse.SUPPRESS)
     p.add_argument("--old", type=Path, default=None, help="a checkout of the code to compare with (its root)")
     p.add_argument("--rounds", type=int, default=3, help="rounds of every case (default 3; medians reported)")
-    p.add_argument("--cases", nargs="+", default=["node", "map2", "dask2"], choices=["node", "map2", "dask2"])
+    p.add_argument("--cases", nargs="+", default=["node", "ceiling", "map2", "dask2"],
+                   choices=["node", "ceiling", "map2", "dask2"],
+                   help="ceiling: bench_cores.py's measure of what two processes give, once per round (current tree)")
     p.add_argument("--no-levels", action="store_true", help="skip the (untimed) level and pickling profile")
     p.add_argument("--timeout", type=float, default=1800.0, help="seconds per case (default 1800)")
     p.add_argument("--quiet", type=float, default=None, metavar="SHARE",
@@ -343,10 +367,15 @@ def main(argv=None) -> int:
         order = list(trees) if r % 2 == 0 else list(reversed(trees))
         for case in args.cases:
             for code in order:
-                if case == "dask2" and code != "new":
+                if case in ("dask2", "ceiling") and code != "new":
                     continue
                 row = _run(case, trees[code], args.timeout, args.quiet, args.quiet_wait)
                 results[code].setdefault(case, []).append(row)
+                if case == "ceiling":
+                    print(f"round {r + 1} ceiling: {row['solves']} warm solves alone {row['alone_s']:.2f} s, two at "
+                          f"once {' / '.join(f'{v:.2f}' for v in row['together_s'])} s: two processes give "
+                          f"{row['ceiling']:.2f}x one  load {row['load_before']} -> {row['load_after']}", flush=True)
+                    continue
                 extra = (f"per node {row['per_node_ms']:.3f} ms = {row['per_node_over_reference']:.2f} x "
                          f"(warm solve {row['warm_solve_ms']:.3f} + measures {row['measures_ms']:.3f} ms)"
                          if case == "node" else "")
@@ -380,7 +409,11 @@ def main(argv=None) -> int:
             print(f"{code}: the 2-process flood kept its processes solving {100 * s['flood_busy_share_2proc']:.1f} % of "
                   f"the time (Dask: {_fmt(s.get('flood_busy_share_dask2') and 100 * s['flood_busy_share_dask2'], '.1f')}"
                   f" %); 1 / 2-process flood per round: "
-                  + ", ".join(f"{v:.2f}" for v in s["flood_speedup_2proc_per_round"]) + " x")
+                  + ", ".join(f"{v:.2f}" for v in s["flood_speedup_2proc_per_round"]) + " x"
+                  + ("; what two processes gave in the same rounds: "
+                     + ", ".join(f"{v:.2f}" for v in s["ceiling_per_round"]) + " x (flood / that: "
+                     + ", ".join(f"{v:.2f}" for v in s["flood_speedup_over_ceiling_per_round"]) + ")"
+                     if s.get("ceiling_per_round") else ""))
     for code in trees:
         q = summary[code].get("quietest_round")
         if q:
