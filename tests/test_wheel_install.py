@@ -93,4 +93,4 @@ def test_first_run_of_a_fresh_install_compiles_once_and_says_so(installed, tmp_p
     second = _run(bindir, env, tmp_path, "cpr-sim", "solve", "--q-a", "-40", "-140", "--json",
                   CPR_SIM_CACHE_DIR=str(cache))
     assert second.stderr == "" and json.loads(second.stdout) == json.loads(first.stdout)
-    assert any(cache.rglob("newton_kernel.*.nbi"))
+    assert any(cache.rglob("*.newton_kernel-*.nbi"))      # numba: <module>.<function>-<line>.<python>.nbi
