@@ -41,6 +41,15 @@ def _batch(n: int) -> float:
         return time.perf_counter() - t
 
 
+def alone_and_together(n: int, ctx=None) -> tuple[float, list[float]]:
+    """Seconds of a batch of ``n`` solves in one process alone, then in each of two processes at once."""
+    ctx = ctx or mp.get_context("spawn")
+    with ctx.Pool(1) as p:
+        alone = p.apply(_batch, (n,))
+    with ctx.Pool(2) as p:
+        return alone, p.map(_batch, [n, n])
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seconds", type=float, default=20.0, help="target length of one batch")
@@ -52,10 +61,8 @@ def main(argv=None) -> int:
     n = max(200, int(200 * args.seconds / probe))
     alone, together = [], []
     for r in range(args.rounds):
-        with ctx.Pool(1) as p:
-            alone.append(p.apply(_batch, (n,)))
-        with ctx.Pool(2) as p:
-            ts = p.map(_batch, [n, n])
+        a, ts = alone_and_together(n, ctx)
+        alone.append(a)
         together.append(max(ts))
         print(f"round {r + 1}: alone {alone[-1]:.2f} s, two at once {ts[0]:.2f} / {ts[1]:.2f} s "
               f"(load average {os.getloadavg()[0]:.2f})", flush=True)

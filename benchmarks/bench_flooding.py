@@ -196,16 +196,10 @@ def case_levels() -> dict:
 def case_ceiling(n: int = 3000) -> dict:
     """What two processes give on this machine right now (``bench_cores.py``'s batch of warm solves, alone and two
     at once): the most a 2-process flood could reach in the same round."""
-    import multiprocessing as mp
-
     sys.path.insert(0, str(HERE.parent))
     import bench_cores
 
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(1) as pool:
-        alone = pool.apply(bench_cores._batch, (n,))
-    with ctx.Pool(2) as pool:
-        together = pool.map(bench_cores._batch, [n, n])
+    alone, together = bench_cores.alone_and_together(n)
     return {"alone_s": alone, "together_s": together, "ceiling": 2.0 * alone / max(together), "solves": n}
 
 

@@ -178,7 +178,11 @@ def map_tasks(fn: Callable[..., Any], items: Iterable[Any], executor: Executor |
     futs = {}
     try:
         for i, it in enumerate(items):
-            futs[executor.submit(fn, *it) if star else executor.submit(fn, it)] = i
+            try:
+                futs[executor.submit(fn, *it) if star else executor.submit(fn, it)] = i
+            except BrokenProcessPool:
+                raise WorkerDied("the worker pool is not usable: one of its processes died earlier (killed or out "
+                                 "of memory); finished tasks are kept: rerun to resume") from None
         pending = set(futs)
         while pending:
             # a timeout so that a signal handler runs promptly in this (main) thread
@@ -334,14 +338,10 @@ class WorkerPool:
 
     def map(self, fn: Callable[..., Any], items: Iterable[Any], *, star: bool = False,
             on_result: Callable[[int, Any], None] | None = None) -> list[Any]:
-        """``[fn(item) for item in items]`` in item order on this pool's workers (:func:`map_tasks`; ``star``:
-        ``fn(*item)``, ``on_result(index, result)`` as each finishes). A pool whose process died earlier raises
-        :class:`WorkerDied` (one line) instead of the executor's traceback."""
-        try:
-            return map_tasks(fn, items, self.executor, star=star, on_result=on_result)
-        except BrokenProcessPool:
-            raise WorkerDied("the worker pool is not usable: one of its processes died earlier (killed or out of "
-                             "memory); finished tasks are kept: rerun to resume") from None
+        """``[fn(item) for item in items]`` in item order on this pool's workers (:func:`map_tasks`, so a dead
+        worker raises a one-line :class:`WorkerDied`; ``star``: ``fn(*item)``, ``on_result(index, result)`` as
+        each finishes)."""
+        return map_tasks(fn, items, self.executor, star=star, on_result=on_result)
 
     def share(self, obj: Any) -> Any:
         """A reference to ``obj`` for the tasks of this pool (:func:`shared` reads it in the task)."""

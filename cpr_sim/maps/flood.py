@@ -992,8 +992,8 @@ def _merge(state: FloodState, claims: _Claims, idx: np.ndarray, res: _Results, m
     nxt.append(np.c_[ii[exp], jj[exp]])
 
 
-#: the smallest level sent to the workers: local ones (a chunk's round trip through the pipes ~0.5 ms, a node
-#: ~1 ms) and a Dask cluster's (milliseconds per task and round trip); measured in benchmarks/NOTES.md
+#: the smallest level sent to the workers: local ones (a chunk's round trip ~0.12 ms, a node ~1 ms) and a Dask
+#: cluster's (milliseconds per task and round trip); measured in benchmarks/NOTES.md
 MIN_PARALLEL_LEVEL = {"local": 4, "dask": 16}
 
 
