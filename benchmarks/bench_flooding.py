@@ -187,7 +187,32 @@ def case_levels() -> dict:
         sent["result_bytes"] += sum(map(len, rb))
         return out
 
+    real_submit = WorkerPool.submit
+
+    def measured_submit(self, fn, *args):      # the flood's chunks (its _Pipeline submits them one by one)
+        t = time.perf_counter()
+        blob = pickle.dumps(args, protocol=pickle.HIGHEST_PROTOCOL)
+        sent["pickle_s"] += time.perf_counter() - t
+        t = time.perf_counter()
+        pickle.loads(blob)
+        sent["unpickle_s"] += time.perf_counter() - t
+        sent["chunks"] += 1
+        sent["task_bytes"] += len(blob)
+        fut = real_submit(self, fn, *args)
+
+        def back(f):
+            if f.cancelled() or f.exception() is not None:
+                return
+            t = time.perf_counter()
+            rb = pickle.dumps(f.result(), protocol=pickle.HIGHEST_PROTOCOL)
+            pickle.loads(rb)
+            sent["pickle_s"] += time.perf_counter() - t
+            sent["result_bytes"] += len(rb)
+        fut.add_done_callback(back)
+        return fut
+
     WorkerPool.map = measured
+    WorkerPool.submit = measured_submit
     out = _map(2)
     out["ipc"] = sent
     return out
@@ -383,7 +408,8 @@ def main(argv=None) -> int:
         prof, ipc = levels["flood_profile"], levels["ipc"]
         print(f"levels (new, 2 processes, untimed): {prof['levels']} levels (median {prof['median_level']:.0f} "
               f"nodes, largest {prof['largest_level']}), {prof['levels_in_process']} solved in the parent, "
-              f"{prof['chunks']} chunks; parent: build {prof['build_s']:.2f} s, schedule {prof['schedule_s']:.2f} s, "
+              f"{prof['chunks']} chunks, {prof.get('early_targets', 0)} targets started before their level "
+              f"({prof.get('early_used', 0)} of them used); parent: build {prof['build_s']:.2f} s, "
               f"merge {prof['merge_s']:.2f} s; solve wall {prof['solve_wall_s']:.1f} s with {prof['busy_s']:.1f} "
               f"process-seconds of solving; pickling {ipc['pickle_s'] + ipc['unpickle_s']:.2f} s for "
               f"{(ipc['task_bytes'] + ipc['result_bytes']) / 1e6:.1f} MB in {ipc['chunks']} chunks", flush=True)

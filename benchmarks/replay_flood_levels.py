@@ -46,10 +46,10 @@ def record(path: Path, grid_n: int) -> None:
     levels = []
     orig = F._solve_level
 
-    def keep(model, state, tasks, claims, rules, pool, model_ref, level, profile):
+    def keep(model, tasks, rules, profile):
         if tasks.points.shape[0] >= 16:
             levels.append((rules, tasks))
-        return orig(model, state, tasks, claims, rules, pool, model_ref, level, profile)
+        return orig(model, tasks, rules, profile)
 
     F._solve_level = keep
     t = time.perf_counter()

@@ -41,19 +41,42 @@ import tempfile
 import threading
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from concurrent.futures import Executor, FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import Executor, FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 __all__ = ["START_METHOD", "available_cores", "worker_count", "one_blas_thread", "worker_init", "process_pool",
            "terminate_pool",
-           "map_tasks", "WorkerDied", "SchedulerError", "connect_scheduler", "WorkerPool", "shared", "warm_context"]
+           "map_tasks", "submit_task", "task_result", "WorkerDied", "SchedulerError", "connect_scheduler", "WorkerPool",
+           "shared", "warm_context"]
 
 START_METHOD = "spawn"
 
 
 class WorkerDied(RuntimeError):
     """A worker process ended without finishing its task (killed, out of memory)."""
+
+
+_POOL_BROKEN = ("the worker pool is not usable: one of its processes died earlier (killed or out of memory); "
+                "finished tasks are kept: rerun to resume")
+_TASK_LOST = ("a worker process died before finishing its task (killed or out of memory); finished tasks are "
+              "kept: rerun to resume")
+
+
+def submit_task(executor: Executor, fn: Callable[..., Any], *args: Any) -> Future:
+    """``executor.submit(fn, *args)``; a pool broken by a dead worker raises a one-line :class:`WorkerDied`."""
+    try:
+        return executor.submit(fn, *args)
+    except BrokenProcessPool:
+        raise WorkerDied(_POOL_BROKEN) from None
+
+
+def task_result(future: Future) -> Any:
+    """``future.result()``; a task lost with its worker process raises a one-line :class:`WorkerDied`."""
+    try:
+        return future.result()
+    except BrokenProcessPool:
+        raise WorkerDied(_TASK_LOST) from None
 
 
 class SchedulerError(ConnectionError):
@@ -178,22 +201,14 @@ def map_tasks(fn: Callable[..., Any], items: Iterable[Any], executor: Executor |
     futs = {}
     try:
         for i, it in enumerate(items):
-            try:
-                futs[executor.submit(fn, *it) if star else executor.submit(fn, it)] = i
-            except BrokenProcessPool:
-                raise WorkerDied("the worker pool is not usable: one of its processes died earlier (killed or out "
-                                 "of memory); finished tasks are kept: rerun to resume") from None
+            futs[submit_task(executor, fn, *it) if star else submit_task(executor, fn, it)] = i
         pending = set(futs)
         while pending:
             # a timeout so that a signal handler runs promptly in this (main) thread
             done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
             for f in done:
                 i = futs[f]
-                try:
-                    results[i] = f.result()
-                except BrokenProcessPool:
-                    raise WorkerDied("a worker process died before finishing its task (killed or out of memory); "
-                                     "finished tasks are kept: rerun to resume") from None
+                results[i] = task_result(f)
                 if on_result is not None:
                     on_result(i, results[i])
     except BaseException:
@@ -342,6 +357,13 @@ class WorkerPool:
         worker raises a one-line :class:`WorkerDied`; ``star``: ``fn(*item)``, ``on_result(index, result)`` as
         each finishes)."""
         return map_tasks(fn, items, self.executor, star=star, on_result=on_result)
+
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
+        """``fn(*args)`` on one of this pool's workers, as a ``concurrent.futures.Future`` (read it with
+        :func:`task_result`: a dead worker raises a one-line :class:`WorkerDied`, here or there)."""
+        if not self.parallel:
+            raise RuntimeError("WorkerPool.submit needs worker processes or a Dask cluster (this pool has none)")
+        return submit_task(self.executor, fn, *args)
 
     def share(self, obj: Any) -> Any:
         """A reference to ``obj`` for the tasks of this pool (:func:`shared` reads it in the task)."""

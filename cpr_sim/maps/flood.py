@@ -15,7 +15,9 @@ exploration
 
 It runs level by level (all nodes one grid step further from the seed
 at once, in a fixed order), which makes the map independent of how many
-processes solve a level. Where the solution set is multi-valued over the
+processes solve a level; on a worker pool the next level's nodes start
+while a level ends wherever their inputs are final, and are kept only if
+they are what the level-synchronous flood computes. Where the solution set is multi-valued over the
 grid (the JS near q_a1 = q_a2, see :func:`mark_seams`), each node holds the
 state the breadth-first front reached first; the seams between sheets are
 marked afterwards.
@@ -49,6 +51,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, wait
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -57,7 +60,7 @@ from typing import NamedTuple
 
 from ..progress import progress_bar
 from ..energy.robot import CprModel
-from ..parallel import WorkerDied, WorkerPool, shared
+from ..parallel import WorkerDied, WorkerPool, shared, task_result
 from ..settings import integer, positive, setting, validate
 from ..energy.stability import measures
 from ..energy.statics import (Equilibrium, SolverSettings, Status, newton, problem_indices, solve_fgsp, solve_igsp,
@@ -539,6 +542,8 @@ class _Results(NamedTuple):
     tangent: np.ndarray         # (T, n_z + n_c, 2), NaN if not known
     values: np.ndarray          # (T, len(VALUE_FIELDS))
     jump: np.ndarray            # (T,) shape change if it joins the running median, else NaN
+    pred_jump: np.ndarray       # (C,) the jump of the candidate's predictor solve compared with 2 x limit, else NaN
+    cand_jump: np.ndarray       # (C,) the jump of the candidate's solve compared with the limit, else NaN
     seconds: float
     node_seconds: np.ndarray    # (T,) the time each target took
 
@@ -605,11 +610,14 @@ def _solved_from_equilibrium(model: CprModel, space: str, problem: str, eq: Equi
                    _jump(model, eq.z, z_ref, 1.0 / model.scales.z))
 
 
-def _solve_target(kern: _NodeKernel, point: np.ndarray, tasks: _Tasks, t: int,
-                  rules: _LevelRules) -> tuple[int, int, list[int], _Solved | None, float]:
+def _solve_target(kern: _NodeKernel, point: np.ndarray, tasks: _Tasks, t: int, rules: _LevelRules,
+                  pred_jump: np.ndarray, cand_jump: np.ndarray) -> tuple[int, int, list[int], _Solved | None, float]:
     """Solve target ``t`` of ``tasks`` from its candidates in order (module docstring: the node rules).
 
     Returns (position of the candidate used or -1, stop reason, failed positions, the solution, its jump).
+    ``pred_jump``/``cand_jump`` (the target's candidate rows) receive every jump compared with the level's
+    limit (the only input of the outcome that is not in ``tasks``: a result computed with another limit
+    holds if each of these lies on the same side of both).
     Per candidate: Newton from the predictor (if any; accepted within twice the jump limit), else Newton
     from the candidate's own state, then the continuation from that state (half steps first: the full
     step was just tried); a converged jump beyond the limit must pass :func:`same_branch`, and a JS step
@@ -626,6 +634,8 @@ def _solve_target(kern: _NodeKernel, point: np.ndarray, tasks: _Tasks, t: int,
         sol = None
         if rules.use_predictor and np.isfinite(tasks.pred_z[c, 0]):
             sol = kern.attempt(point, tasks.pred_z[c], tasks.pred_lam[c], z_c, rules.predictor_solver)
+            if sol is not None:
+                pred_jump[pos] = sol.jump
             if sol is not None and sol.jump > 2.0 * rules.limit:
                 sol = None
         if sol is None:
@@ -644,6 +654,7 @@ def _solve_target(kern: _NodeKernel, point: np.ndarray, tasks: _Tasks, t: int,
             reason = int(StopReason.NO_SOLUTION)
             continue
         jump = sol.jump
+        cand_jump[pos] = jump
         if jump > rules.limit:
             if start is None:
                 start = Equilibrium(model, z_c.copy(), lam_c.copy(), True, Status.SUCCESS, "flood neighbour", 0,
@@ -684,10 +695,14 @@ def _solve_tasks(model: CprModel, rules: _LevelRules, tasks: _Tasks) -> _Results
     tangent = np.full((n_t, n_z + n_c, 2), np.nan)
     values = np.tile(_FILL_ROW, (n_t, 1))
     jump = np.full(n_t, np.nan)
+    pred_jump = np.full(failed.size, np.nan)
+    cand_jump = np.full(failed.size, np.nan)
     node_seconds = np.zeros(n_t)
     for t in range(n_t):
         ts = time.perf_counter()
-        pos, why, bad, sol, jv = _solve_target(kern, tasks.points[t], tasks, t, rules)
+        c0, c1 = int(tasks.start[t]), int(tasks.start[t + 1])
+        pos, why, bad, sol, jv = _solve_target(kern, tasks.points[t], tasks, t, rules, pred_jump[c0:c1],
+                                               cand_jump[c0:c1])
         node_seconds[t] = time.perf_counter() - ts
         used[t], reason[t] = pos, why
         failed[int(tasks.start[t]) + np.asarray(bad, dtype=np.int64)] = True
@@ -695,7 +710,8 @@ def _solve_tasks(model: CprModel, rules: _LevelRules, tasks: _Tasks) -> _Results
             z[t], lam[t], values[t], jump[t] = sol.z, sol.lam, sol.row, jv
             if sol.tangent is not None:
                 tangent[t] = sol.tangent
-    return _Results(used, reason, failed, z, lam, tangent, values, jump, time.perf_counter() - t0, node_seconds)
+    return _Results(used, reason, failed, z, lam, tangent, values, jump, pred_jump, cand_jump,
+                    time.perf_counter() - t0, node_seconds)
 
 
 def _solve_chunk(model_ref, rules: _LevelRules, tasks: _Tasks) -> _Results:
@@ -1001,31 +1017,14 @@ def _min_parallel(pool: WorkerPool) -> int:
     return MIN_PARALLEL_LEVEL["dask" if pool.client is not None else "local"]
 
 
-def _solve_level(model: CprModel, state: FloodState, tasks: _Tasks, claims: _Claims, rules: _LevelRules,
-                 pool: WorkerPool | None, model_ref, level: int, profile: dict) -> list[tuple[np.ndarray, _Results]]:
-    """Solve every target of a level, in this process or in ``pool`` (:func:`_chunks`); returns [(target
-    indices, their results)], for :func:`_merge`."""
-    n_t = tasks.points.shape[0]
-    # small levels, and every level while the workers still start, are solved here
-    if pool is None or not pool.parallel or n_t < _min_parallel(pool) or not pool.ready():
-        res = _solve_tasks(model, rules, tasks)
-        profile["busy_s"] += res.seconds
-        profile["levels_in_process"] += 1
-        return [(np.arange(n_t), res)]
-    t0 = time.perf_counter()
-    order, bounds = _chunks(n_t, pool.size, level, pool.client is not None)
-    ordered = _subset(tasks, order)
-    items = [(model_ref, rules, _slice(ordered, int(a), int(b))) for a, b in zip(bounds[:-1], bounds[1:])]
-    profile["schedule_s"] += time.perf_counter() - t0
-    tw = time.perf_counter()
-    results = pool.map(_solve_chunk, items, star=True)
-    busy = sum(r.seconds for r in results)
-    profile["busy_s"] += busy
-    profile["parallel_busy_s"] += busy
-    profile["parallel_wall_s"] += time.perf_counter() - tw
-    profile["chunks"] += len(items)
-    profile["chunk_sizes"] = np.diff(bounds).tolist()
-    return [(order, _joined(results))]
+def _solve_level(model: CprModel, tasks: _Tasks, rules: _LevelRules, profile: dict) -> list[tuple[np.ndarray,
+                                                                                                  _Results]]:
+    """Solve every target of a level in this process (without a pool, small levels, and levels while the
+    workers start; on a pool: :class:`_Pipeline`); returns [(target indices, their results)], for :func:`_merge`."""
+    res = _solve_tasks(model, rules, tasks)
+    profile["busy_s"] += res.seconds
+    profile["levels_in_process"] += 1
+    return [(np.arange(tasks.points.shape[0]), res)]
 
 
 def _undo_claims(state: FloodState, claims: _Claims | None, merged: np.ndarray | None) -> None:
@@ -1039,6 +1038,333 @@ def _undo_claims(state: FloodState, claims: _Claims | None, merged: np.ndarray |
     np.bitwise_and.at(a["tried"], (undo[:, 0], undo[:, 1]), (~(1 << undo[:, 2]) & 0xFF).astype(np.uint8))
 
 
+# --------------------------------------------------------------------------- #
+# Levels on a pool: the next level's nodes start while a level ends
+# --------------------------------------------------------------------------- #
+#: the nodes whose level-L outcome a level-(L+1) target's task depends on: itself, its claimants (one step),
+#: the nodes behind them (two steps; the Hermite predictor's second point)
+_STENCIL = np.array([(0, 0), *NEIGHBOURS, *((2 * di, 2 * dj) for di, dj in NEIGHBOURS)], dtype=np.int64)
+#: targets per chunk of the next level's early starts: local workers (a chunk's round trip ~0.12 ms, this
+#: process's merge and search for early targets ~1 ms per chunk back) and a Dask cluster's (milliseconds per
+#: task); measured in benchmarks/NOTES.md
+EARLY_CHUNK = {"local": 24, "dask": 64}
+
+
+def _bits(x: np.ndarray) -> np.ndarray:
+    """The float64 rows of ``x`` as int64 (bitwise comparison: NaN equals NaN, −0 differs from +0)."""
+    return np.ascontiguousarray(x, dtype=np.float64).view(np.int64)
+
+
+def _same_rows(a: _Tasks, ta: np.ndarray, b: _Tasks, tb: np.ndarray) -> np.ndarray:
+    """For each pair k: is target ``ta[k]`` of ``a`` bitwise the same task as target ``tb[k]`` of ``b`` (point,
+    candidates in order, their states, predictors and negative-eigenvalue counts)?"""
+    na, nb = a.start[ta + 1] - a.start[ta], b.start[tb + 1] - b.start[tb]
+    ok = (na == nb) & np.all(_bits(a.points[ta]) == _bits(b.points[tb]), axis=1)
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return ok
+    ca, cb = _ranges(a.start[ta[idx]], a.start[ta[idx] + 1]), _ranges(b.start[tb[idx]], b.start[tb[idx] + 1])
+    row = a.cand_n_neg[ca] == b.cand_n_neg[cb]
+    for f in ("cand_points", "cand_z", "cand_lam", "pred_z", "pred_lam"):
+        row &= np.all(_bits(getattr(a, f)[ca]) == _bits(getattr(b, f)[cb]), axis=1)
+    owner = np.repeat(np.arange(idx.size), na[idx])
+    ok[idx[np.unique(owner[~row])]] = False
+    return ok
+
+
+def _limits_agree(res: _Results, start: np.ndarray, rows: np.ndarray, used: float, limit: float) -> np.ndarray:
+    """For each target ``rows`` of a chunk solved with the jump limit ``used``: would ``limit`` have given the
+    same outcome (every jump compared with the limit on the same side of both, :func:`_solve_target`)?"""
+    cs = _ranges(start[rows], start[rows + 1])
+    pj, cj = res.pred_jump[cs], res.cand_jump[cs]
+    with np.errstate(invalid="ignore"):
+        bad = (np.isfinite(pj) & ((pj > 2.0 * used) != (pj > 2.0 * limit))) | \
+              (np.isfinite(cj) & ((cj > used) != (cj > limit)))
+    owner = np.repeat(np.arange(rows.size), start[rows + 1] - start[rows])
+    ok = np.ones(rows.size, bool)
+    ok[np.unique(owner[bad])] = False
+    return ok
+
+
+def _take(res: _Results, start: np.ndarray, rows: np.ndarray) -> _Results:
+    """The targets ``rows`` of a chunk's results (``start``: the chunk's candidate offsets), in that order."""
+    cs = _ranges(start[rows], start[rows + 1])
+    return _Results(res.used[rows], res.reason[rows], res.failed[cs], res.z[rows], res.lam[rows], res.tangent[rows],
+                    res.values[rows], res.jump[rows], res.pred_jump[cs], res.cand_jump[cs], 0.0,
+                    res.node_seconds[rows])
+
+
+class _Chunk:
+    """Targets in the pool: the level they belong to, their tasks and rules, and (once back) their results.
+    ``use``: for a chunk of the current level, each target's index in the level."""
+
+    __slots__ = ("level", "tasks", "rules", "use", "results")
+
+    def __init__(self, level: int, tasks: _Tasks, rules: _LevelRules, use: np.ndarray | None) -> None:
+        self.level, self.tasks, self.rules, self.use, self.results = level, tasks, rules, use, None
+
+
+class _Pipeline:
+    """The flood's levels on a :class:`~cpr_sim.parallel.WorkerPool`, without idle workers at the level barrier.
+
+    A level is merged into the state part by part as its chunks come back. Once the level-L outcomes of the
+    nodes a level-(L+1) target depends on (:data:`_STENCIL`) are merged, the target's task is already what
+    level L+1 will build, except for the jump limit (the running median after level L): the target starts
+    early, with the current limit. When level L+1 is built, an early result is used only if its task is
+    bitwise the one built and every jump it compared with the limit lies on the same side of both limits;
+    otherwise the target is solved again. So the map is the level-synchronous one, whatever the timing, and
+    the workers have the next level's nodes while this process merges, claims and builds.
+
+    Early targets are sent in chunks of :data:`EARLY_CHUNK` (or fewer when the workers would otherwise run
+    out of work, and all at the end of a level). A level merged in part when an interrupt (or a dead worker)
+    stops the flood is rolled back (:meth:`rollback`), so a resumed flood repeats it.
+    """
+
+    def __init__(self, model: CprModel, state: FloodState, pool: WorkerPool, model_ref, inv_scale: np.ndarray,
+                 tangent_failed: set, profile: dict) -> None:
+        self.model, self.state, self.pool, self.model_ref = model, state, pool, model_ref
+        self.inv_scale, self.tangent_failed, self.profile = inv_scale, tangent_failed, profile
+        self.dask = pool.client is not None
+        self.chunk_size = EARLY_CHUNK["dask" if self.dask else "local"]
+        shape = state.grid.shape
+        self.pending = np.zeros(shape, bool)                # targets of the current level not merged yet
+        self.level_of = np.full(shape, -1, np.int64)        # the last level a node was a target of
+        self.seen = np.zeros(shape, bool)                   # looked at for an early start in the next level
+        self.in_pool: dict = {}                             # future -> _Chunk
+        self.early: dict[tuple[int, int], tuple[_Chunk, int]] = {}   # next level's early targets -> (chunk, row)
+        self.buffer: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []   # early claims not sent yet
+        self.buffered = 0
+        self.snapshot = None
+        self.number = 0
+        profile.setdefault("early_targets", 0)
+        profile.setdefault("early_used", 0)
+
+    def takes(self, n_targets: int) -> bool:
+        """Should the pool solve a level of ``n_targets`` (else this process does)?"""
+        return self.pool.ready() and (n_targets >= _min_parallel(self.pool) or bool(self.early))
+
+    # -- the pool -- #
+    def _submit(self, chunk: _Chunk) -> None:
+        fut = self.pool.submit(_solve_chunk, self.model_ref, chunk.rules, chunk.tasks)
+        self.in_pool[fut] = chunk
+        self.profile["chunks"] += 1
+
+    def _back(self) -> list[_Chunk]:
+        """The chunks that came back (waits for at least one; in slices of 0.5 s, so signals are handled)."""
+        if not self.in_pool:
+            raise RuntimeError("flood pipeline: a level waits for chunks that were never sent")
+        while True:
+            done, _ = wait(list(self.in_pool), timeout=0.5, return_when=FIRST_COMPLETED)
+            if done:
+                break
+        out = []
+        for fut in done:
+            chunk = self.in_pool.pop(fut)
+            chunk.results = task_result(fut)
+            self.profile["busy_s"] += chunk.results.seconds
+            self.profile["parallel_busy_s"] += chunk.results.seconds
+            out.append(chunk)
+        return out
+
+    def _send_level(self, idx: np.ndarray) -> list[int]:
+        """Send the current level's targets ``idx`` (guided chunks of shuffled targets, :func:`_chunks`)."""
+        if idx.size == 0:
+            return []
+        order, bounds = _chunks(idx.size, self.pool.size, self.number, self.dask)
+        idx = idx[order]
+        sub = _subset(self.tasks, idx)
+        for a, b in zip(bounds[:-1].tolist(), bounds[1:].tolist()):
+            self._submit(_Chunk(self.number, _slice(sub, a, b), self.rules, idx[a:b]))
+        return np.diff(bounds).tolist()
+
+    # -- one level -- #
+    def solve_level(self, number: int, claims: _Claims, tasks: _Tasks, rules: _LevelRules, merged: np.ndarray,
+                    jumps: list, nxt: list) -> tuple[list[tuple[np.ndarray, _Results]], list[int]]:
+        """Solve and merge level ``number`` (its early-started targets reused where they hold); returns its
+        [(target indices, results)] (already merged) and the sizes of the chunks it used."""
+        tij = claims.tij
+        self.snapshot = _snapshot(self.state, claims)
+        self.number, self.claims, self.tasks, self.rules = number, claims, tasks, rules
+        self.pending[tij[:, 0], tij[:, 1]] = True
+        self.level_of[tij[:, 0], tij[:, 1]] = number
+        self.seen[:] = False
+        parts: list[tuple[np.ndarray, _Results]] = []
+        sizes: list[int] = []
+        waiting: dict[int, tuple[np.ndarray, np.ndarray]] = {}      # id(early chunk) -> (its rows, level indices)
+        covered = np.zeros(tij.shape[0], bool)
+        early, self.early = self.early, {}
+        by_chunk: dict[int, tuple[_Chunk, list, list]] = {}
+        for r, key in enumerate(zip(tij[:, 0].tolist(), tij[:, 1].tolist())):
+            hit = early.get(key)
+            if hit is not None:
+                entry = by_chunk.setdefault(id(hit[0]), (hit[0], [], []))
+                entry[1].append(hit[1])
+                entry[2].append(r)
+        arrived = []
+        for chunk, rows, idx in by_chunk.values():
+            rows, idx = np.array(rows, np.int64), np.array(idx, np.int64)
+            same = _same_rows(tasks, idx, chunk.tasks, rows)
+            rows, idx = rows[same], idx[same]
+            covered[idx] = True
+            sizes.append(int(idx.size))
+            if chunk.results is None:
+                waiting[id(chunk)] = (rows, idx)
+            else:
+                arrived.append((chunk, rows, idx))
+        sizes += self._send_level(np.flatnonzero(~covered))
+        self._merge_arrived(arrived, merged, jumps, nxt, parts, sizes)
+        arrived = []
+        while not merged.all():
+            for chunk in self._back():
+                if chunk.level == number and chunk.use is not None:
+                    arrived.append((chunk, None, chunk.use))
+                elif id(chunk) in waiting:
+                    arrived.append((chunk, *waiting.pop(id(chunk))))
+                # else: an early chunk of the next level (kept in self.early) or one no level uses
+            # merging and looking for early targets costs this process ~1 ms per call: done when the workers
+            # are about to run out of queued chunks, or when the level is all back
+            level_back = not any(c.level == number and (c.use is not None or id(c) in waiting)
+                                 for c in self.in_pool.values())
+            if arrived and (level_back or len(self.in_pool) <= self.pool.size):
+                self._merge_arrived(arrived, merged, jumps, nxt, parts, sizes)
+                arrived = []
+        return parts, sizes
+
+    def _merge_arrived(self, arrived: list, merged, jumps, nxt, parts, sizes) -> None:
+        """Merge the chunks that came back for this level ((chunk, its rows or None for all, level indices));
+        early results that do not hold with this level's limit are sent again. Then start the next level's
+        targets this made final."""
+        idx_parts, res_parts, again = [], [], []
+        for chunk, rows, idx in arrived:
+            if rows is None:
+                idx_parts.append(idx)
+                res_parts.append(chunk.results)
+                continue
+            agree = _limits_agree(chunk.results, chunk.tasks.start, rows, chunk.rules.limit, self.rules.limit)
+            self.profile["early_used"] += int(agree.sum())
+            if agree.any():
+                idx_parts.append(idx[agree])
+                res_parts.append(_take(chunk.results, chunk.tasks.start, rows[agree]))
+            again.append(idx[~agree])
+        if again:
+            sizes += self._send_level(np.concatenate(again))
+        if idx_parts:
+            idx = np.concatenate(idx_parts)
+            res = _joined(res_parts)
+            tij = self.claims.tij
+            with _signals_held():
+                _merge(self.state, self.claims, idx, res, merged, jumps, nxt)
+                self.pending[tij[idx, 0], tij[idx, 1]] = False
+            parts.append((idx, res))
+            self._find_early(tij[idx])
+        self._flush(final=bool(merged.all()))
+
+    def _find_early(self, done: np.ndarray) -> None:
+        """Queue the next level's targets that the merged targets ``done`` (with those merged before) made
+        final, with their claimants: this level's expanded targets, in frontier order (:func:`_claim`)."""
+        a = self.state.arrays
+        n0, n1 = self.state.grid.shape
+        near = (done[:, None, :] + _STENCIL[None, :, :]).reshape(-1, 2)    # a merged node in their stencil
+        inside = (near[:, 0] >= 0) & (near[:, 0] < n0) & (near[:, 1] >= 0) & (near[:, 1] < n1)
+        lin = np.unique(near[inside, 0] * n1 + near[inside, 1])
+        ui, uj = lin // n1, lin % n1
+        keep = ~a["solved"][ui, uj] & ~self.seen[ui, uj]
+        ui, uj = ui[keep], uj[keep]
+        for di, dj in _STENCIL:
+            si, sj = ui + di, uj + dj
+            ins = (si >= 0) & (si < n0) & (sj >= 0) & (sj < n1)
+            ok = ~ins
+            ok[ins] = ~self.pending[si[ins], sj[ins]]
+            ui, uj = ui[ok], uj[ok]
+        if ui.size == 0:
+            return
+        self.seen[ui, uj] = True
+        t_parts, c_parts = [], []
+        for k, (di, dj) in enumerate(NEIGHBOURS):
+            ci, cj = ui + di, uj + dj
+            ins = (ci >= 0) & (ci < n0) & (cj >= 0) & (cj < n1)
+            t = np.flatnonzero(ins)
+            ci, cj = ci[ins], cj[ins]
+            back = int(_BACK[k])
+            claim = (self.level_of[ci, cj] == self.number) & a["solved"][ci, cj] & \
+                (a["reason"][ci, cj] == StopReason.EXPANDED) & ((a["tried"][ci, cj] >> back) & 1 == 0)
+            t_parts.append(t[claim])
+            c_parts.append(np.stack([ci[claim], cj[claim], np.full(int(claim.sum()), back)], axis=1))
+        t = np.concatenate(t_parts)
+        if t.size == 0:
+            return
+        c = np.concatenate(c_parts).astype(np.int64)
+        order = np.lexsort((c[:, 1], c[:, 0], t))                  # per target, its claimants in frontier order
+        t, c = t[order], c[order]
+        owners, counts = np.unique(t, return_counts=True)
+        self.buffer.append((c, counts, np.stack([ui[owners], uj[owners]], axis=1)))
+        self.buffered += owners.size
+
+    def _flush(self, final: bool) -> None:
+        """Send the queued early targets: in full chunks, or all of them when the workers would otherwise run out
+        of work (nothing queued behind the running chunks) or the level is merged."""
+        if not self.buffered:
+            return
+        starving = len(self.in_pool) <= self.pool.size
+        if not (final or starving or self.buffered >= self.chunk_size):
+            return
+        cands = np.concatenate([b[0] for b in self.buffer])
+        counts = np.concatenate([b[1] for b in self.buffer])
+        tij = np.concatenate([b[2] for b in self.buffer])
+        self.buffer, self.buffered = [], 0
+        claims = _Claims(cands, np.r_[0, np.cumsum(counts)].astype(np.int64), tij)
+        tasks = _build_tasks(self.model, self.state, claims, self.rules, self.inv_scale, self.tangent_failed)
+        n = tij.shape[0]
+        pieces = max(1, round(n / self.chunk_size))
+        bounds = np.linspace(0, n, pieces + 1).round().astype(int).tolist()
+        keys = tij.tolist()
+        for s, e in zip(bounds[:-1], bounds[1:]):
+            chunk = _Chunk(self.number + 1, _slice(tasks, s, e), self.rules, None)
+            self._submit(chunk)
+            for r, (i, j) in enumerate(keys[s:e]):
+                self.early[(i, j)] = (chunk, r)
+        self.profile["early_targets"] += n
+
+    # -- ending -- #
+    def committed(self) -> None:
+        """The current level is merged whole (and its jumps joined the running median)."""
+        self.snapshot = None
+
+    def rollback(self, merged: np.ndarray | None) -> None:
+        """Undo the merged part of an unfinished level (before its claims are undone) and drop the pool's work."""
+        self.close()
+        if self.snapshot is not None:
+            _restore(self.state, self.snapshot)
+            self.snapshot = None
+            if merged is not None:
+                merged[:] = False
+
+    def close(self) -> None:
+        """Drop what is still in the pool (nothing, after the last level)."""
+        for fut in self.in_pool:
+            fut.cancel()
+        self.in_pool.clear()
+        self.early.clear()
+        self.buffer, self.buffered = [], 0
+
+
+def _snapshot(state: FloodState, claims: _Claims) -> tuple:
+    """What merging a level can change: its targets' rows of every array and the claimants' failed bits."""
+    ti, tj = claims.tij[:, 0], claims.tij[:, 1]
+    ci, cj = claims.cands[:, 0], claims.cands[:, 1]
+    return (ti, tj, {k: v[ti, tj].copy() for k, v in state.arrays.items()}, state.z[ti, tj].copy(),
+            state.lam[ti, tj].copy(), state.tangent[ti, tj].copy(), ci, cj, state.arrays["failed"][ci, cj].copy())
+
+
+def _restore(state: FloodState, snap: tuple) -> None:
+    """Put back a :func:`_snapshot` (claimants and targets are different nodes: solved and unsolved ones)."""
+    ti, tj, arrays, z, lam, tangent, ci, cj, failed = snap
+    for k, v in arrays.items():
+        state.arrays[k][ti, tj] = v
+    state.z[ti, tj], state.lam[ti, tj], state.tangent[ti, tj] = z, lam, tangent
+    state.arrays["failed"][ci, cj] = failed
+
+
 def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium | None" = None,
           state: FloodState | None = None, settings: FloodSettings = FloodSettings(), workers: int = 1,
           pool: WorkerPool | None = None, checkpoint: Callable[[FloodState], None] | None = None,
@@ -1050,9 +1376,12 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     each claimed node is solved from its claimants in that order, the
     first success wins. The nodes of a level are independent, so with
     ``workers > 1`` (or a ``pool`` from :func:`flood_pool`, which may be a
-    Dask cluster's) they are solved in parallel; the map does not depend on
-    the number of workers (tested). The branch-jump limit comes from the
-    running median of the accepted jumps at the start of each level.
+    Dask cluster's) they are solved in parallel, and a node of the next
+    level starts as soon as the nodes its task depends on are solved (its
+    result is checked against the level's own task and limit: :class:`_Pipeline`);
+    the map does not depend on the number of workers (tested). The
+    branch-jump limit comes from the running median of the accepted jumps
+    at the start of each level.
 
     ``state``: continue a previous (interrupted or partial) flood; without it
     a new one starts at ``seed`` (checked before any other work).
@@ -1063,11 +1392,12 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     was solved in this process), "wall_s", "node_seconds" (per target, in
     target order)}.
     ``state.meta["flood_profile"]`` records where the time went (seconds
-    spent building the levels' tasks, scheduling, waiting for the solves,
-    merging, and the solves' own compute time summed over processes; for
-    the levels sent to workers, their wall time and compute time: the
-    processes were busy ``parallel_busy_s / (processes · parallel_wall_s)``
-    of it).
+    spent building the levels' tasks, waiting for the solves, merging, and
+    the solves' own compute time summed over processes; for the levels
+    sent to workers, their wall time and compute time: the processes were
+    busy ``parallel_busy_s / (processes · parallel_wall_s)`` of it) and, on
+    a pool, how many targets started before their level (``early_targets``)
+    and how many of those results held (``early_used``, :class:`_Pipeline`).
     """
     own_pool = None
     if pool is None and workers > 1:
@@ -1095,7 +1425,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     since_save = 0
     levels = 0
     t0 = time.perf_counter()
-    profile = {"build_s": 0.0, "schedule_s": 0.0, "solve_wall_s": 0.0, "merge_s": 0.0, "busy_s": 0.0,
+    profile = {"build_s": 0.0, "solve_wall_s": 0.0, "merge_s": 0.0, "busy_s": 0.0,
                "parallel_wall_s": 0.0, "parallel_busy_s": 0.0, "chunks": 0, "levels_in_process": 0,
                "level_sizes": []}
     tangent_failed: set[tuple[int, int]] = set()
@@ -1103,6 +1433,8 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                         dtype=np.int64).reshape(-1, 2)
     claims: _Claims | None = None
     merged: np.ndarray | None = None
+    pipe = _Pipeline(model, state, pool, model_ref, inv_scale, tangent_failed, profile) \
+        if pool is not None and pool.parallel else None
     try:
         while frontier.shape[0]:
             levels += 1
@@ -1123,20 +1455,28 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
             # SIGINT/SIGTERM held back, so an interrupt drops the unfinished level (its claims are undone
             # below) and a resumed flood repeats it exactly. (Merging chunks as they finished left a
             # half-merged level whose new nodes joined the next frontier early: the resumed map differed.)
-            in_process = profile["levels_in_process"]
-            parts = _solve_level(model, state, tasks, claims, rules, pool, model_ref, levels, profile)
-            in_process = profile["levels_in_process"] > in_process
-            chunk_sizes = profile.pop("chunk_sizes", [])
+            # (on a pool the parts are merged as they come back, and an unfinished level is rolled back:
+            # _Pipeline)
+            if pipe is not None and pipe.takes(n_t):
+                parts, chunk_sizes = pipe.solve_level(levels, claims, tasks, rules, merged, jumps, nxt)
+                profile["parallel_wall_s"] += time.perf_counter() - ts
+                in_process = False
+            else:
+                parts = _solve_level(model, tasks, rules, profile)
+                chunk_sizes, in_process = [], True
             tm = time.perf_counter()
             profile["solve_wall_s"] += tm - ts
             with _signals_held():
-                for idx, res in parts:
-                    _merge(state, claims, idx, res, merged, jumps, nxt)
+                if in_process:
+                    for idx, res in parts:
+                        _merge(state, claims, idx, res, merged, jumps, nxt)
                 if jumps:
                     t_idx = np.concatenate([t for t, _ in jumps])
                     values = np.concatenate([v for _, v in jumps])
                     for jv in values[np.argsort(t_idx, kind="stable")]:
                         recent.append(jv)
+                if pipe is not None:
+                    pipe.committed()
             profile["merge_s"] += time.perf_counter() - tm
             if on_level is not None:
                 secs = np.zeros(n_t)
@@ -1157,6 +1497,8 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
         # flood solves those nodes as the uninterrupted one would. The worker processes ignore SIGINT
         # (cpr_sim.parallel): stop them now rather than wait for their chunks. A worker that died (killed,
         # out of memory) ends the flood the same way: what the finished levels hold is saved.
+        if pipe is not None:
+            pipe.rollback(merged)
         if own_pool is not None:
             own_pool.terminate()
             own_pool = None
@@ -1167,6 +1509,8 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
             checkpoint(state)
         raise
     finally:
+        if pipe is not None:
+            pipe.close()
         if own_pool is not None:
             own_pool.close()
         bar.close()
