@@ -59,6 +59,8 @@ class WorkerDied(RuntimeError):
 
 _POOL_BROKEN = ("the worker pool is not usable: one of its processes died earlier (killed or out of memory); "
                 "finished tasks are kept: rerun to resume")
+_START_FAILED = ("the worker processes exited while starting (their error is printed above); in a script, run the "
+                 "code that starts workers under `if __name__ == \"__main__\":`, or use one process")
 _TASK_LOST = ("a worker process died before finishing its task (killed or out of memory); finished tasks are "
               "kept: rerun to resume")
 
@@ -307,6 +309,7 @@ class WorkerPool:
         self._warming: list = []
         self._starter: threading.Thread | None = None
         self._local = None
+        self._started = int(workers) <= 1 or client is not None     # local workers: once they ran a first task
         if client is not None:
             addresses = list(client.scheduler_info().get("workers", {}))
             self.size = max(1, len(addresses))
@@ -348,22 +351,41 @@ class WorkerPool:
                 return False
             self._starter = None
         if self._warming and all(f.done() for f in self._warming):
+            if not self._ran_a_task():
+                raise WorkerDied(_START_FAILED)
             self._warming = []
         return not self._warming
+
+    def _ran_a_task(self) -> bool:
+        """Has a worker process of this pool finished a task (its start-up one)?"""
+        if not self._started:
+            self._started = any(f.done() and not f.cancelled() and f.exception() is None for f in self._warming)
+        return self._started
+
+    def _broken(self, exc: WorkerDied) -> WorkerDied:
+        """The error for a pool that broke: a start-up failure if no worker process ever finished a task."""
+        self._join_starter()
+        return exc if self._ran_a_task() else WorkerDied(_START_FAILED)
 
     def map(self, fn: Callable[..., Any], items: Iterable[Any], *, star: bool = False,
             on_result: Callable[[int, Any], None] | None = None) -> list[Any]:
         """``[fn(item) for item in items]`` in item order on this pool's workers (:func:`map_tasks`, so a dead
         worker raises a one-line :class:`WorkerDied`; ``star``: ``fn(*item)``, ``on_result(index, result)`` as
         each finishes)."""
-        return map_tasks(fn, items, self.executor, star=star, on_result=on_result)
+        try:
+            return map_tasks(fn, items, self.executor, star=star, on_result=on_result)
+        except WorkerDied as exc:
+            raise self._broken(exc) from None
 
     def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
         """``fn(*args)`` on one of this pool's workers, as a ``concurrent.futures.Future`` (read it with
         :func:`task_result`: a dead worker raises a one-line :class:`WorkerDied`, here or there)."""
         if not self.parallel:
             raise RuntimeError("WorkerPool.submit needs worker processes or a Dask cluster (this pool has none)")
-        return submit_task(self.executor, fn, *args)
+        try:
+            return submit_task(self.executor, fn, *args)
+        except WorkerDied as exc:
+            raise self._broken(exc) from None
 
     def share(self, obj: Any) -> Any:
         """A reference to ``obj`` for the tasks of this pool (:func:`shared` reads it in the task)."""

@@ -91,3 +91,24 @@ def test_shared_objects_reach_every_worker_and_close_leaves_no_process():
     procs = list(p._local._processes.values())
     p.close()
     assert all(not q.is_alive() for q in procs)
+
+
+def test_workers_that_cannot_start_say_why_in_one_line(tmp_path):
+    """A script that floods on workers outside `if __name__ == "__main__":` makes every worker re-run it and
+    fail while starting: the flood says so (not "killed or out of memory")."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "no_main_guard.py"
+    script.write_text("from cpr_sim.energy import build_model\n"
+                      "from cpr_sim.maps.flood import FloodSettings, default_grid, flood\n"
+                      "from cpr_sim.params import load_robot\n"
+                      "model = build_model(load_robot('rfrfr_paper_eq15'), variant='planar')\n"
+                      "state = flood(model, default_grid('js', 121), settings=FloodSettings(progress=False), "
+                      "workers=2)\n"
+                      "print('flooded')\n")
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600,
+                         cwd=tmp_path)
+    assert out.returncode != 0 and "flooded" not in out.stdout
+    said = [ln for ln in out.stderr.splitlines() if ln.startswith("cpr_sim.parallel.WorkerDied:")]
+    assert said and '__name__ == "__main__"' in said[-1], out.stderr[-2000:]

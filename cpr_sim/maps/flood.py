@@ -1493,10 +1493,11 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 checkpoint(state)
                 since_save = 0
     except (KeyboardInterrupt, WorkerDied):
-        # keep what this level finished; the claims it did not finish are untried again, so a resumed
-        # flood solves those nodes as the uninterrupted one would. The worker processes ignore SIGINT
-        # (cpr_sim.parallel): stop them now rather than wait for their chunks. A worker that died (killed,
-        # out of memory) ends the flood the same way: what the finished levels hold is saved.
+        # keep the finished levels; the unfinished one is dropped (on a pool: its merged part rolled back)
+        # and its claims are untried again, so a resumed flood solves those nodes as the uninterrupted one
+        # would. The worker processes ignore SIGINT (cpr_sim.parallel): stop them now rather than wait for
+        # their chunks. A worker that died (killed, out of memory) ends the flood the same way: what the
+        # finished levels hold is saved.
         if pipe is not None:
             pipe.rollback(merged)
         if own_pool is not None:
@@ -1507,6 +1508,13 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
         if checkpoint is not None:
             state.meta["interrupted"] = True       # the checkpoint saves now, whatever its own schedule
             checkpoint(state)
+        raise
+    except BaseException:
+        # any other error (a failed task, a failed checkpoint): nothing is saved here, but the state in memory
+        # is left at a level boundary too, so a caller that saves or continues it gets a consistent flood
+        if pipe is not None:
+            pipe.rollback(merged)
+        _undo_claims(state, claims, merged)
         raise
     finally:
         if pipe is not None:

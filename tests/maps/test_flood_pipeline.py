@@ -134,3 +134,29 @@ def test_interrupt_with_a_level_half_merged_rolls_it_back_and_resumes_to_the_sam
         assert np.array_equal(resumed[key], sequential["js"][key]), key
     solved = sequential["js"]["solved"]
     assert np.array_equal(resumed.z[solved], sequential["js"].z[solved])
+
+
+def test_an_error_with_a_level_half_merged_leaves_the_state_at_a_level_boundary(planar, pool, sequential,
+                                                                                monkeypatch):
+    """Any other error (here one raised while a level's parts are merged) saves nothing, but the state in
+    memory is rolled back to the last whole level, so continuing it gives the sequential map."""
+    real = F._Pipeline._merge_arrived
+    calls = {"n": 0}
+
+    def fail_later(self, arrived, merged, *args):
+        calls["n"] += 1
+        if calls["n"] >= 60 and merged.any():
+            raise RuntimeError("a failure in the middle of a level")
+        real(self, arrived, merged, *args)
+
+    seen = []
+    monkeypatch.setattr(F._Pipeline, "_merge_arrived", fail_later)
+    with pytest.raises(RuntimeError, match="middle of a level"):
+        flood(planar, default_grid("js", 33), settings=FloodSettings(progress=False, save_every=1), pool=pool,
+              checkpoint=seen.append)
+    state = seen[-1]                       # the flood's own state object, as the error left it
+    assert 0 < state.n_solved < sequential["js"].n_solved
+    monkeypatch.setattr(F._Pipeline, "_merge_arrived", real)
+    resumed = flood(planar, default_grid("js", 33), state=state, settings=QUIET, pool=pool)
+    for key in ("solved", "stable", "reason", "depth", "tried", "failed"):
+        assert np.array_equal(resumed[key], sequential["js"][key]), key
