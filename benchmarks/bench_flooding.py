@@ -15,7 +15,8 @@ alternating order, round after round:
 * ``ceiling`` (current tree, every round) — ``bench_cores.py``'s batch of warm solves alone and in two processes
   at once: what two processes give on the machine in that round, the most a 2-process flood can reach.
 * ``levels`` (current tree, once) — two processes again, with the flood's level profile and the size and
-  pickling time of what the levels send and receive (measured around ``WorkerPool.map``: not a timing run).
+  pickling time of what the levels send and receive (measured around ``WorkerPool.submit`` and
+  ``WorkerPool.map``: not a timing run), and how many nodes started before their level.
 
 Prints medians and the ratios (per-node flood cost / reference; 1-process / 2-process time for the flood
 and the boundaries, also per round; 1-process / Dask time), the share of the 2-process floods' time their

@@ -9,7 +9,8 @@ replay then solves exactly those tasks again, without the flood's serial work be
 predictions, merging), in several ways, alternating within each round so that all see the same machine:
 
 * ``parent``: in this process, one level after another (the 1-process flood's node work);
-* ``pool``: the flood's own schedule on its local pool of ``--processes`` workers (shuffled guided chunks,
+* ``pool``: the level-synchronous schedule (the flood's before stop 24, which now also starts the next level's
+  nodes early: ``cpr_sim.maps.flood._Pipeline``) on a local pool of ``--processes`` workers (shuffled guided chunks,
   ``cpr_sim.maps.flood._chunks``, ``WorkerPool.map``), and, with ``--variants``, other chunk rules (guided
   remaining / (d n) with a smallest chunk s);
 * ``shared``: this process solves chunks too, beside ``--processes - 1`` pool workers that are handed the next
