@@ -10,8 +10,8 @@ predictions, merging), in several ways, alternating within each round so that al
 
 * ``parent``: in this process, one level after another (the 1-process flood's node work);
 * ``pool``: the level-synchronous schedule (the flood's before stop 24, which now also starts the next level's
-  nodes early: ``cpr_sim.maps.flood._Pipeline``) on a local pool of ``--processes`` workers (shuffled guided chunks,
-  ``cpr_sim.maps.flood._chunks``, ``WorkerPool.map``), and, with ``--variants``, other chunk rules (guided
+  nodes early: ``cpr_sim.maps.flood_pool._Pipeline``) on a local pool of ``--processes`` workers (shuffled guided chunks,
+  ``cpr_sim.maps.flood_levels._chunks``, ``WorkerPool.map``), and, with ``--variants``, other chunk rules (guided
   remaining / (d n) with a smallest chunk s);
 * ``shared``: this process solves chunks too, beside ``--processes - 1`` pool workers that are handed the next
   chunk the moment they finish (a done-callback): the alternative of letting the caller work.
@@ -63,14 +63,14 @@ def record(path: Path, grid_n: int) -> None:
 
 
 def level_parent(model, lv, rules, tasks) -> float:
-    import cpr_sim.maps.flood as F
+    import cpr_sim.maps.flood_levels as F
 
     return F._solve_tasks(model, rules, tasks).seconds
 
 
 def level_pool(pool, ref, lv, rules, tasks, rule) -> float:
     """The level on ``pool`` (a :class:`~cpr_sim.parallel.WorkerPool`) by the chunk rule ``rule``."""
-    import cpr_sim.maps.flood as F
+    import cpr_sim.maps.flood_levels as F
 
     order, bounds = rule(tasks.points.shape[0], lv + 1)
     ordered = F._subset(tasks, order)
@@ -80,7 +80,7 @@ def level_pool(pool, ref, lv, rules, tasks, rule) -> float:
 
 def level_shared(model, executor, ref, lv, rules, tasks, procs: int) -> float:
     """This process and ``executor``'s workers take the guided chunks in turn, as each becomes free."""
-    import cpr_sim.maps.flood as F
+    import cpr_sim.maps.flood_levels as F
 
     busy = 0.0
     n = tasks.points.shape[0]
@@ -115,7 +115,7 @@ def level_shared(model, executor, ref, lv, rules, tasks, procs: int) -> float:
 
 def _replay_alone(path: str) -> tuple[float, float]:
     """(wall, CPU) seconds for every recorded level solved in this process (a ``--ceiling`` process)."""
-    import cpr_sim.maps.flood as F
+    import cpr_sim.maps.flood_levels as F
     from cpr_sim.energy import build_model
     from cpr_sim.params import load_robot
     from cpr_sim.parallel import one_blas_thread
@@ -170,8 +170,9 @@ def main(argv=None) -> int:
     if args.ceiling:
         ceiling(args.load, args.rounds, args.processes)
         return 0
-    import cpr_sim.maps.flood as F
+    import cpr_sim.maps.flood_levels as F
     from cpr_sim.energy import build_model
+    from cpr_sim.maps.flood import flood_pool
     from cpr_sim.params import load_robot
     from cpr_sim.parallel import process_pool, warm_context
 
@@ -185,7 +186,7 @@ def main(argv=None) -> int:
             rules[f"pool: guided d={d:g} s={s}"] = (lambda size, lv, d=d, s=s: F._chunks(size, n, lv, False, div=d,
                                                                                         smallest=s))
     load0 = os.getloadavg()
-    pool = F.flood_pool(n)
+    pool = flood_pool(n)
     helper = process_pool(n - 1, context=warm_context("cpr_sim.maps.warm_kernels"))
     try:
         while not pool.ready():

@@ -433,7 +433,7 @@ def test_ctrl_c_mid_level_saves_and_resumes_to_the_same_map(planar, tmp_path, mo
     """Ctrl-C while a level is being solved, before the first scheduled checkpoint: the flood saves what the
     finished levels and nodes hold (the unfinished claims stay untried), and the next run completes it to
     the map of an uninterrupted run."""
-    import cpr_sim.maps.flood as F
+    import cpr_sim.maps.flood_levels as F
 
     g = default_grid("ws", 21)
     full = compute_map(planar, g, settings=QUIET, workers=1)

@@ -1,4 +1,4 @@
-"""The flood on a worker pool starts the next level's nodes before the level ends (``flood._Pipeline``).
+"""The flood on a worker pool starts the next level's nodes before the level ends (``cpr_sim.maps.flood_pool._Pipeline``).
 
 Independent truth: the sequential flood (one process, level by level). An early result is used only if its
 task is bitwise the one the next level builds and its jumps compare the same with both jump limits; these
@@ -15,7 +15,7 @@ import time
 import numpy as np
 import pytest
 
-import cpr_sim.maps.flood as F
+import cpr_sim.maps.flood_pool as F
 from cpr_sim.energy import build_model
 from cpr_sim.maps.flood import FloodSettings, default_grid, flood, flood_pool
 from cpr_sim.params import load_robot

@@ -19,7 +19,7 @@ import pytest
 from cpr_sim.energy import analyse, build_model
 from cpr_sim.energy.stability import inverse_condition, measures
 import cpr_sim.maps.boundaries as boundaries
-import cpr_sim.maps.flood as flood
+import cpr_sim.maps.flood_state as flood   # where the node measures are taken
 from cpr_sim.maps import compute_map
 from cpr_sim.maps.flood import FloodSettings, default_grid
 from cpr_sim.maps.zoom import compute_t2a_window

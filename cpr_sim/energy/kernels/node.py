@@ -100,7 +100,7 @@ def flood_node_kernel(planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, p
     values) for what a failed linearisation does not give. ``reason``: expanded (1), strain limit (4) or
     analysis failed (5). ``jump``: max |Δz_d| · inv_scale_d from ``z_ref`` (the shape change of the branch
     guard); ``plain`` False when the motors moved by more than π, where the caller must compare the unwound
-    configurations instead (:func:`cpr_sim.maps.flood._jump`).
+    configurations instead (:func:`cpr_sim.maps.flood_state._jump`).
     """
     (z, lam, st, it, tangent, tangent_ok, ok, w, ic1, ic2, icu, s1, s2, oop, max_strain) = measured_newton_kernel(
         planar, idx, row0, clamped, pc, d, r, kdiag, rho_g, pt0, pt1, pt2, pt3, st0, st1, sh, length, snap, snap_f,
