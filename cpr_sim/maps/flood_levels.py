@@ -313,7 +313,7 @@ def _claim(state: FloodState, frontier: np.ndarray) -> _Claims:
         ti, tj = fi + di, fj + dj
         ok = (ti >= 0) & (ti < n0) & (tj >= 0) & (tj < n1) & ((tried[fi, fj] >> k) & 1 == 0)
         ok[ok] = ~solved[ti[ok], tj[ok]]
-        rows.append(np.c_[np.flatnonzero(ok) * 4 + k, fi[ok], fj[ok], np.full(int(ok.sum()), k), ti[ok], tj[ok]])
+        rows.append(np.column_stack((np.flatnonzero(ok) * 4 + k, fi[ok], fj[ok], np.full(int(ok.sum()), k), ti[ok], tj[ok])))
     c = np.concatenate(rows).astype(np.int64) if rows else np.zeros((0, 6), np.int64)
     c = c[np.argsort(c[:, 0], kind="stable")]                  # claim order: frontier position, then k
     lin = c[:, 4] * n1 + c[:, 5]
@@ -359,8 +359,8 @@ def _predictions(model: CprModel, state: FloodState, ci, cj, ck, ti, tj, limit: 
     nb = np.asarray(NEIGHBOURS)
     di, dj = nb[ck, 0], nb[ck, 1]
     axis = np.where(di != 0, 0, 1)
-    coord = np.where(axis[:, None] == 0, grid.axis0[np.c_[ci, ti, np.clip(ci - di, 0, n0 - 1)]],
-                     grid.axis1[np.c_[cj, tj, np.clip(cj - dj, 0, n1 - 1)]])
+    coord = np.where(axis[:, None] == 0, grid.axis0[np.column_stack((ci, ti, np.clip(ci - di, 0, n0 - 1)))],
+                     grid.axis1[np.column_stack((cj, tj, np.clip(cj - dj, 0, n1 - 1)))])
     h = coord[:, 1] - coord[:, 0]
     hb = coord[:, 0] - coord[:, 2]
     bi, bj = ci - di, cj - dj
@@ -409,8 +409,8 @@ def _build_tasks(model: CprModel, state: FloodState, claims: _Claims, rules: _Le
     else:
         pred_z = np.full((cands.shape[0], lay.n_z), np.nan)
         pred_lam = np.full((cands.shape[0], lay.n_constraints), np.nan)
-    points = np.c_[grid.axis0[tij[:, 0]], grid.axis1[tij[:, 1]]]
-    cand_points = np.c_[grid.axis0[ci], grid.axis1[cj]]
+    points = np.column_stack((grid.axis0[tij[:, 0]], grid.axis1[tij[:, 1]]))
+    cand_points = np.column_stack((grid.axis0[ci], grid.axis1[cj]))
     return _Tasks(points, start, cand_points, state.z[ci, cj], state.lam[ci, cj], pred_z, pred_lam,
                   state.arrays["negative_eigenvalues"][ci, cj].astype(np.int64))
 
@@ -484,7 +484,7 @@ def _merge(state: FloodState, claims: _Claims, idx: np.ndarray, res: _Results, m
     has = np.isfinite(jv)
     jumps.append((idx[ok][has], jv[has]))
     exp = reason == StopReason.EXPANDED
-    nxt.append(np.c_[ii[exp], jj[exp]])
+    nxt.append(np.column_stack((ii[exp], jj[exp])))
 
 
 #: the smallest level sent to the workers: local ones (a chunk's round trip ~0.12 ms, a node ~1 ms) and a Dask
