@@ -379,11 +379,18 @@ class WorkerPool:
 
     def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
         """``fn(*args)`` on one of this pool's workers, as a ``concurrent.futures.Future`` (read it with
-        :func:`task_result`: a dead worker raises a one-line :class:`WorkerDied`, here or there)."""
+        :meth:`result`: a dead worker raises a one-line :class:`WorkerDied`, here or there)."""
         if not self.parallel:
             raise RuntimeError("WorkerPool.submit needs worker processes or a Dask cluster (this pool has none)")
         try:
             return submit_task(self.executor, fn, *args)
+        except WorkerDied as exc:
+            raise self._broken(exc) from None
+
+    def result(self, future: Future) -> Any:
+        """The result of a task from :meth:`submit` (:func:`task_result`, with the start-up failure told apart)."""
+        try:
+            return task_result(future)
         except WorkerDied as exc:
             raise self._broken(exc) from None
 

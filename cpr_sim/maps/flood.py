@@ -201,12 +201,10 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
             ts = time.perf_counter()
             profile["build_s"] += ts - tb
 
-            # A level is merged whole or not at all: the outcomes are collected first and merged with
-            # SIGINT/SIGTERM held back, so an interrupt drops the unfinished level (its claims are undone
-            # below) and a resumed flood repeats it exactly. (Merging chunks as they finished left a
-            # half-merged level whose new nodes joined the next frontier early: the resumed map differed.)
-            # (on a pool the parts are merged as they come back, and an unfinished level is rolled back:
-            # _Pipeline)
+            # A level is kept whole or not at all: here its outcomes are merged after it, with SIGINT/SIGTERM
+            # held back; on a pool its parts are merged as they come back (the next level's early starts read
+            # them) and an unfinished level is rolled back (_Pipeline.rollback). Either way an interrupt drops
+            # the unfinished level (its claims are undone below) and a resumed flood repeats it exactly.
             if pipe is not None and pipe.takes(n_t):
                 parts, chunk_sizes = pipe.solve_level(levels, claims, tasks, rules, merged, jumps, nxt)
                 profile["parallel_wall_s"] += time.perf_counter() - ts
@@ -233,7 +231,7 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 for idx, res in parts:
                     secs[idx] = res.node_seconds
                 on_level({"level": levels, "targets": n_t, "wall_s": tm - ts, "node_seconds": secs,
-                          "chunks": [] if in_process else chunk_sizes})
+                          "chunks": chunk_sizes})
             since_save += n_t
             bar.update(n_t)
             nx = np.concatenate(nxt) if nxt else np.zeros((0, 2), np.int64)
@@ -242,29 +240,24 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 state.meta["recent_jumps"] = list(recent)
                 checkpoint(state)
                 since_save = 0
-    except (KeyboardInterrupt, WorkerDied):
+    except BaseException as exc:
         # keep the finished levels; the unfinished one is dropped (on a pool: its merged part rolled back)
-        # and its claims are untried again, so a resumed flood solves those nodes as the uninterrupted one
-        # would. The worker processes ignore SIGINT (cpr_sim.parallel): stop them now rather than wait for
-        # their chunks. A worker that died (killed, out of memory) ends the flood the same way: what the
-        # finished levels hold is saved.
-        if pipe is not None:
-            pipe.rollback(merged)
-        if own_pool is not None:
-            own_pool.terminate()
-            own_pool = None
-        _undo_claims(state, claims, merged)
-        state.meta["recent_jumps"] = list(recent)
-        if checkpoint is not None:
-            state.meta["interrupted"] = True       # the checkpoint saves now, whatever its own schedule
-            checkpoint(state)
-        raise
-    except BaseException:
-        # any other error (a failed task, a failed checkpoint): nothing is saved here, but the state in memory
-        # is left at a level boundary too, so a caller that saves or continues it gets a consistent flood
+        # and its claims are untried again, so the state is at a level boundary and a resumed flood solves
+        # those nodes as the uninterrupted one would.
         if pipe is not None:
             pipe.rollback(merged)
         _undo_claims(state, claims, merged)
+        if isinstance(exc, (KeyboardInterrupt, WorkerDied)):
+            # The worker processes ignore SIGINT (cpr_sim.parallel): stop them now rather than wait for their
+            # chunks. A worker that died (killed, out of memory) ends the flood the same way: what the finished
+            # levels hold is saved. (Any other error saves nothing; the state in memory is consistent.)
+            if own_pool is not None:
+                own_pool.terminate()
+                own_pool = None
+            state.meta["recent_jumps"] = list(recent)
+            if checkpoint is not None:
+                state.meta["interrupted"] = True       # the checkpoint saves now, whatever its own schedule
+                checkpoint(state)
         raise
     finally:
         if pipe is not None:

@@ -7,7 +7,7 @@ from concurrent.futures import FIRST_COMPLETED, wait
 import numpy as np
 
 from ..energy.robot import CprModel
-from ..parallel import WorkerPool, task_result
+from ..parallel import WorkerPool
 from .flood_state import _BACK, NEIGHBOURS, FloodState, StopReason
 from .flood_levels import (_Claims, _LevelRules, _Results, _Tasks, _build_tasks, _chunks, _joined, _merge,
                            _min_parallel, _ranges, _signals_held, _slice, _solve_chunk, _subset)
@@ -30,6 +30,13 @@ def _bits(x: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(x, dtype=np.float64).view(np.int64)
 
 
+def _every(row_ok: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """Per target (``counts`` candidate rows each, in order): are all its rows ``row_ok``?"""
+    ok = np.ones(counts.size, bool)
+    ok[np.unique(np.repeat(np.arange(counts.size), counts)[~row_ok])] = False
+    return ok
+
+
 def _same_rows(a: _Tasks, ta: np.ndarray, b: _Tasks, tb: np.ndarray) -> np.ndarray:
     """For each pair k: is target ``ta[k]`` of ``a`` bitwise the same task as target ``tb[k]`` of ``b`` (point,
     candidates in order, their states, predictors and negative-eigenvalue counts)?"""
@@ -42,8 +49,7 @@ def _same_rows(a: _Tasks, ta: np.ndarray, b: _Tasks, tb: np.ndarray) -> np.ndarr
     row = a.cand_n_neg[ca] == b.cand_n_neg[cb]
     for f in ("cand_points", "cand_z", "cand_lam", "pred_z", "pred_lam"):
         row &= np.all(_bits(getattr(a, f)[ca]) == _bits(getattr(b, f)[cb]), axis=1)
-    owner = np.repeat(np.arange(idx.size), na[idx])
-    ok[idx[np.unique(owner[~row])]] = False
+    ok[idx] = _every(row, na[idx])
     return ok
 
 
@@ -55,10 +61,7 @@ def _limits_agree(res: _Results, start: np.ndarray, rows: np.ndarray, used: floa
     with np.errstate(invalid="ignore"):
         bad = (np.isfinite(pj) & ((pj > 2.0 * used) != (pj > 2.0 * limit))) | \
               (np.isfinite(cj) & ((cj > used) != (cj > limit)))
-    owner = np.repeat(np.arange(rows.size), start[rows + 1] - start[rows])
-    ok = np.ones(rows.size, bool)
-    ok[np.unique(owner[bad])] = False
-    return ok
+    return _every(~bad, start[rows + 1] - start[rows])
 
 
 def _take(res: _Results, start: np.ndarray, rows: np.ndarray) -> _Results:
@@ -135,7 +138,7 @@ class _Pipeline:
         out = []
         for fut in done:
             chunk = self.in_pool.pop(fut)
-            chunk.results = task_result(fut)
+            chunk.results = self.pool.result(fut)
             self.profile["busy_s"] += chunk.results.seconds
             self.profile["parallel_busy_s"] += chunk.results.seconds
             out.append(chunk)

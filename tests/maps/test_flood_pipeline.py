@@ -63,6 +63,19 @@ def test_early_started_levels_give_the_sequential_map(planar, pool, sequential, 
     assert_same_map(sequential[space], par)
 
 
+@pytest.mark.parametrize("member, variant, space, n", [("nb8", "spatial", "js", 31), ("ee_0.35kg", "spatial", "ws", 25),
+                                                      ("L_0.65m", "planar", "js", 41)])
+def test_early_started_levels_give_the_sequential_map_on_other_robots(pool, member, variant, space, n):
+    """Other rod counts, masses and lengths (robot family members) on both model variants."""
+    from cpr_sim.validation.robot_family import family_member
+
+    model = build_model(family_member(member), variant=variant)
+    g = default_grid(space, n)
+    par = flood(model, g, settings=QUIET, pool=pool)
+    assert par.meta["flood_profile"]["early_used"] > 0
+    assert_same_map(flood(model, g, settings=QUIET), par)
+
+
 def test_early_results_with_another_jump_limit_are_solved_again(planar, pool, sequential, monkeypatch):
     """Early tasks built and solved with a twentieth of the limit: the jumps that compare differently with the
     true limit must be caught, so some early results are dropped and the map stays the sequential one."""
