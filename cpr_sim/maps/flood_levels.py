@@ -330,10 +330,12 @@ def _claim(state: FloodState, frontier: np.ndarray) -> _Claims:
 
 
 def _ensure_tangents(model: CprModel, state: FloodState, problem: str, ni: np.ndarray, nj: np.ndarray,
-                     failed: set) -> None:
+                     failed: set) -> int:
     """Compute the missing tangents of the solved nodes (ni, nj) (a resumed flood's, the seed's): the same
-    numbers the node's own solve gave (:func:`~cpr_sim.energy.statics.state_tangent`)."""
+    numbers the node's own solve gave (:func:`~cpr_sim.energy.statics.state_tangent`). Returns how many it
+    computed."""
     missing = state.arrays["solved"][ni, nj] & np.isnan(state.tangent[ni, nj, 0, 0])
+    computed = 0
     for i, j in set(zip(ni[missing].tolist(), nj[missing].tolist())):
         if (i, j) in failed:
             continue
@@ -342,11 +344,40 @@ def _ensure_tangents(model: CprModel, state: FloodState, problem: str, ni: np.nd
             failed.add((i, j))
         else:
             state.tangent[i, j] = tan
+            computed += 1
+    return computed
 
 
 def _predictions(model: CprModel, state: FloodState, ci, cj, ck, ti, tj, limit: float, inv_scale: np.ndarray,
                  problem: str, tangent_failed: set) -> tuple[np.ndarray, np.ndarray]:
-    """Predicted [z; λ] at the targets (ti, tj) from the candidates (ci, cj) (claim direction ``ck``), vectorised.
+    """Predicted [z; λ] at the targets (ti, tj) from the candidates (ci, cj) (claim direction ``ck``): the
+    compiled :func:`~cpr_sim.energy.kernels.flood.hermite_predictions` (the rows of :func:`predictions_numpy`),
+    after computing the tangents it found missing (a resumed flood's, the seed's)."""
+    from ..energy.kernels.flood import hermite_predictions
+
+    d = model.layout.d
+    ci, cj, ck, ti, tj = (np.ascontiguousarray(x, dtype=np.int64) for x in (ci, cj, ck, ti, tj))
+    args = (state.z, state.lam, state.tangent, state.arrays["solved"], state.grid.axis0, state.grid.axis1,
+            ci, cj, ck, ti, tj, float(limit), np.ascontiguousarray(inv_scale, dtype=np.float64), int(d.start),
+            int(d.stop), int(model.n_motors))
+    pred_z, pred_lam, missing = hermite_predictions(*args)
+    if missing.any():
+        n0, n1 = state.grid.shape
+        nb = np.asarray(NEIGHBOURS)
+        mi, mj, mk = ci[missing], cj[missing], ck[missing]
+        bi, bj = mi - nb[mk, 0], mj - nb[mk, 1]
+        inside = (bi >= 0) & (bi < n0) & (bj >= 0) & (bj < n1)
+        bi, bj = bi[inside], bj[inside]
+        back = state.arrays["solved"][bi, bj]
+        if _ensure_tangents(model, state, problem, np.r_[mi, bi[back]], np.r_[mj, bj[back]], tangent_failed):
+            pred_z, pred_lam, _ = hermite_predictions(*args)
+    return pred_z, pred_lam
+
+
+def predictions_numpy(model: CprModel, state: FloodState, ci, cj, ck, ti, tj, limit: float, inv_scale: np.ndarray,
+                      problem: str, tangent_failed: set) -> tuple[np.ndarray, np.ndarray]:
+    """Predicted [z; λ] at the targets (ti, tj) from the candidates (ci, cj) (claim direction ``ck``), vectorised
+    with numpy: the twin the tests compare :func:`~cpr_sim.energy.kernels.flood.hermite_predictions` with.
 
     With the line coordinate s (the candidate at 0, the target at h, the node behind at −h_b) and the
     tangents T along the line: the cubic Hermite extrapolation from the candidate and the node behind it

@@ -39,18 +39,16 @@ def _every(row_ok: np.ndarray, counts: np.ndarray) -> np.ndarray:
 
 def _same_rows(a: _Tasks, ta: np.ndarray, b: _Tasks, tb: np.ndarray) -> np.ndarray:
     """For each pair k: is target ``ta[k]`` of ``a`` bitwise the same task as target ``tb[k]`` of ``b`` (point,
-    candidates in order, their states, predictors and negative-eigenvalue counts)?"""
-    na, nb = a.start[ta + 1] - a.start[ta], b.start[tb + 1] - b.start[tb]
-    ok = (na == nb) & np.all(_bits(a.points[ta]) == _bits(b.points[tb]), axis=1)
-    idx = np.flatnonzero(ok)
-    if idx.size == 0:
-        return ok
-    ca, cb = _ranges(a.start[ta[idx]], a.start[ta[idx] + 1]), _ranges(b.start[tb[idx]], b.start[tb[idx] + 1])
-    row = a.cand_n_neg[ca] == b.cand_n_neg[cb]
-    for f in ("cand_points", "cand_z", "cand_lam", "pred_z", "pred_lam"):
-        row &= np.all(_bits(getattr(a, f)[ca]) == _bits(getattr(b, f)[cb]), axis=1)
-    ok[idx] = _every(row, na[idx])
-    return ok
+    candidates in order, their states, predictors and negative-eigenvalue counts)?
+    (:func:`~cpr_sim.energy.kernels.flood.same_task_rows`)"""
+    from ..energy.kernels.flood import same_task_rows
+
+    def fields(t: _Tasks, rows: np.ndarray) -> tuple:
+        return (np.ascontiguousarray(t.start, dtype=np.int64),
+                *(_bits(x) for x in (t.points, t.cand_points, t.cand_z, t.cand_lam, t.pred_z, t.pred_lam)),
+                np.ascontiguousarray(t.cand_n_neg, dtype=np.int64), np.ascontiguousarray(rows, dtype=np.int64))
+
+    return same_task_rows(*fields(a, ta), *fields(b, tb))
 
 
 def _limits_agree(res: _Results, start: np.ndarray, rows: np.ndarray, used: float, limit: float) -> np.ndarray:

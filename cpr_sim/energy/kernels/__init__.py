@@ -4,6 +4,7 @@
 * :mod:`.assembly` — one leg's and the platform's energy / constraint contributions;
 * :mod:`.newton` — the whole FGSP/IGSP Newton iteration in one call;
 * :mod:`.stability` — the per-node linearisation of the maps (:func:`cpr_sim.energy.stability.measures`);
+* :mod:`.flood` — the flood's per-chunk array work (Hermite predictions, comparing tasks);
 * :mod:`.node` — one flood node (Newton, tangent, measures) in one call (:func:`cpr_sim.energy.stability.measured_newton`);
 * :mod:`.cache` — where numba caches them (outside the package tree), keeping that cache consistent
   across kernels that compile each other in, and the one-line notice when they must compile.
@@ -15,5 +16,5 @@ Importing this package imports every kernel module while the cache directory is 
 from .cache import install_compile_notice, kernel_cache_dir
 
 with kernel_cache_dir():
-    from . import assembly, newton, node, planar, spatial, stability  # noqa: F401
+    from . import assembly, flood, newton, node, planar, spatial, stability  # noqa: F401
 install_compile_notice()   # one line on stderr if a kernel must be compiled (a cache miss)

@@ -43,7 +43,7 @@ _SOURCES = (_HERE.parent / "basis.py", _HERE / "planar.py", _HERE / "spatial.py"
             _HERE / "newton.py", _HERE / "stability.py", _HERE / "node.py")
 _DEPENDENT = ("assembly", "newton", "node")
 #: Kernel modules with cached functions; every one must have an index for the cache to be warm.
-_CACHED = ("planar", "spatial", "assembly", "newton", "stability", "node")
+_CACHED = ("planar", "spatial", "assembly", "newton", "stability", "node", "flood")
 _NOTICED = False
 
 
@@ -161,12 +161,14 @@ _LISTENER = None
 
 
 def compile_kernels() -> None:
-    """Compile (or load) every cached kernel: the planar and spatial statics, stability and flood measures."""
+    """Compile (or load) every cached kernel: the planar and spatial statics, stability and flood measures, the
+    flood's predictions and task comparison."""
     import numpy as np
 
     from ...params import load_robot
     from .. import build_model, solve_fgsp
     from ..stability import analyse, measures
+    from .flood import compile_flood_kernels
 
     robot = load_robot()
     for variant in ("planar", "spatial"):
@@ -174,6 +176,7 @@ def compile_kernels() -> None:
         eq = solve_fgsp(model, np.radians([-40.0, -140.0]))
         analyse(eq)
         measures(eq)
+    compile_flood_kernels()
 
 
 def main() -> None:
