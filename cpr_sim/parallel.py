@@ -356,6 +356,12 @@ class WorkerPool:
             self._warming = []
         return not self._warming
 
+    def pids(self) -> list[int]:
+        """The process ids of the local worker processes running now ([] on a Dask cluster or in this process)."""
+        if self._local is None:
+            return []
+        return [p.pid for p in list((self._local._processes or {}).values()) if p.is_alive()]
+
     def _ran_a_task(self) -> bool:
         """Has a worker process of this pool finished a task (its start-up one)?"""
         if not self._started:

@@ -88,9 +88,13 @@ def test_shared_objects_reach_every_worker_and_close_leaves_no_process():
     ref = p.share(np.arange(10.0))
     assert p.map(_read_shared, [(ref, k) for k in range(10)], star=True) == [float(k) for k in range(10)]
     assert p.ready()
-    procs = list(p._local._processes.values())
+    pids = p.pids()
+    assert len(pids) == 2
     p.close()
-    assert all(not q.is_alive() for q in procs)
+    assert p.pids() == []
+    for pid in pids:            # reaped: no such process any more
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)
 
 
 def test_workers_that_cannot_start_say_why_in_one_line(tmp_path):

@@ -53,6 +53,9 @@ class _Tasks(NamedTuple):
     pred_lam: np.ndarray        # (C, n_c)
     cand_n_neg: np.ndarray      # (C,) the candidates' numbers of negative H_r eigenvalues
 
+    #: the fields with a row per candidate (the others: a row per target, and ``start``; :func:`_select`)
+    PER_CANDIDATE = ("cand_points", "cand_z", "cand_lam", "pred_z", "pred_lam", "cand_n_neg")
+
 
 class _Results(NamedTuple):
     """What a chunk's targets came to (arrays in target order) and the seconds the chunk took to solve."""
@@ -69,6 +72,9 @@ class _Results(NamedTuple):
     cand_jump: np.ndarray       # (C,) the jump of the candidate's solve compared with the limit, else NaN
     seconds: float
     node_seconds: np.ndarray    # (T,) the time each target took
+
+    #: the fields with a row per candidate (the others: a row per target, and ``seconds``; :func:`_select`)
+    PER_CANDIDATE = ("failed", "pred_jump", "cand_jump")
 
 
 class _Solved(NamedTuple):
@@ -454,12 +460,26 @@ def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.repeat(lo - np.r_[0, np.cumsum(n)[:-1]], n) + np.arange(int(n.sum()))
 
 
+def _select(rec, start: np.ndarray, rows: np.ndarray):
+    """The targets ``rows`` of ``rec`` (a :class:`_Tasks` or :class:`_Results`; ``start``: its candidate
+    offsets), in that order, as a record of their own: per-target arrays by row, per-candidate ones
+    (``PER_CANDIDATE``) by the rows' candidates; a task's ``start`` renumbered, a result's ``seconds`` 0."""
+    lo, hi = start[rows], start[rows + 1]
+    cs = _ranges(lo, hi)
+    out = {}
+    for f in rec._fields:
+        if f == "start":
+            out[f] = np.r_[0, np.cumsum(hi - lo)]
+        elif f == "seconds":
+            out[f] = 0.0
+        else:
+            out[f] = getattr(rec, f)[cs if f in rec.PER_CANDIDATE else rows]
+    return type(rec)(**out)
+
+
 def _subset(tasks: _Tasks, idx: np.ndarray) -> _Tasks:
     """The targets ``idx`` of ``tasks`` (and their candidates), as a :class:`_Tasks` of their own."""
-    lo, hi = tasks.start[idx], tasks.start[idx + 1]
-    sel = _ranges(lo, hi)
-    return _Tasks(tasks.points[idx], np.r_[0, np.cumsum(hi - lo)], tasks.cand_points[sel], tasks.cand_z[sel],
-                  tasks.cand_lam[sel], tasks.pred_z[sel], tasks.pred_lam[sel], tasks.cand_n_neg[sel])
+    return _select(tasks, tasks.start, idx)
 
 
 def _slice(tasks: _Tasks, a: int, b: int) -> _Tasks:

@@ -10,7 +10,7 @@ from ..energy.robot import CprModel
 from ..parallel import WorkerPool
 from .flood_state import _BACK, NEIGHBOURS, FloodState, StopReason
 from .flood_levels import (_Claims, _LevelRules, _Results, _Tasks, _build_tasks, _chunks, _joined, _merge,
-                           _min_parallel, _ranges, _signals_held, _slice, _solve_chunk, _subset)
+                           _min_parallel, _ranges, _select, _signals_held, _slice, _solve_chunk, _subset)
 
 
 # --------------------------------------------------------------------------- #
@@ -60,14 +60,6 @@ def _limits_agree(res: _Results, start: np.ndarray, rows: np.ndarray, used: floa
         bad = (np.isfinite(pj) & ((pj > 2.0 * used) != (pj > 2.0 * limit))) | \
               (np.isfinite(cj) & ((cj > used) != (cj > limit)))
     return _every(~bad, start[rows + 1] - start[rows])
-
-
-def _take(res: _Results, start: np.ndarray, rows: np.ndarray) -> _Results:
-    """The targets ``rows`` of a chunk's results (``start``: the chunk's candidate offsets), in that order."""
-    cs = _ranges(start[rows], start[rows + 1])
-    return _Results(res.used[rows], res.reason[rows], res.failed[cs], res.z[rows], res.lam[rows], res.tangent[rows],
-                    res.values[rows], res.jump[rows], res.pred_jump[cs], res.cand_jump[cs], 0.0,
-                    res.node_seconds[rows])
 
 
 class _Chunk:
@@ -220,7 +212,7 @@ class _Pipeline:
             self.profile["early_used"] += int(agree.sum())
             if agree.any():
                 idx_parts.append(idx[agree])
-                res_parts.append(_take(chunk.results, chunk.tasks.start, rows[agree]))
+                res_parts.append(_select(chunk.results, chunk.tasks.start, rows[agree]))
             again.append(idx[~agree])
         if again:
             sizes += self._send_level(np.concatenate(again))

@@ -474,7 +474,7 @@ def test_a_worker_killed_mid_flood_saves_and_resumes_to_the_same_map(planar):
 
     def kill_a_worker(info):
         if info["chunks"] and not killed:       # a level the pool solved: kill one of its processes now
-            pid = next(iter(pool.executor._processes))
+            pid = pool.pids()[0]
             os.kill(pid, signal.SIGKILL)
             killed.append(pid)
 
