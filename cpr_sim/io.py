@@ -324,10 +324,11 @@ def check_fingerprint(stored: Mapping[str, Any] | None, expected: Mapping[str, A
         if first.startswith("no fingerprint"):
             raise StaleResultError(f"{folder} holds results with {first}; use another --out or --force")
         detail = [d for d in diff if ":" in d]
-        raise StaleResultError(f"{folder} holds results of another {first if what == 'inputs' else what}"
+        head = (detail[0] if detail else diff[0]).split(":")[0]     # the headline names a part it details
+        rest = [d for d in diff if ":" not in d and d != head]
+        raise StaleResultError(f"{folder} holds results of another {head if what == 'inputs' else what}"
                                + (f" ({'; '.join(detail)})" if detail else "")
-                               + (f"; also differs: {', '.join(d for d in diff[1:] if ':' not in d)}"
-                                  if any(":" not in d for d in diff[1:]) else "")
+                               + (f"; also differs: {', '.join(rest)}" if rest else "")
                                + "; use another --out or --force")
 
 

@@ -237,9 +237,24 @@ CASES = [
     ("cli-ramp-via-odd", lambda c: ["ramp", "--engine", "reference", "--from", "-50", "-130", "--to", "90", "-270",
                                     "--via", "1", "--out", str(c.tmp / "r")], 2, "--via takes pairs"),
     ("cli-mujoco-settle-nan", lambda c: ["mujoco-settle", "nan", "0"], 2,
-     "the target motor angles must be two finite motor angles"),
+     "Q1 Q2 must be finite motor angles in degrees, got nan 0"),
     ("cli-solve-inf-exponent", lambda c: ["solve", "--q-a", "1e-3", "-1e400", "--model", "planar"], 2,
-     "--q-a must be finite angles in degrees, got [0.001, -inf]"),
+     "--q-a must be finite motor angles in degrees, got 0.001 -inf"),
+    # angles no motor reaches: refused at once (the continuation from the assembly pose would step for ever)
+    ("cli-solve-beyond-a-turn", lambda c: ["solve", "--q-a", "1e10", "-140", "--model", "planar"], 2,
+     "--q-a must lie within ±360 deg (one turn of the motors), got 1e+10 -140"),
+    ("cli-solve-via-beyond-a-turn", lambda c: ["solve", "--q-a", "-40", "-140", "--via", "400", "0"], 2,
+     "--via must lie within ±360 deg"),
+    ("cli-mujoco-settle-beyond-a-turn", lambda c: ["mujoco-settle", "1e9", "0"], 2, "Q1 Q2 must lie within ±360 deg"),
+    ("cli-exudyn-settle-beyond-a-turn", lambda c: ["exudyn-settle", "-361", "0"], 2, "Q1 Q2 must lie within ±360"),
+    ("cli-zoom-sigma-nan", lambda c: ["workspace", "--space", "js", "--grid", "5", "--zoom-sigma", "nan", "--out",
+                                      str(c.tmp / "w")], 2, "--zoom-sigma must be a finite sigma"),
+    ("cli-zoom-sigma-beyond-a-turn", lambda c: ["workspace", "--space", "js", "--grid", "5", "--zoom-sigma", "400",
+                                                "--out", str(c.tmp / "w")], 2, "within ±360 deg, e.g. -150, got 400"),
+    ("cli-planar-out-of-plane-gravity", lambda c: ["solve", "--q-a", "-40", "-140", "--model", "planar", "--robot",
+                                                   c.robot("gravity_m_per_s2 = [0.0, -9.81, 0.0]",
+                                                           "gravity_m_per_s2 = [0.0, 0.0, -9.81]")],
+     2, "has an out-of-plane (z) component, which the planar model cannot take; use the spatial model"),
     ("cli-solve-ee-nan", lambda c: ["solve", "--ee", "nan", "0", "--model", "planar"], 2,
      "--ee must be finite coordinates in metres, got [nan, 0.0]"),
     ("cli-report-not-validation", lambda c: ["report", str(c.tmp)], 2, "is not a validation folder"),
@@ -275,7 +290,12 @@ CASES = [
     ("map-other-modes", lambda c: WS + ["--modes", "4", "--out", c.mapcopy()], 2,
      "holds results of another number of modes (number of modes: modes = 6 there, modes = 4 now)"),
     ("map-other-seed", lambda c: WS + ["--seed", "0", "-0.3", "--out", c.mapcopy()], 2,
-     "holds results of another seed"),
+     "holds results of another seed (seed: seed = (0.0000, -0.4500) m there, seed = (0.0000, -0.3000) m now)"),
+    # two inputs changed: the headline names the one it details, the other follows
+    ("map-other-seed-and-robot", lambda c: WS + ["--seed", "0", "-0.3", "--out", c.mapcopy(), "--robot",
+                                                 c.robot("connecting_constraints = 8", "connecting_constraints = 50")],
+     2, "n_b = 50, torsion with_rod_torsion) now; seed: seed = (0.0000, -0.4500) m there, seed = (0.0000, -0.3000) m "
+        "now); use another --out or --force"),
     ("map-other-variant", lambda c: ["workspace", "--space", "ws", "--model", "spatial", "--grid", "9",
                                      "--workers", "1", "--quiet", "--no-plot", "--out", c.mapcopy()], 2,
      "holds results of another"),
@@ -373,3 +393,52 @@ def test_bad_input(case_id, setup, status, text, tmp_path, small_map, capsys):
     assert "Traceback" not in err
     assert len(lines) == 1, err
     assert text in lines[0], lines[0]
+
+
+def test_fgsp_beyond_a_turn_is_bad_input_at_once():
+    """The API: q_a beyond one turn returns BAD_INPUT without solving (the continuation would never end)."""
+    import time
+
+    from cpr_sim.energy import build_model, solve_fgsp
+    from cpr_sim.energy.statics import Status
+
+    model = build_model(load_robot(), variant="planar")
+    t0 = time.perf_counter()
+    eq = solve_fgsp(model, [1e10, -2.0])
+    assert eq.status == Status.BAD_INPUT and not eq.success and time.perf_counter() - t0 < 5.0
+    assert "within ±360 deg (one turn)" in eq.message and "\n" not in eq.message
+    assert solve_fgsp(model, np.radians([-359.0, -140.0])).status != Status.BAD_INPUT
+
+
+def test_an_interrupt_wrapped_by_a_compiled_kernel_stops_in_one_line(monkeypatch, capsys):
+    """SIGTERM arriving while a numba kernel calls back into Python surfaces as a SystemError chained to the
+    interrupt: still the one-line stop (no traceback); a command without --out promises no saved results."""
+    import cpr_sim.cli as cli
+    import cpr_sim.cli.energy_cmds as E
+
+    def wrapped(args):
+        try:
+            raise cli._Terminated()
+        except KeyboardInterrupt as exc:
+            raise SystemError("CPUDispatcher(<function newton_kernel>) returned a result with an exception set") \
+                from exc
+
+    monkeypatch.setattr(E, "_solve", wrapped)
+    assert main(["solve", "--q-a", "-40", "-140"]) == 143
+    assert capsys.readouterr().err.strip() == "cpr-sim solve: terminated"
+
+    def broken(args):
+        raise SystemError("a real bug")
+
+    monkeypatch.setattr(E, "_solve", broken)
+    with pytest.raises(SystemError, match="a real bug"):
+        main(["solve", "--q-a", "-40", "-140"])
+
+
+def test_the_default_seed_given_explicitly_reuses_the_map(small_map, tmp_path, capsys):
+    """The inputs are the same: the saved map is reused, not refused as "another seed"."""
+    out = tmp_path / "m"
+    shutil.copytree(small_map, out)
+    before = (out / "flood.npz").stat().st_mtime_ns
+    assert main(WS + ["--seed", "0", "-0.45", "--out", str(out)]) == 0, capsys.readouterr().err
+    assert (out / "flood.npz").stat().st_mtime_ns == before

@@ -71,6 +71,11 @@ def test_fingerprint_names_what_differs():
         check_fingerprint(a, c, "D")
     with pytest.raises(StaleResultError, match="no fingerprint"):
         check_fingerprint(None, a, "D")
+    # a robot edited in place (same label: no detail) and another seed: the headline names the part it details
+    d = fingerprint(robot=r.replace({"end_effector.mass_kg": 0.4}), variant="planar", modes=4, seed=[0.0, -0.3])
+    with pytest.raises(StaleResultError, match=r"^D holds results of another seed \(seed: seed = \[0.0, -0.45\] there, "
+                                               r"seed = \[0.0, -0.3\] now\); also differs: robot parameters; use"):
+        check_fingerprint(a, d, "D")
 
 
 def test_results_of_other_code_are_stale(monkeypatch):

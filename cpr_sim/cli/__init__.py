@@ -151,14 +151,37 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"cpr-sim {args.command}: error: {_first_line(_os_message(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
-        what = "terminated" if isinstance(exc, _Terminated) else "interrupted"
-        print(f"cpr-sim {args.command}: {what}; results saved so far are kept (rerun the same command to resume)",
-              file=sys.stderr)
-        return 143 if isinstance(exc, _Terminated) else 130
+        return _stopped(args, exc)
+    except SystemError as exc:
+        # a signal that arrived inside a compiled kernel's call back into Python: numba wraps the interrupt
+        stop = _interrupt_in(exc)
+        if stop is None:
+            raise
+        return _stopped(args, stop)
     finally:
         logger.removeHandler(handler)
         if old_term is not None:
             signal.signal(signal.SIGTERM, old_term)
+
+
+def _interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
+    """The interrupt (Ctrl-C or SIGTERM) that ``exc`` was raised from, if any (its cause or context chain)."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
+def _stopped(args: argparse.Namespace, exc: KeyboardInterrupt) -> int:
+    """One line for a command stopped by Ctrl-C (130) or SIGTERM (143)."""
+    what = "terminated" if isinstance(exc, _Terminated) else "interrupted"
+    if getattr(args, "out", None) is not None:         # the commands that write results as they go
+        what += "; results saved so far are kept (rerun the same command to resume)"
+    print(f"cpr-sim {args.command}: {what}", file=sys.stderr)
+    return 143 if isinstance(exc, _Terminated) else 130
 
 
 def _first_line(exc: object) -> str:

@@ -42,6 +42,32 @@ def add_via_argument(p: argparse.ArgumentParser, target: str = "the target") -> 
     p.add_argument("--via", nargs="+", default=None, metavar="DEG", help=VIA_HELP.format(target=target))
 
 
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """``--help`` with each option's default appended once: not where its text already says its default, not for
+    flags and options without one (None)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if ("default" in text or not action.option_strings or action.default in (None, False, argparse.SUPPRESS)
+                or isinstance(action, argparse._HelpAction)):
+            return text
+        return text + " (default: %(default)s)"
+
+
+def motor_angles_rad(values: Sequence[float], option: str) -> tuple[float, ...]:
+    """The motor angles (degrees) given with ``option`` in radians, or a one-line ValueError: finite, within
+    ±1 turn (:data:`~cpr_sim.energy.statics.MOTOR_RANGE_DEG`; beyond it no engine can get there)."""
+    from ..energy.statics import MOTOR_RANGE_DEG
+
+    deg = [float(v) for v in values]
+    if not all(math.isfinite(v) for v in deg):
+        raise ValueError(f"{option} must be finite motor angles in degrees, got {' '.join(map(str, values))}")
+    if max(abs(v) for v in deg) > MOTOR_RANGE_DEG:
+        raise ValueError(f"{option} must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn of the motors), got "
+                         f"{' '.join(f'{v:g}' for v in deg)}")
+    return tuple(math.radians(v) for v in deg)
+
+
 def waypoints_from_degrees(values: Sequence[str | float] | None) -> list[tuple[float, float]] | None:
     """``--via`` values -> waypoints in radians: None (not given: the default approach), ``[]`` for
     ``straight``, else pairs of motor angles in degrees."""
@@ -57,7 +83,8 @@ def waypoints_from_degrees(values: Sequence[str | float] | None) -> list[tuple[f
     if len(deg) % 2 or not all(math.isfinite(v) for v in deg):
         raise ValueError("--via takes pairs of finite motor angles in degrees: --via Q1 Q2 [Q1 Q2 ...] "
                          "(or 'straight')")
-    return [(math.radians(deg[i]), math.radians(deg[i + 1])) for i in range(0, len(deg), 2)]
+    rad = motor_angles_rad(deg, "--via")
+    return [(rad[i], rad[i + 1]) for i in range(0, len(rad), 2)]
 
 
 # (flag, settings field, type, metavar, help): one command-line option per engine setting; the default

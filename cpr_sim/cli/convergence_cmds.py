@@ -7,6 +7,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from .common import HelpFormatter
+
 __all__ = ["register"]
 
 #: the study's quantities (kept here so that --help needs no import of the models)
@@ -27,7 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             "level is cached in --out/tasks as it finishes: rerunning resumes (the cache is keyed by the robot, "
             "the task and the code: a level measured by other code is measured again). The validation's error "
             "budget reads convergence.json (cpr-sim report DIR --convergence OUT)."),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        formatter_class=HelpFormatter)
     p.add_argument("--out", type=Path, default=Path("out/convergence"), help="output folder (also the cache)")
     p.add_argument("--quick", action="store_true",
                    help="reference N_f 2..10 on all quantities, MuJoCo nodes 2-3 and Exudyn elements 2-4 on the "

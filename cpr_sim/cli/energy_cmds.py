@@ -8,8 +8,8 @@ import math
 import sys
 from pathlib import Path
 
-from .common import add_figure_format_argument, add_robot_argument, add_via_argument, robot_from_args, \
-    waypoints_from_degrees
+from .common import (HelpFormatter, add_figure_format_argument, add_robot_argument, add_via_argument,
+                     motor_angles_rad, robot_from_args, waypoints_from_degrees)
 from . import CliError
 
 #: the one-line meaning of the printed singularity measures (cpr_sim.energy.stability)
@@ -31,7 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             "the approach path MuJoCo and Exudyn take too (or --via), so that all three land on the same "
             "equilibrium branch; a target past a fold on that path is reported as such."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--q-a", nargs=2, type=float, metavar=("DEG1", "DEG2"),
@@ -55,7 +55,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description=("Single-rod cantilevers against the elastica and the robot along a symmetric opening of the "
                      "clamps (planar vs spatial stability: the TL instability only the spatial model sees). "
                      "Writes figures and summary.json to --out."),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     add_robot_argument(d)
     d.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
@@ -77,10 +77,7 @@ def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=No
         raise CliError(f"--modes must be >= 1, got {modes}")
     m = build_model(robot, variant=model, modes=modes, outer_legs=outer_legs)
     if q_a_deg is not None:
-        q = [float(v) for v in q_a_deg]
-        if not all(math.isfinite(v) for v in q):
-            raise CliError(f"--q-a must be finite angles in degrees, got {q_a_deg}")
-        eq = solve_fgsp(m, np.radians(q), waypoints=via)
+        eq = solve_fgsp(m, np.array(motor_angles_rad(q_a_deg, "--q-a")), waypoints=via)
     else:
         if via is not None:
             raise CliError("--via sets the FGSP's approach path (--q-a); the IGSP (--ee) follows the straight EE line")

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ..exudyn.settings import ExudynSettings
 from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
-                     settings_from_args, waypoints_from_degrees)
+                     motor_angles_rad, settings_from_args, waypoints_from_degrees)
 
 _SETTINGS: list[SettingSpec] = [
     ("--elements-per-segment", "elements_per_segment", int, "N", "beam elements between consecutive spacers/clamps"),
@@ -42,7 +42,7 @@ def _export(args: argparse.Namespace) -> int:
 
 def _settle(args: argparse.Namespace) -> int:
     from ..exudyn import settle
-    q = tuple(math.radians(v) for v in args.q_deg)
+    q = motor_angles_rad(args.q_deg, "Q1 Q2")
     st = settle(robot_from_args(args), q, approach=waypoints_from_degrees(args.via), settings=_settings(args))
     print(json.dumps(st.to_dict(), indent=2))
     return 0 if st.converged else 1

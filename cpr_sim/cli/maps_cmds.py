@@ -62,18 +62,22 @@ def register(subparsers) -> None:
         description=("One WS flood of the spatial model per n_b, in parallel processes (default) or on a Dask "
                      "cluster (--scheduler tcp://host:port). Members already in --out are reused; writes "
                      "sweep.json and sweep.png."))
-    s.add_argument("--nb", type=int, nargs="+", default=[8, 16, 24, 32, 50, 64], metavar="N_B")
+    s.add_argument("--nb", type=int, nargs="+", default=[8, 16, 24, 32, 50, 64], metavar="N_B",
+                   help="the numbers of connecting constraints (spacers) to map, one WS flood each "
+                        "(default 8 16 24 32 50 64)")
     s.add_argument("--grid", type=int, default=41, metavar="N", help="WS grid N x N (default 41)")
-    s.add_argument("--model", choices=("planar", "spatial"), default="spatial")
+    s.add_argument("--model", choices=("planar", "spatial"), default="spatial",
+                   help="reference model variant (default spatial: the TL buckling the sweep is about)")
     s.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     s.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786")
     s.add_argument("--scheduler-timeout", type=float, default=10.0, metavar="S",
                    help="give up connecting to --scheduler after S seconds, before any work (default 10)")
     s.add_argument("--modes", type=int, default=None, help="assumed modes per strain component (default: robot file)")
-    s.add_argument("--out", type=Path, required=True, metavar="DIR")
-    s.add_argument("--no-plot", action="store_true")
+    s.add_argument("--out", type=Path, required=True, metavar="DIR",
+                   help="output folder: a member folder per n_b, sweep.json and sweep.png")
+    s.add_argument("--no-plot", action="store_true", help="skip sweep.png")
     add_figure_format_argument(s)
-    s.add_argument("--quiet", action="store_true")
+    s.add_argument("--quiet", action="store_true", help="no progress bars")
     s.add_argument("--force", action="store_true", help="recompute members of other inputs instead of refusing")
     add_robot_argument(s)
     s.set_defaults(func=_sweep)
@@ -116,6 +120,9 @@ def _workspace(args: argparse.Namespace) -> int:
         raise FloodError("--space js|ws is required (or --redraw MAP_DIR...)")
     if args.zoom_sigma is not None and args.space != "js":
         raise FloodError("--zoom-sigma magnifies the T2a fold of the JS map: use it with --space js")
+    if args.zoom_sigma is not None and not (math.isfinite(args.zoom_sigma) and abs(args.zoom_sigma) <= 360.0):
+        raise FloodError(f"--zoom-sigma must be a finite sigma = (q_a1 + q_a2)/2 within ±360 deg, e.g. -150, "
+                         f"got {args.zoom_sigma:g}")
     if args.grid < 2:
         raise FloodError(f"--grid must be at least 2 (nodes per axis), got {args.grid}")
     if args.workers is not None and args.workers < 1:

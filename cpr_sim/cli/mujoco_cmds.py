@@ -13,8 +13,8 @@ import math
 from pathlib import Path
 
 from ..mujoco.settings import MujocoSettings
-from .common import (SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments, robot_from_args,
-                     add_via_argument, settings_from_args, waypoints_from_degrees)
+from .common import (HelpFormatter, SettingSpec, add_robot_argument, add_settings_arguments, add_settle_arguments,
+                     add_via_argument, motor_angles_rad, robot_from_args, settings_from_args, waypoints_from_degrees)
 
 __all__ = ["register"]
 
@@ -151,7 +151,7 @@ def _render(args: argparse.Namespace) -> int:
 def _settle(args: argparse.Namespace) -> int:
     from ..mujoco import settle
 
-    st = settle(robot_from_args(args), tuple(math.radians(q) for q in args.q_deg),
+    st = settle(robot_from_args(args), motor_angles_rad(args.q_deg, "Q1 Q2"),
                 approach=waypoints_from_degrees(args.via), settings=_settings(args))
     print(json.dumps(st.to_dict(), indent=2))
     return 0 if st.converged else 1
@@ -185,7 +185,7 @@ def register(subparsers) -> None:
                                           "predicted T2a/TL curves and the moving operating point, over the "
                                           "lowest stability eigenvalue (or the EE's out-of-plane displacement "
                                           "where the engine has none) against the motor angle.",
-                              formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                              formatter_class=HelpFormatter)
     add_robot_argument(p)
     p.add_argument("--history", type=Path, default=None, metavar="FILE",
                    help="render this saved history (.npz from `ramp --engine ENGINE --out DIR` or --save-history) "
@@ -207,7 +207,7 @@ def register(subparsers) -> None:
     p.add_argument("--width", type=int, default=None,
                    help="frame width in pixels (default 960, 1440 with --composite; rounded down to a multiple of 8)")
     p.add_argument("--height", type=int, default=540, help="frame height in pixels")
-    p.add_argument("--fps", type=int, default=30)
+    p.add_argument("--fps", type=int, default=30, help="frames per second of the MP4")
     p.add_argument("--playback", type=float, default=4.0, help="video speed / real time away from events")
     p.add_argument("--event-seconds", type=float, default=6.0, metavar="S",
                    help="video seconds each event window takes (slow motion); 0: no slow motion")

@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 from . import CliError
-from .common import (add_figure_format_argument, add_robot_argument, add_via_argument, robot_from_args,
+from .common import (HelpFormatter, add_figure_format_argument, add_robot_argument, add_via_argument, robot_from_args,
                      waypoints_from_degrees)
 
 __all__ = ["register", "ENGINES"]
@@ -28,11 +28,14 @@ def register(sub: argparse._SubParsersAction) -> None:
             "pose (-90, -90) deg and reaches --from along the same path (the default approach, or --via). Writes history.npz/.csv, "
             "events.json and history.png to --out."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
-    p.add_argument("--engine", choices=ENGINES, default="reference")
-    p.add_argument("--from", dest="from_deg", nargs=2, type=float, required=True, metavar=("DEG1", "DEG2"))
-    p.add_argument("--to", dest="to_deg", nargs=2, type=float, required=True, metavar=("DEG1", "DEG2"))
+    p.add_argument("--engine", choices=ENGINES, default="reference",
+                   help="the model that runs the ramp: the reference (quasi-static), MuJoCo or Exudyn")
+    p.add_argument("--from", dest="from_deg", nargs=2, type=float, required=True, metavar=("DEG1", "DEG2"),
+                   help="motor angles (deg) where the ramp starts (reached from the hanging pose first, see --via)")
+    p.add_argument("--to", dest="to_deg", nargs=2, type=float, required=True, metavar=("DEG1", "DEG2"),
+                   help="motor angles (deg) where it ends, along the straight joint-space line")
     p.add_argument("--rate", type=float, default=2.0, metavar="DEG_PER_S",
                    help="speed of the faster motor (dynamic engines)")
     p.add_argument("--steps", type=int, default=100, help="static increments (reference, Exudyn)")

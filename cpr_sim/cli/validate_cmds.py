@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from . import CliError
-from .common import add_figure_format_argument
+from .common import HelpFormatter, add_figure_format_argument
 
 __all__ = ["register"]
 
@@ -27,7 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             "result is cached in --out as it finishes (keyed by the inputs and the code that made it): rerunning "
             "resumes and recomputes nothing finished."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--case", default="quick", help="case name in validation/ (quick, full) or a path to a case .toml")
     p.add_argument("--out", type=Path, default=Path("out/validation"), help="output folder (also the cache)")
@@ -54,7 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             "that the target lies past a fold on that path. Writes branches.json, branches.csv and branches.png "
             "to --out; exit 1 if a configuration disagrees."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     from .common import add_robot_argument
 
@@ -69,7 +69,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     b.add_argument("--quiet", action="store_true", help="no progress")
     b.set_defaults(func=_branches)
     r = sub.add_parser("report", help="rebuild summary.json and the report of a validation folder from its cache",
-                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                       description="Rebuild summary.json, report.html and report.md of a folder written by cpr-sim "
+                                   "validate from its task files, without computing anything: refused, in one line, "
+                                   "if a task file is truncated or the run is not finished (cpr-sim validate on the "
+                                   "same folder finishes it).",
+                       formatter_class=HelpFormatter)
     r.add_argument("out", type=Path, metavar="DIR", help="a folder written by cpr-sim validate")
     _add_convergence_argument(r)
     add_figure_format_argument(r)
@@ -138,6 +142,14 @@ def _write_report(out: Path, command: str | None, figure_formats=(), convergence
                              convergence=convergence).values())
 
 
+def _this_command() -> str | None:
+    """This process's ``cpr-sim`` command line (None when cpr_sim was not started as the command, e.g. in tests)."""
+    if not sys.argv or not sys.argv[0].endswith(("cpr-sim", "__main__.py")):
+        return None
+    start = "cpr-sim" if sys.argv[0].endswith("cpr-sim") else "python -m cpr_sim"
+    return " ".join([start, *(shlex.quote(a) for a in sys.argv[1:])])
+
+
 def _validate(args: argparse.Namespace) -> int:
     from ..validation.cases import load_case
     from ..validation.runner import run_validation
@@ -147,7 +159,7 @@ def _validate(args: argparse.Namespace) -> int:
     case = load_case(args.case)  # unknown case / bad robot file: one-line error before any work
     check_writable_dir(args.out)
     _check_convergence(args.convergence)
-    command = "cpr-sim " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("cpr-sim") else None
+    command = _this_command()
     try:
         summary = run_validation(case, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet,
                                  command=command, force=args.force, scheduler_timeout_s=args.scheduler_timeout)
@@ -185,13 +197,27 @@ def _report(args: argparse.Namespace) -> int:
     except ValueError as exc:
         print(f"cpr-sim report: note: {exc}; the summary is rebuilt from the results alone", file=sys.stderr)
         case = None
+    from ..validation.runner import unfinished_tasks, validation_fingerprint
+
+    same_run = case is not None and (manifest.get("fingerprint") or {}).get("digest") == \
+        validation_fingerprint(case)["digest"]
+    if case is not None and not same_run:
+        print("cpr-sim report: note: the run was made by another cpr_sim version or from other inputs; whether "
+              "every one of its tasks finished is not checked", file=sys.stderr)
+    if same_run:    # an interrupted run: its missing results would shrink the goals, not fail them
+        n_tasks, missing = unfinished_tasks(case, args.out)
+        if missing:
+            what = (f"{len(missing)} of its {n_tasks} tasks have no result (e.g. {missing[0]})" if n_tasks
+                    else "its reference curves were not traced")
+            raise CliError(f"{args.out}: the validation run is not finished: {what}; finish it with cpr-sim "
+                           f"validate --case {ref} --out {args.out} (it keeps the results it has)")
     summary = summarize(args.out, case).to_json()
     old = args.out / "summary.json"
     if old.is_file():
         summary["wall_time_s_this_run"] = read_json(old).get("wall_time_s_this_run")
     write_json(old, summary)
     _print_summary(summary)
-    for p in _write_report(args.out, manifest.get("command"), args.figure_formats, args.convergence):
+    for p in _write_report(args.out, _this_command(), args.figure_formats, args.convergence):
         print(f"wrote {p}")
     return 0
 

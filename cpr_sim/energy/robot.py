@@ -30,7 +30,7 @@ from functools import cached_property
 import numpy as np
 
 from ..chains import leg_stiffnesses, outer_tip_mass_kg, spacer_arclengths
-from ..params import RobotParams, require_coaxial
+from ..params import ParameterError, RobotParams, require_coaxial
 from .rod import Rod
 
 __all__ = ["Leg", "Platform", "CprModel", "Layout", "Scales", "build_model", "model_with_stiffness", "JOINT_TYPES"]
@@ -364,6 +364,10 @@ def build_model(robot: RobotParams, *, variant: str = "spatial", modes: int | No
         raise ValueError(f"variant must be 'planar' or 'spatial', got {variant!r}")
     require_coaxial(robot)
     planar = variant == "planar"
+    if planar and robot.model.gravity_m_per_s2[2] != 0.0:
+        raise ParameterError(f"{robot.path}: [model] gravity_m_per_s2 = {list(robot.model.gravity_m_per_s2)} has an "
+                         "out-of-plane (z) component, which the planar model cannot take; use the spatial model "
+                         "(--model spatial) or gravity in the x-y plane")
     nf = check_modes(robot.model.modes_per_strain if modes is None else modes)
     outer = robot.model.outer_legs if outer_legs is None else outer_legs
     if outer not in ("lumped", "separate"):

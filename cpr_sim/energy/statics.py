@@ -42,6 +42,9 @@ __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp"
            "equilibrium_from_state", "newton", "leg_centerlines", "problem_indices", "state_tangent"]
 
 _IGSP_SEED_OPENING = np.radians([20.0, -20.0])
+#: the motor angles an FGSP takes: within one turn of the assembly pose (the servos' range in the exported
+#: MJCF); beyond it the continuation from the assembly pose would step on for ever (|q| = 1e10 rad)
+MOTOR_RANGE_DEG = 360.0
 
 
 class Status(enum.IntEnum):
@@ -412,9 +415,13 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     """
     q_a, bad = _real_vector(q_a, model.n_motors)
     if bad:
+        bad = f"q_a must be {model.n_motors} finite real motor angles (rad), got {bad}"
+    elif np.max(np.abs(q_a)) > math.radians(MOTOR_RANGE_DEG):
+        bad = (f"q_a must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn), got {_fmt_values(np.degrees(q_a))} deg; "
+               "the motor angles are in radians")
+    if bad:
         z = np.zeros(model.layout.n_z)
-        return _fail(model, z, np.zeros(model.layout.n_constraints), Status.BAD_INPUT,
-                     f"q_a must be {model.n_motors} finite real motor angles (rad), got {bad}", 0, [], "fgsp",
+        return _fail(model, z, np.zeros(model.layout.n_constraints), Status.BAD_INPUT, bad, 0, [], "fgsp",
                      settings)
     first_step = 1.0
     if initial is not None:

@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .flood import FloodError, FloodSettings, FloodState, Grid, flood, flood_pool, mark_seams, seed_equilibrium
+from .flood import (FloodError, FloodSettings, FloodState, Grid, default_seed, flood, flood_pool, mark_seams,
+                    seed_equilibrium)
 from ..energy.robot import CprModel
 from ..energy.stability import SINGULARITY_MEASURES
 from .files import (CURVES_FILE, FLOOD_FILE, SUMMARY_FILE, library_versions, load_curves, load_flood,
@@ -88,12 +89,11 @@ def map_fingerprint(model: CprModel, grid: Grid, seed, settings: FloodSettings,
     from dataclasses import replace as dc_replace
 
     s = dc_replace(settings, progress=False, save_every=1)    # how often it saves does not change the map
-    if seed is None:
-        seed_part = "default"
-    elif hasattr(seed, "z"):                       # an Equilibrium picks the branch
+    if hasattr(seed, "z"):                         # an Equilibrium picks the branch
         seed_part = {"equilibrium_z": np.asarray(seed.z, float).tolist()}
-    else:
-        seed_part = [float(v) for v in np.ravel(np.asarray(seed, float))]
+    else:   # a point (the default one is the same input whether it is given or not), in the user's units
+        p = np.ravel(np.asarray(default_seed(grid.space) if seed is None else seed, float))
+        seed_part = grid._fmt(p) if p.size == 2 else [float(v) for v in p]
     return fingerprint(robot=model.params, grid=grid, variant=model.variant, modes=model.legs[0].rod.modes,
                        settings={"flood": s, "boundaries": boundary_settings,
                                  "strain_limit": model.strain_limit,

@@ -46,6 +46,8 @@ def t2a_window(model: CprModel, sigma_deg: float = DEFAULT_SIGMA_DEG, *, half_si
     ``q_deg``). :class:`FloodError` if the model has no T2a fold at that σ
     (e.g. σ = −90°, the hanging direction, where the fold curve ends).
     """
+    if not math.isfinite(sigma_deg):
+        raise FloodError(f"the T2a window needs a finite sigma (deg), got {sigma_deg}")
     if not (half_size_deg > 0 and n >= 5):
         raise FloodError(f"the T2a window needs half_size_deg > 0 and n >= 5, got {half_size_deg}, {n}")
     pts = trace_curves(model.params, model.variant, [float(sigma_deg)], model=model)["T2a"]

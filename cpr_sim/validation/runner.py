@@ -622,6 +622,26 @@ def _curves(case: ValidationCase, out: Path, progress: bool, digest: str) -> Ref
     return ref
 
 
+def unfinished_tasks(case: ValidationCase, out_dir: str | Path) -> tuple[int, list[str]]:
+    """(how many tasks ``case`` has, the files of those without a finished result of its inputs in ``out_dir``),
+    as this code plans them (:func:`plan_tasks`).
+
+    Without the run's reference curves (traced before any task) every task is unfinished: then the count is 0
+    and the list names ``reference/curves.json``. A finished result of other inputs raises
+    :class:`~cpr_sim.io.StaleResultError`."""
+    out = Path(out_dir)
+    digest = validation_fingerprint(case)["digest"]
+    path = out / "reference" / "curves.json"
+    try:
+        data = read_json(path, expect=dict) if path.is_file() else {}
+    except ResultFileError:
+        data = {}
+    if data.get("fingerprint") != digest:
+        return 0, ["reference/curves.json"]
+    tasks = plan_tasks(case, ReferenceCurves.from_json(data))
+    return len(tasks), [t.key for t in tasks if not t.done(out, digest)]
+
+
 def _prepare_folder(case: ValidationCase, out: Path, fp: dict, force: bool) -> None:
     """Refuse a folder of other inputs (or, with ``force``, remove its results); see :mod:`cpr_sim.io`."""
     man = out / "manifest.json"

@@ -160,6 +160,31 @@ def test_report_command_rebuilds_from_cache(tmp_path, tiny_case, fake_tasks, cap
     assert "not a validation folder" in capsys.readouterr().err
 
 
+def test_report_of_an_unfinished_run_says_so_instead_of_shrinking_the_goals(tmp_path, tiny_case, fake_tasks,
+                                                                             capsys):
+    """A task file missing (an interrupted run): the report would count the cases it has; it is refused in one
+    line naming the missing task and how to finish the run. Without the reference curves, the same."""
+    out = tmp_path / "run"
+    runner.run_validation(load_case(tiny_case), out, jobs=1, progress=False)
+    assert runner.unfinished_tasks(load_case(tiny_case), out)[1] == []
+    (out / "cases" / "TL_00_mujoco.json").unlink()
+    capsys.readouterr()
+    assert main(["report", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "not finished" in err and "cases/TL_00_mujoco.json" in err and "validate --case" in err
+    assert main(["validate", "--case", str(tiny_case), "--out", str(out), "--quiet"]) == 0      # finishes it
+    assert main(["report", str(out)]) == 0
+    man = json.loads((out / "manifest.json").read_text())
+    (out / "reference" / "curves.json").unlink()
+    assert main(["report", str(out)]) == 2
+    assert "reference curves were not traced" in capsys.readouterr().err
+    # a run of another cpr_sim version: its tasks may have been planned otherwise, so it is not checked (a note)
+    man["fingerprint"]["digest"] = "another version"
+    (out / "manifest.json").write_text(json.dumps(man))
+    assert main(["report", str(out)]) == 0
+    assert "whether every one of its tasks finished is not checked" in capsys.readouterr().err
+
+
 def test_tasks_run_on_a_dask_cluster(tmp_path, tiny_case, fake_tasks):
     from dask.distributed import LocalCluster
 
