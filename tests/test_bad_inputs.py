@@ -53,6 +53,16 @@ class Ctx:
         p.write_bytes(data)
         return str(p)
 
+    def quick_case(self, old: str, new: str) -> str:
+        """The packaged quick case with ``old`` replaced by ``new`` (its robot named by its packaged name)."""
+        from cpr_sim.data import packaged
+
+        body = packaged("validation", "quick").read_text()
+        assert old in body, old
+        p = self.tmp / "case.toml"
+        p.write_text(body.replace(old, new, 1))
+        return str(p)
+
     def mapcopy(self) -> str:
         d = self.tmp / "map"
         shutil.copytree(self._mapdir, d)
@@ -216,6 +226,22 @@ CASES = [
      "unknown validation case 'nope'"),
     ("cli-case-bad-toml", lambda c: ["validate", "--case", c.file("c.toml", b"name = = 1"), "--out",
                                      str(c.tmp / "v")], 2, "not valid TOML"),
+    # a case file's sections hold only their keys (a misspelt one would leave its setting silently at nothing)
+    ("cli-case-misspelt-key", lambda c: ["validate", "--case", c.quick_case("count = 3", "count = 3\ncuont = 5"),
+                                         "--out", str(c.tmp / "v")], 2,
+     "[t2a] unknown key(s) cuont; expected count, sigma_range_deg"),
+    ("cli-case-thresholds-key", lambda c: ["validate", "--case", c.quick_case("[thresholds]", "[thresholds]\nbogus = 3"),
+                                           "--out", str(c.tmp / "v")], 2, "[thresholds] unknown key(s) bogus"),
+    ("cli-case-angle-text", lambda c: ["validate", "--case", c.quick_case("delta_deg = [40.0, 90.0]",
+                                                                          'delta_deg = ["forty", 90.0]'),
+                                       "--out", str(c.tmp / "v")], 2,
+     "[stable_points] delta_deg must be a list of angles in degrees within [0.5, 179.5], got ['forty', 90.0]"),
+    ("cli-case-angle-nan", lambda c: ["validate", "--case", c.quick_case("delta_deg = [40.0, 90.0]",
+                                                                         "delta_deg = [nan, 90.0]"),
+                                      "--out", str(c.tmp / "v")], 2, "[stable_points] delta_deg must be a list of"),
+    ("cli-case-stiffness-bool", lambda c: ["validate", "--case", c.quick_case("nb = []", "nb = [true]"),
+                                           "--out", str(c.tmp / "v")], 2,
+     "[stiffness] nb must be a list of integers >= 1, got [True]"),
     ("cli-scheduler-malformed", lambda c: ["validate", "--scheduler", "localhost", "--out", str(c.tmp / "v")], 2,
      "--scheduler 'localhost': expected an address like tcp://HOST:PORT"),
     ("cli-scheduler-timeout-negative", lambda c: ["sweep", "--scheduler", "tcp://127.0.0.1:9", "--scheduler-timeout",

@@ -134,10 +134,44 @@ def _num(d, key, where, path, *, positive=True, allow_zero=False):
     return float(v)
 
 
+#: the keys of each section of a case file (a misspelt key would otherwise leave its setting at nothing or a default)
+_SECTION_KEYS = {
+    "reference": ("variant", "torsion_reading", "paper_reading", "curve_step_deg"),
+    "t2a": ("count", "sigma_range_deg", "start_offset_deg", "end_offset_deg", "rate_deg_per_s", "steps_per_deg"),
+    "tl": ("count", "sigma_range_deg", "start_offset_deg", "end_offset_deg", "rate_deg_per_s", "steps_per_deg"),
+    "stable_points": ("sigma_deg", "delta_deg"),
+    "confusion": ("sigma_deg", "margin_deg"),
+    "stiffness": ("nb",),
+    "thresholds": ("out_of_plane_m",),
+}
+
+
+def _section(d: dict, name: str, path: str) -> dict:
+    """Section ``[name]`` of the case (empty if absent): a table holding only its known keys."""
+    s = d.get(name, {})
+    if not isinstance(s, dict):
+        raise CaseError(f"{path}: {name} must be a [{name}] table, got {s!r}")
+    unknown = set(s) - set(_SECTION_KEYS[name])
+    if unknown:
+        raise CaseError(f"{path}: [{name}] unknown key(s) {', '.join(sorted(unknown))}; expected "
+                        f"{', '.join(_SECTION_KEYS[name])}")
+    return s
+
+
+def _angles(d: dict, key: str, where: str, path: str, lo: float, hi: float) -> tuple[float, ...]:
+    """A list of angles in degrees, each a finite number in [lo, hi] (an empty list is allowed)."""
+    v = _need(d, key, where, list, path)
+    if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and lo <= x <= hi
+               for x in v):
+        raise CaseError(f"{path}: {where}{key} must be a list of angles in degrees within [{lo:g}, {hi:g}], "
+                        f"got {v!r}")
+    return tuple(float(x) for x in v)
+
+
 def _curve(d: dict, name: str, path: str) -> CurveSpec:
     if name not in d:
         raise CaseError(f"{path}: missing section [{name}]")
-    s = d[name]
+    s = _section(d, name, path)
     w = f"[{name}] "
     count = _need(s, "count", w, int, path)
     if count < 1:
@@ -248,7 +282,7 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
     bad = [e for e in engines if e not in ENGINES]
     if bad or not engines:
         raise CaseError(f"{path}: engines must be a non-empty subset of {list(ENGINES)}, got {list(engines)}")
-    ref = d.get("reference", {})
+    ref = _section(d, "reference", path)
     variant = _need(ref, "variant", "[reference] ", str, path)
     if variant not in ("planar", "spatial"):
         raise CaseError(f"{path}: [reference] variant must be 'planar' or 'spatial', got {variant!r}")
@@ -260,22 +294,19 @@ def load_case(name_or_path: str | Path) -> ValidationCase:
         if r not in TORSION_READINGS:
             raise CaseError(f"{path}: [reference] {key} must be one of {TORSION_READINGS}, got {r!r}")
         readings.append(r)
-    sp = d.get("stable_points", {})
-    cf = d.get("confusion", {})
-    st = d.get("stiffness", {})
-    th = d.get("thresholds", {})
+    sp, cf, st, th = (_section(d, k, path) for k in ("stable_points", "confusion", "stiffness", "thresholds"))
     video, video_sigmas = _video(d, path)
     nb = tuple(st.get("nb", []))
-    if not all(isinstance(n, int) and n >= 1 for n in nb):
+    if not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in nb):
         raise CaseError(f"{path}: [stiffness] nb must be a list of integers >= 1, got {list(nb)}")
     design = _design(d.get("design_sweep", {}), engines, path)
     return ValidationCase(
         design=design, name=name, robot_path=robot, engines=engines, variant=variant, torsion_reading=readings[0],
         paper_reading=readings[1], curve_step_deg=_num(ref, "curve_step_deg", "[reference] ", path),
         t2a=_curve(d, "t2a", path), tl=_curve(d, "tl", path),
-        stable_sigma_deg=tuple(float(x) for x in _need(sp, "sigma_deg", "[stable_points] ", list, path)),
-        stable_delta_deg=tuple(float(x) for x in _need(sp, "delta_deg", "[stable_points] ", list, path)),
-        confusion_sigma_deg=tuple(float(x) for x in _need(cf, "sigma_deg", "[confusion] ", list, path)),
+        stable_sigma_deg=_angles(sp, "sigma_deg", "[stable_points] ", path, -90.0, 90.0),
+        stable_delta_deg=_angles(sp, "delta_deg", "[stable_points] ", path, 0.5, 179.5),
+        confusion_sigma_deg=_angles(cf, "sigma_deg", "[confusion] ", path, -90.0, 90.0),
         confusion_margin_deg=_num(cf, "margin_deg", "[confusion] ", path),
         stiffness_nb=nb, out_of_plane_threshold_m=_num(th, "out_of_plane_m", "[thresholds] ", path),
         video=video, video_t2a_sigma_deg=video_sigmas[0], video_tl_sigma_deg=video_sigmas[1], source=path,
