@@ -372,7 +372,7 @@ def _from_dict(data: Mapping[str, Any], path: str) -> RobotParams:
             raise fail(f"unknown section [{sec}]; expected one of {', '.join(sorted(known))}")
     robot_sec = data.get("robot")
     if not isinstance(robot_sec, Mapping) or "name" not in robot_sec:
-        raise fail("missing [robot] name; add  [robot]\\nname = \"...\"")
+        raise fail("missing [robot] name; add a [robot] section with name = \"...\"")
     extra = set(robot_sec) - {"name"}
     if extra:
         raise fail(f"unknown key(s) in [robot]: {', '.join(sorted(extra))}")

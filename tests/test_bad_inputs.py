@@ -146,7 +146,8 @@ CASES = [
     ("robot-missing", lambda c: SOLVE + [str(c.tmp / "nope.toml")], 2, "nope.toml: robot file not found"),
     ("robot-binary", lambda c: SOLVE + [c.file("bin.toml", bytes(range(256)))], 2,
      "bin.toml: not a text file (binary content)"),
-    ("robot-empty", lambda c: SOLVE + [c.file("empty.toml", b"")], 2, "empty.toml: missing [robot] name"),
+    ("robot-empty", lambda c: SOLVE + [c.file("empty.toml", b"")], 2,
+     'empty.toml: missing [robot] name; add a [robot] section with name = "..."'),
     ("robot-directory", lambda c: SOLVE + [str(c.tmp)], 2, "robot file not found"),
     ("robot-toml-syntax", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560", "flexible_length_m = = 1")], 2,
      "not valid TOML"),
@@ -277,6 +278,13 @@ CASES = [
                                       str(c.tmp / "w")], 2, "--zoom-sigma must be a finite sigma"),
     ("cli-zoom-sigma-beyond-a-turn", lambda c: ["workspace", "--space", "js", "--grid", "5", "--zoom-sigma", "400",
                                                 "--out", str(c.tmp / "w")], 2, "within ±360 deg, e.g. -150, got 400"),
+    ("cli-workspace-seed-nan", lambda c: ["workspace", "--space", "js", "--grid", "5", "--seed", "nan", "0", "--out",
+                                          str(c.tmp / "w")], 2,
+     "--seed must be two finite numbers (motor angles in deg), got nan 0"),
+    ("cli-calibrate-e0-zero", lambda c: ["calibrate", c.file("cal.csv", b"rod_length_m,tip_force_x_n,tip_force_y_n,"
+                                                                        b"tip_x_m,tip_y_m\n0.3,0,-0.29,0.28,-0.09\n"),
+                                         "--e0-gpa", "0"], 2,
+     "--e0-gpa must be a positive finite Young's modulus in GPa, got 0"),
     ("cli-planar-out-of-plane-gravity", lambda c: ["solve", "--q-a", "-40", "-140", "--model", "planar", "--robot",
                                                    c.robot("gravity_m_per_s2 = [0.0, -9.81, 0.0]",
                                                            "gravity_m_per_s2 = [0.0, 0.0, -9.81]")],
@@ -468,3 +476,18 @@ def test_the_default_seed_given_explicitly_reuses_the_map(small_map, tmp_path, c
     before = (out / "flood.npz").stat().st_mtime_ns
     assert main(WS + ["--seed", "0", "-0.45", "--out", str(out)]) == 0, capsys.readouterr().err
     assert (out / "flood.npz").stat().st_mtime_ns == before
+
+
+def test_output_into_a_closed_pipe_stops_quietly(tmp_path):
+    """`cpr-sim solve --json | head -c 1`: the reader went away; no error line (exit 141, as for SIGPIPE)."""
+    import os
+    import subprocess
+    import sys
+
+    repo = Path(__file__).resolve().parents[1]
+    proc = subprocess.Popen([sys.executable, "-m", "cpr_sim", "solve", "--q-a", "-40", "-140", "--model", "planar",
+                             "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path,
+                            env={**os.environ, "PYTHONPATH": str(repo)})
+    proc.stdout.close()             # before the command writes (it takes a second to import)
+    err = proc.stderr.read().decode()
+    assert proc.wait() == 141 and err == "", err

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import os
 import signal
 import sys
 import threading
@@ -147,6 +148,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         # they carry a message that says what is wrong and what to do.
         print(f"cpr-sim {args.command}: error: {_first_line(exc)}", file=sys.stderr)
         return 2
+    except BrokenPipeError as exc:
+        if _stdout_closed():        # the reader of the output went away (`cpr-sim ... | head`): stop quietly
+            return 141
+        print(f"cpr-sim {args.command}: error: {_first_line(_os_message(exc))}", file=sys.stderr)
+        return 2
     except OSError as exc:
         print(f"cpr-sim {args.command}: error: {_first_line(_os_message(exc))}", file=sys.stderr)
         return 2
@@ -162,6 +168,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         logger.removeHandler(handler)
         if old_term is not None:
             signal.signal(signal.SIGTERM, old_term)
+
+
+def _stdout_closed() -> bool:
+    """Is standard output a pipe nobody reads any more (poll says POLLERR)? Then it is pointed at /dev/null, so
+    that the interpreter's own flush at exit does not fail again."""
+    try:
+        import select
+
+        fd = sys.stdout.fileno()
+        poll = select.poll()
+        poll.register(fd, select.POLLOUT)
+        if not any(ev & select.POLLERR for _, ev in poll.poll(0)):
+            return False
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, fd)
+        return True
+    except (AttributeError, OSError, ValueError):   # no poll (Windows), no file descriptor (captured output)
+        return False
 
 
 def _interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:

@@ -8,8 +8,10 @@ numerical work is :func:`cpr_sim.calibration.calibrate_youngs_modulus`
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
+from . import CliError
 from .common import add_robot_argument
 
 __all__ = ["register", "run_calibrate"]
@@ -77,6 +79,8 @@ def run_calibrate(args: argparse.Namespace) -> int:
             cases = load_bending_tests(f)
     else:
         cases = load_bending_tests(args.data)
+    if args.e0_gpa is not None and not (math.isfinite(args.e0_gpa) and args.e0_gpa > 0):
+        raise CliError(f"--e0-gpa must be a positive finite Young's modulus in GPa, got {args.e0_gpa:g}")
     robot = None
     if args.diameter_m is None or args.density_kg_per_m3 is None:
         robot = robot_from_args(args)

@@ -136,6 +136,9 @@ def _workspace(args: argparse.Namespace) -> int:
             raise FloodError(f"--range LO HI must be finite motor angles in degrees with LO < HI, got {lo:g} {hi:g}")
         if args.space == "ws" and not (math.isfinite(hi) and hi > 0):
             raise FloodError(f"--range: the WS half-size HI must be a finite length > 0 in metres, got {hi:g}")
+    if args.seed is not None and not all(math.isfinite(v) for v in args.seed):
+        what = "motor angles in deg" if args.space == "js" else "an EE position in m"
+        raise FloodError(f"--seed must be two finite numbers ({what}), got {args.seed[0]:g} {args.seed[1]:g}")
     if args.space == "js":
         lo, hi = args.range if args.range else (-330.0, 150.0)
         grid = Grid.uniform("js", np.radians([lo, lo]), np.radians([hi, hi]), args.grid) if args.range \
