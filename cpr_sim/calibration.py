@@ -102,6 +102,11 @@ CSV_COLUMNS = ("rod_length_m", "tip_force_x_n", "tip_force_y_n", "tip_x_m", "tip
 STANDARD_GRAVITY = 9.81
 
 
+#: a measured tip may lie this factor beyond the rod's length from the clamp (measurement error) before the case
+#: is refused as impossible for an inextensible rod (a tip position in mm read as m lands 1000x too far)
+TIP_REACH_TOLERANCE = 1.05
+
+
 class CalibrationError(ValueError):
     """Bad calibration input (names the file, row and column) or an unusable load case."""
 
@@ -133,6 +138,10 @@ class BendingTest:
         if p.shape != (2,) or not np.all(np.isfinite(p)):
             raise CalibrationError(f"{where}tip_position_m must be two finite numbers (x, y) in m, "
                                    f"got {self.tip_position_m!r}")
+        reach = float(np.hypot(*p))
+        if reach > TIP_REACH_TOLERANCE * L:    # an inextensible rod clamped at the origin cannot reach there
+            raise CalibrationError(f"{where}the tip ({p[0]:g}, {p[1]:g}) m lies {reach:g} m from the clamp, beyond "
+                                   f"the rod's length {L:g} m; are the positions in metres, measured from the clamp?")
         object.__setattr__(self, "rod_length_m", L)
         object.__setattr__(self, "tip_force_n", (float(f[0]), float(f[1])))
         object.__setattr__(self, "tip_position_m", (float(p[0]), float(p[1])))

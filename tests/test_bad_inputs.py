@@ -285,6 +285,11 @@ CASES = [
                                                                         b"tip_x_m,tip_y_m\n0.3,0,-0.29,0.28,-0.09\n"),
                                          "--e0-gpa", "0"], 2,
      "--e0-gpa must be a positive finite Young's modulus in GPa, got 0"),
+    ("cli-calibrate-tip-beyond-the-rod", lambda c: ["calibrate", c.file("cal.csv", b"rod_length_m,tip_force_x_n,"
+                                                                                b"tip_force_y_n,tip_x_m,tip_y_m\n"
+                                                                                b"0.3,0,-0.29,2.0,-3.0\n")], 2,
+     "line 2: the tip (2, -3) m lies 3.60555 m from the clamp, beyond the rod's length 0.3 m; are the positions in "
+     "metres"),
     ("cli-planar-out-of-plane-gravity", lambda c: ["solve", "--q-a", "-40", "-140", "--model", "planar", "--robot",
                                                    c.robot("gravity_m_per_s2 = [0.0, -9.81, 0.0]",
                                                            "gravity_m_per_s2 = [0.0, 0.0, -9.81]")],
