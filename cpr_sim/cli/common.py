@@ -103,7 +103,15 @@ def add_settings_arguments(p: argparse.ArgumentParser, cls: type, spec: Sequence
 def settings_from_args(cls: type, args: argparse.Namespace, spec: Sequence[SettingSpec], **extra: Any):
     """``cls`` with the fields given on the command line (others at their defaults) and ``extra``."""
     kw = {name: getattr(args, name) for _, name, *_ in spec if getattr(args, name, None) is not None}
-    return cls(**{**kw, **extra})
+    try:
+        return cls(**{**kw, **extra})
+    except ValueError as exc:       # "MujocoSettings.segments_per_span = 0: ..." -> "--segments-per-span 0: ..."
+        text = str(exc)
+        for flag, name, *_ in spec:
+            prefix = f"{cls.__name__}.{name} = "
+            if text.startswith(prefix) and name in kw:
+                raise ValueError(f"{flag} {text[len(prefix):]}") from None
+        raise
 
 
 def add_settle_arguments(p: argparse.ArgumentParser) -> None:

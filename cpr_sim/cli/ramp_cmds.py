@@ -8,8 +8,8 @@ import json
 from pathlib import Path
 
 from . import CliError
-from .common import (HelpFormatter, add_figure_format_argument, add_robot_argument, add_via_argument, robot_from_args,
-                     waypoints_from_degrees)
+from .common import (HelpFormatter, add_figure_format_argument, add_robot_argument, add_via_argument, motor_angles_rad,
+                     robot_from_args, waypoints_from_degrees)
 
 __all__ = ["register", "ENGINES"]
 
@@ -75,6 +75,10 @@ def _ramp(args: argparse.Namespace) -> int:
     from ..ramps import Ramp
 
     robot = robot_from_args(args)
+    if args.steps < 1:
+        raise CliError(f"--steps must be an integer >= 1 (static increments of the ramp), got {args.steps}")
+    motor_angles_rad(args.from_deg, "--from")
+    motor_angles_rad(args.to_deg, "--to")
     ramp = Ramp.from_degrees(args.from_deg, args.to_deg, args.rate, steps=args.steps)
     approach = waypoints_from_degrees(args.via)
     _engine_module(args.engine)  # fail before any work if the engine is missing
