@@ -255,6 +255,8 @@ CASES = [
                                              "-270", "--out", str(c.tmp / "r")], 2, "--to must lie within ±360 deg"),
     ("cli-export-mjcf-segments-zero", lambda c: ["export-mjcf", "--segments-per-span", "0", "--output",
                                                  str(c.tmp / "m.xml")], 2, "--segments-per-span 0: must be an integer"),
+    ("cli-branches-sigma-nan", lambda c: ["branches", "--sigma", "nan", "--delta", "5", "--out", str(c.tmp / "b")], 2,
+     "--sigma takes finite angles in degrees within ±360, got nan"),
     ("cli-ramp-rate-zero", lambda c: ["ramp", "--engine", "reference", "--from", "-50", "-130", "--to", "90", "-270",
                                       "--rate", "0", "--out", str(c.tmp / "r")], 2, "rate"),
     ("cli-ramp-nan", lambda c: ["ramp", "--engine", "reference", "--from", "nan", "-130", "--to", "90", "-270",

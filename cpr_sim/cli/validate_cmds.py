@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import shlex
 import sys
 from pathlib import Path
@@ -240,6 +241,9 @@ def _branches(args: argparse.Namespace) -> int:
         sig = args.sigma or sorted({s for s, _ in grid})
         dl = args.delta or sorted({d for _, d in grid})
         grid = [(float(s), float(d)) for s in sig for d in dl]
+        for flag, vals in (("--sigma", args.sigma or []), ("--delta", args.delta or [])):
+            if not all(math.isfinite(v) and abs(v) <= 360.0 for v in vals):
+                raise CliError(f"{flag} takes finite angles in degrees within ±360, got {' '.join(map(str, vals))}")
     out = check_writable_dir(args.out)
     jobs = worker_count(args.jobs)
     bar = progress_bar(len(grid) * len(args.engines), "branches", "settle", enabled=not args.quiet)
