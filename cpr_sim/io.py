@@ -240,13 +240,15 @@ def source_digest() -> str:
 
 
 def fingerprint(*, robot: Any = None, grid: Any = None, variant: str | None = None, modes: int | None = None,
-                settings: Any = None, case: Any = None, code: bool = True, **extra: Any) -> dict[str, Any]:
+                settings: Any = None, case: Any = None, code: bool = True, labels_of: Mapping[str, str] | None = None,
+                **extra: Any) -> dict[str, Any]:
     """The fingerprint of a result's inputs: ``{"parts": {name: digest}, "digest": ..., "labels": {...}}``.
 
     ``robot``: a :class:`~cpr_sim.params.RobotParams` (its parameter values,
     not its path), ``grid``: a :class:`~cpr_sim.maps.flood.Grid` or any
     JSON-able description, ``settings``: a dataclass or mapping, ``case``: a
-    mapping; ``extra``: further named inputs (seed, n_b, ...). The package
+    mapping; ``extra``: further named inputs (seed, n_b, ...), ``labels_of`` their readable labels (default
+    ``name = value``). The package
     version and the digest of its code (:func:`source_digest`) are part of it
     unless ``code`` is False (for a fingerprint of the inputs alone, e.g. the
     one a packaged study is matched by). ``labels`` keeps a readable
@@ -287,7 +289,7 @@ def fingerprint(*, robot: Any = None, grid: Any = None, variant: str | None = No
         labels["case"] = f"case {case.get('name', '?') if isinstance(case, Mapping) else case}"
     for k, v in extra.items():
         parts[k] = v
-        labels[k] = f"{k} = {v}"
+        labels[k] = (labels_of or {}).get(k, f"{k} = {v}")
     digests = {k: _digest(v) for k, v in parts.items()}
     return {"digest": _digest(digests), "parts": digests, "labels": labels}
 

@@ -134,6 +134,8 @@ def _workspace(args: argparse.Namespace) -> int:
         lo, hi = args.range
         if args.space == "js" and not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise FloodError(f"--range LO HI must be finite motor angles in degrees with LO < HI, got {lo:g} {hi:g}")
+        if args.space == "js" and max(abs(lo), abs(hi)) > 360.0:
+            raise FloodError(f"--range LO HI must lie within ±360 deg (one turn of the motors), got {lo:g} {hi:g}")
         if args.space == "ws" and not (math.isfinite(hi) and hi > 0):
             raise FloodError(f"--range: the WS half-size HI must be a finite length > 0 in metres, got {hi:g}")
     if args.seed is not None and not all(math.isfinite(v) for v in args.seed):

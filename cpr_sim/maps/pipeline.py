@@ -91,15 +91,17 @@ def map_fingerprint(model: CprModel, grid: Grid, seed, settings: FloodSettings,
     s = dc_replace(settings, progress=False, save_every=1)    # how often it saves does not change the map
     if hasattr(seed, "z"):                         # an Equilibrium picks the branch
         seed_part = {"equilibrium_z": np.asarray(seed.z, float).tolist()}
-    else:   # a point (the default one is the same input whether it is given or not), in the user's units
+        seed_label = "seed = an equilibrium"
+    else:   # a point (the default one is the same input whether it is given or not), labelled in the user's units
         p = np.ravel(np.asarray(default_seed(grid.space) if seed is None else seed, float))
-        seed_part = grid._fmt(p) if p.size == 2 else [float(v) for v in p]
+        seed_part = [float(v) for v in p]
+        seed_label = f"seed = {grid._fmt(p)}" if p.size == 2 else f"seed = {seed_part}"
     return fingerprint(robot=model.params, grid=grid, variant=model.variant, modes=model.legs[0].rod.modes,
                        settings={"flood": s, "boundaries": boundary_settings,
                                  "strain_limit": model.strain_limit,
                                  "singularity_threshold": model.singularity_threshold,
                                  "singularity_measures": SINGULARITY_MEASURES},
-                       seed=seed_part)
+                       seed=seed_part, labels_of={"seed": seed_label})
 
 
 def _remove_map_files(out: Path) -> None:
