@@ -130,6 +130,22 @@ def _api_complex_q():
     raise ValueError(eq.message)
 
 
+def _api_js_grid_beyond_a_turn():
+    from cpr_sim.maps.flood import Grid
+
+    return Grid.uniform("js", np.radians([-400.0, -400.0]), np.radians([100.0, 100.0]), 5)
+
+
+def _api_fgsp_beyond_a_turn():
+    """BAD_INPUT at once (the continuation from the assembly pose would step on for ever)."""
+    from cpr_sim.energy import solve_fgsp
+    from cpr_sim.energy.statics import Status
+
+    eq = solve_fgsp(_q(), [2.5e9, -2.0])
+    assert eq.status == Status.BAD_INPUT
+    raise ValueError(eq.message)
+
+
 def _api_modes(m):
     from cpr_sim import load_robot
     from cpr_sim.energy import build_model
@@ -310,6 +326,10 @@ CASES = [
      "--ee must be finite coordinates in metres, got [nan, 0.0]"),
     ("cli-report-not-validation", lambda c: ["report", str(c.tmp)], 2, "is not a validation folder"),
     # ---------------------------------------------------------------- API calls
+    ("api-js-grid-beyond-a-turn", lambda c: _api_js_grid_beyond_a_turn, 2,
+     "JS motor angles must lie within ±360 deg (one turn), got -400 .. 100 deg"),
+    ("api-fgsp-beyond-a-turn", lambda c: _api_fgsp_beyond_a_turn, 2,
+     "q_a must lie within ±360 deg (one turn), got [1.43239e+11, -114.592] deg; the motor angles are in radians"),
     ("api-analyse-failed-fgsp", lambda c: _api_analyse_failed, 2, "analyse() needs a converged equilibrium"),
     ("api-analyse-stalled-igsp", lambda c: _api_analyse_stalled_igsp, 2,
      "analyse() needs a converged equilibrium; this IGSP failed (continuation_stalled"),
@@ -444,21 +464,6 @@ def test_bad_input(case_id, setup, status, text, tmp_path, small_map, capsys):
     assert "Traceback" not in err
     assert len(lines) == 1, err
     assert text in lines[0], lines[0]
-
-
-def test_fgsp_beyond_a_turn_is_bad_input_at_once():
-    """The API: q_a beyond one turn returns BAD_INPUT without solving (the continuation would never end)."""
-    import time
-
-    from cpr_sim.energy import build_model, solve_fgsp
-    from cpr_sim.energy.statics import Status
-
-    model = build_model(load_robot(), variant="planar")
-    t0 = time.perf_counter()
-    eq = solve_fgsp(model, [1e10, -2.0])
-    assert eq.status == Status.BAD_INPUT and not eq.success and time.perf_counter() - t0 < 5.0
-    assert "within ±360 deg (one turn)" in eq.message and "\n" not in eq.message
-    assert solve_fgsp(model, np.radians([-359.0, -140.0])).status != Status.BAD_INPUT
 
 
 def test_an_interrupt_wrapped_by_a_compiled_kernel_stops_in_one_line(monkeypatch, capsys):

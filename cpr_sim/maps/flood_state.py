@@ -19,7 +19,7 @@ import numpy as np
 from ..energy.robot import CprModel
 from ..settings import integer, positive, setting, validate
 from ..energy.stability import measures
-from ..energy.statics import Equilibrium, SolverSettings, Status, solve_fgsp, solve_igsp
+from ..energy.statics import MOTOR_RANGE_DEG, Equilibrium, SolverSettings, Status, solve_fgsp, solve_igsp
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
 _BACK = np.array([NEIGHBOURS.index((-di, -dj)) for di, dj in NEIGHBOURS])   # the direction back
@@ -89,6 +89,9 @@ class Grid:
                 raise FloodError(f"Grid.{name} needs at least 2 nodes, got {a.size}; use --grid N with N >= 2")
             if not np.all(np.isfinite(a)) or not np.all(np.diff(a) > 0):
                 raise FloodError(f"Grid.{name} must be finite and strictly increasing")
+            if self.space == "js" and np.max(np.abs(a)) > math.radians(MOTOR_RANGE_DEG) * (1 + 1e-12):
+                raise FloodError(f"Grid.{name}: JS motor angles must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn), "
+                                 f"got {math.degrees(a[0]):g} .. {math.degrees(a[-1]):g} deg")
             object.__setattr__(self, name, a)
 
     @classmethod
