@@ -92,6 +92,7 @@ _WORKSPACE_COMPUTE_DEFAULTS = {"space": None, "model": "spatial", "grid": 101, "
 def _workspace(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from ..energy.statics import MOTOR_RANGE_DEG
     from ..energy import build_model
     from ..maps.flood import FloodError, FloodSettings, Grid, default_grid
     from ..maps.pipeline import compute_map
@@ -120,8 +121,8 @@ def _workspace(args: argparse.Namespace) -> int:
         raise FloodError("--space js|ws is required (or --redraw MAP_DIR...)")
     if args.zoom_sigma is not None and args.space != "js":
         raise FloodError("--zoom-sigma magnifies the T2a fold of the JS map: use it with --space js")
-    if args.zoom_sigma is not None and not (math.isfinite(args.zoom_sigma) and abs(args.zoom_sigma) <= 360.0):
-        raise FloodError(f"--zoom-sigma must be a finite sigma = (q_a1 + q_a2)/2 within ±360 deg, e.g. -150, "
+    if args.zoom_sigma is not None and not (math.isfinite(args.zoom_sigma) and abs(args.zoom_sigma) <= MOTOR_RANGE_DEG):
+        raise FloodError(f"--zoom-sigma must be a finite sigma = (q_a1 + q_a2)/2 within ±{MOTOR_RANGE_DEG:g} deg, e.g. -150, "
                          f"got {args.zoom_sigma:g}")
     if args.grid < 2:
         raise FloodError(f"--grid must be at least 2 (nodes per axis), got {args.grid}")
@@ -134,8 +135,8 @@ def _workspace(args: argparse.Namespace) -> int:
         lo, hi = args.range
         if args.space == "js" and not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise FloodError(f"--range LO HI must be finite motor angles in degrees with LO < HI, got {lo:g} {hi:g}")
-        if args.space == "js" and max(abs(lo), abs(hi)) > 360.0:
-            raise FloodError(f"--range LO HI must lie within ±360 deg (one turn of the motors), got {lo:g} {hi:g}")
+        if args.space == "js" and max(abs(lo), abs(hi)) > MOTOR_RANGE_DEG:
+            raise FloodError(f"--range LO HI must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn of the motors), got {lo:g} {hi:g}")
         if args.space == "ws" and not (math.isfinite(hi) and hi > 0):
             raise FloodError(f"--range: the WS half-size HI must be a finite length > 0 in metres, got {hi:g}")
     if args.seed is not None and not all(math.isfinite(v) for v in args.seed):

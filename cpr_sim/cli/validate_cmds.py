@@ -226,6 +226,7 @@ def _report(args: argparse.Namespace) -> int:
 def _branches(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from ..energy.statics import MOTOR_RANGE_DEG
     from ..io import check_writable_dir
     from ..parallel import worker_count
     from ..plots.branches import plot_branch_study
@@ -242,8 +243,8 @@ def _branches(args: argparse.Namespace) -> int:
         dl = args.delta or sorted({d for _, d in grid})
         grid = [(float(s), float(d)) for s in sig for d in dl]
         for flag, vals in (("--sigma", args.sigma or []), ("--delta", args.delta or [])):
-            if not all(math.isfinite(v) and abs(v) <= 360.0 for v in vals):
-                raise CliError(f"{flag} takes finite angles in degrees within ±360, got {' '.join(map(str, vals))}")
+            if not all(math.isfinite(v) and abs(v) <= MOTOR_RANGE_DEG for v in vals):
+                raise CliError(f"{flag} takes finite angles in degrees within ±{MOTOR_RANGE_DEG:g}, got {' '.join(map(str, vals))}")
     out = check_writable_dir(args.out)
     jobs = worker_count(args.jobs)
     bar = progress_bar(len(grid) * len(args.engines), "branches", "settle", enabled=not args.quiet)

@@ -354,6 +354,9 @@ def _ensure_tangents(model: CprModel, state: FloodState, problem: str, ni: np.nd
     return computed
 
 
+_NB = np.array(NEIGHBOURS, dtype=np.int64)     # NEIGHBOURS as the kernel takes them
+
+
 def _predictions(model: CprModel, state: FloodState, ci, cj, ck, ti, tj, limit: float, inv_scale: np.ndarray,
                  problem: str, tangent_failed: set) -> tuple[np.ndarray, np.ndarray]:
     """Predicted [z; λ] at the targets (ti, tj) from the candidates (ci, cj) (claim direction ``ck``): the
@@ -365,13 +368,12 @@ def _predictions(model: CprModel, state: FloodState, ci, cj, ck, ti, tj, limit: 
     ci, cj, ck, ti, tj = (np.ascontiguousarray(x, dtype=np.int64) for x in (ci, cj, ck, ti, tj))
     args = (state.z, state.lam, state.tangent, state.arrays["solved"], state.grid.axis0, state.grid.axis1,
             ci, cj, ck, ti, tj, float(limit), np.ascontiguousarray(inv_scale, dtype=np.float64), int(d.start),
-            int(d.stop), int(model.n_motors))
+            int(d.stop), int(model.n_motors), _NB)
     pred_z, pred_lam, missing = hermite_predictions(*args)
     if missing.any():
         n0, n1 = state.grid.shape
-        nb = np.asarray(NEIGHBOURS)
         mi, mj, mk = ci[missing], cj[missing], ck[missing]
-        bi, bj = mi - nb[mk, 0], mj - nb[mk, 1]
+        bi, bj = mi - _NB[mk, 0], mj - _NB[mk, 1]
         inside = (bi >= 0) & (bi < n0) & (bj >= 0) & (bj < n1)
         bi, bj = bi[inside], bj[inside]
         back = state.arrays["solved"][bi, bj]
@@ -485,8 +487,9 @@ def _subset(tasks: _Tasks, idx: np.ndarray) -> _Tasks:
 def _slice(tasks: _Tasks, a: int, b: int) -> _Tasks:
     """The targets a..b-1 of ``tasks`` (views: a chunk pickles only its own rows)."""
     c0, c1 = int(tasks.start[a]), int(tasks.start[b])
-    return _Tasks(tasks.points[a:b], tasks.start[a:b + 1] - c0, tasks.cand_points[c0:c1], tasks.cand_z[c0:c1],
-                  tasks.cand_lam[c0:c1], tasks.pred_z[c0:c1], tasks.pred_lam[c0:c1], tasks.cand_n_neg[c0:c1])
+    return _Tasks(**{f: tasks.start[a:b + 1] - c0 if f == "start" else
+                     getattr(tasks, f)[c0:c1] if f in _Tasks.PER_CANDIDATE else getattr(tasks, f)[a:b]
+                     for f in _Tasks._fields})
 
 
 def _joined(results: list[_Results]) -> _Results:

@@ -584,18 +584,31 @@ def execute(case_source: str, out_dir: str, task: Task, digest: str) -> str:
 
 
 # --------------------------------------------------------------------------- the run
+def _stored_curves(out: Path, digest: str, *, note: bool = False) -> ReferenceCurves | None:
+    """The run's reference curves in ``out`` if they were made from these inputs (``digest``), else None
+    (``note``: say why they are recomputed)."""
+    path = out / "reference" / "curves.json"
+    if not path.is_file():
+        return None
+    try:
+        data = read_json(path, expect=dict)
+    except ResultFileError as exc:
+        if note:
+            log.warning("%s; recomputing the reference curves", exc)
+        return None
+    if data.get("fingerprint") == digest:
+        return ReferenceCurves.from_json(data)
+    if note:
+        log.warning("%s: reference curves of other inputs or incomplete; recomputing them", path)
+    return None
+
+
 def _curves(case: ValidationCase, out: Path, progress: bool, digest: str) -> ReferenceCurves:
     """The reference curves of the run: read back if made from these inputs (``digest``), else traced."""
     path = out / "reference" / "curves.json"
-    if path.is_file():
-        try:
-            data = read_json(path, expect=dict)
-        except ResultFileError as exc:
-            log.warning("%s; recomputing the reference curves", exc)
-        else:
-            if data.get("fingerprint") == digest:
-                return ReferenceCurves.from_json(data)
-            log.warning("%s: reference curves of other inputs or incomplete; recomputing them", path)
+    stored = _stored_curves(out, digest, note=True)
+    if stored is not None:
+        return stored
     sig = set(np.round(np.arange(-90.0, 90.0 + 1e-9, case.curve_step_deg), 9).tolist())
     sig |= set(case.t2a.sigmas_deg()) | set(case.tl.sigmas_deg()) | set(case.confusion_sigma_deg)
     sig |= {x for x in (case.video_t2a_sigma_deg, case.video_tl_sigma_deg) if x is not None}
@@ -631,14 +644,10 @@ def unfinished_tasks(case: ValidationCase, out_dir: str | Path) -> tuple[int, li
     :class:`~cpr_sim.io.StaleResultError`."""
     out = Path(out_dir)
     digest = validation_fingerprint(case)["digest"]
-    path = out / "reference" / "curves.json"
-    try:
-        data = read_json(path, expect=dict) if path.is_file() else {}
-    except ResultFileError:
-        data = {}
-    if data.get("fingerprint") != digest:
+    curves = _stored_curves(out, digest)
+    if curves is None:
         return 0, ["reference/curves.json"]
-    tasks = plan_tasks(case, ReferenceCurves.from_json(data))
+    tasks = plan_tasks(case, curves)
     return len(tasks), [t.key for t in tasks if not t.done(out, digest)]
 
 

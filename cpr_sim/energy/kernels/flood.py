@@ -18,13 +18,11 @@ from numba import njit
 
 __all__ = ["hermite_predictions", "same_task_rows"]
 
-_NEIGHBOURS = np.array([(1, 0), (-1, 0), (0, 1), (0, -1)], dtype=np.int64)   # cpr_sim.maps.flood_state.NEIGHBOURS
-
-
 @njit(cache=True)
 def hermite_predictions(z, lam, tangent, solved, axis0, axis1, ci, cj, ck, ti, tj, limit, inv_scale, d0, d1,
-                        n_a):
-    """Predicted [z; λ] at the targets (ti, tj) from the candidates (ci, cj) along the claim direction ``ck``.
+                        n_a, neighbours):
+    """Predicted [z; λ] at the targets (ti, tj) from the candidates (ci, cj) along the claim direction ``ck``
+    (a row of ``neighbours``, :data:`cpr_sim.maps.flood_state.NEIGHBOURS` as an int64 array).
 
     Returns (pred_z (C, n_z), pred_lam (C, n_c), missing (C,)): the rows of
     :func:`cpr_sim.maps.flood_levels.predictions_numpy` (cubic Hermite from the candidate and the solved node
@@ -43,7 +41,7 @@ def hermite_predictions(z, lam, tangent, solved, axis0, axis1, ci, cj, ck, ti, t
     out = np.empty(n_y)
     for r in range(n_c_rows):
         a, b, k = ci[r], cj[r], ck[r]
-        di, dj = _NEIGHBOURS[k, 0], _NEIGHBOURS[k, 1]
+        di, dj = neighbours[k, 0], neighbours[k, 1]
         axis = 0 if di != 0 else 1
         if axis == 0:
             c0, c1, c2 = axis0[a], axis0[ti[r]], axis0[min(max(a - di, 0), n0 - 1)]
@@ -150,7 +148,7 @@ def compile_flood_kernels() -> None:
     idx = np.zeros(1, np.int64)
     axis = np.array([0.0, 1.0])
     hermite_predictions(z, lam, tangent, np.ones((2, 2), np.bool_), axis, axis, idx, idx, idx, idx + 1, idx, 1.0,
-                        np.ones(n_z), 2, 3, 2)
+                        np.ones(n_z), 2, 3, 2, np.array([(1, 0), (-1, 0), (0, 1), (0, -1)], np.int64))
     start, rows = np.array([0, 1], np.int64), np.zeros((1, 2), np.int64)
     same_task_rows(start, rows, rows, rows, rows, rows, rows, idx, idx, start, rows, rows, rows, rows, rows, rows,
                    idx, idx)
