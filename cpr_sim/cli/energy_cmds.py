@@ -140,20 +140,20 @@ def _solve(args: argparse.Namespace) -> int:
         plot_equilibrium(eq, args.plot, formats=args.figure_formats)
     if args.json:
         print(json.dumps(rep, indent=2))
-    else:
+    elif rep["success"]:
         _print_text(rep)
-    if not rep["success"]:
-        if not args.json:
-            print(f"cpr-sim solve: error: {rep['message']}", file=sys.stderr)
-        return 1
-    return 0
+    else:       # one line, on stderr only
+        print(f"cpr-sim solve: error: {_headline(rep)}", file=sys.stderr)
+    return 0 if rep["success"] else 1
+
+
+def _headline(rep: dict) -> str:
+    return (f"{rep['problem'].upper()} on {rep['model']} model (N_f = {rep['modes']}): {rep['message']} "
+            f"[{rep['iterations']} Newton iterations, residual {rep['residual_norm']:.1e}]")
 
 
 def _print_text(rep: dict) -> None:
-    print(f"{rep['problem'].upper()} on {rep['model']} model (N_f = {rep['modes']}): {rep['message']} "
-          f"[{rep['iterations']} Newton iterations, residual {rep['residual_norm']:.1e}]")
-    if not rep["success"]:
-        return
+    print(_headline(rep))
     q = rep["q_a_deg"]
     p = rep["ee_position_m"]
     print(f"  motor angles     q_a = ({q[0]:.4f}, {q[1]:.4f}) deg")

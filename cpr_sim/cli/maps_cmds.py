@@ -147,6 +147,11 @@ def _workspace(args: argparse.Namespace) -> int:
         grid = Grid.uniform("js", np.radians([lo, lo]), np.radians([hi, hi]), args.grid) if args.range \
             else default_grid("js", args.grid)
         seed = None if args.seed is None else np.radians(args.seed)
+        if args.zoom_sigma is not None:     # the window is drawn on the map: its sigma must be on it
+            s_lo, s_hi = (math.degrees(0.5 * (grid.axis0[k] + grid.axis1[k])) for k in (0, -1))
+            if not s_lo <= args.zoom_sigma <= s_hi:
+                raise FloodError(f"--zoom-sigma {args.zoom_sigma:g} deg lies outside the map's sigma = (q_a1 + q_a2)/2 "
+                                 f"range {s_lo:g} .. {s_hi:g} deg; pick a sigma inside it or widen --range")
     else:
         grid = default_grid("ws", args.grid, half_size_m=args.range[1]) if args.range else default_grid("ws", args.grid)
         seed = None if args.seed is None else np.asarray(args.seed, float)

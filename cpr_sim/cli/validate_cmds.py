@@ -200,13 +200,13 @@ def _report(args: argparse.Namespace) -> int:
         case = None
     from ..validation.runner import unfinished_tasks, validation_fingerprint
 
-    same_run = case is not None and (manifest.get("fingerprint") or {}).get("digest") == \
-        validation_fingerprint(case)["digest"]
+    digest = None if case is None else validation_fingerprint(case)["digest"]
+    same_run = case is not None and (manifest.get("fingerprint") or {}).get("digest") == digest
     if case is not None and not same_run:
         print("cpr-sim report: note: the run was made by another cpr_sim version or from other inputs; whether "
               "every one of its tasks finished is not checked", file=sys.stderr)
     if same_run:    # an interrupted run: its missing results would shrink the goals, not fail them
-        n_tasks, missing = unfinished_tasks(case, args.out)
+        n_tasks, missing = unfinished_tasks(case, args.out, digest)
         if missing:
             what = (f"{len(missing)} of its {n_tasks} tasks have no result (e.g. {missing[0]})" if n_tasks
                     else "its reference curves were not traced")

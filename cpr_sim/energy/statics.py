@@ -38,7 +38,7 @@ from ..settings import flag, integer, positive, setting, validate
 from .robot import CprModel, Scales
 from .rod import centerline
 
-__all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp",
+__all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp", "solve_igsp", "gravity_number",
            "equilibrium_from_state", "newton", "leg_centerlines", "problem_indices", "state_tangent"]
 
 _IGSP_SEED_OPENING = np.radians([20.0, -20.0])
@@ -441,14 +441,50 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
                            first_step=first_step if k == 1 else 1.0)
         total_it += it
         if not eq.success:
-            q_deg = np.degrees(eq.q_a)
             return _fail(model, eq.z, eq.lam, Status.CONTINUATION_STALLED,
-                         f"FGSP continuation toward q_a = {np.degrees(q_a).round(3).tolist()} deg stalled at "
-                         f"{q_deg.round(3).tolist()} deg: {eq.message}. The target lies past a fold (Type-2 "
-                         "singularity: a snap) on this path, or outside the workspace; approach it along another "
-                         "path (waypoints=, --via) or from a solved neighbour (initial=).", total_it, list(eq.residual_history), "fgsp",
-                         settings)
+                         _stall_message(model, q_a, eq, start if k == 1 else None, initial is None), total_it,
+                         list(eq.residual_history), "fgsp", settings)
     return replace(eq, iterations=total_it, message="converged (continuation)")
+
+
+#: the weight of a rod against its bending stiffness, ρ A g L³ / EI, above which a failed FGSP names it (a
+#: continuum robot's is of order one: the packaged prototype's 0.36; a length typed in millimetres, 1e9 times it)
+GRAVITY_NUMBER_NOTE = 1e4
+
+
+def gravity_number(model: CprModel) -> tuple[float, float]:
+    """(the largest ρ A g L³ / EI of the model's rods (in-plane bending), the length L of that rod in m)."""
+    g = float(np.linalg.norm(model.gravity_m_per_s2))
+    best = (0.0, 0.0)
+    for leg in model.legs:
+        rod = leg.rod
+        best = max(best, (rod.linear_density_kg_per_m * g * rod.length_m ** 3 / rod.stiffness_nm2[0], rod.length_m))
+    return best
+
+
+def _gravity_note(model: CprModel) -> str:
+    """A sentence for a failed solve when the rods' :func:`gravity_number` is far beyond a robot's ("" if not)."""
+    gamma, length = gravity_number(model)
+    if gamma <= GRAVITY_NUMBER_NOTE:
+        return ""
+    return (f" The rods' weight is {gamma:.2g} times their bending stiffness (rho A g L^3 / EI, L = {length:g} m; "
+            "a continuum robot's is of order 1): the robot file's lengths are in metres, its masses in kg.")
+
+
+def _stall_message(model: CprModel, q_a: np.ndarray, eq: Equilibrium, start: Equilibrium | None,
+                   from_assembly: bool) -> str:
+    """What a stalled FGSP continuation says: where it stopped and why it may have (``start``: the state the
+    first segment started from, when it stalled on that segment)."""
+    head = f"FGSP continuation toward q_a = {np.degrees(q_a).round(3).tolist()} deg"
+    q_deg = np.degrees(eq.q_a).round(3).tolist()
+    note = _gravity_note(model)
+    if start is not None and np.array_equal(eq.q_a, start.q_a):
+        where = "the hanging assembly pose, " if from_assembly else ""
+        return (f"{head} stalled at its start ({where}{q_deg} deg): {eq.message}. No equilibrium next to it could "
+                "be followed." + (note or " Check the robot file (lengths, stiffnesses, masses)."))
+    return (f"{head} stalled at {q_deg} deg: {eq.message}. The target lies past a fold (Type-2 singularity: a "
+            "snap) on this path, or outside the workspace; approach it along another path (waypoints=, --via) or "
+            f"from a solved neighbour (initial=).{note}")
 
 
 def problem_indices(model: CprModel, problem: str) -> tuple[np.ndarray, np.ndarray]:
@@ -598,5 +634,5 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
                      f"IGSP toward EE ({target[0]:.4f}, {target[1]:.4f}) m stalled at ({reached[0]:.4f}, "
                      f"{reached[1]:.4f}) m ({eq.message}): the target is outside the workspace reachable "
                      "on this branch (Type-1 singularity / no solution); try another initial "
-                     "configuration", total, list(eq.residual_history), "igsp", settings)
+                     "configuration." + _gravity_note(model), total, list(eq.residual_history), "igsp", settings)
     return replace(eq, message="converged (continuation)")

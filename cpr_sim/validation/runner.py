@@ -635,15 +635,16 @@ def _curves(case: ValidationCase, out: Path, progress: bool, digest: str) -> Ref
     return ref
 
 
-def unfinished_tasks(case: ValidationCase, out_dir: str | Path) -> tuple[int, list[str]]:
+def unfinished_tasks(case: ValidationCase, out_dir: str | Path, digest: str | None = None) -> tuple[int, list[str]]:
     """(how many tasks ``case`` has, the files of those without a finished result of its inputs in ``out_dir``),
     as this code plans them (:func:`plan_tasks`).
 
     Without the run's reference curves (traced before any task) every task is unfinished: then the count is 0
     and the list names ``reference/curves.json``. A finished result of other inputs raises
-    :class:`~cpr_sim.io.StaleResultError`."""
+    :class:`~cpr_sim.io.StaleResultError`. ``digest``: the case's :func:`validation_fingerprint` digest, if the
+    caller has it."""
     out = Path(out_dir)
-    digest = validation_fingerprint(case)["digest"]
+    digest = digest or validation_fingerprint(case)["digest"]
     curves = _stored_curves(out, digest)
     if curves is None:
         return 0, ["reference/curves.json"]

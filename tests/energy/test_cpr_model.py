@@ -50,6 +50,27 @@ def path_solutions():
 
 
 # --------------------------------------------------------------------------- derivatives
+def test_gravity_number_is_the_rods_weight_against_their_bending_stiffness():
+    """rho A g L^3 / EI of a round rod is 16 rho g L^3 / (E d^2) whatever the rod count of a chain: computed here
+    from the robot file's own numbers, against the model's assembled chain stiffness and density."""
+    from cpr_sim.energy.statics import gravity_number
+
+    from pathlib import Path
+
+    try:
+        import tomllib
+    except ModuleNotFoundError:      # Python 3.10
+        import tomli as tomllib
+    raw = tomllib.loads(Path(ROBOT.path).read_text())
+    rods, geo = raw["rods"], raw["geometry"]
+    length = geo["flexible_length_m"]
+    expect = 16 * rods["density_kg_per_m3"] * 9.81 * length ** 3 / (rods["youngs_modulus_pa"] * rods["diameter_m"] ** 2)
+    for variant in ("planar", "spatial"):
+        gamma, at = gravity_number(rfrfr(variant))
+        assert gamma == pytest.approx(expect, rel=1e-12) and at == length
+    assert 0.3 < expect < 0.4     # the prototype: of order one, far below the note's threshold
+
+
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
 @pytest.mark.parametrize("outer, spacer_mass", [("lumped", "smeared"), ("separate", "smeared"),
                                                 ("lumped", "bodies"), ("separate", "bodies")])
