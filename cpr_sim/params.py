@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -443,6 +444,9 @@ def load_robot(path: str | Path | None = None) -> RobotParams:
 
     if path is None:
         path = DEFAULT_ROBOT_NAME
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"load_robot takes a robot file's path or a packaged robot's name, got {type(path).__name__}"
+                        + (" (already a loaded robot: use it as it is)" if isinstance(path, RobotParams) else ""))
     p = Path(path)
     if p.is_file():
         try:

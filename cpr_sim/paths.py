@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["ASSEMBLY_ANGLE_RAD", "ASSEMBLY_Q_RAD", "APPROACH_DELTA_DEG", "sd_to_q", "q_to_sd", "approach_waypoints",
+__all__ = ["ASSEMBLY_ANGLE_RAD", "ASSEMBLY_Q_RAD", "MOTOR_RANGE_DEG", "motor_range_error", "APPROACH_DELTA_DEG", "sd_to_q", "q_to_sd", "approach_waypoints",
            "default_approach", "resolve_approach", "motor_path", "describe_approach"]
 
 Waypoints = Sequence[Sequence[float]]
@@ -30,6 +30,22 @@ Waypoints = Sequence[Sequence[float]]
 #: This is the unstressed state, stable under the EE weight, and the cold
 #: start of the reference model's continuation.
 ASSEMBLY_ANGLE_RAD = -math.pi / 2
+
+#: The motor angles every engine takes: within one turn of zero (the servos' range in the exported MJCF);
+#: beyond it a continuation from the assembly pose would step on for ever (|q| = 1e10 rad).
+MOTOR_RANGE_DEG = 360.0
+
+
+def motor_range_error(q_rad: Sequence[float], what: str) -> str:
+    """"" if every angle of ``q_rad`` (radians, finite) lies within ±:data:`MOTOR_RANGE_DEG`, else a sentence saying
+    what is wrong, in degrees, for an error message about ``what`` (e.g. "q_a")."""
+    q = [float(x) for x in q_rad]
+    if max((abs(x) for x in q), default=0.0) <= math.radians(MOTOR_RANGE_DEG):
+        return ""
+    deg = ", ".join(f"{math.degrees(x):.6g}" for x in q)
+    return (f"{what} must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn), got [{deg}] deg; the motor angles are in "
+            "radians")
+
 
 #: The two-motor assembly pose (q_a1, q_a2) of the RFRFR robot.
 ASSEMBLY_Q_RAD = (ASSEMBLY_ANGLE_RAD, ASSEMBLY_ANGLE_RAD)
@@ -73,10 +89,16 @@ def default_approach(q_target_rad: Sequence[float]) -> list[tuple[float, float]]
 
 
 def resolve_approach(q_target_rad: Sequence[float], approach: Waypoints | None) -> list[tuple[float, float]]:
-    """``approach`` as a list of waypoints (rad): ``None`` → :func:`default_approach`; ``()`` → straight."""
+    """``approach`` as a list of waypoints (rad): ``None`` → :func:`default_approach`; ``()`` → straight.
+    ValueError (one line) if the target or a waypoint is not two finite angles within one turn."""
+    q = _check_pair(q_target_rad, "the target motor angles")
     if approach is None:
-        return default_approach(q_target_rad)
-    return [_check_pair(w, f"approach waypoints[{i}]") for i, w in enumerate(approach)]
+        return default_approach(q)
+    try:
+        points = list(approach)
+    except TypeError:
+        raise ValueError(f"the approach waypoints must be a sequence of (q1, q2) pairs in rad, got {approach!r}") from None
+    return [_check_pair(w, f"approach waypoints[{i}]") for i, w in enumerate(points)]
 
 
 def describe_approach(waypoints: Waypoints) -> str:
@@ -88,9 +110,16 @@ def describe_approach(waypoints: Waypoints) -> str:
 
 
 def _check_pair(w: Sequence[float], what: str) -> tuple[float, float]:
-    t = tuple(float(v) for v in w)
+    try:
+        t = tuple(float(v) for v in w)
+    except (TypeError, ValueError):      # a number (a flat list of waypoints), a string
+        t = ()
     if len(t) != 2 or not all(math.isfinite(v) for v in t):
-        raise ValueError(f"{what} must be two finite motor angles in rad, got {w!r}")
+        raise ValueError(f"{what} must be two finite motor angles in rad (waypoints: a sequence of such pairs), "
+                         f"got {w!r}")
+    err = motor_range_error(t, what)
+    if err:
+        raise ValueError(err)
     return t
 
 

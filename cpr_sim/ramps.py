@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from .io import atomic_write
+from .paths import MOTOR_RANGE_DEG, motor_range_error
 
 __all__ = [
     "SettledState",
@@ -68,6 +69,16 @@ class SettledState:
         return asdict(self)
 
 
+def _real(x: Any) -> float:
+    """``x`` as a float, NaN if it is not a real number (a string, None, a bool, a complex)."""
+    if isinstance(x, (bool, str)) or x is None:
+        return math.nan
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return math.nan
+
+
 class RampError(ValueError):
     """A ramp is ill-defined (non-finite angles, non-positive rate, outside joint limits)."""
 
@@ -91,18 +102,30 @@ class Ramp:
 
     def __post_init__(self) -> None:
         for name in ("start_rad", "end_rad"):
-            v = tuple(float(x) for x in getattr(self, name))
+            raw = getattr(self, name)
+            try:
+                v = tuple(float(x) for x in raw)
+            except (TypeError, ValueError):
+                v = ()
             if len(v) != 2 or not all(math.isfinite(x) for x in v):
-                raise RampError(f"Ramp.{name} must be two finite motor angles, got {getattr(self, name)!r}")
+                raise RampError(f"Ramp.{name} must be two finite motor angles in radians, got {raw!r}")
+            err = motor_range_error(v, f"Ramp.{name}")
+            if err:
+                raise RampError(err + " (Ramp.from_degrees takes degrees)")
             object.__setattr__(self, name, v)
-        if not (math.isfinite(self.rate_rad_per_s) and self.rate_rad_per_s > 0):
+        rate = _real(self.rate_rad_per_s)
+        if not (math.isfinite(rate) and rate > 0):
             raise RampError(f"Ramp.rate must be finite and > 0, got {self.rate_rad_per_s!r} rad/s")
-        if int(self.steps) != self.steps or self.steps < 1:
+        object.__setattr__(self, "rate_rad_per_s", rate)
+        steps = _real(self.steps)
+        if not (math.isfinite(steps) and steps.is_integer() and steps >= 1):
             raise RampError(f"Ramp.steps must be an integer >= 1, got {self.steps!r}")
+        object.__setattr__(self, "steps", int(steps))
         for name in ("hold_s", "dwell_s"):
-            v = getattr(self, name)
+            v = _real(getattr(self, name))
             if not (math.isfinite(v) and v >= 0):
-                raise RampError(f"Ramp.{name} must be finite and >= 0, got {v!r}")
+                raise RampError(f"Ramp.{name} must be finite and >= 0 s, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, v)
 
     @classmethod
     def from_degrees(cls, start_deg: Sequence[float], end_deg: Sequence[float],
@@ -121,14 +144,14 @@ class Ramp:
                 ok = False
             if not ok:
                 raise RampError(f"ramp {name} must be two finite motor angles in degrees, got {fmt(v)}")
-        try:
-            rate = float(rate_deg_per_s)
-        except (TypeError, ValueError):
-            rate = math.nan
+        rate = _real(rate_deg_per_s)
         if not (math.isfinite(rate) and rate > 0):
             raise RampError(f"ramp rate must be finite and > 0 deg/s, got {rate_deg_per_s!r} deg/s")
+        for name, v in (("start", start_deg), ("end", end_deg)):
+            if max(abs(float(x)) for x in v) > MOTOR_RANGE_DEG:
+                raise RampError(f"ramp {name} must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn), got {fmt(v)} deg")
         return cls(tuple(map(math.radians, start_deg)), tuple(map(math.radians, end_deg)),  # type: ignore[arg-type]
-                   math.radians(rate_deg_per_s), **kw)
+                   math.radians(rate), **kw)
 
     @property
     def delta_rad(self) -> np.ndarray:

@@ -136,6 +136,39 @@ def _api_js_grid_beyond_a_turn():
     return Grid.uniform("js", np.radians([-400.0, -400.0]), np.radians([100.0, 100.0]), 5)
 
 
+def _api_ramp_beyond_a_turn():
+    from cpr_sim.ramps import Ramp
+
+    return Ramp.from_degrees((-50.0, -310.0), (10.0, -370.0), steps=30)
+
+
+def _api_ramp_in_degrees():
+    from cpr_sim.ramps import Ramp
+
+    return Ramp((-50.0, -130.0), (90.0, -270.0))
+
+
+def _api_measures_of_a_failed_solve():
+    from cpr_sim.energy import build_model, solve_fgsp
+    from cpr_sim.energy.stability import measures
+
+    return measures(solve_fgsp(build_model(load_robot(), variant="planar"), [float("nan"), 0.0]))
+
+
+def _api_waypoints_flat():
+    from cpr_sim.energy import build_model, solve_fgsp
+
+    eq = solve_fgsp(build_model(load_robot(), variant="planar"), np.radians([-40.0, -140.0]),
+                    waypoints=np.radians([-50.0, -130.0]))
+    raise ValueError(eq.message)      # a BAD_INPUT result, not a raise: its message is what is checked
+
+
+def _api_mujoco_settle_in_degrees():
+    from cpr_sim.mujoco import settle
+
+    return settle(load_robot(), [-40.0, -140.0])
+
+
 def _api_fgsp_beyond_a_turn():
     """BAD_INPUT at once (the continuation from the assembly pose would step on for ever)."""
     from cpr_sim.energy import solve_fgsp
@@ -337,6 +370,18 @@ CASES = [
      "--ee must be finite coordinates in metres, got [nan, 0.0]"),
     ("cli-report-not-validation", lambda c: ["report", str(c.tmp)], 2, "is not a validation folder"),
     # ---------------------------------------------------------------- API calls
+    ("api-ramp-beyond-a-turn", lambda c: _api_ramp_beyond_a_turn, 2,
+     "ramp end must lie within ±360 deg (one turn), got (10, -370) deg"),
+    ("api-ramp-in-degrees", lambda c: _api_ramp_in_degrees, 2,
+     "Ramp.start_rad must lie within ±360 deg (one turn), got [-2864.79, -7448.45] deg; the motor angles are in radians "
+     "(Ramp.from_degrees takes degrees)"),
+    ("api-measures-of-a-failed-solve", lambda c: _api_measures_of_a_failed_solve, 2,
+     "measures() needs a converged equilibrium; this FGSP failed (bad_input"),
+    ("api-waypoints-flat", lambda c: _api_waypoints_flat, 2,
+     "approach waypoints[0] must be two finite motor angles in rad (waypoints: a sequence of such pairs)"),
+    ("api-mujoco-settle-in-degrees", lambda c: _api_mujoco_settle_in_degrees, 2,
+     "the target motor angles must lie within ±360 deg (one turn), got [-2291.83, -8021.41] deg; the motor angles "
+     "are in radians"),
     ("api-js-grid-beyond-a-turn", lambda c: _api_js_grid_beyond_a_turn, 2,
      "JS motor angles must lie within ±360 deg (one turn), got -400 .. 100 deg"),
     ("api-fgsp-beyond-a-turn", lambda c: _api_fgsp_beyond_a_turn, 2,
@@ -524,3 +569,27 @@ def test_output_into_a_closed_pipe_stops_quietly(tmp_path):
     proc.stdout.close()             # before the command writes (it takes a second to import)
     err = proc.stderr.read().decode()
     assert proc.wait() == 141 and err == "", err
+
+
+@pytest.mark.parametrize("call, text", [
+    (lambda M, R: __import__("cpr_sim.energy", fromlist=["x"]).build_model("rfrfr_prototype"),
+     "build_model takes a RobotParams (cpr_sim.params.load_robot(name or file)), got str"),
+    (lambda M, R: load_robot(R), "load_robot takes a robot file's path or a packaged robot's name, got RobotParams"),
+    (lambda M, R: __import__("cpr_sim.energy", fromlist=["x"]).solve_fgsp(R, [0.0, 0.0]),
+     "solve_fgsp takes the reference model"),
+    (lambda M, R: __import__("cpr_sim.energy", fromlist=["x"]).solve_fgsp(M, [0.0, 0.0], initial=np.zeros(2)),
+     "solve_fgsp(initial=) takes a solved Equilibrium"),
+    (lambda M, R: __import__("cpr_sim.energy.stability", fromlist=["x"]).analyse(M),
+     "analyse() takes an Equilibrium (from solve_fgsp or solve_igsp), got CprModel"),
+    (lambda M, R: __import__("cpr_sim.maps.pipeline", fromlist=["x"]).compute_map(M, (9, 9)),
+     "compute_map takes a Grid"),
+    (lambda M, R: __import__("cpr_sim.energy.ramp", fromlist=["x"]).run_ramp(M, ((-0.8, -2.2), (1.5, -4.7))),
+     "run_ramp takes a Ramp"),
+])
+def test_api_calls_with_the_wrong_kind_of_object_say_which_in_one_line(call, text):
+    R = load_robot()
+    M = __import__("cpr_sim.energy", fromlist=["x"]).build_model(R, variant="planar")
+    with pytest.raises(TypeError) as info:
+        call(M, R)
+    msg = str(info.value)
+    assert "\n" not in msg and text in msg, msg

@@ -57,7 +57,7 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
 def motor_angles_rad(values: Sequence[float], option: str) -> tuple[float, ...]:
     """The motor angles (degrees) given with ``option`` in radians, or a one-line ValueError: finite, within
     ±1 turn (:data:`~cpr_sim.energy.statics.MOTOR_RANGE_DEG`; beyond it no engine can get there)."""
-    from ..energy.statics import MOTOR_RANGE_DEG
+    from ..paths import MOTOR_RANGE_DEG
 
     deg = [float(v) for v in values]
     if not all(math.isfinite(v) for v in deg):

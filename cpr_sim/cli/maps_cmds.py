@@ -92,7 +92,7 @@ _WORKSPACE_COMPUTE_DEFAULTS = {"space": None, "model": "spatial", "grid": 101, "
 def _workspace(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..energy.statics import MOTOR_RANGE_DEG
+    from ..paths import MOTOR_RANGE_DEG
     from ..energy import build_model
     from ..maps.flood import FloodError, FloodSettings, Grid, default_grid
     from ..maps.pipeline import compute_map

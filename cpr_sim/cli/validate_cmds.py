@@ -226,7 +226,7 @@ def _report(args: argparse.Namespace) -> int:
 def _branches(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..energy.statics import MOTOR_RANGE_DEG
+    from ..paths import MOTOR_RANGE_DEG
     from ..io import check_writable_dir
     from ..parallel import worker_count
     from ..plots.branches import plot_branch_study

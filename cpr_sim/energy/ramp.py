@@ -45,7 +45,7 @@ from ..settings import choice, positive, setting, validate
 from .assembly import evaluate
 from ..continuation import last_good
 from .stability import analyse, measures
-from .statics import Equilibrium, SolverSettings, leg_centerlines, solve_fgsp
+from .statics import Equilibrium, SolverSettings, Status, leg_centerlines, solve_fgsp
 
 __all__ = ["ReferenceRampSettings", "run_ramp", "locate_stability_loss"]
 
@@ -118,6 +118,9 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
     ``approach``: waypoints (rad) from the assembly pose to ``ramp.start``; None takes
     :func:`cpr_sim.paths.default_approach` (the path the engines take), ``()`` the straight path.
     """
+    if not isinstance(ramp, Ramp):
+        raise TypeError(f"run_ramp takes a Ramp (cpr_sim.ramps.Ramp.from_degrees(start, end)), got "
+                        f"{type(ramp).__name__} {ramp!r:.60}")
     settings = settings or ReferenceRampSettings()
     approach = resolve_approach(ramp.start_rad, approach)
     model = robot if isinstance(robot, CprModel) else build_model(
@@ -145,6 +148,10 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
         for k in range(1, len(path)):
             frac = k / ramp.steps
             e = solve_fgsp(model, path[k], initial=eq, settings=settings.solver)
+            if e.status == Status.BAD_INPUT:     # not a fold: the step itself was refused
+                h.status, h.message = "failed", f"ramp step {k} refused: {e.message}"
+                save()
+                return h
             if not e.success:
                 # a fold between path[k-1] and path[k]: bracket it
                 last, _ = locate_stability_loss(model, eq, path[k], tol_rad=settings.angle_tol_rad,

@@ -177,6 +177,10 @@ class CprModel:
     strain_limit: float = math.inf
     params: RobotParams | None = field(default=None, compare=False, repr=False)
 
+    def __repr__(self) -> str:      # the legs' rods and mode tables would fill a notebook cell
+        return (f"CprModel({self.name!r}: {len(self.legs)} legs, {self.layout.n_z} unknowns, "
+                f"{self.layout.n_constraints} constraints)")
+
     def __post_init__(self) -> None:
         if not self.legs:
             raise ValueError("CprModel needs at least one leg")
@@ -358,6 +362,9 @@ def build_model(robot: RobotParams, *, variant: str = "spatial", modes: int | No
 
     Motor 1 (index 0) turns the inner chain, motor 2 both outer ones.
     """
+    if not isinstance(robot, RobotParams):
+        raise TypeError(f"build_model takes a RobotParams (cpr_sim.params.load_robot(name or file)), got "
+                        f"{type(robot).__name__} {robot!r:.60}")
     if spacer_mass not in SPACER_MASS_MODELS:
         raise ValueError(f"spacer_mass must be one of {', '.join(SPACER_MASS_MODELS)}, got {spacer_mass!r}")
     if variant not in ("planar", "spatial"):

@@ -247,6 +247,18 @@ class Analysis:
         return {"T1": self.inverse_condition_T1, "T2": self.inverse_condition_T2, "U": self.inverse_condition_U}
 
 
+def _require_equilibrium(eq: Equilibrium, what: str) -> None:
+    """One-line errors for what is not a converged, finite :class:`~cpr_sim.energy.statics.Equilibrium`."""
+    if not isinstance(eq, Equilibrium):
+        raise TypeError(f"{what} takes an Equilibrium (from solve_fgsp or solve_igsp), got {type(eq).__name__}")
+    if not eq.success:
+        status = getattr(eq.status, "name", str(eq.status)).lower()
+        raise ValueError(f"{what} needs a converged equilibrium; this {eq.problem.upper()} failed ({status}: "
+                         f"{' '.join(str(eq.message).split())[:200]}); check eq.success first")
+    if not np.all(np.isfinite(eq.z)):
+        raise ValueError(f"{what} needs a finite state; eq.z has NaN or infinite entries")
+
+
 def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = True) -> Analysis:
     """Linearise at ``eq`` and return stability, singularity measures, strains and J, C.
 
@@ -258,14 +270,12 @@ def analyse(eq: Equilibrium, *, threshold: float | None = None, maps: bool = Tru
     (``eq.success`` false: a failed FGSP, a stalled IGSP): its state is not
     an equilibrium, so "stable" would mean nothing.
     """
-    if not eq.success:
-        status = getattr(eq.status, "name", str(eq.status)).lower()
-        raise ValueError(f"analyse() needs a converged equilibrium; this {eq.problem.upper()} failed ({status}: "
-                         f"{' '.join(str(eq.message).split())[:200]}); check eq.success first")
-    if not np.all(np.isfinite(eq.z)):
-        raise ValueError("analyse() needs a finite state; eq.z has NaN or infinite entries")
+    _require_equilibrium(eq, "analyse()")
     model = eq.model
     lay = model.layout
+    if threshold is not None and (isinstance(threshold, bool) or not isinstance(threshold, (int, float, np.floating))
+                                  or not 0.0 <= threshold < 1.0):
+        raise ValueError(f"analyse(threshold=) is an inverse condition number in [0, 1), got {threshold!r}")
     thr = model.singularity_threshold if threshold is None else threshold
     ev = _evaluation(eq)
     sc = model.scales
@@ -417,10 +427,12 @@ def measures(eq: Equilibrium) -> Measures:
     Equal to the corresponding :func:`analyse` results (eigenvalues and signs
     to round-off, inverse condition numbers to the accuracy stated in
     :mod:`~cpr_sim.energy.kernels.stability`; tested). Raises
-    ``numpy.linalg.LinAlgError`` where the linearisation fails.
+    ``numpy.linalg.LinAlgError`` where the linearisation fails, ``ValueError`` for an equilibrium that did not
+    converge (as :func:`analyse`).
     """
     from .kernels.stability import measures_kernel
 
+    _require_equilibrium(eq, "measures()")
     model = eq.model
     lay = model.layout
     ev = _evaluation(eq)

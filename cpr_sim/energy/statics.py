@@ -33,7 +33,7 @@ import numpy as np
 
 from .assembly import Evaluation, assembly_state, evaluate, platform_pose, platform_position
 from ..continuation import JumpGuard, march
-from ..paths import ASSEMBLY_ANGLE_RAD, resolve_approach
+from ..paths import ASSEMBLY_ANGLE_RAD, MOTOR_RANGE_DEG, motor_range_error, resolve_approach
 from ..settings import flag, integer, positive, setting, validate
 from .robot import CprModel, Scales
 from .rod import centerline
@@ -42,9 +42,6 @@ __all__ = ["Status", "SolverSettings", "Equilibrium", "SolveError", "solve_fgsp"
            "equilibrium_from_state", "newton", "leg_centerlines", "problem_indices", "state_tangent"]
 
 _IGSP_SEED_OPENING = np.radians([20.0, -20.0])
-#: the motor angles an FGSP takes: within one turn of the assembly pose (the servos' range in the exported
-#: MJCF); beyond it the continuation from the assembly pose would step on for ever (|q| = 1e10 rad)
-MOTOR_RANGE_DEG = 360.0
 
 
 class Status(enum.IntEnum):
@@ -381,6 +378,37 @@ def _real_vector(value, n: int) -> tuple[np.ndarray, str]:
     return vec, ""
 
 
+def _check_call(fn: str, model, initial) -> None:
+    """TypeErrors (one line) for a ``model`` that is not a :class:`CprModel`, an ``initial`` that is not an
+    :class:`Equilibrium` of it."""
+    if not isinstance(model, CprModel):
+        raise TypeError(f"{fn} takes the reference model (cpr_sim.energy.build_model(robot)), got "
+                        f"{type(model).__name__}")
+    if initial is None:
+        return
+    if not isinstance(initial, Equilibrium):
+        raise TypeError(f"{fn}(initial=) takes a solved Equilibrium (a neighbour's solve_fgsp/solve_igsp result), "
+                        f"got {type(initial).__name__}")
+    if initial.status == Status.BAD_INPUT:
+        raise ValueError(f"{fn}(initial=) is a refused solve ({initial.message}); warm-start from a solved one")
+    if initial.model is not model and (initial.model.variant, initial.model.layout.n_z) != (model.variant,
+                                                                                              model.layout.n_z):
+        raise ValueError(f"{fn}(initial=) is an equilibrium of another model ({initial.model.variant}, "
+                         f"{initial.model.layout.n_z} unknowns; this one: {model.variant}, {model.layout.n_z})")
+
+
+def _waypoints_error(waypoints, q_a: np.ndarray) -> str:
+    """"" if ``waypoints`` is None or a valid approach to ``q_a`` (:func:`~cpr_sim.paths.resolve_approach`), else
+    what is wrong with it."""
+    if waypoints is None:
+        return ""
+    try:
+        resolve_approach(q_a, waypoints)
+    except ValueError as exc:
+        return str(exc)
+    return ""
+
+
 def _fmt_values(a) -> str:
     return "[" + ", ".join(f"{v:.6g}" for v in np.ravel(a)) + "]"
 
@@ -413,12 +441,12 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     to the continuation from ``initial``, starting at half a step, as after a
     failed warm start.
     """
+    _check_call("solve_fgsp", model, initial)
     q_a, bad = _real_vector(q_a, model.n_motors)
     if bad:
         bad = f"q_a must be {model.n_motors} finite real motor angles (rad), got {bad}"
-    elif np.max(np.abs(q_a)) > math.radians(MOTOR_RANGE_DEG):
-        bad = (f"q_a must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn), got {_fmt_values(np.degrees(q_a))} deg; "
-               "the motor angles are in radians")
+    else:
+        bad = motor_range_error(q_a, "q_a") or ("" if initial is not None else _waypoints_error(waypoints, q_a))
     if bad:
         z = np.zeros(model.layout.n_z)
         return _fail(model, z, np.zeros(model.layout.n_constraints), Status.BAD_INPUT, bad, 0, [], "fgsp",
@@ -469,6 +497,15 @@ def _gravity_note(model: CprModel) -> str:
         return ""
     return (f" The rods' weight is {gamma:.2g} times their bending stiffness (rho A g L^3 / EI, L = {length:g} m; "
             "a continuum robot's is of order 1): the robot file's lengths are in metres, its masses in kg.")
+
+
+def _reach_note(model: CprModel, target: np.ndarray) -> str:
+    """A sentence for a failed IGSP whose target lies far beyond the robot's reach ("" if not)."""
+    r = float(np.hypot(*target[:2]))
+    if r <= 2.0 * model.reach_m:
+        return ""
+    return (f" The target is {r:.4g} m from the motor axis and the robot reaches {model.reach_m:.4g} m: EE positions "
+            "are in metres.")
 
 
 def _stall_message(model: CprModel, q_a: np.ndarray, eq: Equilibrium, start: Equilibrium | None,
@@ -605,6 +642,7 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
     the workspace, beyond a Type-1 singularity) gives ``success=False``.
     ``warm_newton``: as for :func:`solve_fgsp`.
     """
+    _check_call("solve_igsp", model, initial)
     target, bad = _real_vector(ee_xy, 2)
     lay = model.layout
     if bad:
@@ -634,5 +672,6 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
                      f"IGSP toward EE ({target[0]:.4f}, {target[1]:.4f}) m stalled at ({reached[0]:.4f}, "
                      f"{reached[1]:.4f}) m ({eq.message}): the target is outside the workspace reachable "
                      "on this branch (Type-1 singularity / no solution); try another initial "
-                     "configuration." + _gravity_note(model), total, list(eq.residual_history), "igsp", settings)
+                     "configuration." + _reach_note(model, target) + _gravity_note(model), total,
+                     list(eq.residual_history), "igsp", settings)
     return replace(eq, message="converged (continuation)")

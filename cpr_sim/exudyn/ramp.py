@@ -138,6 +138,7 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     whether the state is stable (corrected eigenvalues) and its lowest ω².
     """
     settings = _check_inputs(robot, settings)
+    approach = resolve_approach(q_a_rad, approach)      # bad angles: one line, before the model is built
     model = build_model(robot, settings)
     _, ok, msg = reach(model, q_a_rad, approach)
     q = tuple(float(v) for v in q_a_rad)

@@ -171,7 +171,8 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
     n_workers = pool.size if pool is not None else 1
     bar = progress_bar(n_nodes, desc or f"{grid.space.upper()} flood ({model.variant}"
                        + (f", {n_workers} processes" if n_workers > 1 else "") + f"; at most {n_nodes} grid nodes)",
-                       "node", enabled=settings.progress, initial=int(np.count_nonzero(state.arrays["solved"])))
+                       "node", enabled=settings.progress, initial=state.n_attempted)   # nodes tried at least once
+    shown = state.n_attempted
     since_save = 0
     levels = 0
     t0 = time.perf_counter()
@@ -233,7 +234,9 @@ def flood(model: CprModel, grid: Grid, *, seed: "Sequence[float] | Equilibrium |
                 on_level({"level": levels, "targets": n_t, "wall_s": tm - ts, "node_seconds": secs,
                           "chunks": chunk_sizes})
             since_save += n_t
-            bar.update(n_t)
+            tried = state.n_attempted      # a node whose claims failed may be tried again from another side
+            bar.update(tried - shown)
+            shown = tried
             nx = np.concatenate(nxt) if nxt else np.zeros((0, 2), np.int64)
             frontier = nx[np.lexsort((nx[:, 1], nx[:, 0]))] if nx.shape[0] else nx
             if checkpoint is not None and since_save >= settings.save_every:

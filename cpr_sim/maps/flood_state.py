@@ -19,7 +19,8 @@ import numpy as np
 from ..energy.robot import CprModel
 from ..settings import integer, positive, setting, validate
 from ..energy.stability import measures
-from ..energy.statics import MOTOR_RANGE_DEG, Equilibrium, SolverSettings, Status, solve_fgsp, solve_igsp
+from ..paths import MOTOR_RANGE_DEG
+from ..energy.statics import Equilibrium, SolverSettings, Status, solve_fgsp, solve_igsp
 
 NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))   # bit k of ``tried`` = neighbour k of a node
 _BACK = np.array([NEIGHBOURS.index((-di, -dj)) for di, dj in NEIGHBOURS])   # the direction back
@@ -254,6 +255,11 @@ class FloodState:
     def equilibrium(self, model: CprModel, i: int, j: int, problem: str) -> Equilibrium:
         return Equilibrium(model, self.z[i, j].copy(), self.lam[i, j].copy(), True, Status.SUCCESS,
                            "stored flood node", 0, 0.0, (), problem)
+
+    def __repr__(self) -> str:      # not the grid-shaped arrays
+        n0, n1 = self.grid.shape
+        return (f"FloodState({self.grid.space.upper()} {n0} x {n1}: {self.n_solved} nodes solved of "
+                f"{self.n_attempted} attempted)")
 
     @property
     def n_solved(self) -> int:

@@ -44,6 +44,15 @@ class WorkspaceMap:
     curves: dict[str, np.ndarray]
     meta: dict = field(default_factory=dict)
 
+    def __repr__(self) -> str:      # not the model, the arrays and the curves' rows
+        g = self.grid
+        unit, scale = ("m^2", 1.0) if g.space == "ws" else ("deg^2", (180.0 / np.pi) ** 2)
+        areas = ", ".join(f"{k} {v * scale:.4g}" for k, v in self.areas().items())
+        curves = ", ".join(f"{k} {len(v)}" for k, v in self.curves.items()) or "none"
+        variant = self.model.variant if self.model is not None else self.meta.get("variant", "?")
+        return (f"WorkspaceMap({g.space.upper()} {g.shape[0]} x {g.shape[1]}, {variant} model: "
+                f"{self.state.n_solved} nodes solved; areas ({unit}) {areas}; curve points {curves})")
+
     @property
     def grid(self) -> Grid:
         return self.state.grid
@@ -131,6 +140,14 @@ def compute_map(model: CprModel, grid: Grid, *, seed=None, out_dir: Path | None 
     ``scheduler_timeout_s``) or a ``dask.distributed.Client``. The map is the
     same in every case.
     """
+    if not isinstance(model, CprModel):
+        raise TypeError(f"compute_map takes the reference model (cpr_sim.energy.build_model(robot)), got "
+                        f"{type(model).__name__}")
+    if not isinstance(grid, Grid):
+        raise TypeError(f"compute_map takes a Grid (cpr_sim.maps.flood.default_grid('js', n) or Grid.uniform(...)), "
+                        f"got {type(grid).__name__} {grid!r:.40}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))):
+        raise FloodError(f"workers must be a whole number of processes >= 1 (or None: one per core), got {workers!r}")
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise FloodError(f"workers must be >= 1, got {workers}")

@@ -121,6 +121,11 @@ class MujocoModel:
     closure of every weld independently of MuJoCo's residuals.
     """
 
+    def __repr__(self) -> str:
+        m = self.model
+        return (f"MujocoModel({self.robot.name!r}: {m.nbody} bodies, nq = {m.nq}, nv = {m.nv}, {m.neq} welds, "
+                f"time step {m.opt.timestep:g} s)")
+
     def __init__(self, robot: RobotParams, settings: MujocoSettings, spec: mujoco.MjSpec,
                  model: mujoco.MjModel, handles: ModelHandles) -> None:
         self.robot, self.settings, self.spec, self.model, self.handles = robot, settings, spec, model, handles

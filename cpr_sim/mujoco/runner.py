@@ -374,9 +374,10 @@ def settle(robot: RobotParams, q_a_rad: Sequence[float], *, approach: Sequence[S
     energy (J).
     """
     settings = settings or MujocoSettings()
+    approach = resolve_approach(q_a_rad, approach)      # bad angles: one line, before the model is built
     run = MujocoRun(robot, settings)
     history = History("mujoco", None)
-    legs = motion_legs(None, resolve_approach(q_a_rad, approach), q_a_rad, settings, settings.settle_min_s)
+    legs = motion_legs(None, approach, q_a_rad, settings, settings.settle_min_s)
     for _ in drive(run, legs, history, progress=False, checkpoint=None):
         pass
     d = run.data
