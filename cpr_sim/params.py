@@ -335,9 +335,13 @@ class RobotParams:
 
     def replace(self, changes: Mapping[str, Any]) -> "RobotParams":
         """A validated copy with dotted keys changed, e.g. ``{"chains.rod_spacing_m": 0.012}``."""
+        if not isinstance(changes, Mapping):
+            raise ParameterError(f"RobotParams.replace takes a dict of dotted keys, e.g. "
+                                 f"{{'chains.connecting_constraints': 16}}, got {type(changes).__name__}")
         data = self.as_dict()
         changed = dict(self.changes)
         for key, value in changes.items():
+            value = _plain(value)
             sec, _, name = key.partition(".")
             if sec not in data or name not in data[sec]:
                 raise ParameterError(f"{self.path}: cannot replace unknown parameter {key!r}; "
@@ -347,8 +351,21 @@ class RobotParams:
                 changed[key] = list(value) if isinstance(value, tuple) else value
             data[sec][name] = value
         data["sources"] = dict(self.sources)
-        new = _from_dict(data, self.path)
+        try:
+            new = _from_dict(data, self.path)
+        except ParameterError as exc:    # the file is fine: the replaced value is not
+            raise ParameterError(f"RobotParams.replace({dict(changes)!r}): "
+                                 f"{str(exc).removeprefix(f'{self.path}: ')}") from None
         return dataclasses.replace(new, changes=changed) if changed else new
+
+
+def _plain(value: Any) -> Any:
+    """numpy scalars and arrays as the Python numbers and lists a TOML file would give."""
+    if hasattr(value, "tolist") and type(value).__module__ == "numpy":
+        return value.tolist()
+    if isinstance(value, tuple):
+        return [_plain(v) for v in value]
+    return value
 
 
 def require_coaxial(robot: RobotParams) -> None:

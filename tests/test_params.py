@@ -95,6 +95,20 @@ def test_replace_revalidates():
         r.replace({"chains.spacing": 1.0})
 
 
+def test_replace_takes_numpy_values_and_names_itself_in_errors():
+    import numpy as np
+
+    r = load_robot()
+    assert r.replace({"chains.connecting_constraints": np.int64(16)}).as_dict() == \
+        r.replace({"chains.connecting_constraints": 16}).as_dict()
+    assert r.replace({"model.gravity_m_per_s2": np.array([0.0, -9.0, 0.0])}).model.gravity_m_per_s2 == (0.0, -9.0, 0.0)
+    with pytest.raises(ParameterError, match=re.escape("RobotParams.replace({'rods.diameter_m': -1}): [rods] "
+                                                       "diameter_m: must be > 0")):
+        r.replace({"rods.diameter_m": -1})
+    with pytest.raises(ParameterError, match="replace takes a dict of dotted keys"):
+        r.replace([("rods.diameter_m", 0.003)])
+
+
 def test_packaged_robot_by_name_and_a_helpful_error_for_a_missing_one(tmp_path):
     from cpr_sim.params import robot_names
 

@@ -6,7 +6,8 @@ Single-rod core (this package's foundation):
 * :mod:`.rod` — :class:`Rod`, :class:`RodLoads`, :func:`evaluate_kinematics`
   (tip pose, ∫p ds, exact first and second derivatives w.r.t. [q_e, q_a]),
   energies with gradients and Hessians;
-* :mod:`.kinematics_planar`, :mod:`.kinematics_spatial` — the numba kernels;
+* :mod:`.kernels` — the numba kernels (:mod:`.kernels.planar`, :mod:`.kernels.spatial` for the rods, the
+  assembly, Newton, stability and flood kernels);
 * :mod:`.rod_statics` — :func:`solve_rod` (Newton, exact Hessian, tip
   constraints, reduced-Hessian stability).
 
@@ -17,7 +18,8 @@ Robot model (continuum parallel robots):
 * :mod:`.assembly` — total energy, closure constraints, exact derivatives;
 * :mod:`.statics` — :func:`solve_fgsp`, :func:`solve_igsp` (Newton on the
   full square system, continuation cold starts);
-* :mod:`.stability` — :func:`analyse`: T1, T2, U, H_r, J, C, strains.
+* :mod:`.stability` — :func:`analyse`: T1, T2, U, H_r, J, C, strains; :func:`measures` (a flood node's);
+* :mod:`.ramp` — :func:`~cpr_sim.energy.ramp.run_ramp`: the reference model along a motor ramp.
 """
 
 from . import kernels  # noqa: F401  (first: sets the kernels' on-disk cache while they are imported)
