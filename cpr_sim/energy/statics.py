@@ -447,10 +447,9 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
         bad = f"q_a must be {model.n_motors} finite real motor angles (rad), got {bad}"
     else:
         bad = motor_range_error(q_a, "q_a") or ("" if initial is not None else _waypoints_error(waypoints, q_a))
-    if bad:
-        z = np.zeros(model.layout.n_z)
-        return _fail(model, z, np.zeros(model.layout.n_constraints), Status.BAD_INPUT, bad, 0, [], "fgsp",
-                     settings)
+    if bad:     # no state: NaN, so that nothing reads a refused solve as a configuration
+        return _fail(model, np.full(model.layout.n_z, np.nan), np.full(model.layout.n_constraints, np.nan),
+                     Status.BAD_INPUT, bad, 0, [], "fgsp", settings)
     first_step = 1.0
     if initial is not None:
         done, first_step = _warm_start(model, initial, q_a, "fgsp", settings, platform_force_n, continuation,
@@ -646,7 +645,7 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
     target, bad = _real_vector(ee_xy, 2)
     lay = model.layout
     if bad:
-        return _fail(model, np.zeros(lay.n_z), np.zeros(lay.n_constraints), Status.BAD_INPUT,
+        return _fail(model, np.full(lay.n_z, np.nan), np.full(lay.n_constraints, np.nan), Status.BAD_INPUT,
                      f"ee_xy must be two finite real coordinates (m), got {bad}", 0, [], "igsp", settings)
     pi = np.arange(lay.p.start, lay.p.stop)
     first_step = 1.0
