@@ -66,8 +66,12 @@ def _num(*, lo: float | None = 0.0, lo_open: bool = True, hi: float | None = Non
                            "hi": hi, "hi_open": hi_open, "doc": doc})
 
 
-def _int(*, lo: int = 1, doc: str = "") -> Any:
-    return field(metadata={"kind": "int", "lo": lo, "doc": doc})
+def _int(*, lo: int = 1, hi: int | None = None, doc: str = "") -> Any:
+    return field(metadata={"kind": "int", "lo": lo, "hi": hi, "doc": doc})
+
+
+#: the most assumed modes per strain component a model takes (N_f; the kernels' Legendre tables)
+MAX_MODES = 32
 
 
 def _vec3(*, doc: str = "", positive: bool = False) -> Any:
@@ -101,6 +105,8 @@ def _check_value(where: str, meta: Mapping[str, Any], value: Any) -> Any:
             raise ParameterError(f"{where}: expected an integer, got {value!r} ({type(value).__name__})")
         if value < meta["lo"]:
             raise ParameterError(f"{where}: must be >= {meta['lo']}, got {value}")
+        if meta.get("hi") is not None and value > meta["hi"]:
+            raise ParameterError(f"{where}: must be <= {meta['hi']}, got {value}")
         return value
     if kind == "vec3":
         if not isinstance(value, (list, tuple)) or len(value) != 3:
@@ -234,7 +240,7 @@ class EndEffector(_Section):
 @dataclass(frozen=True)
 class ModelSettings(_Section):
     _section = "model"
-    modes_per_strain: int = _int(doc="N_f, assumed modes per strain component")
+    modes_per_strain: int = _int(hi=MAX_MODES, doc="N_f, assumed modes per strain component")
     singularity_threshold: float = _num(hi=1.0, doc="inverse condition number below which a matrix is singular")
     gravity_m_per_s2: tuple[float, float, float] = _vec3()
     outer_legs: str = _choice(("lumped", "separate"),

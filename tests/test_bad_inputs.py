@@ -169,6 +169,18 @@ def _api_mujoco_settle_in_degrees():
     return settle(load_robot(), [-40.0, -140.0])
 
 
+def _api_q_e_unknown_leg():
+    from cpr_sim.energy import build_model, solve_fgsp
+
+    return solve_fgsp(build_model(load_robot(), variant="planar"), np.radians([-40.0, -140.0])).q_e("outer_pos")
+
+
+def _api_flood_progress_not_a_flag():
+    from cpr_sim.maps import FloodSettings
+
+    return FloodSettings(progress="no")
+
+
 def _api_fgsp_beyond_a_turn():
     """BAD_INPUT at once (the continuation from the assembly pose would step on for ever)."""
     from cpr_sim.energy import solve_fgsp
@@ -358,6 +370,8 @@ CASES = [
                                                    c.robot("gravity_m_per_s2 = [0.0, -9.81, 0.0]",
                                                            "gravity_m_per_s2 = [0.0, 0.0, -9.81]")],
      2, "has an out-of-plane (z) component, which the planar model cannot take; use the spatial model"),
+    ("cli-solve-modes-beyond-the-kernels", lambda c: SOLVE + [c.robot("modes_per_strain = 6", "modes_per_strain = 100")],
+     2, "r.toml: [model] modes_per_strain: must be <= 32, got 100"),
     # a length typed in millimetres: no equilibrium can be followed, and the message says what is odd
     ("cli-solve-length-in-millimetres", lambda c: SOLVE + [c.robot("flexible_length_m = 0.560",
                                                                    "flexible_length_m = 560")], 1,
@@ -382,6 +396,10 @@ CASES = [
     ("api-mujoco-settle-in-degrees", lambda c: _api_mujoco_settle_in_degrees, 2,
      "the target motor angles must lie within ±360 deg (one turn), got [-2291.83, -8021.41] deg; the motor angles "
      "are in radians"),
+    ("api-q-e-unknown-leg", lambda c: _api_q_e_unknown_leg, 2,
+     "q_e(leg): leg must be an index 0..1 or a name (inner, outer), got 'outer_pos'"),
+    ("api-flood-progress-not-a-flag", lambda c: _api_flood_progress_not_a_flag, 2,
+     "FloodSettings.progress = 'no': must be True or False"),
     ("api-js-grid-beyond-a-turn", lambda c: _api_js_grid_beyond_a_turn, 2,
      "JS motor angles must lie within ±360 deg (one turn), got -400 .. 100 deg"),
     ("api-fgsp-beyond-a-turn", lambda c: _api_fgsp_beyond_a_turn, 2,

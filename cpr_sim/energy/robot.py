@@ -30,7 +30,7 @@ from functools import cached_property
 import numpy as np
 
 from ..chains import leg_stiffnesses, outer_tip_mass_kg, spacer_arclengths
-from ..params import ParameterError, RobotParams, require_coaxial
+from ..params import MAX_MODES, ParameterError, RobotParams, require_coaxial
 from .rod import Rod
 
 __all__ = ["Leg", "Platform", "CprModel", "Layout", "Scales", "build_model", "model_with_stiffness", "JOINT_TYPES"]
@@ -313,10 +313,6 @@ def _replace_rod(leg: Leg, **kw) -> Leg:
 
 def _copy(model: CprModel, **kw) -> CprModel:
     return dataclasses.replace(model, **kw)
-
-
-#: largest number of assumed modes per strain component accepted (see check_modes)
-MAX_MODES = 32
 
 
 def check_modes(modes) -> int:

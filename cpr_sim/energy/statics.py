@@ -139,7 +139,15 @@ class Equilibrium:
         return self.z[self.model.layout.x].copy()
 
     def q_e(self, leg: int | str) -> np.ndarray:
-        j = leg if isinstance(leg, int) else [l.name for l in self.model.legs].index(leg)
+        """The modal coordinates of one leg: by index (0 ... legs − 1) or by name."""
+        names = [l.name for l in self.model.legs]
+        if isinstance(leg, str) and leg in names:
+            j = names.index(leg)
+        elif isinstance(leg, (int, np.integer)) and not isinstance(leg, bool) and 0 <= leg < len(names):
+            j = int(leg)
+        else:
+            raise ValueError(f"q_e(leg): leg must be an index 0..{len(names) - 1} or a name ({', '.join(names)}), "
+                             f"got {leg!r}")
         return self.z[self.model.layout.leg_slices[j]].copy()
 
     @property
@@ -159,6 +167,8 @@ class Equilibrium:
 
 def leg_centerlines(eq: Equilibrium, num_points: int = 101) -> dict[str, np.ndarray]:
     """Centre-line points (num_points + 2, 3) of every leg of ``eq``: motor axis, flexible part, attachment point."""
+    if isinstance(num_points, bool) or not isinstance(num_points, (int, np.integer)) or num_points < 2:
+        raise ValueError(f"leg_centerlines: num_points must be a whole number >= 2, got {num_points!r}")
     m = eq.model
     out = {}
     for j, leg in enumerate(m.legs):

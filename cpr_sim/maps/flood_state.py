@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..energy.robot import CprModel
-from ..settings import integer, positive, setting, validate
+from ..settings import flag, integer, positive, setting, validate
 from ..energy.stability import measures
 from ..paths import MOTOR_RANGE_DEG
 from ..energy.statics import Equilibrium, SolverSettings, Status, solve_fgsp, solve_igsp
@@ -215,7 +215,7 @@ class FloodSettings:
     max_jump: float = setting(4.0, positive())
     first_jump: float = setting(1.0, positive())
     save_every: int = setting(5000, integer(minimum=1))
-    progress: bool = True
+    progress: bool = setting(True, flag())
     predictor: bool | None = None
 
     def __post_init__(self) -> None:
