@@ -93,6 +93,11 @@ def integer(*, minimum: int = 1) -> Rule:
                       else f"must be an integer >= {minimum}")
 
 
+def optional(rule: Rule) -> Rule:
+    """None (the default chosen elsewhere) or what ``rule`` accepts."""
+    return lambda v: None if v is None else (None if rule(v) is None else f"{rule(v)} (or None)")
+
+
 def choice(options: Sequence[Any]) -> Rule:
     """One of ``options``."""
     opts = tuple(options)

@@ -41,7 +41,7 @@ from ..params import RobotParams
 from ..paths import resolve_approach
 from ..ramps import History, Mode, Ramp
 from .robot import CprModel, build_model
-from ..settings import choice, positive, setting, validate
+from ..settings import choice, integer, optional, positive, setting, validate
 from .assembly import evaluate
 from ..continuation import last_good
 from .stability import analyse, measures
@@ -52,9 +52,14 @@ __all__ = ["ReferenceRampSettings", "run_ramp", "locate_stability_loss"]
 
 @dataclass(frozen=True)
 class ReferenceRampSettings:
+    """How :func:`run_ramp` builds and solves the reference model when it is given a robot's parameters:
+    ``variant``, ``modes`` (N_f; None: the robot file's) and ``outer_legs`` (None: the file's) as
+    :func:`~cpr_sim.energy.robot.build_model` takes them; ``angle_tol_rad``: how closely a fold or a stability
+    change is bracketed; ``solver``: the Newton and continuation settings."""
+
     variant: str = setting("spatial", choice(("planar", "spatial")))
-    modes: int | None = None
-    outer_legs: str | None = None
+    modes: int | None = setting(None, optional(integer(minimum=1)))
+    outer_legs: str | None = setting(None, optional(choice(("lumped", "separate"))))
     angle_tol_rad: float = setting(1e-6, positive())
     solver: SolverSettings = SolverSettings()
 
