@@ -20,8 +20,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["ASSEMBLY_ANGLE_RAD", "ASSEMBLY_Q_RAD", "MOTOR_RANGE_DEG", "motor_range_error", "APPROACH_DELTA_DEG", "sd_to_q", "q_to_sd", "approach_waypoints",
-           "default_approach", "resolve_approach", "motor_path", "describe_approach"]
+__all__ = ["ASSEMBLY_ANGLE_RAD", "ASSEMBLY_Q_RAD", "MOTOR_RANGE_DEG", "motor_range_error", "motor_pair",
+           "APPROACH_DELTA_DEG", "sd_to_q", "q_to_sd", "approach_waypoints", "default_approach", "resolve_approach",
+           "motor_path", "describe_approach"]
 
 Waypoints = Sequence[Sequence[float]]
 
@@ -81,7 +82,7 @@ def default_approach(q_target_rad: Sequence[float]) -> list[tuple[float, float]]
     stretched line δ = 0 (the assembly pose included) is reached straight,
     along that line: opening to ±40° and closing again would cross the fold.
     """
-    q = _check_pair(q_target_rad, "the target motor angles")
+    q = motor_pair(q_target_rad, "the target motor angles")
     sigma, delta = q_to_sd(math.degrees(q[0]), math.degrees(q[1]))
     if abs(delta) < 1e-9:
         return []
@@ -91,14 +92,15 @@ def default_approach(q_target_rad: Sequence[float]) -> list[tuple[float, float]]
 def resolve_approach(q_target_rad: Sequence[float], approach: Waypoints | None) -> list[tuple[float, float]]:
     """``approach`` as a list of waypoints (rad): ``None`` → :func:`default_approach`; ``()`` → straight.
     ValueError (one line) if the target or a waypoint is not two finite angles within one turn."""
-    q = _check_pair(q_target_rad, "the target motor angles")
+    q = motor_pair(q_target_rad, "the target motor angles")
     if approach is None:
         return default_approach(q)
     try:
         points = list(approach)
     except TypeError:
         raise ValueError(f"the approach waypoints must be a sequence of (q1, q2) pairs in rad, got {approach!r}") from None
-    return [_check_pair(w, f"approach waypoints[{i}]") for i, w in enumerate(points)]
+    return [motor_pair(w, f"approach waypoints[{i}]", " (waypoints: a sequence of such pairs)")
+            for i, w in enumerate(points)]
 
 
 def describe_approach(waypoints: Waypoints) -> str:
@@ -109,21 +111,22 @@ def describe_approach(waypoints: Waypoints) -> str:
     return f"from the assembly pose (-90, -90) deg via {pts} deg"
 
 
-def _check_pair(w: Sequence[float], what: str) -> tuple[float, float]:
+def motor_pair(w: Sequence[float], what: str, hint: str = "") -> tuple[float, float]:
+    """``w`` as two motor angles (rad, finite, within ±:data:`MOTOR_RANGE_DEG`), or a one-line ValueError about
+    ``what`` (``hint`` added to it, e.g. " (waypoints: a sequence of such pairs)")."""
     try:
         t = tuple(float(v) for v in w)
     except (TypeError, ValueError):      # a number (a flat list of waypoints), a string
         t = ()
     if len(t) != 2 or not all(math.isfinite(v) for v in t):
-        raise ValueError(f"{what} must be two finite motor angles in rad (waypoints: a sequence of such pairs), "
-                         f"got {w!r}")
+        raise ValueError(f"{what} must be two finite motor angles in rad{hint}, got {w!r}")
     err = motor_range_error(t, what)
     if err:
-        raise ValueError(err)
+        raise ValueError(err + hint)
     return t
 
 
 def motor_path(q_target_rad: Sequence[float], approach: Waypoints | None) -> list[tuple[float, float]]:
     """Points (rad) from the assembly pose through ``approach`` (:func:`resolve_approach`) to ``q_target_rad``."""
-    q = _check_pair(q_target_rad, "the target motor angles")
+    q = motor_pair(q_target_rad, "the target motor angles")
     return [ASSEMBLY_Q_RAD, *resolve_approach(q, approach), q]

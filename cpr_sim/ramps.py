@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from .io import atomic_write
-from .paths import MOTOR_RANGE_DEG, motor_range_error
+from .paths import MOTOR_RANGE_DEG, motor_pair
 
 __all__ = [
     "SettledState",
@@ -102,16 +102,10 @@ class Ramp:
 
     def __post_init__(self) -> None:
         for name in ("start_rad", "end_rad"):
-            raw = getattr(self, name)
             try:
-                v = tuple(float(x) for x in raw)
-            except (TypeError, ValueError):
-                v = ()
-            if len(v) != 2 or not all(math.isfinite(x) for x in v):
-                raise RampError(f"Ramp.{name} must be two finite motor angles in radians, got {raw!r}")
-            err = motor_range_error(v, f"Ramp.{name}")
-            if err:
-                raise RampError(err + " (Ramp.from_degrees takes degrees)")
+                v = motor_pair(getattr(self, name), f"Ramp.{name}", " (Ramp.from_degrees takes degrees)")
+            except ValueError as exc:
+                raise RampError(str(exc)) from None
             object.__setattr__(self, name, v)
         rate = _real(self.rate_rad_per_s)
         if not (math.isfinite(rate) and rate > 0):
@@ -144,12 +138,11 @@ class Ramp:
                 ok = False
             if not ok:
                 raise RampError(f"ramp {name} must be two finite motor angles in degrees, got {fmt(v)}")
+            if max(abs(float(x)) for x in v) > MOTOR_RANGE_DEG:
+                raise RampError(f"ramp {name} must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn), got {fmt(v)} deg")
         rate = _real(rate_deg_per_s)
         if not (math.isfinite(rate) and rate > 0):
             raise RampError(f"ramp rate must be finite and > 0 deg/s, got {rate_deg_per_s!r} deg/s")
-        for name, v in (("start", start_deg), ("end", end_deg)):
-            if max(abs(float(x)) for x in v) > MOTOR_RANGE_DEG:
-                raise RampError(f"ramp {name} must lie within ±{MOTOR_RANGE_DEG:g} deg (one turn), got {fmt(v)} deg")
         return cls(tuple(map(math.radians, start_deg)), tuple(map(math.radians, end_deg)),  # type: ignore[arg-type]
                    math.radians(rate), **kw)
 

@@ -95,7 +95,10 @@ def integer(*, minimum: int = 1) -> Rule:
 
 def optional(rule: Rule) -> Rule:
     """None (the default chosen elsewhere) or what ``rule`` accepts."""
-    return lambda v: None if v is None else (None if rule(v) is None else f"{rule(v)} (or None)")
+    def check(v: Any) -> str | None:
+        why = None if v is None else rule(v)
+        return None if why is None else f"{why} (or None)"
+    return check
 
 
 def choice(options: Sequence[Any]) -> Rule:

@@ -33,7 +33,7 @@ import numpy as np
 
 from .assembly import Evaluation, assembly_state, evaluate, platform_pose, platform_position
 from ..continuation import JumpGuard, march
-from ..paths import ASSEMBLY_ANGLE_RAD, MOTOR_RANGE_DEG, motor_range_error, resolve_approach
+from ..paths import ASSEMBLY_ANGLE_RAD, motor_range_error, resolve_approach
 from ..settings import flag, integer, positive, setting, validate
 from .robot import CprModel, Scales
 from .rod import centerline
@@ -407,18 +407,6 @@ def _check_call(fn: str, model, initial) -> None:
                          f"{initial.model.layout.n_z} unknowns; this one: {model.variant}, {model.layout.n_z})")
 
 
-def _waypoints_error(waypoints, q_a: np.ndarray) -> str:
-    """"" if ``waypoints`` is None or a valid approach to ``q_a`` (:func:`~cpr_sim.paths.resolve_approach`), else
-    what is wrong with it."""
-    if waypoints is None:
-        return ""
-    try:
-        resolve_approach(q_a, waypoints)
-    except ValueError as exc:
-        return str(exc)
-    return ""
-
-
 def _fmt_values(a) -> str:
     return "[" + ", ".join(f"{v:.6g}" for v in np.ravel(a)) + "]"
 
@@ -456,7 +444,12 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
     if bad:
         bad = f"q_a must be {model.n_motors} finite real motor angles (rad), got {bad}"
     else:
-        bad = motor_range_error(q_a, "q_a") or ("" if initial is not None else _waypoints_error(waypoints, q_a))
+        bad = motor_range_error(q_a, "q_a")
+    if not bad and (initial is None or waypoints is not None):    # the path, checked once
+        try:
+            waypoints = resolve_approach(q_a, waypoints)
+        except ValueError as exc:
+            bad = str(exc)
     if bad:     # no state: NaN, so that nothing reads a refused solve as a configuration
         return _fail(model, np.full(model.layout.n_z, np.nan), np.full(model.layout.n_constraints, np.nan),
                      Status.BAD_INPUT, bad, 0, [], "fgsp", settings)
@@ -469,7 +462,6 @@ def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | 
         start = initial
     else:
         start = _assembly(model)
-        waypoints = resolve_approach(q_a, waypoints)
     path = [start.q_a] + [np.asarray(w, float) for w in (waypoints or [])] + [q_a]
     eq = start
     total_it = 0
