@@ -141,14 +141,15 @@ def region_map(state: FloodState) -> np.ndarray:
 
 
 def region_areas(state: FloodState) -> dict[str, float]:
-    """Area of each region: node count × cell area (m² for the WS, rad² for the JS; the CLI prints deg²).
+    """Area of each region (m² for the WS, rad² for the JS; the CLI prints deg²): the sum of its nodes'
+    :meth:`~cpr_sim.maps.flood_state.Grid.node_areas`.
 
-    Each node stands for the cell centred on it, so the cells of the edge nodes reach half a grid step past
-    the grid and the regions' areas sum to n0 · n1 cell areas, (n0 n1) / ((n0 − 1)(n1 − 1)) times the grid's
-    extent (1 % more on a 200 × 200 grid, 27 % on a 9 × 9 one)."""
+    Each node stands for its cell clipped to the grid (an edge node for half a cell, a corner node for a
+    quarter), so the areas of all regions, ``none`` included, sum to the grid's extent, and a region that
+    fills the grid has the grid's area, on any grid."""
     r = region_map(state)
-    ca = state.grid.cell_area
-    return {name: float(np.sum(r == code) * ca) for code, name in REGIONS.items() if name != "none"}
+    w = state.grid.node_areas()
+    return {name: float(w[r == code].sum()) for code, name in REGIONS.items() if name != "none"}
 
 
 # --------------------------------------------------------------------------- crossings

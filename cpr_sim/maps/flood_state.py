@@ -117,7 +117,14 @@ class Grid:
 
     @property
     def cell_area(self) -> float:
+        """The mean cell's area (the product of :attr:`step`)."""
         return float(np.prod(self.step))
+
+    def node_areas(self) -> np.ndarray:
+        """The area each node stands for, grid-shaped: the part of the grid nearer to it than to its
+        neighbours along each axis (half a step to either side; at the grid's edges only inwards), so the
+        nodes' areas sum to the grid's extent on any grid, uniform or not (the trapezoidal rule's weights)."""
+        return np.outer(_node_widths(self.axis0), _node_widths(self.axis1))
 
     @property
     def units(self) -> str:
@@ -153,6 +160,12 @@ class Grid:
     @classmethod
     def from_dict(cls, d: dict) -> "Grid":
         return cls(d["space"], np.asarray(d["axis0"]), np.asarray(d["axis1"]))
+
+
+def _node_widths(axis: np.ndarray) -> np.ndarray:
+    """Half the distance between each node's two neighbours on ``axis`` (one neighbour at the ends)."""
+    d = np.diff(axis)
+    return np.r_[d[0], d[:-1] + d[1:], d[-1]] / 2.0
 
 
 JS_DEFAULT_RANGE_DEG = (-330.0, 150.0)

@@ -65,12 +65,17 @@ class WorkspaceMap:
         return region_areas(self.state)
 
 
+def summary_areas(m: WorkspaceMap) -> tuple[dict[str, float], str]:
+    """The map's region areas as ``summary.json`` holds them (m² for the WS, deg² for the JS) and their unit."""
+    areas = m.areas()
+    if m.grid.space == "js":
+        return {k: v * (180.0 / np.pi) ** 2 for k, v in areas.items()}, "deg^2"
+    return areas, "m^2"
+
+
 def summary(m: WorkspaceMap, *, variant: str, timings: dict | None = None) -> dict:
     g = m.grid
-    areas = m.areas()
-    unit = "m^2" if g.space == "ws" else "deg^2"
-    if g.space == "js":
-        areas = {k: v * (180.0 / np.pi) ** 2 for k, v in areas.items()}
+    areas, unit = summary_areas(m)
     return {
         "space": g.space, "model_variant": variant,
         "grid": {"shape": list(g.shape), "units": g.units, "lower": [g.axis0[0], g.axis1[0]],

@@ -52,7 +52,7 @@ def run_member(robot_file: str | None, n_b: int, out: str, *, variant: str = "sp
     member of other inputs raises :class:`~cpr_sim.io.StaleResultError`
     unless ``force`` (recomputed).
     """
-    from .pipeline import compute_map, map_fingerprint
+    from .pipeline import compute_map, load_map, map_fingerprint, summary_areas
 
     d = member_dir(Path(out), n_b)
     model, grid = _member_inputs(robot_file, n_b, variant, space, grid_n, seed, modes)
@@ -65,7 +65,13 @@ def run_member(robot_file: str | None, n_b: int, out: str, *, variant: str = "sp
         except ResultFileError:
             stored = None
         else:
-            if stored is not None and stored.get("digest") == fp["digest"] and "areas" in s:
+            if stored is not None and stored.get("digest") == fp["digest"]:
+                # the areas from the stored map by today's rule (a summary written by an older version
+                # may hold areas by another: it is brought up to date)
+                areas, unit = summary_areas(load_map(d))
+                if s.get("areas") != areas or s.get("area_units") != unit:
+                    s = {**s, "areas": areas, "area_units": unit}
+                    write_json(d / SUMMARY_FILE, s)
                 return {**s, "n_b": int(n_b), "reused": True}
     compute_map(model, grid, seed=seed, out_dir=d, workers=1, settings=settings, extra_meta={"n_b": int(n_b)},
                 force=force)

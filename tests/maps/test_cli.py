@@ -89,6 +89,16 @@ def test_sweep_cli_local_processes_and_reuse(tmp_path, capsys):
     assert max(abs(a8[k] - a16[k]) for k in a8) <= 3 / 81 + 1e-9
     assert main(argv) == 0
     assert "reused" not in capsys.readouterr().err
+    # a reused member's areas come from its stored map, not from its summary (written perhaps by a version
+    # whose area rule differed)
+    member = member_dir(out, 8) / "summary.json"
+    stale = json.loads(member.read_text())
+    stale["areas"] = {k: 99.0 for k in stale["areas"]}
+    member.write_text(json.dumps(stale))
+    assert main(argv) == 0
+    again = json.loads((out / "sweep.json").read_text())["members"]
+    assert all(m["reused"] for m in again) and again[0]["areas"] == a8
+    assert json.loads(member.read_text())["areas"] == a8          # and the member's summary brought up to date
     assert main(["sweep", "--nb", "0", "--out", str(out), "--quiet"]) == 2
 
 
