@@ -603,6 +603,9 @@ def test_output_into_a_closed_pipe_stops_quietly(tmp_path):
      "compute_map takes a Grid"),
     (lambda M, R: __import__("cpr_sim.energy.ramp", fromlist=["x"]).run_ramp(M, ((-0.8, -2.2), (1.5, -4.7))),
      "run_ramp takes a Ramp"),
+    (lambda M, R: __import__("cpr_sim.energy", fromlist=["x"]).solve_fgsp(M, [-0.7, -2.4], approach=(),
+                                                                           waypoints=()),
+     "solve_fgsp: give the path as approach= (waypoints= is its former name), not both"),
 ])
 def test_api_calls_with_the_wrong_kind_of_object_say_which_in_one_line(call, text):
     R = load_robot()

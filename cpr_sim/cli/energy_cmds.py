@@ -77,7 +77,7 @@ def solve_report(robot, *, q_a_deg=None, ee=None, model="spatial", outer_legs=No
         raise CliError(f"--modes must be >= 1, got {modes}")
     m = build_model(robot, variant=model, modes=modes, outer_legs=outer_legs)
     if q_a_deg is not None:
-        eq = solve_fgsp(m, np.array(motor_angles_rad(q_a_deg, "--q-a")), waypoints=via)
+        eq = solve_fgsp(m, np.array(motor_angles_rad(q_a_deg, "--q-a")), approach=via)
     else:
         if via is not None:
             raise CliError("--via sets the FGSP's approach path (--q-a); the IGSP (--ee) follows the straight EE line")

@@ -139,7 +139,7 @@ def run_ramp(robot: RobotParams | CprModel, ramp: Ramp, *, approach: Sequence[Se
         if checkpoint is not None:
             h.save(checkpoint)
 
-    eq = solve_fgsp(model, ramp.start_rad, waypoints=approach, settings=settings.solver)
+    eq = solve_fgsp(model, ramp.start_rad, approach=approach, settings=settings.solver)
     if not eq.success:
         h.status, h.message = "failed", f"could not reach the ramp start: {eq.message}"
         save()

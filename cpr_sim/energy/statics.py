@@ -422,24 +422,32 @@ def _fail(model, z, lam, status, message, it, hist, problem, settings) -> Equili
 # FGSP
 # --------------------------------------------------------------------------- #
 def solve_fgsp(model: CprModel, q_a: Sequence[float], *, initial: Equilibrium | None = None,
-               waypoints: Sequence[Sequence[float]] | None = None,
+               approach: Sequence[Sequence[float]] | None = None,
                settings: SolverSettings = SolverSettings(), platform_force_n=None,
-               continuation: bool = True, warm_newton: bool = True) -> Equilibrium:
+               continuation: bool = True, warm_newton: bool = True,
+               waypoints: Sequence[Sequence[float]] | None = None) -> Equilibrium:
     """Forward geometrico-static problem: the equilibrium at motor angles ``q_a`` (rad).
 
     ``initial``: warm start (a nearby solved equilibrium); if Newton from it
     fails, a continuation from its motor angles is tried (unless
     ``continuation=False``: bisections near a fold want a quick "no"). Without
     ``initial``, continuation from the assembly pose along straight
-    joint-space segments through ``waypoints`` (rad) to ``q_a``: None takes
-    :func:`cpr_sim.paths.default_approach`, the path the MuJoCo and Exudyn
-    engines take too (so all land on the same branch), ``()`` the straight
+    joint-space segments through the waypoints ``approach`` (rad) to ``q_a``:
+    None takes :func:`cpr_sim.paths.default_approach`, the path the MuJoCo
+    and Exudyn engines take too (so all land on the same branch; their
+    ``settle``/``run_ramp`` take the same ``approach=``), ``()`` the straight
     segment. ``warm_newton=False``: the caller has already tried Newton from
     ``initial`` at ``q_a`` (or from a predictor) and it failed; go straight
     to the continuation from ``initial``, starting at half a step, as after a
-    failed warm start.
+    failed warm start. ``waypoints``: the former name of ``approach``
+    (accepted; not both).
     """
     _check_call("solve_fgsp", model, initial)
+    if waypoints is not None:
+        if approach is not None:
+            raise TypeError("solve_fgsp: give the path as approach= (waypoints= is its former name), not both")
+        approach = waypoints
+    waypoints = approach
     q_a, bad = _real_vector(q_a, model.n_motors)
     if bad:
         bad = f"q_a must be {model.n_motors} finite real motor angles (rad), got {bad}"
@@ -521,7 +529,7 @@ def _stall_message(model: CprModel, q_a: np.ndarray, eq: Equilibrium, start: Equ
         return (f"{head} stalled at its start ({where}{q_deg} deg): {eq.message}. No equilibrium next to it could "
                 "be followed." + (note or " Check the robot file (lengths, stiffnesses, masses)."))
     return (f"{head} stalled at {q_deg} deg: {eq.message}. The target lies past a fold (Type-2 singularity: a "
-            "snap) on this path, or outside the workspace; approach it along another path (waypoints=, --via) or "
+            "snap) on this path, or outside the workspace; approach it along another path (approach=, --via) or "
             f"from a solved neighbour (initial=).{note}")
 
 
@@ -660,7 +668,7 @@ def solve_igsp(model: CprModel, ee_xy: Sequence[float], *, initial: Equilibrium 
         # The assembly pose is fully stretched (Type-1 singular: the EE cannot
         # move radially), so the IGSP starts from the FGSP at a slightly
         # opened pose instead.
-        start = solve_fgsp(model, np.full(lay.n_a, ASSEMBLY_ANGLE_RAD) + _IGSP_SEED_OPENING, waypoints=(),
+        start = solve_fgsp(model, np.full(lay.n_a, ASSEMBLY_ANGLE_RAD) + _IGSP_SEED_OPENING, approach=(),
                            settings=replace(settings, throw=False), platform_force_n=platform_force_n)
         if not start.success:
             return _fail(model, start.z, start.lam, start.status, "IGSP cold start failed: " + start.message,

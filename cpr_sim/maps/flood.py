@@ -82,7 +82,7 @@ def warm_worker() -> None:
     from ..params import load_robot
 
     model = build_model(load_robot(), variant="spatial")
-    eq = solve_fgsp(model, np.radians([-80.0, -100.0]), waypoints=())
+    eq = solve_fgsp(model, np.radians([-80.0, -100.0]), approach=())
     _NodeKernel(model, "js", "fgsp").attempt(eq.q_a, eq.z, eq.lam, eq.z, SolverSettings())
     state_tangent(model, "igsp", eq.z, eq.lam)
     measures(eq)

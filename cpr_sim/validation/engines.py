@@ -85,7 +85,7 @@ class ReferenceEngine:
     def _equilibrium(self, robot: RobotParams, q_a_rad: Sequence[float], approach: Waypoints | None):
         from ..energy import build_model, solve_fgsp
 
-        return solve_fgsp(build_model(robot, variant=self.variant), np.asarray(q_a_rad, float), waypoints=approach)
+        return solve_fgsp(build_model(robot, variant=self.variant), np.asarray(q_a_rad, float), approach=approach)
 
     def settle(self, robot: RobotParams, q_a_rad: Sequence[float], *,
                approach: Waypoints | None = None) -> SettledState:

@@ -361,7 +361,7 @@ def _curve_errors(case: ValidationCase, curves: ReferenceCurves, res: RampCase, 
             upd["e_q_identified_deg"] = cpi[2]
     # p_m: the reference FGSP at q_exp, reached along the same path as the engine
     model = build_model(robot, variant=case.variant)
-    start = solve_fgsp(model, np.radians(ramp.to_dict()["start_deg"]), waypoints=approach)
+    start = solve_fgsp(model, np.radians(ramp.to_dict()["start_deg"]), approach=approach)
     pm = solve_fgsp(model, np.radians(q_exp), initial=start) if start.success else start
     if pm.success:
         upd.update(p_m_m=tuple(float(x) for x in pm.ee_position), e_m_mm=e_m(p_exp, pm.ee_position))

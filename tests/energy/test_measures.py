@@ -31,7 +31,7 @@ def test_measures_equal_analyse(variant, q_deg):
         if q_deg == CONFIGS_DEG[-1] else None
     if q_deg == (-10.0, -30.0):  # the validation's approach (the straight path from the hanging pose stalls there)
         waypoints = approach_waypoints(0.5 * (q_deg[0] + q_deg[1]))
-    eq = solve_fgsp(model, np.radians(q_deg), waypoints=waypoints)
+    eq = solve_fgsp(model, np.radians(q_deg), approach=waypoints)
     assert eq.success, eq.message
     ref = analyse(eq, maps=False)
     fast = measures(eq)

@@ -89,7 +89,7 @@ def _settled_pair(name: str, q_deg):
     robot = _robot(name)
     q = np.radians(q_deg)
     approach = approach_waypoints(0.5 * (q_deg[0] + q_deg[1]))
-    ref = solve_fgsp(build_reference(robot, variant="spatial"), q, waypoints=approach)
+    ref = solve_fgsp(build_reference(robot, variant="spatial"), q, approach=approach)
     st = settle(robot, q, approach=approach)
     return ref, st
 

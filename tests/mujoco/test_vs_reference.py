@@ -40,7 +40,7 @@ def reference():
 def test_settled_pose_agrees_with_fgsp(reference, q_deg, via_deg):
     q = np.radians(q_deg)
     via = [np.radians(w) for w in via_deg]
-    eq = energy.solve_fgsp(reference, q, waypoints=via)
+    eq = energy.solve_fgsp(reference, q, approach=via)
     assert eq.success, eq.message
     st = settle(ROBOT, q, approach=via)
     assert st.converged, st.message
