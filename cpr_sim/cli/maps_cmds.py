@@ -155,9 +155,16 @@ def _workspace(args: argparse.Namespace) -> int:
     else:
         grid = default_grid("ws", args.grid, half_size_m=args.range[1]) if args.range else default_grid("ws", args.grid)
         seed = None if args.seed is None else np.asarray(args.seed, float)
+    window = None
+    if args.zoom_sigma is not None:     # traced first: a sigma without a T2a fold is refused before any flooding
+        from ..maps.zoom import t2a_window
+
+        window = t2a_window(model, args.zoom_sigma)
     m = compute_map(model, grid, seed=seed, out_dir=args.out, workers=args.workers,
                     settings=FloodSettings(progress=not args.quiet), force=args.force, scheduler=args.scheduler,
                     scheduler_timeout_s=args.scheduler_timeout)
+    if m.meta.get("replaced_other_inputs"):      # --force replaced a map of other inputs: its figures go too
+        _remove_map_figures(args.out)
     areas = m.areas()
     unit = "m^2" if args.space == "ws" else "deg^2"
     scale = 1.0 if args.space == "ws" else (180 / math.pi) ** 2
@@ -180,7 +187,7 @@ def _workspace(args: argparse.Namespace) -> int:
         from ..maps.zoom import compute_t2a_window, region2_width_deg
 
         w = compute_t2a_window(model, args.zoom_sigma, out_dir=args.out / "t2a_window", workers=args.workers,
-                               settings=FloodSettings(progress=not args.quiet))
+                               settings=FloodSettings(progress=not args.quiet), force=args.force, window=window)
         info = w.meta["t2a_window"]
         print(f"T2a window at sigma = {info['sigma_deg']:.1f} deg: fold at delta = {info['delta_deg']:.3f} deg, "
               f"region (2) {region2_width_deg(w):.3f} deg wide in delta; data: {args.out}/t2a_window/")
@@ -191,6 +198,21 @@ def _workspace(args: argparse.Namespace) -> int:
                                formats=args.figure_formats)
             _print_figures(path, args.figure_formats)
     return 0
+
+
+def _remove_map_figures(out: Path) -> None:
+    """Remove the figures and the T2a window ``cpr-sim workspace`` wrote into ``out`` for an earlier map."""
+    import shutil
+
+    from ..plots import FIGURE_FORMATS
+
+    for space in ("js", "ws"):
+        for model in ("planar", "spatial"):
+            for stem in (f"{space}_{model}", f"{space}_{model}_region2"):
+                for fmt in FIGURE_FORMATS:
+                    (out / f"{stem}.{fmt}").unlink(missing_ok=True)
+    if (out / "t2a_window").is_dir():
+        shutil.rmtree(out / "t2a_window")
 
 
 def _print_figures(path: Path, formats) -> None:

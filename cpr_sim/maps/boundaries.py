@@ -129,8 +129,18 @@ ROW_COLUMNS = ("p0", "p1", "o0", "o1", "t", "i", "j", "ii", "jj", "ic_T1", "ic_T
 
 
 # --------------------------------------------------------------------------- regions
+def _flood_state(state, what: str) -> FloodState:
+    """The :class:`FloodState` of ``state`` (a state, or a map holding one: ``WorkspaceMap.state``)."""
+    inner = getattr(state, "state", state)
+    if not isinstance(inner, FloodState):
+        raise TypeError(f"{what} takes a WorkspaceMap (compute_map, load_map) or its .state, "
+                        f"got {type(state).__name__}")
+    return inner
+
+
 def region_map(state: FloodState) -> np.ndarray:
-    """Region code per node (see :data:`REGIONS`), int8, grid-shaped."""
+    """Region code per node (see :data:`REGIONS`), int8, grid-shaped (``state``: a FloodState or a map)."""
+    state = _flood_state(state, "region_map")
     a = state.arrays
     r = np.zeros(state.grid.shape, np.int8)
     solved = a["solved"]
@@ -142,11 +152,12 @@ def region_map(state: FloodState) -> np.ndarray:
 
 def region_areas(state: FloodState) -> dict[str, float]:
     """Area of each region (m² for the WS, rad² for the JS; the CLI prints deg²): the sum of its nodes'
-    :meth:`~cpr_sim.maps.flood_state.Grid.node_areas`.
+    :meth:`~cpr_sim.maps.flood_state.Grid.node_areas` (``state``: a FloodState or a WorkspaceMap).
 
     Each node stands for its cell clipped to the grid (an edge node for half a cell, a corner node for a
     quarter), so the areas of all regions, ``none`` included, sum to the grid's extent, and a region that
     fills the grid has the grid's area, on any grid."""
+    state = _flood_state(state, "region_areas")
     r = region_map(state)
     w = state.grid.node_areas()
     return {name: float(w[r == code].sum()) for code, name in REGIONS.items() if name != "none"}

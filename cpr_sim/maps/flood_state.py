@@ -73,19 +73,36 @@ NODE_FIELDS: dict[str, tuple[str, float, str]] = {
 # --------------------------------------------------------------------------- #
 # Grid
 # --------------------------------------------------------------------------- #
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Grid:
-    """A rectangular grid over the JS (rad) or the WS (m): node (i, j) = (axis0[i], axis1[j])."""
+    """A rectangular grid over the JS (rad) or the WS (m): node (i, j) = (axis0[i], axis1[j]).
+
+    Two grids are equal if they have the same space and the same nodes (hashable: usable as a key)."""
 
     space: str
     axis0: np.ndarray
     axis1: np.ndarray
 
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Grid):
+            return NotImplemented
+        return self.space == other.space and np.array_equal(self.axis0, other.axis0) and \
+            np.array_equal(self.axis1, other.axis1)
+
+    def __hash__(self) -> int:
+        return hash((self.space, self.axis0.tobytes(), self.axis1.tobytes()))
+
     def __post_init__(self) -> None:
         if self.space not in ("js", "ws"):
             raise FloodError(f"Grid.space must be 'js' (motor angles) or 'ws' (EE position), got {self.space!r}")
         for name in ("axis0", "axis1"):
-            a = np.asarray(getattr(self, name), float).reshape(-1)
+            try:
+                a = np.asarray(getattr(self, name), float)
+            except (TypeError, ValueError):
+                raise FloodError(f"Grid.{name} must be a sequence of numbers, got {getattr(self, name)!r}") from None
+            if a.ndim != 1:
+                raise FloodError(f"Grid.{name} must be one row of node coordinates (1-D), got an array of shape "
+                                 f"{a.shape}")
             if a.size < 2:
                 raise FloodError(f"Grid.{name} needs at least 2 nodes, got {a.size}; use --grid N with N >= 2")
             if not np.all(np.isfinite(a)) or not np.all(np.diff(a) > 0):
@@ -98,8 +115,11 @@ class Grid:
     @classmethod
     def uniform(cls, space: str, lower: Sequence[float], upper: Sequence[float], n: int | Sequence[int]) -> "Grid":
         """``n`` (or (n0, n1)) equally spaced nodes from ``lower`` to ``upper`` (both included), SI units."""
-        n0, n1 = (n, n) if np.isscalar(n) else tuple(n)
-        if int(n0) < 2 or int(n1) < 2:
+        counts = (n, n) if np.isscalar(n) else tuple(n)
+        if len(counts) != 2 or not all(_whole(c) for c in counts):
+            raise FloodError(f"a grid's node count must be a whole number n or a pair (n0, n1), got {n!r}")
+        n0, n1 = (int(c) for c in counts)
+        if n0 < 2 or n1 < 2:
             raise FloodError(f"a grid needs at least 2 nodes per axis, got {n0} x {n1}")
         lo, hi = np.asarray(lower, float), np.asarray(upper, float)
         if lo.shape != (2,) or hi.shape != (2,) or not np.all(hi > lo):
@@ -160,6 +180,15 @@ class Grid:
     @classmethod
     def from_dict(cls, d: dict) -> "Grid":
         return cls(d["space"], np.asarray(d["axis0"]), np.asarray(d["axis1"]))
+
+
+def _whole(n: object) -> bool:
+    """Is ``n`` a whole number (an integer, or a float with no fraction; not a bool)?"""
+    if isinstance(n, (bool, np.bool_)):
+        return False
+    if isinstance(n, (int, np.integer)):
+        return True
+    return isinstance(n, (float, np.floating)) and math.isfinite(n) and float(n).is_integer()
 
 
 def _node_widths(axis: np.ndarray) -> np.ndarray:
@@ -400,9 +429,15 @@ def seed_equilibrium(model: CprModel, grid: Grid, seed: "Sequence[float] | Equil
     else:
         p = default_seed(grid.space) if seed is None else np.asarray(seed, float)
     ij = grid.nearest(p)
-    eq = solve_node(model, grid.space, grid.point(*ij), initial, settings)
+    node = grid.point(*ij)
+    eq = solve_node(model, grid.space, node, initial, settings)
     if not eq.success:
-        raise FloodError(f"the seed node {grid._fmt(grid.point(*ij))} does not converge ({eq.message}); "
+        far = np.abs(node - np.asarray(p, float)) > 0.25 * grid.step
+        if far.any():       # a coarse grid moved the seed: the point asked for is not the point solved
+            raise FloodError(f"the seed {grid._fmt(p)} lies between the nodes of this coarse grid; its nearest "
+                             f"node {grid._fmt(node)} does not converge ({eq.message}); use a finer grid "
+                             "(e.g. --grid 9 or more) or a seed on a node")
+        raise FloodError(f"the seed node {grid._fmt(node)} does not converge ({eq.message}); "
                          "choose a seed inside the workspace (e.g. the default "
                          f"{grid._fmt(default_seed(grid.space))})")
     return ij, eq

@@ -49,9 +49,22 @@ class WorkspaceMap:
         unit, scale = ("m^2", 1.0) if g.space == "ws" else ("deg^2", (180.0 / np.pi) ** 2)
         areas = ", ".join(f"{k} {v * scale:.4g}" for k, v in self.areas().items())
         curves = ", ".join(f"{k} {len(v)}" for k, v in self.curves.items()) or "none"
-        variant = self.model.variant if self.model is not None else self.meta.get("variant", "?")
-        return (f"WorkspaceMap({g.space.upper()} {g.shape[0]} x {g.shape[1]}, {variant} model: "
+        unfinished = "" if self.complete else "UNFINISHED (interrupted: rerun to finish), "
+        return (f"WorkspaceMap({g.space.upper()} {g.shape[0]} x {g.shape[1]}, {self.variant} model: {unfinished}"
                 f"{self.state.n_solved} nodes solved; areas ({unit}) {areas}; curve points {curves})")
+
+    @property
+    def variant(self) -> str:
+        """The model variant the map was computed with ('planar', 'spatial'; '?' if a saved map lacks it)."""
+        if self.model is not None:
+            return self.model.variant
+        stored = self.meta.get("model")
+        return str(stored.get("variant", "?")) if isinstance(stored, dict) else str(self.meta.get("variant", "?"))
+
+    @property
+    def complete(self) -> bool:
+        """Flooded, seams checked and boundaries located (False for a saved map an interrupt left unfinished)."""
+        return bool(self.meta.get("complete", True)) and self.meta.get("curves_saved", True)
 
     @property
     def grid(self) -> Grid:
@@ -89,11 +102,19 @@ def summary(m: WorkspaceMap, *, variant: str, timings: dict | None = None) -> di
 
 
 def load_map(out_dir: Path) -> WorkspaceMap:
-    """Read a saved map (no recomputation): flood arrays, curves and metadata."""
+    """Read a saved map (no recomputation): flood arrays, curves and metadata, from the folder a
+    ``compute_map(out_dir=...)`` or ``cpr-sim workspace --out`` wrote. A map an interrupt left unfinished
+    loads too; its :attr:`WorkspaceMap.complete` is False (and its repr says so)."""
     out_dir = Path(out_dir)
+    if out_dir.is_file():
+        raise FloodError(f"load_map takes the map's folder (the one holding {FLOOD_FILE}), got the file {out_dir}")
+    if not (out_dir / FLOOD_FILE).is_file():
+        raise FloodError(f"{out_dir}: no saved map ({FLOOD_FILE}) there; compute one with compute_map(out_dir=...) "
+                         "or `cpr-sim workspace --out DIR`")
     state, meta = load_flood(out_dir)
-    curves = load_curves(out_dir) if (out_dir / CURVES_FILE).exists() else {}
-    return WorkspaceMap(None, state, curves, meta)
+    has_curves = (out_dir / CURVES_FILE).exists()
+    curves = load_curves(out_dir) if has_curves else {}
+    return WorkspaceMap(None, state, curves, {**meta, "curves_saved": has_curves})
 
 
 def map_fingerprint(model: CprModel, grid: Grid, seed, settings: FloodSettings,
@@ -178,6 +199,7 @@ def _compute_map(model: CprModel, grid: Grid, seed, out_dir, workers: int, setti
     extra = {**dict(extra_meta or {}), "fingerprint": fp}
     state = None
     meta = None
+    replaced = False
     if out is not None and resume and (out / FLOOD_FILE).exists():
         try:
             state, meta = load_flood(out)
@@ -192,6 +214,7 @@ def _compute_map(model: CprModel, grid: Grid, seed, out_dir, workers: int, setti
                     raise
                 log.warning("%s: replacing the map of other inputs (--force)", out)
                 state = meta = None
+                replaced = True
             if state is None:
                 _remove_map_files(out)
     if state is not None:
@@ -244,7 +267,8 @@ def _compute_map(model: CprModel, grid: Grid, seed, out_dir, workers: int, setti
                                                        "point_units": grid.units,
                                                        "other_units": "m" if grid.space == "js" else "rad"})
         n_workers = pool.size
-    m = WorkspaceMap(model, state, curves, {**extra, "robot_file": str(getattr(model.params, "path", None))})
+    m = WorkspaceMap(model, state, curves, {**extra, "robot_file": str(getattr(model.params, "path", None)),
+                                            "replaced_other_inputs": replaced})
     timings["workers"] = n_workers
     if client is not None:
         timings["scheduler"] = str(client.scheduler.address)

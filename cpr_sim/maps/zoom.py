@@ -67,10 +67,15 @@ def t2a_window(model: CprModel, sigma_deg: float = DEFAULT_SIGMA_DEG, *, half_si
 
 def compute_t2a_window(model: CprModel, sigma_deg: float = DEFAULT_SIGMA_DEG, *, half_size_deg: float = 2.5,
                        n: int = 51, out_dir: Path | None = None, workers: int | None = None,
-                       settings: FloodSettings = FloodSettings()) -> WorkspaceMap:
-    """Flood the :func:`t2a_window` (saved to ``out_dir`` like any map, with the traced fold in its metadata)."""
-    grid, seed, fold = t2a_window(model, sigma_deg, half_size_deg=half_size_deg, n=n)
-    m = compute_map(model, grid, seed=seed, out_dir=out_dir, workers=workers, settings=settings,
+                       settings: FloodSettings = FloodSettings(), force: bool = False,
+                       window: tuple[Grid, Equilibrium, dict] | None = None) -> WorkspaceMap:
+    """Flood the :func:`t2a_window` (saved to ``out_dir`` like any map, with the traced fold in its metadata;
+    a saved window of other inputs is refused unless ``force``, as by :func:`compute_map`). ``window``: the
+    :func:`t2a_window` of these arguments if already traced (the CLI traces it before the main map, so that
+    a σ without a fold is refused before anything is flooded)."""
+    grid, seed, fold = window if window is not None else t2a_window(model, sigma_deg, half_size_deg=half_size_deg,
+                                                                    n=n)
+    m = compute_map(model, grid, seed=seed, out_dir=out_dir, workers=workers, settings=settings, force=force,
                     extra_meta={"t2a_window": {**fold, "half_size_deg": half_size_deg}})
     m.meta["t2a_window"] = {**fold, "half_size_deg": half_size_deg}
     return m

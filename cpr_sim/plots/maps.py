@@ -24,7 +24,7 @@ __all__ = ["REGION_COLOURS", "CURVE_STYLES", "draw_map", "map_legend_entries", "
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 
-from ..maps.flood import StopReason
+from ..maps.flood import FloodError, StopReason
 from ..maps.pipeline import load_map
 from ..maps.zoom import region2_nodes, region2_width_deg
 from . import COLORS, save_figure  # noqa: F401 (save_figure: re-exported for the CLI)
@@ -372,12 +372,20 @@ def figure_t2a_window(window, main=None):
 def figure_from_folders(folders: Sequence[Path]):
     """Redraw Figs. 6/7 from saved map folders (no recomputation): each folder's flood.json says its variant
     and space; a JS folder's ``t2a_window/`` (``--zoom-sigma``) is drawn as an inset."""
-    maps, windows = {}, {}
+    maps, windows, source = {}, {}, {}
     for f in folders:
         m = load_map(f)
-        variant = m.meta["model"]["variant"]
-        maps[(variant, m.grid.space)] = m
+        if not m.complete:      # an interrupted map: its figure would look like a finished one
+            raise FloodError(f"{f}: the saved map is unfinished (interrupted before its boundaries were located); "
+                             f"rerun the command that made it with --out {f} to finish it, then redraw")
+        key = (m.variant, m.grid.space)
+        if key in maps:
+            raise FloodError(f"{source[key]} and {f} are both {key[0]} {key[1].upper()} maps: give one map per model "
+                             "and space")
+        maps[key], source[key] = m, f
         w = Path(f) / "t2a_window"
         if m.grid.space == "js" and (w / "flood.npz").exists():     # written by --zoom-sigma
-            windows[variant] = load_map(w)
+            win = load_map(w)
+            if win.complete:
+                windows[m.variant] = win
     return figure_planar_vs_spatial(maps, windows=windows)
