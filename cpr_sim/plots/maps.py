@@ -386,6 +386,8 @@ def figure_from_folders(folders: Sequence[Path]):
         w = Path(f) / "t2a_window"
         if m.grid.space == "js" and (w / "flood.npz").exists():     # written by --zoom-sigma
             win = load_map(w)
-            if win.complete:
-                windows[m.variant] = win
+            if not win.complete:
+                raise FloodError(f"{w}: the saved T2a window is unfinished (interrupted); rerun the command that made "
+                                 f"it (with --zoom-sigma) to finish it, then redraw")
+            windows[m.variant] = win
     return figure_planar_vs_spatial(maps, windows=windows)
