@@ -44,7 +44,8 @@ def register(subparsers) -> None:
                    help="output folder (with --redraw: the figure file to write, .png, .svg or .pdf)")
     p.add_argument("--redraw", type=Path, nargs="+", metavar="MAP_DIR", default=None,
                    help="no computation: draw the saved maps in these folders side by side (planar/spatial x WS/JS, "
-                        "paper Figs. 6-7) into --out")
+                        "paper Figs. 6-7) into --out; one map per model and space, finished ones only (an "
+                        "interrupted map is refused: rerun its command to finish it)")
     p.add_argument("--zoom-sigma", type=float, default=None, metavar="DEG",
                    help="JS only: also flood a magnified window (5 deg, 51 x 51 nodes) across the T2a fold at this "
                         "sigma = (q_a1 + q_a2)/2, e.g. -150, where the small stable region (2) between T1a and T2a "
