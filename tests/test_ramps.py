@@ -116,3 +116,24 @@ def test_the_crossing_of_an_event_survives_a_save_and_is_its_critical_angle(tmp_
     assert rec.q_exp_deg == pytest.approx((math.degrees(0.1), -math.degrees(0.1)))
     old = RampEvent.from_event(plain).to_json()          # files of earlier versions have no crossing key
     assert "q_crossing_deg" not in old and RampEvent.from_json(old).q_critical_deg == RampEvent.from_json(old).q_exp_deg
+
+
+def test_ramp_cli_says_which_robot_and_leaves_no_figure_of_an_earlier_ramp(tmp_path):
+    """A second ramp into the same folder: the first one's figure in a format not asked for again is gone, and
+    events.json names the robot (file, name, content digest) that made it."""
+    import json
+
+    from cpr_sim.cli import main
+    from cpr_sim.io import fingerprint
+    from cpr_sim.params import load_robot
+
+    out = tmp_path / "r"
+    base = ["ramp", "--engine", "reference", "--from", "-60", "-120", "--to", "-55", "-125", "--steps", "2",
+            "--quiet", "--out", str(out)]
+    assert main(base + ["--figure-format", "svg"]) == 0 and (out / "history.svg").exists()
+    assert main(base) == 0
+    assert (out / "history.png").exists() and not (out / "history.svg").exists()
+    ev = json.loads((out / "events.json").read_text())
+    robot = load_robot()
+    assert ev["robot"] == str(robot.path) and ev["robot_name"] == robot.name
+    assert ev["robot_digest"] == fingerprint(robot=robot, code=False)["parts"]["robot"]

@@ -86,11 +86,17 @@ def _ramp(args: argparse.Namespace) -> int:
     h = run_engine_ramp(robot, ramp, args.engine, approach=approach, model=args.model, progress=not args.quiet,
                         checkpoint=out / "history.npz")
     h.save(out / "history.npz")
+    from ..io import fingerprint
+    from ..plots import FIGURE_FORMATS
     from ..plots.history import plot_history
 
+    for fmt in FIGURE_FORMATS:          # an earlier ramp's figures in formats not asked for now
+        (out / f"history.{fmt}").unlink(missing_ok=True)
     plot_history(h, out / "history.png", formats=args.figure_formats)
     events = [e.to_dict() for e in h.events]
     write_json(out / "events.json", {"engine": h.engine, "status": h.status, "message": h.message,
+                                     "robot": str(robot.path), "robot_name": robot.name,
+                                     "robot_digest": fingerprint(robot=robot, code=False)["parts"]["robot"],
                                      "ramp": ramp.to_dict(), "events": events})
     if args.json:
         print(json.dumps({"engine": h.engine, "status": h.status, "message": h.message, "events": events}, indent=2))

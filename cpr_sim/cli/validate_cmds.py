@@ -157,9 +157,13 @@ def _validate(args: argparse.Namespace) -> int:
 
     from ..io import check_writable_dir
 
+    from ..parallel import worker_count
+
     case = load_case(args.case)  # unknown case / bad robot file: one-line error before any work
-    check_writable_dir(args.out)
     _check_convergence(args.convergence)
+    if args.scheduler is None:
+        worker_count(args.jobs, "--jobs")     # a bad --jobs: refused before the folder is made
+    check_writable_dir(args.out)
     command = _this_command()
     try:
         summary = run_validation(case, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet,

@@ -54,11 +54,11 @@ log = logging.getLogger("cpr_sim")
 # one writer and reader for the whole package (cpr_sim.io); re-exported here for the report and the CLI
 __all__ += ["versions", "validation_fingerprint", "RESULT_PATHS"]
 
-#: What a validation run writes into its folder (``--force`` removes exactly these before recomputing).
+#: What a validation run and its report write into its folder (``--force`` removes exactly these before
+#: recomputing, so that nothing of the former inputs stays beside the new results, even if the run is interrupted)
 RESULT_PATHS = ("cases", "stable", "confusion", "videos", "design", "reference", "stiffness.json", "stiffness_parts",
-                "summary.json",
-                "error_budget.json",
-                "manifest.json", "report.html", "report.md")
+                "summary.json", "error_budget.json", "manifest.json", "report.html", "report.md", "figures",
+                "t2a_cases.csv", "tl_cases.csv", "stable_points.csv", "confusion.csv")
 
 
 def validation_fingerprint(case: ValidationCase) -> dict:

@@ -234,7 +234,12 @@ def test_results_are_keyed_by_their_inputs(tmp_path, tiny_case, fake_tasks, capl
                                                r"n_b = 16, .*now.*use another --out or --force"):
         runner.run_validation(load_case(other), out, jobs=1, progress=False)
     assert len(fake_tasks) == n + 2
+    # the former inputs' report files (figures in any format, CSVs) go with their results
+    (out / "figures").mkdir(exist_ok=True)
+    (out / "figures" / "curve_errors.svg").write_text("<svg/>")
+    (out / "t2a_cases.csv").write_text("old\n")
     summary = runner.run_validation(load_case(other), out, jobs=1, progress=False, force=True)
+    assert not (out / "figures" / "curve_errors.svg").exists() and not (out / "t2a_cases.csv").exists()
     man = json.loads((out / "manifest.json").read_text())
     assert man["robot"]["path"] == str(nb16) and len(fake_tasks) > n + 2
     files = list(out.glob("*/*.json"))                       # everything recomputed for the new robot
@@ -435,3 +440,11 @@ def test_the_stiffness_study_runs_one_task_per_n_b_and_is_merged(tmp_path):
     # the "identified" stiffness here is Eq. 15 with rod torsion: the same TL
     assert study.tl_delta_deg["identified"] == pytest.approx(study.tl_delta_deg["with_rod_torsion"], abs=1e-6)
     assert study.wall_s >= 10.0
+
+
+@pytest.mark.parametrize("extra", [["--jobs", "0"], ["--convergence", "no_such_study"]])
+def test_a_refused_validate_makes_no_output_folder(tmp_path, extra, capsys):
+    out = tmp_path / "never"
+    assert main(["validate", "--case", "quick", "--out", str(out), "--quiet", *extra]) == 2
+    assert not out.exists()
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
