@@ -101,7 +101,67 @@ class Task:
                 return False
             raise StaleResultError(f"{out} holds results of other inputs ({self.key} has fingerprint "
                                    f"{data['fingerprint']}, this run {digest}); use another --out or --force")
+        problem = integrity_problem(out, data)
+        if problem:
+            log.warning("%s: %s; recomputing it", path, problem)
+            return False
         return True
+
+
+# --------------------------------------------------------------------------- integrity of the task files
+def _sha256(path: Path) -> str:
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _record_digest(record: dict) -> str:
+    """The digest of a task record as JSON (key order and numpy scalars aside), without its ``integrity``."""
+    import hashlib
+    import json
+
+    from ..io import dumps
+
+    plain = json.loads(dumps({k: v for k, v in record.items() if k != "integrity"}, indent=None))
+    return hashlib.sha256(json.dumps(plain, sort_keys=True).encode()).hexdigest()
+
+
+def _side_files(out: Path, record: dict) -> list[str]:
+    """The files beside a task record that it names (a ramp's history and its CSV, a video and its stills)."""
+    names = []
+    history = record.get("history")
+    if isinstance(history, str):
+        names += [history, str(Path(history).with_suffix(".csv"))]
+    if isinstance(record.get("video"), str):
+        names.append(record["video"])
+    names += [s for s in record.get("stills") or () if isinstance(s, str)]
+    return [n for n in names if (out / n).is_file()]
+
+
+def with_integrity(out: Path, record: dict) -> dict:
+    """``record`` with ``integrity``: its own digest and the SHA-256 of the files it names, so that a task
+    file edited by hand, or a history, video or still damaged or removed since, is recomputed, not reused."""
+    files = {n: _sha256(out / n) for n in _side_files(out, record)}
+    return {**record, "integrity": {"record": _record_digest(record), "files": files}}
+
+
+def integrity_problem(out: Path, record: dict) -> str | None:
+    """What is wrong with a task record written by :func:`with_integrity` (None: nothing, or no record of it)."""
+    integ = record.get("integrity")
+    if not isinstance(integ, dict):
+        return None
+    if integ.get("record") != _record_digest(record):
+        return "changed since it was written (edited by hand?)"
+    for name, sha in (integ.get("files") or {}).items():
+        if not (out / name).is_file():
+            return f"its file {name} is missing"
+        if _sha256(out / name) != sha:
+            return f"its file {name} changed since it was written"
+    return None
 
 
 def plan_tasks(case: ValidationCase, curves: ReferenceCurves) -> list[Task]:
@@ -579,7 +639,7 @@ def execute(case_source: str, out_dir: str, task: Task, digest: str) -> str:
     except Exception as exc:  # noqa: BLE001 - an engine failing on one configuration is recorded, not dropped
         res = TaskFailure(task.args, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=6),
                           time.perf_counter() - t0)
-    write_json(out / task.key, {**res.to_json(), "fingerprint": digest})
+    write_json(out / task.key, with_integrity(out, {**res.to_json(), "fingerprint": digest}))
     return task.key
 
 

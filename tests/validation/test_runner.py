@@ -448,3 +448,36 @@ def test_a_refused_validate_makes_no_output_folder(tmp_path, extra, capsys):
     assert main(["validate", "--case", "quick", "--out", str(out), "--quiet", *extra]) == 2
     assert not out.exists()
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_a_task_file_edited_by_hand_or_a_damaged_history_is_recomputed(tmp_path, tiny_case, fake_tasks, monkeypatch,
+                                                                      caplog):
+    """Each task file records its own digest and the SHA-256 of the files it names (a ramp's history): a number
+    changed by hand, a history changed or removed since, makes that task run again; untouched ones are reused."""
+    def curve(case, out, curves, a):
+        fake_tasks.append(("curve", dict(a)))
+        stem = f"{a['curve']}_{a['index']:02d}_{a['engine']}"
+        (out / "cases" / f"{stem}.npz").write_bytes(f"history of {stem}".encode())
+        return RampCase(Curve(a["curve"]), a["index"], a["engine"], a["sigma"], Status.EVENT, "fake", e_q_deg=0.5,
+                        e_p_mm=1.0, e_m_mm=2.0, e_q_paper_deg=30.0, history=f"cases/{stem}.npz")
+
+    monkeypatch.setitem(runner._TASKS, "curve", curve)
+    out = tmp_path / "run"
+    case = load_case(tiny_case)
+    runner.run_validation(case, out, jobs=1, progress=False)
+    n = len(fake_tasks)
+    runner.run_validation(case, out, jobs=1, progress=False)
+    assert len(fake_tasks) == n                                    # nothing changed: everything reused
+    stable = out / "stable" / "00_exudyn.json"
+    d = json.loads(stable.read_text())
+    assert d["error_mm"] == 1.5
+    stable.write_text(json.dumps({**d, "error_mm": 40.5}))         # a result edited by hand
+    (out / "cases" / "T2a_00_mujoco.npz").write_bytes(b"junk")     # a history damaged
+    (out / "cases" / "T2a_01_exudyn.npz").unlink()                # a history removed
+    summary = runner.run_validation(case, out, jobs=1, progress=False).to_json()
+    again = fake_tasks[n:]
+    assert sorted((k, a["engine"], a["index"]) for k, a in again) == [("curve", "exudyn", 1), ("curve", "mujoco", 0),
+                                                                      ("stable", "exudyn", 0)]
+    assert "00_exudyn.json: changed since it was written" in caplog.text
+    assert "its file cases/T2a_00_mujoco.npz changed" in caplog.text and "T2a_01_exudyn.npz is missing" in caplog.text
+    assert summary["stable_points"]["exudyn"]["max_mm"] == 1.5
