@@ -148,6 +148,8 @@ def test_validate_on_a_real_cluster_with_relative_paths_equals_the_local_run(clu
             d = json.loads(p.read_text())
             d.pop("wall_s", None)
             d.pop("message", None)       # carries the wall time of the ramp
+            integrity = d.pop("integrity", {})      # digests of records and files that hold wall times
+            d["side_files"] = sorted(integrity.get("files", {}))
             res[p.relative_to(out).as_posix()] = d
         return res
 

@@ -123,6 +123,8 @@ def _task_results(out: Path) -> dict[str, dict]:
     for p in sorted(out.glob("*/*.json")):
         d = json.loads(p.read_text())
         d.pop("wall_s", None)
+        integrity = d.pop("integrity", {})          # digests of records and files that hold wall times
+        d["side_files"] = sorted(integrity.get("files", {}))
         if "message" in d:
             d["message"] = d["message"].split(" wall")[0].split("simulated in")[0]
         res[p.relative_to(out).as_posix()] = d
