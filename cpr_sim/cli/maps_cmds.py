@@ -205,13 +205,13 @@ def _remove_map_figures(out: Path) -> None:
     """Remove the figures and the T2a window ``cpr-sim workspace`` wrote into ``out`` for an earlier map."""
     import shutil
 
-    from ..plots import FIGURE_FORMATS
+    from ..plots import FIGURE_FORMATS, figure_paths
 
     for space in ("js", "ws"):
         for model in ("planar", "spatial"):
             for stem in (f"{space}_{model}", f"{space}_{model}_region2"):
-                for fmt in FIGURE_FORMATS:
-                    (out / f"{stem}.{fmt}").unlink(missing_ok=True)
+                for old in figure_paths(out / f"{stem}.png", FIGURE_FORMATS):
+                    old.unlink(missing_ok=True)
     if (out / "t2a_window").is_dir():
         shutil.rmtree(out / "t2a_window")
 

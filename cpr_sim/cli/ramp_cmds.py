@@ -87,11 +87,11 @@ def _ramp(args: argparse.Namespace) -> int:
                         checkpoint=out / "history.npz")
     h.save(out / "history.npz")
     from ..io import fingerprint
-    from ..plots import FIGURE_FORMATS
+    from ..plots import FIGURE_FORMATS, figure_paths
     from ..plots.history import plot_history
 
-    for fmt in FIGURE_FORMATS:          # an earlier ramp's figures in formats not asked for now
-        (out / f"history.{fmt}").unlink(missing_ok=True)
+    for old in figure_paths(out / "history.png", FIGURE_FORMATS):   # an earlier ramp's, in any format
+        old.unlink(missing_ok=True)
     plot_history(h, out / "history.png", formats=args.figure_formats)
     events = [e.to_dict() for e in h.events]
     write_json(out / "events.json", {"engine": h.engine, "status": h.status, "message": h.message,

@@ -120,14 +120,12 @@ def _sha256(path: Path) -> str:
 
 
 def _record_digest(record: dict) -> str:
-    """The digest of a task record as JSON (key order and numpy scalars aside), without its ``integrity``."""
-    import hashlib
+    """The digest of a task record as its JSON reads back (the fingerprints' digest), without its ``integrity``."""
     import json
 
-    from ..io import dumps
+    from ..io import _digest, dumps
 
-    plain = json.loads(dumps({k: v for k, v in record.items() if k != "integrity"}, indent=None))
-    return hashlib.sha256(json.dumps(plain, sort_keys=True).encode()).hexdigest()
+    return _digest(json.loads(dumps({k: v for k, v in record.items() if k != "integrity"}, indent=None)))
 
 
 def _side_files(out: Path, record: dict) -> list[str]:
